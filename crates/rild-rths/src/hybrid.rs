@@ -162,7 +162,6 @@ pub struct HybridSimulation<N, C, L, K, P, S, Sn> {
     specimen_force_n: f64,
     command: f64,
     recorder: Recorder,
-    scratch: Vec<f64>,
 }
 
 impl<N, C, L, K, P, S, Sn> HybridSimulation<N, C, L, K, P, S, Sn>
@@ -187,7 +186,6 @@ where
         let mut names: Vec<String> = CHANNELS.iter().map(|s| (*s).to_owned()).collect();
         names.extend(dof_labels.iter().map(|l| format!("x_{l}_m")));
         names.extend(dof_labels.iter().map(|l| format!("a_abs_{l}_m_per_s2")));
-        let scratch = vec![0.0; names.len()];
         Self {
             c: components,
             motion_source: MotionSource::Specimen,
@@ -199,7 +197,6 @@ where
             specimen_force_n: 0.0,
             command: 0.0,
             recorder: Recorder::new(&names, steps),
-            scratch,
         }
     }
 
@@ -276,7 +273,6 @@ where
             command: self.command,
         });
         // 7. Record.
-        let dofs = c.substructure.dof_count();
         let head = [
             t,
             ag,
@@ -291,12 +287,11 @@ where
             current,
             c.controller.probe(),
         ];
-        let (h, rest) = self.scratch.split_at_mut(head.len());
-        h.copy_from_slice(&head);
-        let (xs, accs) = rest.split_at_mut(dofs);
-        xs.copy_from_slice(c.substructure.displacements_m());
-        accs.copy_from_slice(c.substructure.absolute_accelerations_m_per_s2());
-        self.recorder.record(&self.scratch);
+        self.recorder.record_parts(&[
+            &head,
+            c.substructure.displacements_m(),
+            c.substructure.absolute_accelerations_m_per_s2(),
+        ]);
         self.step += 1;
         self.check(t, &target, u)
     }

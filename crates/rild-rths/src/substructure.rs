@@ -17,7 +17,6 @@ pub struct LinearSubstructure {
     lower: Option<usize>,
     force: [f64; 1],
     influence: Vec<f64>,
-    relative_acceleration: Vec<f64>,
     absolute_acceleration: Vec<f64>,
 }
 
@@ -55,7 +54,6 @@ impl LinearSubstructure {
             lower: l.lower,
             force: [0.0],
             influence: structure.influence().to_vec(),
-            relative_acceleration: vec![0.0; n],
             absolute_acceleration: vec![0.0; n],
         })
     }
@@ -75,24 +73,22 @@ impl Process<SubstructureInput, InterfaceTarget> for LinearSubstructure {
         });
         // Accelerations at the new state with this step's inputs held (what the next step
         // starts from); the absolute ones add ιᵢ ẍ_g.
-        self.integrator.relative_acceleration_into(&mut self.relative_acceleration);
         let ag = input.ground_acceleration_m_per_s2;
-        for ((abs, rel), iota) in
-            self.absolute_acceleration.iter_mut().zip(&self.relative_acceleration).zip(&self.influence)
-        {
+        let relative = self.integrator.relative_acceleration_m_per_s2();
+        for ((abs, rel), iota) in self.absolute_acceleration.iter_mut().zip(relative).zip(&self.influence) {
             *abs = rel + iota * ag;
         }
         InterfaceTarget {
             displacement_m: self.across(self.integrator.displacement_m()),
             velocity_m_per_s: self.across(self.integrator.velocity_m_per_s()),
-            acceleration_m_per_s2: self.across(&self.relative_acceleration),
+            acceleration_m_per_s2: self.across(relative),
         }
     }
 }
 
 impl NumericalSubstructure for LinearSubstructure {
     fn dof_count(&self) -> usize {
-        self.relative_acceleration.len()
+        self.absolute_acceleration.len()
     }
 
     fn displacements_m(&self) -> &[f64] {

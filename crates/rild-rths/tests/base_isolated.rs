@@ -38,7 +38,7 @@ fn same_scenario_gives_bit_identical_output() {
     let (b, rb) = run(&c, ControllerName::AdaptiveVd, &ag);
     assert_eq!(a, Outcome::Completed);
     assert_eq!(a, b);
-    for (x, y) in ra.columns().iter().zip(rb.columns()) {
+    for (x, y) in ra.columns().zip(rb.columns()) {
         assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()));
     }
 }

@@ -86,6 +86,73 @@ pub(crate) fn mat_vec(a: &[f64], x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// Rows per panel of [`PanelMatrix`].
+const PANEL: usize = 4;
+
+/// A dense matrix packed for a fast `y = A x` at small sizes: rows in panels of four, each
+/// panel stored column by column, so one pass over `x` feeds four independent accumulators
+/// that the compiler keeps in vector registers (a row-by-row dot product is a serial
+/// reduction and stays scalar). The last panel is padded with zero rows.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct PanelMatrix {
+    rows: usize,
+    cols: usize,
+    packed: Vec<f64>,
+}
+
+impl PanelMatrix {
+    /// Packs the row-major `rows × cols` matrix `a`.
+    pub(crate) fn from_row_major(a: &[f64], rows: usize, cols: usize) -> Self {
+        debug_assert_eq!(a.len(), rows * cols);
+        let panels = rows.div_ceil(PANEL);
+        let mut packed = vec![0.0; panels * cols * PANEL];
+        for p in 0..panels {
+            for j in 0..cols {
+                for r in 0..PANEL {
+                    let i = p * PANEL + r;
+                    if i < rows {
+                        packed[(p * cols + j) * PANEL + r] = a[i * cols + j];
+                    }
+                }
+            }
+        }
+        Self { rows, cols, packed }
+    }
+
+    /// `y = A x` with `x` and `y` each given in two consecutive parts (`x = [x0; x1]`,
+    /// `y = [y0; y1]`), so a caller can multiply its state and input vectors in place of a
+    /// concatenated copy. The parts must hold `cols` and `rows` entries in all (checked in
+    /// debug builds; extra entries are ignored, missing ones leave the product short).
+    #[inline]
+    pub(crate) fn mul_split_into(&self, x: [&[f64]; 2], y: [&mut [f64]; 2]) {
+        debug_assert_eq!((x[0].len() + x[1].len(), y[0].len() + y[1].len()), (self.cols, self.rows));
+        let [y0, y1] = y;
+        let split = y0.len();
+        let head_columns = x[0].len().min(self.cols);
+        for (p, panel) in self.packed.chunks_exact(self.cols * PANEL).enumerate() {
+            let (head, tail) = panel.split_at(head_columns * PANEL);
+            let mut acc = [0.0_f64; PANEL];
+            for (column, xj) in head.chunks_exact(PANEL).zip(x[0]) {
+                for r in 0..PANEL {
+                    acc[r] += column[r] * xj;
+                }
+            }
+            for (column, xj) in tail.chunks_exact(PANEL).zip(x[1]) {
+                for r in 0..PANEL {
+                    acc[r] += column[r] * xj;
+                }
+            }
+            for (r, a) in acc.into_iter().enumerate() {
+                let i = p * PANEL + r;
+                let slot = if i < split { y0.get_mut(i) } else { y1.get_mut(i - split) };
+                if let Some(slot) = slot {
+                    *slot = a;
+                }
+            }
+        }
+    }
+}
+
 /// Row-major copy of a faer matrix.
 pub(crate) fn to_row_major(m: &faer::Mat<f64>) -> Vec<f64> {
     let mut v = Vec::with_capacity(m.nrows() * m.ncols());
@@ -116,6 +183,25 @@ mod tests {
         }
         let mut singular = vec![Complex::new(1.0, 0.0); 4];
         assert!(solve_complex_in_place(&mut singular, &mut [Complex::new(1.0, 0.0); 2]).is_err());
+    }
+
+    #[test]
+    fn panel_product_equals_row_by_row_product() {
+        // Row counts around the panel size, including a padded last panel; same sums in a
+        // different order, so equal to a few ulps.
+        for (rows, cols) in [(1, 1), (3, 5), (4, 4), (18, 14), (9, 2)] {
+            let a: Vec<f64> = (0..rows * cols).map(|i| ((i * 37 + 11) % 23) as f64 / 7.0 - 1.5).collect();
+            let x: Vec<f64> = (0..cols).map(|j| (j as f64 * 0.3).sin()).collect();
+            let mut want = vec![0.0; rows];
+            mat_vec(&a, &x, &mut want);
+            let mut got = vec![f64::NAN; rows];
+            let (x0, x1) = x.split_at(cols / 2);
+            let (y0, y1) = got.split_at_mut(rows / 3);
+            PanelMatrix::from_row_major(&a, rows, cols).mul_split_into([x0, x1], [y0, y1]);
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() <= 1e-14 * (1.0 + w.abs()), "{rows}×{cols}: {g} vs {w}");
+            }
+        }
     }
 
     #[test]

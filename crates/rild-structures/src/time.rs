@@ -25,7 +25,7 @@ use faer::Mat;
 use faer::linalg::solvers::Solve;
 use rild_dsp::Process;
 
-use crate::linalg::{dot, mat_vec, to_row_major};
+use crate::linalg::{PanelMatrix, dot, mat_vec, to_row_major};
 use crate::modal::mass_solve;
 use crate::{AnalysisError, Element, ElementKind, Structure, StructureError};
 
@@ -77,10 +77,32 @@ pub struct IntegratorConfig {
 }
 
 enum Kind {
-    Zoh { phi_gamma: Vec<f64>, buf: Vec<f64> },
-    Cr { alpha_h: Vec<f64>, alpha_h2: Vec<f64>, a: Vec<f64>, aa: Vec<f64> },
-    Rk4 { k: [Vec<f64>; 4], tmp: Vec<f64> },
-    Newmark { p_m: Vec<f64>, p_c: Vec<f64>, a: Vec<f64>, r1: Vec<f64>, r2: Vec<f64>, x_new: Vec<f64> },
+    /// `transition` stacks `[Φ, Γ]` (2n rows) over `[−M⁻¹K, −M⁻¹C, [−ι, M⁻¹G]]·[[Φ, Γ], [0, I]]`
+    /// (n rows): one pass over `[z_k; w_k]` gives `z_{k+1}` and the accelerations at `t_{k+1}`
+    /// with `w_k` held.
+    /// `next` receives `z_{k+1}` and is then swapped with the state (no copies).
+    Zoh {
+        transition: PanelMatrix,
+        next: Vec<f64>,
+    },
+    Cr {
+        alpha_h: Vec<f64>,
+        alpha_h2: Vec<f64>,
+        a: Vec<f64>,
+        aa: Vec<f64>,
+    },
+    Rk4 {
+        k: [Vec<f64>; 4],
+        tmp: Vec<f64>,
+    },
+    Newmark {
+        p_m: Vec<f64>,
+        p_c: Vec<f64>,
+        a: Vec<f64>,
+        r1: Vec<f64>,
+        r2: Vec<f64>,
+        x_new: Vec<f64>,
+    },
 }
 
 /// A built integrator: state `z = [x; ẋ]` (relative to the ground), coefficients per scheme.
@@ -96,6 +118,8 @@ pub struct Integrator {
     z: Vec<f64>,
     w: Vec<f64>,
     c: Vec<f64>,
+    /// Relative accelerations at the current state with the last input held.
+    acceleration: Vec<f64>,
     kind: Kind,
 }
 
@@ -230,13 +254,34 @@ impl Integrator {
                 });
                 let e = crate::expm(&aug)
                     .ok_or_else(|| structure_err(structure, "matrix exponential", "non-finite".into()))?;
-                let mut phi_gamma = Vec::with_capacity(ns * dim);
+                // Acceleration rows: the equation of motion applied to the propagated state,
+                // `a_{k+1} = [−M⁻¹K, −M⁻¹C] z_{k+1} + [−ι, M⁻¹G] w_k`.
+                let eom = |r: usize, j: usize| {
+                    if j < n {
+                        -mk_m[(r, j)]
+                    } else if j < ns {
+                        -mc_m[(r, j - n)]
+                    } else {
+                        bw_m[(r, j - ns)]
+                    }
+                };
+                let mut transition = Vec::with_capacity((ns + n) * dim);
                 for i in 0..ns {
                     for j in 0..dim {
-                        phi_gamma.push(e[(i, j)]);
+                        transition.push(e[(i, j)]);
                     }
                 }
-                Kind::Zoh { phi_gamma, buf: vec![0.0; dim] }
+                for r in 0..n {
+                    for j in 0..dim {
+                        let through_state: f64 = (0..ns).map(|q| eom(r, q) * e[(q, j)]).sum();
+                        let held = if j >= ns { bw_m[(r, j - ns)] } else { 0.0 };
+                        transition.push(through_state + held);
+                    }
+                }
+                Kind::Zoh {
+                    transition: PanelMatrix::from_row_major(&transition, ns + n, dim),
+                    next: vec![0.0; ns],
+                }
             }
             Scheme::Cr => {
                 let lhs = Mat::from_fn(n, n, |i, j| {
@@ -277,6 +322,7 @@ impl Integrator {
             z: vec![0.0; 2 * n],
             w: vec![0.0; ni],
             c: vec![0.0; n],
+            acceleration: vec![0.0; n],
             kind,
         })
     }
@@ -301,8 +347,16 @@ impl Integrator {
         &self.z[self.n..]
     }
 
-    /// Relative accelerations (m/s²) from the equation of motion at the current state with the
-    /// last input held.
+    /// Relative accelerations (m/s²) at the current state with the last input held, as the
+    /// last step left them (ZOH computes them in the same pass as the state; the other schemes
+    /// from the equation of motion after the step).
+    pub fn relative_acceleration_m_per_s2(&self) -> &[f64] {
+        &self.acceleration
+    }
+
+    /// Relative accelerations (m/s²) recomputed from the equation of motion at the current
+    /// state with the last input held (an independent check of
+    /// [`Self::relative_acceleration_m_per_s2`]).
     pub fn relative_acceleration_into(&self, out: &mut [f64]) {
         let n = self.n;
         for (i, o) in out.iter_mut().enumerate().take(n) {
@@ -346,6 +400,7 @@ impl Integrator {
     pub fn reset(&mut self) {
         self.z.fill(0.0);
         self.w.fill(0.0);
+        self.acceleration.fill(0.0);
     }
 
     /// `a = −M⁻¹K x − M⁻¹C v + c` with `c = [−ι, M⁻¹G] w` precomputed.
@@ -369,11 +424,10 @@ impl Process<StepInput<'_>, ()> for Integrator {
         let n = self.n;
         let h = self.dt_s;
         match &mut self.kind {
-            Kind::Zoh { phi_gamma, buf } => {
-                let ns = 2 * n;
-                buf[..ns].copy_from_slice(&self.z);
-                buf[ns..].copy_from_slice(&self.w);
-                mat_vec(phi_gamma, buf, &mut self.z);
+            Kind::Zoh { transition, next } => {
+                transition.mul_split_into([&self.z, &self.w], [next, &mut self.acceleration]);
+                std::mem::swap(&mut self.z, next);
+                return;
             }
             Kind::Cr { alpha_h, alpha_h2, a, aa } => {
                 mat_vec(&self.bw, &self.w, &mut self.c);
@@ -427,6 +481,7 @@ impl Process<StepInput<'_>, ()> for Integrator {
                 x.copy_from_slice(x_new);
             }
         }
+        Self::accel(&self.mk, &self.mc, &self.c, &self.z, &mut self.acceleration);
     }
 }
 

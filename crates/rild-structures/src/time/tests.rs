@@ -236,3 +236,33 @@ fn frequency_only_elements_are_refused_in_time() {
     };
     assert!(cfg.build(&s).is_err());
 }
+
+#[test]
+fn stepped_accelerations_match_the_equation_of_motion() {
+    // ZOH forms the accelerations in the same pass as the state (through Φ and Γ); the others
+    // after the step. Either way they must equal the equation of motion at the new state with
+    // the held input, to rounding: 1e-10 of the peak acceleration.
+    let s = Structure::load("base-isolated-5story").unwrap();
+    for scheme in SCHEMES {
+        let cfg =
+            IntegratorConfig { scheme, dt_s: 5e-4, forces: vec![ForceInput::Link(0)], elements: vec![] };
+        let mut integ = cfg.build(&s).unwrap();
+        let mut from_eom = vec![0.0; s.dof_count()];
+        let mut worst = 0.0_f64;
+        let mut peak = 0.0_f64;
+        for k in 0..4000 {
+            let t = f64::from(k) * 5e-4;
+            let ag = signal(t);
+            integ.process(StepInput { ground_acceleration_m_per_s2: ag, forces_n: &[2e4 * (7.0 * t).sin()] });
+            integ.relative_acceleration_into(&mut from_eom);
+            for (a, b) in integ.relative_acceleration_m_per_s2().iter().zip(&from_eom) {
+                worst = worst.max((a - b).abs());
+                peak = peak.max(b.abs());
+            }
+        }
+        assert!(peak > 0.1, "{scheme:?}: the test must excite the structure (peak {peak})");
+        assert!(worst <= 1e-10 * peak, "{scheme:?}: |Δa| {worst} vs peak {peak}");
+        integ.reset();
+        assert!(integ.relative_acceleration_m_per_s2().iter().all(|a| *a == 0.0));
+    }
+}

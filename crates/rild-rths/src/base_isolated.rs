@@ -544,7 +544,7 @@ fn noncausal(config: &BaseIsolatedConfig, p: &Prepared, ag: &[f64]) -> Result<Ru
 }
 
 fn column(recorder: &crate::recorder::Recorder, name: &str) -> Vec<f64> {
-    recorder.column(name).map(<[f64]>::to_vec).unwrap_or_default()
+    recorder.column(name).unwrap_or_default()
 }
 
 /// Runs one controller; returns its signals, the interlock message if one tripped, and the

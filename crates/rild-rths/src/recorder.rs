@@ -3,12 +3,14 @@
 //! page fault (a first touch of a fresh page costs about a microsecond: at 24 channels that
 //! was a fifth of the step).
 
-/// Column-major recorder of `channels` signals for up to `capacity` steps.
+/// Recorder of `channels` signals for up to `capacity` steps. Samples are stored row by row
+/// (one step's channels side by side), so recording a step is one sequential write; columns
+/// are gathered when read, after the run.
 #[derive(Clone, Debug)]
 pub struct Recorder {
     names: Vec<String>,
-    /// Each column is `capacity` long from the start; `len` of them are recorded.
-    columns: Vec<Vec<f64>>,
+    /// `capacity × channels`, row-major, allocated and touched up front; `len` rows recorded.
+    rows: Vec<f64>,
     len: usize,
     capacity: usize,
 }
@@ -21,22 +23,14 @@ impl Recorder {
     /// use rild_rths::recorder::Recorder;
     /// let mut r = Recorder::new(&["time_s", "x_m"], 10);
     /// r.record(&[0.0, 1.5]);
-    /// assert_eq!(r.column("x_m"), Some(&[1.5][..]));
+    /// assert_eq!(r.column("x_m"), Some(vec![1.5]));
     /// ```
     pub fn new<S: AsRef<str>>(names: &[S], capacity: usize) -> Self {
-        let touched = || {
-            let mut column = Vec::with_capacity(capacity);
-            // `resize` writes every element (unlike `vec![0.0; n]`, which maps zero pages
-            // lazily), so the pages are resident before the run.
-            column.resize(capacity, 0.0);
-            column
-        };
-        Self {
-            names: names.iter().map(|n| n.as_ref().to_owned()).collect(),
-            columns: names.iter().map(|_| touched()).collect(),
-            len: 0,
-            capacity,
-        }
+        let mut rows = Vec::with_capacity(capacity * names.len());
+        // `resize` writes every element (unlike `vec![0.0; n]`, which maps zero pages
+        // lazily), so the pages are resident before the run.
+        rows.resize(capacity * names.len(), 0.0);
+        Self { names: names.iter().map(|n| n.as_ref().to_owned()).collect(), rows, len: 0, capacity }
     }
 
     /// Appends one sample per channel; `values.len()` must equal the channel count (checked in
@@ -48,23 +42,26 @@ impl Recorder {
 
     /// Like [`Self::record`], with the row given as consecutive parts (so a caller can pass
     /// its fixed channels and a state vector without copying them into one buffer first).
+    #[inline]
     pub fn record_parts(&mut self, parts: &[&[f64]]) -> bool {
+        let channels = self.names.len();
         debug_assert_eq!(
             parts.iter().map(|p| p.len()).sum::<usize>(),
-            self.columns.len(),
+            channels,
             "recorder: wrong number of channels"
         );
-        let k = self.len;
-        if k >= self.capacity {
+        if self.len >= self.capacity {
             return false;
         }
-        let mut columns = self.columns.iter_mut();
+        let start = self.len * channels;
+        let Some(mut row) = self.rows.get_mut(start..start + channels) else {
+            return false;
+        };
         for part in parts {
-            for (v, column) in part.iter().zip(&mut columns) {
-                if let Some(slot) = column.get_mut(k) {
-                    *slot = *v;
-                }
-            }
+            let n = part.len().min(row.len());
+            let (head, rest) = row.split_at_mut(n);
+            head.copy_from_slice(&part[..n]);
+            row = rest;
         }
         self.len += 1;
         true
@@ -86,14 +83,19 @@ impl Recorder {
     }
 
     /// The recorded samples of channel `name`, if it exists.
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let i = self.names.iter().position(|n| n == name)?;
-        self.columns.get(i).map(|c| &c[..self.len])
+        Some(self.gather(i))
     }
 
     /// The recorded samples of every channel, in channel order.
-    pub fn columns(&self) -> impl Iterator<Item = &[f64]> {
-        self.columns.iter().map(|c| &c[..self.len])
+    pub fn columns(&self) -> impl Iterator<Item = Vec<f64>> + '_ {
+        (0..self.names.len()).map(|i| self.gather(i))
+    }
+
+    fn gather(&self, channel: usize) -> Vec<f64> {
+        let channels = self.names.len();
+        self.rows[..self.len * channels].chunks_exact(channels).map(|row| row[channel]).collect()
     }
 }
 
@@ -108,9 +110,9 @@ mod tests {
         assert!(r.record(&[4.0, 5.0, 6.0]));
         assert!(!r.record(&[7.0, 8.0, 9.0]));
         assert_eq!(r.len(), 2);
-        assert_eq!(r.column("a"), Some(&[1.0, 4.0][..]));
-        assert_eq!(r.column("c"), Some(&[3.0, 6.0][..]));
+        assert_eq!(r.column("a"), Some(vec![1.0, 4.0]));
+        assert_eq!(r.column("c"), Some(vec![3.0, 6.0]));
         assert_eq!(r.column("d"), None);
-        assert_eq!(r.columns().map(<[f64]>::len).collect::<Vec<_>>(), [2, 2, 2]);
+        assert_eq!(r.columns().map(|c| c.len()).collect::<Vec<_>>(), [2, 2, 2]);
     }
 }

@@ -48,7 +48,7 @@ fn residual_delay_s(c: &BaseIsolatedConfig, ag: &[f64]) -> f64 {
     assert_eq!(outcome, Outcome::Completed);
     let target = r.column("target_m").unwrap();
     let measured = r.column("measured_m").unwrap();
-    rild_dsp::cross_correlation_delay(target, measured, c.dt_s, 200).unwrap().delay_s
+    rild_dsp::cross_correlation_delay(&target, &measured, c.dt_s, 200).unwrap().delay_s
 }
 
 #[test]

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Args as ClapArgs, Subcommand};
 use rild_rths::base_isolated::{self, CompensatorChoice, ControllerName, RecordChoice, RunOptions};
 use rild_rths::compensator::AdaptiveModelBasedConfig;
+use rild_rths::overrides::Override;
 
 /// Arguments of `cargo xtask rths`.
 #[derive(ClapArgs)]
@@ -58,6 +59,11 @@ struct BaseIsolatedArgs {
     /// Skip the SVG figures.
     #[arg(long)]
     no_figures: bool,
+    /// Override any scenario field by its dotted path, with a JSON value (repeatable), e.g.
+    /// `--set tracking_deadband_n=5000 --set adaptive.sampling_range_s=3.4 --set
+    /// sensors.force.noise_rms=200`; applied after the flags above.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    set: Vec<String>,
     /// Run each controller against the wall clock at the loop rate (Linux, soft real time)
     /// and report deadline misses and step-latency percentiles; choose one --controller and a
     /// short record, since this takes the record's duration per controller.
@@ -113,6 +119,8 @@ fn base_isolated_cmd(a: &BaseIsolatedArgs) -> crate::Result {
             }
         };
     }
+    let sets: Vec<Override> = a.set.iter().map(|s| Override::parse(s)).collect::<Result<_, _>>()?;
+    let config = rild_rths::overrides::apply(&config, &sets)?;
     let options =
         RunOptions { out_dir: a.out.clone(), figures: !a.no_figures, quiet: a.json, paced: a.paced };
     let started = std::time::Instant::now();

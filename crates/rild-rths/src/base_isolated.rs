@@ -6,12 +6,13 @@
 use std::path::{Path, PathBuf};
 
 use rild_control::{
-    AdaptiveCfbConfig, CfbConfig, CommandUnit, ConstantCommandConfig, FrequencyEstimator,
+    AdaptiveCfbConfig, CfbConfig, CommandUnit, ConstantCommandConfig, FrequencyEstimator, Measurement,
     OverdrivenClippedConfig,
 };
 use rild_devices::{
     LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator, ServoActuatorConfig,
 };
+use rild_dsp::Process as _;
 use rild_structures::{Element, ElementKind, FrequencyDomainModel, Padding, Scheme, Structure};
 use serde::{Deserialize, Serialize};
 
@@ -20,12 +21,12 @@ use crate::compensator::{
     AdaptiveModelBasedConfig, Compensator, ModelBasedFeedForward, PassThrough, PolynomialExtrapolation,
 };
 use crate::components::{AnyCompensator, AnyController, AnyTrackingLaw};
-use crate::hybrid::{Components, HybridSimulation, MotionSource, Outcome, Sensors};
+use crate::hybrid::{Components, ControllerProbe, HybridSimulation, MotionSource, Outcome, Sensors};
 use crate::interlock::Limits;
 use crate::plot::{Chart, Series, render};
 use crate::sensor::ConditionedSensor;
 use crate::substructure::LinearSubstructure;
-use crate::summary::{FloorPeaks, RunSummary, Summary, table, write_csv, write_json};
+use crate::summary::{FloorPeaks, FrequencyTracking, RunSummary, Summary, table, write_csv, write_json};
 
 /// The controllers of the study, in the order they are reported.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -455,8 +456,10 @@ fn summarise(
             nrmse(&s.force_n, &r.force_n),
         )
     });
-    let tracking = (!s.desired_force_n.is_empty() && s.desired_force_n.iter().any(|f| *f != 0.0))
-        .then(|| nrmse(&s.force_n, &s.desired_force_n));
+    let has_desired = !s.desired_force_n.is_empty() && s.desired_force_n.iter().any(|f| *f != 0.0);
+    let tracking = has_desired.then(|| nrmse(&s.force_n, &s.desired_force_n));
+    let (tracking_dissipative, non_dissipative_share) =
+        if has_desired { dissipative_tracking(s) } else { (None, None) };
     let delay = (s.target_m.len() > 200).then(|| {
         let max_lag = 200.min(s.target_m.len() - 3);
         rild_dsp::cross_correlation_delay(&s.target_m, &s.measured_m, dt, max_lag)
@@ -479,6 +482,108 @@ fn summarise(
         damper_energy_j: energy(&s.force_n, &s.velocity_m_per_s, dt),
         loop_skew: slope(&s.drift_m, &s.force_n) / eta_k,
         latency: None,
+        force_tracking_nrmse_dissipative: tracking_dissipative,
+        desired_force_non_dissipative_share: non_dissipative_share,
+        frequency_tracking: None,
+    }
+}
+
+/// Tracking NRMSE over the samples where `f_d·ẋ ≥ 0`, and the share of `Σ f_d²` elsewhere.
+fn dissipative_tracking(s: &RunSignals) -> (Option<f64>, Option<f64>) {
+    let (mut error, mut wanted, mut total, mut outside) = (0.0, 0.0, 0.0, 0.0);
+    for ((fd, f), v) in s.desired_force_n.iter().zip(&s.force_n).zip(&s.velocity_m_per_s) {
+        total += fd * fd;
+        if fd * v >= 0.0 {
+            error += (f - fd) * (f - fd);
+            wanted += fd * fd;
+        } else {
+            outside += fd * fd;
+        }
+    }
+    let ratio = |a: f64, b: f64| (b > 0.0).then(|| a / b);
+    (ratio(error, wanted).map(f64::sqrt), ratio(outside, total))
+}
+
+/// The CWT ridge of the noncausal drift on a coarse grid (the drift is decimated to 20 Hz
+/// first; its content is below 5 Hz): the reference the adaptive estimates are judged by.
+struct Ridge {
+    decimation: usize,
+    dt_s: f64,
+    hz: Vec<f64>,
+}
+
+fn cwt_ridge(config: &BaseIsolatedConfig, drift_m: &[f64]) -> Result<Ridge, RthsError> {
+    let decimation = ((0.05 / config.dt_s).round() as usize).max(1);
+    let coarse: Vec<f64> = drift_m.iter().step_by(decimation).copied().collect();
+    let dt_s = config.dt_s * decimation as f64;
+    let frequencies = rild_dsp::MorletCwt::log_frequencies(0.1, 2.0, 80).map_err(|e| component("cwt")(&e))?;
+    let mut cwt = rild_dsp::MorletCwt::new(
+        coarse.len(),
+        dt_s,
+        frequencies,
+        6.0,
+        rild_structures::fft_friendly_length(2 * coarse.len()),
+    )
+    .map_err(|e| component("cwt")(&e))?;
+    let hz = cwt.ridge_hz(&coarse).map_err(|e| component("cwt")(&e))?;
+    Ok(Ridge { decimation, dt_s, hz })
+}
+
+/// The adaptive law `name` fed the noncausal response offline (drift, its velocity and a
+/// central-difference acceleration): its frequency estimate (rad/s) at every sample.
+fn offline_estimate(
+    config: &BaseIsolatedConfig,
+    p: &Prepared,
+    name: ControllerName,
+    reference: &RunSignals,
+) -> Result<Vec<f64>, RthsError> {
+    let mut controller = build_controller(config, name, p.stiffness_n_per_m)?;
+    let (x, v) = (&reference.drift_m, &reference.velocity_m_per_s);
+    let n = x.len().min(v.len());
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = if i == 0 || i + 1 >= n { 0.0 } else { (v[i + 1] - v[i - 1]) / (2.0 * config.dt_s) };
+        controller.process(Measurement::device(x[i], v[i], a, 0.0));
+        out.push(controller.probe());
+    }
+    Ok(out)
+}
+
+/// Mean bias and mean |deviation| (Hz) of an estimate (rad/s, loop rate) from the ridge over
+/// the grid points where the estimate is adaptive, and the share of such points.
+fn deviation_from_ridge(estimate_rad_s: &[f64], ridge: &Ridge, nominal_hz: f64) -> (f64, f64, f64) {
+    let (mut bias, mut abs, mut active) = (0.0, 0.0, 0usize);
+    let points = ridge.hz.len();
+    for (w, r) in estimate_rad_s.iter().step_by(ridge.decimation).zip(&ridge.hz) {
+        let f = w / std::f64::consts::TAU;
+        if f.is_finite() && (f - nominal_hz).abs() > 1e-9 * nominal_hz {
+            bias += f - r;
+            abs += (f - r).abs();
+            active += 1;
+        }
+    }
+    if active == 0 {
+        return (0.0, f64::NAN, f64::NAN);
+    }
+    (active as f64 / points.max(1) as f64, bias / active as f64, abs / active as f64)
+}
+
+fn frequency_tracking(
+    closed_loop_rad_s: &[f64],
+    offline_rad_s: &[f64],
+    ridge: &Ridge,
+    nominal_hz: f64,
+) -> FrequencyTracking {
+    let (active_share, mean_bias_hz, mean_abs_deviation_hz) =
+        deviation_from_ridge(closed_loop_rad_s, ridge, nominal_hz);
+    let (_, offline_mean_bias_hz, offline_mean_abs_deviation_hz) =
+        deviation_from_ridge(offline_rad_s, ridge, nominal_hz);
+    FrequencyTracking {
+        active_share,
+        mean_bias_hz,
+        mean_abs_deviation_hz,
+        offline_mean_bias_hz,
+        offline_mean_abs_deviation_hz,
     }
 }
 
@@ -626,6 +731,8 @@ pub fn run(
         let reference = noncausal(config, &p, &ag)?;
         let eta_k = config.loss_factor * p.stiffness_n_per_m;
         let mut runs = vec![summarise("noncausal", &reference, None, config.dt_s, None, eta_k)];
+        let ridge = cwt_ridge(config, &reference.drift_m)?;
+        let mut offline: Vec<(ControllerName, Vec<f64>)> = Vec::new();
         let mut signals: Vec<(ControllerName, RunSignals)> = Vec::new();
         for &name in &config.controllers {
             let bar = indicatif::ProgressBar::new(ag.len() as u64);
@@ -656,6 +763,16 @@ pub fn run(
                 ));
             }
             row.latency = latency;
+            if matches!(name, ControllerName::AdaptiveVd | ControllerName::AdaptiveAd) {
+                let estimate = offline_estimate(config, &p, name, &reference)?;
+                row.frequency_tracking = Some(frequency_tracking(
+                    &s.frequency_rad_s,
+                    &estimate,
+                    &ridge,
+                    config.nominal_frequency_hz,
+                ));
+                offline.push((name, estimate));
+            }
             runs.push(row);
             signals.push((name, s));
         }
@@ -674,7 +791,14 @@ pub fn run(
         write_json(&out_dir.join("summary.json"), &summary)?;
         write_timeseries(&out_dir.join("timeseries.csv"), config, &ag, &reference, &signals)?;
         if options.figures {
-            write_figures(&out_dir, config, &reference, &signals, &t)?;
+            write_figures(
+                &out_dir,
+                config,
+                &reference,
+                &signals,
+                &Estimates { ridge: &ridge, offline: &offline },
+                &t,
+            )?;
         }
         report(&format!(
             "record {} × {} ({} s at Δt = {} s), structure {}, η = {}, compensator {}\n{}",
@@ -794,11 +918,18 @@ fn write_timeseries(
     write_csv(path, &names, &refs)
 }
 
+/// The frequency references of the figures.
+struct Estimates<'a> {
+    ridge: &'a Ridge,
+    offline: &'a [(ControllerName, Vec<f64>)],
+}
+
 fn write_figures(
     out: &Path,
     config: &BaseIsolatedConfig,
     reference: &RunSignals,
     signals: &[(ControllerName, RunSignals)],
+    estimates: &Estimates<'_>,
     t: &dyn Fn(usize) -> f64,
 ) -> Result<(), RthsError> {
     let time: Vec<f64> = (0..reference.drift_m.len()).map(t).collect();
@@ -865,23 +996,12 @@ fn write_figures(
         write("force-tracking.svg", render(&tracking))?;
     }
     // Estimated response frequency of the adaptive laws against the CWT ridge of the
-    // noncausal drift. The drift is decimated to 20 Hz first (its content is below 5 Hz).
-    let decimation = ((0.05 / config.dt_s).round() as usize).max(1);
-    let coarse: Vec<f64> = reference.drift_m.iter().step_by(decimation).copied().collect();
-    let dt_coarse = config.dt_s * decimation as f64;
-    let frequencies = rild_dsp::MorletCwt::log_frequencies(0.1, 2.0, 80).map_err(|e| component("cwt")(&e))?;
-    let mut cwt = rild_dsp::MorletCwt::new(
-        coarse.len(),
-        dt_coarse,
-        frequencies,
-        6.0,
-        rild_structures::fft_friendly_length(2 * coarse.len()),
-    )
-    .map_err(|e| component("cwt")(&e))?;
-    let ridge = cwt.ridge_hz(&coarse).map_err(|e| component("cwt")(&e))?;
-    let t_coarse: Vec<f64> = (0..coarse.len()).map(|i| i as f64 * dt_coarse).collect();
+    // noncausal drift, and the same estimators run offline on the noncausal response.
+    let ridge = estimates.ridge;
+    let decimation = ridge.decimation;
+    let t_coarse: Vec<f64> = (0..ridge.hz.len()).map(|i| i as f64 * ridge.dt_s).collect();
     let fixed = vec![config.cfb_frequency_hz; t_coarse.len()];
-    let estimates: Vec<(String, Vec<f64>)> = signals
+    let closed_loop: Vec<(String, Vec<f64>)> = signals
         .iter()
         .filter(|(n, _)| matches!(n, ControllerName::AdaptiveVd | ControllerName::AdaptiveAd))
         .map(|(n, s)| {
@@ -891,12 +1011,25 @@ fn write_figures(
             )
         })
         .collect();
+    let offline: Vec<(String, Vec<f64>)> = estimates
+        .offline
+        .iter()
+        .map(|(n, w)| {
+            (
+                format!("{} offline on noncausal", n.as_str()),
+                w.iter().step_by(decimation).map(|w| w / std::f64::consts::TAU).collect(),
+            )
+        })
+        .collect();
     let mut series = vec![
-        Series { label: "CWT ridge (noncausal drift)".into(), x: &t_coarse, y: &ridge, dashed: false },
+        Series { label: "CWT ridge (noncausal drift)".into(), x: &t_coarse, y: &ridge.hz, dashed: false },
         Series { label: "fixed ω_f".into(), x: &t_coarse, y: &fixed, dashed: true },
     ];
-    for (label, y) in &estimates {
+    for (label, y) in &closed_loop {
         series.push(Series { label: label.clone(), x: &t_coarse, y, dashed: false });
+    }
+    for (label, y) in &offline {
+        series.push(Series { label: label.clone(), x: &t_coarse, y, dashed: true });
     }
     write(
         "frequency.svg",

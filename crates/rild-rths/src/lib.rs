@@ -8,6 +8,7 @@ mod error;
 pub mod hybrid;
 pub mod interlock;
 pub mod latency;
+pub mod overrides;
 pub mod plot;
 pub mod recorder;
 pub mod sensor;

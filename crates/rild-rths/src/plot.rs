@@ -36,10 +36,15 @@ pub struct Chart<'a> {
 
 const PALETTE: [&str; 8] =
     ["#000000", "#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#17becf"];
-const PANEL_W: f64 = 720.0;
+/// Width of the plotting area; the panel adds the left margin and a legend column as wide as
+/// its longest label.
+const PLOT_W: f64 = 492.0;
 const PANEL_H: f64 = 260.0;
 const MARGIN_L: f64 = 78.0;
-const MARGIN_R: f64 = 150.0;
+/// Legend column: 10 px gap, 22 px line sample, 5 px gap, then the label at about 6.3 px per
+/// character of 11 px Helvetica (a generous average, so labels are not cut).
+const LEGEND_MIN_W: f64 = 150.0;
+const LEGEND_CHAR_W: f64 = 6.3;
 const MARGIN_T: f64 = 30.0;
 const MARGIN_B: f64 = 46.0;
 /// Most points drawn per series: longer series are reduced by keeping each bucket's min and max,
@@ -122,8 +127,13 @@ fn bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     })
 }
 
+fn legend_width(charts: &[Chart<'_>]) -> f64 {
+    let longest = charts.iter().flat_map(|c| &c.series).map(|s| s.label.chars().count()).max().unwrap_or(0);
+    (37.0 + LEGEND_CHAR_W * longest as f64 + 8.0).max(LEGEND_MIN_W)
+}
+
 fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
-    let plot_w = PANEL_W - MARGIN_L - MARGIN_R;
+    let plot_w = PLOT_W;
     let plot_h = PANEL_H - MARGIN_T - MARGIN_B;
     let (x0, y0) = (MARGIN_L, top + MARGIN_T);
     let reduced: Vec<Vec<(f64, f64)>> = chart.series.iter().map(|s| reduce(s.x, s.y)).collect();
@@ -233,10 +243,11 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
 /// ```
 pub fn render(charts: &[Chart<'_>]) -> String {
     let height = PANEL_H * charts.len().max(1) as f64;
+    let width = (MARGIN_L + PLOT_W + legend_width(charts)).ceil();
     let mut svg = String::new();
     let _ = writeln!(
         svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{PANEL_W}" height="{height}" viewBox="0 0 {PANEL_W} {height}" font-family="Helvetica, Arial, sans-serif">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif">"#
     );
     let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
     for (i, chart) in charts.iter().enumerate() {

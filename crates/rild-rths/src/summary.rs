@@ -46,6 +46,36 @@ pub struct RunSummary {
     pub loop_skew: f64,
     /// Step-latency statistics of a paced run (`--paced`), else `null`.
     pub latency: Option<crate::latency::LatencyReport>,
+    /// Force-tracking NRMSE over the samples where the desired force is dissipative
+    /// (`f_d·ẋ ≥ 0`, what a semi-active damper can produce), fraction; `null` without a
+    /// desired force.
+    pub force_tracking_nrmse_dissipative: Option<f64>,
+    /// Share of the desired force's energy `Σ f_d²` in samples where it is not dissipative
+    /// (`f_d·ẋ < 0`): no semi-active device can follow it there. `null` without a desired force.
+    pub desired_force_non_dissipative_share: Option<f64>,
+    /// For the adaptive laws: how their frequency estimate follows the CWT ridge of the
+    /// noncausal drift.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequency_tracking: Option<FrequencyTracking>,
+}
+
+/// An adaptive law's frequency estimate against the CWT ridge of the noncausal drift, over the
+/// samples where the estimate is adaptive (window full and energetic, not the nominal value),
+/// on a 20 Hz grid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct FrequencyTracking {
+    /// Share of the record in which the closed-loop estimate was adaptive.
+    pub active_share: f64,
+    /// Mean of estimate − ridge (Hz): positive means the estimate sits above the ridge.
+    pub mean_bias_hz: f64,
+    /// Mean |estimate − ridge| (Hz).
+    pub mean_abs_deviation_hz: f64,
+    /// The same estimator fed the noncausal response offline: its mean bias from the ridge
+    /// (Hz). Close to `mean_bias_hz` means the gap comes from the estimator's definition (a
+    /// weighted mean frequency), not from the hybrid loop.
+    pub offline_mean_bias_hz: f64,
+    /// Mean |offline estimate − ridge| (Hz).
+    pub offline_mean_abs_deviation_hz: f64,
 }
 
 /// Peaks of one floor.
@@ -110,11 +140,13 @@ pub fn write_csv(path: &Path, names: &[String], columns: &[&[f64]]) -> Result<()
     out.flush().map_err(io)
 }
 
-/// Formats the runs as a fixed-width text table (peaks, RMS, NRMSE in %).
+/// Formats the runs as a fixed-width text table (peaks, RMS, NRMSE in %). `track_dis` is the
+/// force-tracking NRMSE where the desired force is dissipative; `f_bias` the adaptive
+/// estimate's mean offset from the CWT ridge.
 pub fn table(summary: &Summary) -> String {
     use std::fmt::Write as _;
     let mut s = format!(
-        "{:<14} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>7}  {}\n",
+        "{:<14} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}  {}\n",
         "controller",
         "drift_pk",
         "drift_rms",
@@ -125,20 +157,35 @@ pub fn table(summary: &Summary) -> String {
         "nrmse_a",
         "nrmse_f",
         "track_f",
+        "track_dis",
         "delay",
         "skew",
+        "f_bias",
         "stopped"
     );
     let _ = writeln!(
         s,
-        "{:<14} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>7}",
-        "", "(m)", "(m)", "(m/s²)", "(m/s²)", "(kN)", "(%)", "(%)", "(%)", "(%)", "(ms)", "(ηk)"
+        "{:<14} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",
+        "",
+        "(m)",
+        "(m)",
+        "(m/s²)",
+        "(m/s²)",
+        "(kN)",
+        "(%)",
+        "(%)",
+        "(%)",
+        "(%)",
+        "(%)",
+        "(ms)",
+        "(ηk)",
+        "(Hz)"
     );
     let opt = |v: Option<f64>, scale: f64| v.map_or("-".to_owned(), |v| format!("{:.2}", v * scale));
     for r in &summary.runs {
         let _ = writeln!(
             s,
-            "{:<14} {:>10.4} {:>10.4} {:>11.3} {:>11.3} {:>10.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>9} {:>7.3}  {}",
+            "{:<14} {:>10.4} {:>10.4} {:>11.3} {:>11.3} {:>10.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>9} {:>9} {:>7.3} {:>7}  {}",
             r.controller,
             r.peak_drift_m,
             r.rms_drift_m,
@@ -149,8 +196,10 @@ pub fn table(summary: &Summary) -> String {
             r.nrmse_abs_accel * 100.0,
             r.nrmse_force * 100.0,
             opt(r.force_tracking_nrmse, 100.0),
+            opt(r.force_tracking_nrmse_dissipative, 100.0),
             opt(r.actuator_delay_ms, 1.0),
             r.loop_skew,
+            opt(r.frequency_tracking.map(|f| f.mean_bias_hz), 1.0),
             r.stopped.as_deref().unwrap_or("")
         );
     }

@@ -65,6 +65,23 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
     assert_eq!(runs[0]["nrmse_drift"], 0.0);
     assert!(runs[1]["peak_drift_m"].as_f64().unwrap() > 1e-3);
     assert!(runs[1]["stopped"].is_null());
+    // The dissipative-sample NRMSE and the non-dissipative share are well-formed.
+    for r in &runs[1..3] {
+        let all = r["force_tracking_nrmse"].as_f64().unwrap();
+        let dissipative = r["force_tracking_nrmse_dissipative"].as_f64().unwrap();
+        let share = r["desired_force_non_dissipative_share"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&share), "{share}");
+        assert!(dissipative.is_finite() && dissipative >= 0.0, "{dissipative} vs {all}");
+    }
+    // Only the adaptive law reports frequency tracking; 10 s of record fill its 4 s window.
+    assert!(runs[1].get("frequency_tracking").is_none());
+    let tracking = &runs[2]["frequency_tracking"];
+    let active = tracking["active_share"].as_f64().unwrap();
+    assert!(active > 0.0 && active <= 1.0, "{tracking}");
+    assert!(
+        tracking["mean_abs_deviation_hz"].as_f64().unwrap()
+            >= tracking["mean_bias_hz"].as_f64().unwrap().abs()
+    );
     let header = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header = header.lines().next().unwrap();
     assert!(header.starts_with("time_s,ground_accel_m_per_s2,drift_noncausal_m"), "{header}");

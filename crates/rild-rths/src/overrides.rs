@@ -1,0 +1,128 @@
+//! Command-line overrides of any scenario field: `path=value`, where `path` is the field's
+//! dotted path in the scenario file (`tracking_deadband_n`, `adaptive.sampling_range_s`,
+//! `damper.field_time_constant_s`) and `value` is JSON (`5000`, `"cr"`, `[1, 2]`,
+//! `{"polynomial": {"order": 2, "delay_ms": 12}}`); a bare word that is not JSON is taken as
+//! a string (`integrator=cr`). The scenario is round-tripped through its serde form, so every
+//! field the file can set can be overridden, with the file's own validation afterwards.
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::RthsError;
+
+/// One parsed `path=value` override.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// Dotted field path.
+    pub path: String,
+    /// The new value.
+    pub value: serde_json::Value,
+}
+
+impl Override {
+    /// Parses `path=value`.
+    ///
+    /// ```
+    /// use rild_rths::overrides::Override;
+    /// let o = Override::parse("adaptive.sampling_range_s=3.4").unwrap();
+    /// assert_eq!(o.path, "adaptive.sampling_range_s");
+    /// assert_eq!(o.value, serde_json::json!(3.4));
+    /// assert_eq!(Override::parse("integrator=cr").unwrap().value, serde_json::json!("cr"));
+    /// assert!(Override::parse("no equals sign").is_err());
+    /// ```
+    pub fn parse(text: &str) -> Result<Self, RthsError> {
+        let (path, value) = text.split_once('=').ok_or_else(|| bad(text, "expected path=value"))?;
+        let path = path.trim();
+        if path.is_empty() || path.split('.').any(str::is_empty) {
+            return Err(bad(text, format!("`{path}` is not a dotted field path")));
+        }
+        let value = value.trim();
+        let value =
+            serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_owned()));
+        Ok(Self { path: path.to_owned(), value })
+    }
+}
+
+fn bad(text: &str, message: impl std::fmt::Display) -> RthsError {
+    RthsError::Component { component: "--set", message: format!("`{text}`: {message}") }
+}
+
+/// Applies `overrides` in order to `config`. Unknown paths are refused with the fields that
+/// exist at that level; a value of the wrong type is refused naming the path.
+pub fn apply<T: Serialize + DeserializeOwned>(config: &T, overrides: &[Override]) -> Result<T, RthsError> {
+    if overrides.is_empty() {
+        return serde_json::to_value(config)
+            .and_then(serde_json::from_value)
+            .map_err(|e| bad("scenario", e.to_string()));
+    }
+    let mut tree = serde_json::to_value(config).map_err(|e| bad("scenario", e.to_string()))?;
+    for o in overrides {
+        let mut node = &mut tree;
+        let mut walked = String::new();
+        for key in o.path.split('.') {
+            let here = if walked.is_empty() { "the scenario".to_owned() } else { format!("`{walked}`") };
+            let serde_json::Value::Object(map) = node else {
+                return Err(bad(&o.path, format!("{here} has no fields")));
+            };
+            if !map.contains_key(key) {
+                let known: Vec<&str> = map.keys().map(String::as_str).collect();
+                return Err(bad(
+                    &o.path,
+                    format!("{here} has no field `{key}`; it has: {}", known.join(", ")),
+                ));
+            }
+            if !walked.is_empty() {
+                walked.push('.');
+            }
+            walked.push_str(key);
+            node = map.get_mut(key).ok_or_else(|| bad(&o.path, "vanished"))?;
+        }
+        *node = o.value.clone();
+        // Check each override on its own, so the error names the one at fault.
+        serde_json::from_value::<T>(tree.clone())
+            .map_err(|e| bad(&format!("{}={}", o.path, o.value), e.to_string()))?;
+    }
+    serde_json::from_value(tree).map_err(|e| bad("--set", e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::base_isolated::{default_config_path, read_config};
+
+    #[test]
+    fn overrides_reach_nested_fields_and_keep_the_rest() {
+        let base = read_config(&default_config_path()).unwrap();
+        let sets: Vec<Override> = [
+            "tracking_deadband_n=5000",
+            "adaptive.sampling_range_s=3.4",
+            "integrator=cr",
+            "controllers=[\"cfb\"]",
+        ]
+        .iter()
+        .map(|s| Override::parse(s).unwrap())
+        .collect();
+        let c = apply(&base, &sets).unwrap();
+        assert_eq!(c.tracking_deadband_n, 5000.0);
+        assert_eq!(c.adaptive.sampling_range_s, 3.4);
+        assert_eq!(c.integrator, "cr");
+        assert_eq!(c.controllers.len(), 1);
+        assert_eq!(c.damper, base.damper);
+        assert_eq!(apply(&base, &[]).unwrap(), base);
+    }
+
+    #[test]
+    fn bad_overrides_name_the_path() {
+        let base = read_config(&default_config_path()).unwrap();
+        let err = |s: &str| apply(&base, &[Override::parse(s).unwrap()]).unwrap_err().to_string();
+        let unknown = err("adaptive.sampling_rate=3");
+        assert!(
+            unknown.contains("no field `sampling_rate`") && unknown.contains("sampling_rate_hz"),
+            "{unknown}"
+        );
+        let typed = err("dt_s=fast");
+        assert!(typed.contains("dt_s") && typed.contains("fast"), "{typed}");
+        let leaf = err("dt_s.x=1");
+        assert!(leaf.contains("`dt_s` has no fields"), "{leaf}");
+    }
+}

@@ -1,0 +1,52 @@
+//! The RTHS benchmark's loop allocates nothing after construction either: every controller
+//! of `cargo xtask rths benchmark`, noise and converters on, on the benchmark's plant. (A
+//! separate test binary from `zero_allocation.rs`: the counting allocator is process-wide,
+//! so a test running in parallel would spoil the counts.)
+
+use std::alloc::System;
+
+use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+
+use rild_devices::BenchmarkPlantConfig;
+use rild_dsp::Process;
+use rild_rths::benchmark::ControllerKind;
+use rild_rths::benchmark::cases::{BuildingCase, GroundMotion};
+use rild_rths::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings, Problem};
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+#[test]
+fn the_benchmark_loop_allocates_nothing_after_construction() {
+    let case = BuildingCase::standard().unwrap().remove(0);
+    let problem =
+        Problem::new(case, &GroundMotion::el_centro().unwrap(), EL_CENTRO_SCALE, Some(8.0)).unwrap();
+    for kind in ControllerKind::ALL {
+        let controller = kind.build(DT_S).unwrap();
+        let mut sim = BenchmarkLoop::new(
+            &problem,
+            &BenchmarkPlantConfig::default(),
+            controller,
+            LoopSettings::default(),
+        )
+        .unwrap();
+        let region = Region::new(GLOBAL);
+        let mut tripped = false;
+        for &ag in &problem.ground_m_per_s2 {
+            if sim.process(ag).is_some() {
+                tripped = true;
+                break;
+            }
+        }
+        let stats = region.change();
+        assert_eq!(
+            (stats.allocations, stats.reallocations, stats.deallocations),
+            (0, 0, 0),
+            "{}: the loop touched the heap: {stats:?}",
+            kind.name()
+        );
+        // The loop ran: all samples, or (for a controller the noisy plant destabilises) up to
+        // a clean interlock stop.
+        assert!(tripped || sim.steps() == problem.len(), "{}: {} steps", kind.name(), sim.steps());
+    }
+}

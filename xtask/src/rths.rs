@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Args as ClapArgs, Subcommand};
 use rild_rths::base_isolated::{self, CompensatorChoice, ControllerName, RecordChoice, RunOptions};
 use rild_rths::compensator::AdaptiveModelBasedConfig;
+use rild_rths::hybrid::Pacing;
 use rild_rths::overrides::Override;
 
 /// Arguments of `cargo xtask rths`.
@@ -69,6 +70,10 @@ struct BaseIsolatedArgs {
     /// short record, since this takes the record's duration per controller.
     #[arg(long)]
     paced: bool,
+    /// How `--paced` waits for each step: `spin` (busy-wait, one core) or `sleep` (sleep until
+    /// 100 µs before, then spin).
+    #[arg(long, default_value = "spin", value_parser = ["spin", "sleep"])]
+    pacing: String,
 }
 
 /// Runs `cargo xtask rths …`.
@@ -121,8 +126,12 @@ fn base_isolated_cmd(a: &BaseIsolatedArgs) -> crate::Result {
     }
     let sets: Vec<Override> = a.set.iter().map(|s| Override::parse(s)).collect::<Result<_, _>>()?;
     let config = rild_rths::overrides::apply(&config, &sets)?;
-    let options =
-        RunOptions { out_dir: a.out.clone(), figures: !a.no_figures, quiet: a.json, paced: a.paced };
+    let options = RunOptions {
+        out_dir: a.out.clone(),
+        figures: !a.no_figures,
+        quiet: a.json,
+        paced: a.paced.then_some(if a.pacing == "sleep" { Pacing::Sleep } else { Pacing::Spin }),
+    };
     let started = std::time::Instant::now();
     let results = base_isolated::run(&config, &options, |text| {
         if !a.json {

@@ -21,7 +21,7 @@ use crate::compensator::{
     AdaptiveModelBasedConfig, Compensator, ModelBasedFeedForward, PassThrough, PolynomialExtrapolation,
 };
 use crate::components::{AnyCompensator, AnyController, AnyTrackingLaw};
-use crate::hybrid::{Components, ControllerProbe, HybridSimulation, MotionSource, Outcome, Sensors};
+use crate::hybrid::{Components, ControllerProbe, HybridSimulation, MotionSource, Outcome, Pacing, Sensors};
 use crate::interlock::Limits;
 use crate::plot::{Chart, Series, render};
 use crate::sensor::ConditionedSensor;
@@ -659,13 +659,13 @@ fn run_controller(
     p: &Prepared,
     name: ControllerName,
     ag: &[f64],
-    paced: bool,
+    paced: Option<Pacing>,
     progress: &dyn Fn(usize),
 ) -> Result<(RunSignals, Option<String>, Option<crate::latency::LatencyReport>), RthsError> {
     let mut sim = build_loop(config, &p.structure, name, ag.len())?;
-    let (outcome, latency) = if paced {
+    let (outcome, latency) = if let Some(pacing) = paced {
         let mut latencies = vec![0_u64; ag.len()];
-        let (outcome, report) = sim.run_paced(ag, &mut latencies);
+        let (outcome, report) = sim.run_paced(ag, &mut latencies, pacing);
         (outcome, Some(report))
     } else {
         (sim.run(ag, progress), None)
@@ -711,8 +711,9 @@ pub struct RunOptions {
     pub figures: bool,
     /// No progress bars (for `--json`).
     pub quiet: bool,
-    /// Run against the wall clock at the loop rate and report step latencies.
-    pub paced: bool,
+    /// Run against the wall clock at the loop rate, waiting as this says, and report step
+    /// latencies; `None` runs as fast as possible.
+    pub paced: Option<Pacing>,
 }
 
 /// Runs the scenario for every record of `config`. Returns each record's summary; outputs

@@ -149,6 +149,19 @@ pub enum MotionSource {
     Structure,
 }
 
+/// How a paced run waits for each step's release time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pacing {
+    /// Busy-wait on the clock (one core fully used): what a soft real-time loop on a
+    /// general-purpose OS does when it owns a core. It misses far fewer deadlines than
+    /// `Sleep`, whose wake-up latency is the scheduler's (crate README, "Paced mode").
+    #[default]
+    Spin,
+    /// Sleep until 100 µs before the release time, then spin.
+    Sleep,
+}
+
 /// The loop itself.
 #[derive(Debug)]
 pub struct HybridSimulation<N, C, L, K, P, S, Sn> {
@@ -420,18 +433,22 @@ where
         Outcome::Completed
     }
 
-    /// Runs against the wall clock: step `k` may start no earlier than `k·Δt` after the start
-    /// (it sleeps until then, spinning for the last 100 µs, as a soft real-time loop on a
-    /// general-purpose OS does). A step that finishes after its successor's start time is a
+    /// Runs against the wall clock: step `k` may start no earlier than `k·Δt` after the start,
+    /// waiting as `pacing` says. A step that finishes after its successor's start time is a
     /// deadline miss. `latencies_ns` must hold one slot per step (allocated by the caller
     /// beforehand, so the loop itself allocates nothing).
     pub fn run_paced(
         &mut self,
         ground_acceleration_m_per_s2: &[f64],
         latencies_ns: &mut [u64],
+        pacing: Pacing,
     ) -> (Outcome, crate::latency::LatencyReport) {
         use std::time::{Duration, Instant};
         let period = Duration::from_secs_f64(self.dt_s);
+        let sleep_until_last = match pacing {
+            Pacing::Spin => None,
+            Pacing::Sleep => Some(Duration::from_micros(100)),
+        };
         let start = Instant::now();
         let mut misses = 0;
         let mut outcome = Outcome::Completed;
@@ -444,10 +461,9 @@ where
                     break;
                 }
                 let left = release - now;
-                if left > Duration::from_micros(100) {
-                    std::thread::sleep(left.saturating_sub(Duration::from_micros(100)));
-                } else {
-                    std::hint::spin_loop();
+                match sleep_until_last {
+                    Some(margin) if left > margin => std::thread::sleep(left.saturating_sub(margin)),
+                    _ => std::hint::spin_loop(),
                 }
             }
             let began = Instant::now();

@@ -23,7 +23,7 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
     let mut config = base_isolated::read_config(&base_isolated::default_config_path()).unwrap();
     config.records = vec![RecordChoice { name: path.display().to_string(), scale: 0.3 }];
     config.controllers = vec![ControllerName::Cfb, ControllerName::AdaptiveVd, ControllerName::PassiveOff];
-    let options = RunOptions { out_dir: dir.join("out"), figures: true, quiet: true, paced: false };
+    let options = RunOptions { out_dir: dir.join("out"), figures: true, quiet: true, paced: None };
     let results = base_isolated::run(&config, &options, |_| {}).unwrap();
     assert_eq!(results.len(), 1);
     let out = &results[0].out_dir;

@@ -17,6 +17,7 @@ pub struct LinearSubstructure {
     lower: Option<usize>,
     force: [f64; 1],
     influence: Vec<f64>,
+    relative_acceleration: Vec<f64>,
     absolute_acceleration: Vec<f64>,
 }
 
@@ -54,6 +55,7 @@ impl LinearSubstructure {
             lower: l.lower,
             force: [0.0],
             influence: structure.influence().to_vec(),
+            relative_acceleration: vec![0.0; n],
             absolute_acceleration: vec![0.0; n],
         })
     }
@@ -67,21 +69,25 @@ impl Process<SubstructureInput, InterfaceTarget> for LinearSubstructure {
     #[inline]
     fn process(&mut self, input: SubstructureInput) -> InterfaceTarget {
         self.force[0] = input.specimen_force_n;
-        self.integrator.process(StepInput {
-            ground_acceleration_m_per_s2: input.ground_acceleration_m_per_s2,
-            forces_n: &self.force,
-        });
-        // Accelerations at the new state with this step's inputs held (what the next step
-        // starts from); the absolute ones add ιᵢ ẍ_g.
+        // Steps, and forms the accelerations at the new state with this step's inputs held
+        // (what the next step starts from); the absolute ones add ιᵢ ẍ_g.
+        self.integrator.process_with_acceleration(
+            StepInput {
+                ground_acceleration_m_per_s2: input.ground_acceleration_m_per_s2,
+                forces_n: &self.force,
+            },
+            &mut self.relative_acceleration,
+        );
         let ag = input.ground_acceleration_m_per_s2;
-        let relative = self.integrator.relative_acceleration_m_per_s2();
-        for ((abs, rel), iota) in self.absolute_acceleration.iter_mut().zip(relative).zip(&self.influence) {
+        for ((abs, rel), iota) in
+            self.absolute_acceleration.iter_mut().zip(&self.relative_acceleration).zip(&self.influence)
+        {
             *abs = rel + iota * ag;
         }
         InterfaceTarget {
             displacement_m: self.across(self.integrator.displacement_m()),
             velocity_m_per_s: self.across(self.integrator.velocity_m_per_s()),
-            acceleration_m_per_s2: self.across(relative),
+            acceleration_m_per_s2: self.across(&self.relative_acceleration),
         }
     }
 }

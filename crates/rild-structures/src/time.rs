@@ -77,13 +77,17 @@ pub struct IntegratorConfig {
 }
 
 enum Kind {
-    /// `transition` stacks `[Φ, Γ]` (2n rows) over `[−M⁻¹K, −M⁻¹C, [−ι, M⁻¹G]]·[[Φ, Γ], [0, I]]`
-    /// (n rows): one pass over `[z_k; w_k]` gives `z_{k+1}` and the accelerations at `t_{k+1}`
-    /// with `w_k` held.
-    /// `next` receives `z_{k+1}` and is then swapped with the state (no copies).
+    /// `transition` is `[Φ, Γ]` (2n rows); `acceleration` is
+    /// `[−M⁻¹K, −M⁻¹C, [−ι, M⁻¹G]]·[[Φ, Γ], [0, I]]` (n rows), which maps the same `[z_k; w_k]`
+    /// to the accelerations at `t_{k+1}` with `w_k` held, so they never need a second pass
+    /// over the new state; `stacked` is both, for a step that wants the accelerations too (one
+    /// pass over the input instead of two). `previous` receives `z_{k+1}` and is then swapped
+    /// with the state (no copies), so afterwards it holds `z_k`.
     Zoh {
         transition: PanelMatrix,
-        next: Vec<f64>,
+        acceleration: PanelMatrix,
+        stacked: PanelMatrix,
+        previous: Vec<f64>,
     },
     Cr {
         alpha_h: Vec<f64>,
@@ -118,8 +122,6 @@ pub struct Integrator {
     z: Vec<f64>,
     w: Vec<f64>,
     c: Vec<f64>,
-    /// Relative accelerations at the current state with the last input held.
-    acceleration: Vec<f64>,
     kind: Kind,
 }
 
@@ -265,22 +267,29 @@ impl Integrator {
                         bw_m[(r, j - ns)]
                     }
                 };
-                let mut transition = Vec::with_capacity((ns + n) * dim);
+                let mut transition = Vec::with_capacity(ns * dim);
                 for i in 0..ns {
                     for j in 0..dim {
                         transition.push(e[(i, j)]);
                     }
                 }
+                let mut acceleration = Vec::with_capacity(n * dim);
                 for r in 0..n {
                     for j in 0..dim {
                         let through_state: f64 = (0..ns).map(|q| eom(r, q) * e[(q, j)]).sum();
                         let held = if j >= ns { bw_m[(r, j - ns)] } else { 0.0 };
-                        transition.push(through_state + held);
+                        acceleration.push(through_state + held);
                     }
                 }
                 Kind::Zoh {
-                    transition: PanelMatrix::from_row_major(&transition, ns + n, dim),
-                    next: vec![0.0; ns],
+                    stacked: PanelMatrix::from_row_major(
+                        &[&transition[..], &acceleration[..]].concat(),
+                        ns + n,
+                        dim,
+                    ),
+                    transition: PanelMatrix::from_row_major(&transition, ns, dim),
+                    acceleration: PanelMatrix::from_row_major(&acceleration, n, dim),
+                    previous: vec![0.0; ns],
                 }
             }
             Scheme::Cr => {
@@ -322,7 +331,6 @@ impl Integrator {
             z: vec![0.0; 2 * n],
             w: vec![0.0; ni],
             c: vec![0.0; n],
-            acceleration: vec![0.0; n],
             kind,
         })
     }
@@ -347,17 +355,46 @@ impl Integrator {
         &self.z[self.n..]
     }
 
-    /// Relative accelerations (m/s²) at the current state with the last input held, as the
-    /// last step left them (ZOH computes them in the same pass as the state; the other schemes
-    /// from the equation of motion after the step).
-    pub fn relative_acceleration_m_per_s2(&self) -> &[f64] {
-        &self.acceleration
+    /// Relative accelerations (m/s²) at the current state with the last input held. ZOH maps
+    /// the previous state and the input straight to them (one `n × (2n + inputs)` product);
+    /// the other schemes use the equation of motion at the current state.
+    pub fn relative_acceleration_into(&self, out: &mut [f64]) {
+        match &self.kind {
+            Kind::Zoh { acceleration, previous, .. } => {
+                acceleration.mul_split_into([previous, &self.w], [out, &mut []]);
+            }
+            _ => self.equation_of_motion_acceleration_into(out),
+        }
     }
 
-    /// Relative accelerations (m/s²) recomputed from the equation of motion at the current
-    /// state with the last input held (an independent check of
-    /// [`Self::relative_acceleration_m_per_s2`]).
-    pub fn relative_acceleration_into(&self, out: &mut [f64]) {
+    /// [`Process::process`] followed by [`Self::relative_acceleration_into`], in one pass over
+    /// the state and input for ZOH (what a hybrid-simulation loop needs every step).
+    pub fn process_with_acceleration(&mut self, input: StepInput<'_>, relative_acceleration: &mut [f64]) {
+        if matches!(self.kind, Kind::Zoh { .. }) {
+            self.set_input(&input);
+        }
+        if let Kind::Zoh { stacked, previous, .. } = &mut self.kind {
+            stacked.mul_split_into([&self.z, &self.w], [previous, relative_acceleration]);
+            std::mem::swap(&mut self.z, previous);
+        } else {
+            self.process(input);
+            self.equation_of_motion_acceleration_into(relative_acceleration);
+        }
+    }
+
+    fn set_input(&mut self, input: &StepInput<'_>) {
+        debug_assert_eq!(input.forces_n.len() + 1, self.w.len(), "one force per configured input");
+        self.w[0] = input.ground_acceleration_m_per_s2;
+        let nf = self.w.len() - 1;
+        for (i, slot) in self.w[1..].iter_mut().enumerate() {
+            *slot = if i < nf { input.forces_n.get(i).copied().unwrap_or(0.0) } else { 0.0 };
+        }
+    }
+
+    /// Relative accelerations (m/s²) from the equation of motion at the current state with the
+    /// last input held, whatever the scheme (an independent check of
+    /// [`Self::relative_acceleration_into`]).
+    pub fn equation_of_motion_acceleration_into(&self, out: &mut [f64]) {
         let n = self.n;
         for (i, o) in out.iter_mut().enumerate().take(n) {
             let row = i * n..(i + 1) * n;
@@ -400,7 +437,9 @@ impl Integrator {
     pub fn reset(&mut self) {
         self.z.fill(0.0);
         self.w.fill(0.0);
-        self.acceleration.fill(0.0);
+        if let Kind::Zoh { previous, .. } = &mut self.kind {
+            previous.fill(0.0);
+        }
     }
 
     /// `a = −M⁻¹K x − M⁻¹C v + c` with `c = [−ι, M⁻¹G] w` precomputed.
@@ -415,19 +454,13 @@ impl Integrator {
 
 impl Process<StepInput<'_>, ()> for Integrator {
     fn process(&mut self, input: StepInput<'_>) {
-        debug_assert_eq!(input.forces_n.len() + 1, self.w.len(), "one force per configured input");
-        self.w[0] = input.ground_acceleration_m_per_s2;
-        let nf = self.w.len() - 1;
-        for (i, slot) in self.w[1..].iter_mut().enumerate() {
-            *slot = if i < nf { input.forces_n.get(i).copied().unwrap_or(0.0) } else { 0.0 };
-        }
+        self.set_input(&input);
         let n = self.n;
         let h = self.dt_s;
         match &mut self.kind {
-            Kind::Zoh { transition, next } => {
-                transition.mul_split_into([&self.z, &self.w], [next, &mut self.acceleration]);
-                std::mem::swap(&mut self.z, next);
-                return;
+            Kind::Zoh { transition, previous, .. } => {
+                transition.mul_split_into([&self.z, &self.w], [previous, &mut []]);
+                std::mem::swap(&mut self.z, previous);
             }
             Kind::Cr { alpha_h, alpha_h2, a, aa } => {
                 mat_vec(&self.bw, &self.w, &mut self.c);
@@ -481,7 +514,6 @@ impl Process<StepInput<'_>, ()> for Integrator {
                 x.copy_from_slice(x_new);
             }
         }
-        Self::accel(&self.mk, &self.mc, &self.c, &self.z, &mut self.acceleration);
     }
 }
 

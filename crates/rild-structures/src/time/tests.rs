@@ -239,8 +239,8 @@ fn frequency_only_elements_are_refused_in_time() {
 
 #[test]
 fn stepped_accelerations_match_the_equation_of_motion() {
-    // ZOH forms the accelerations in the same pass as the state (through Φ and Γ); the others
-    // after the step. Either way they must equal the equation of motion at the new state with
+    // ZOH maps the previous state and the held input to the accelerations (through Φ and Γ);
+    // the others use the equation of motion. Either way they must equal the equation of motion at the new state with
     // the held input, to rounding: 1e-10 of the peak acceleration.
     let s = Structure::load("base-isolated-5story").unwrap();
     for scheme in SCHEMES {
@@ -248,14 +248,22 @@ fn stepped_accelerations_match_the_equation_of_motion() {
             IntegratorConfig { scheme, dt_s: 5e-4, forces: vec![ForceInput::Link(0)], elements: vec![] };
         let mut integ = cfg.build(&s).unwrap();
         let mut from_eom = vec![0.0; s.dof_count()];
+        let mut stepped = vec![f64::NAN; s.dof_count()];
         let mut worst = 0.0_f64;
         let mut peak = 0.0_f64;
         for k in 0..4000 {
             let t = f64::from(k) * 5e-4;
             let ag = signal(t);
-            integ.process(StepInput { ground_acceleration_m_per_s2: ag, forces_n: &[2e4 * (7.0 * t).sin()] });
-            integ.relative_acceleration_into(&mut from_eom);
-            for (a, b) in integ.relative_acceleration_m_per_s2().iter().zip(&from_eom) {
+            let input = StepInput { ground_acceleration_m_per_s2: ag, forces_n: &[2e4 * (7.0 * t).sin()] };
+            // Alternate the two ways of stepping; both must leave the same state behind.
+            if k % 2 == 0 {
+                integ.process(input);
+                integ.relative_acceleration_into(&mut stepped);
+            } else {
+                integ.process_with_acceleration(input, &mut stepped);
+            }
+            integ.equation_of_motion_acceleration_into(&mut from_eom);
+            for (a, b) in stepped.iter().zip(&from_eom) {
                 worst = worst.max((a - b).abs());
                 peak = peak.max(b.abs());
             }
@@ -263,6 +271,7 @@ fn stepped_accelerations_match_the_equation_of_motion() {
         assert!(peak > 0.1, "{scheme:?}: the test must excite the structure (peak {peak})");
         assert!(worst <= 1e-10 * peak, "{scheme:?}: |Δa| {worst} vs peak {peak}");
         integ.reset();
-        assert!(integ.relative_acceleration_m_per_s2().iter().all(|a| *a == 0.0));
+        integ.relative_acceleration_into(&mut stepped);
+        assert!(stepped.iter().all(|a| *a == 0.0), "{scheme:?} after reset: {stepped:?}");
     }
 }

@@ -237,27 +237,7 @@ impl Integrator {
             Scheme::Zoh => {
                 let ns = 2 * n;
                 let dim = ns + ni;
-                let aug = Mat::from_fn(dim, dim, |i, j| {
-                    let v = if i < n {
-                        f64::from(u8::from(j == i + n))
-                    } else if i < ns {
-                        let r = i - n;
-                        if j < n {
-                            -mk_m[(r, j)]
-                        } else if j < ns {
-                            -mc_m[(r, j - n)]
-                        } else {
-                            bw_m[(r, j - ns)]
-                        }
-                    } else {
-                        0.0
-                    };
-                    v * h
-                });
-                let e = crate::expm(&aug)
-                    .ok_or_else(|| structure_err(structure, "matrix exponential", "non-finite".into()))?;
-                // Acceleration rows: the equation of motion applied to the propagated state,
-                // `a_{k+1} = [−M⁻¹K, −M⁻¹C] z_{k+1} + [−ι, M⁻¹G] w_k`.
+                // Row `r` of the equation of motion over `[x; ẋ; w]`: `[−M⁻¹K, −M⁻¹C, [−ι, M⁻¹G]]`.
                 let eom = |r: usize, j: usize| {
                     if j < n {
                         -mk_m[(r, j)]
@@ -267,6 +247,20 @@ impl Integrator {
                         bw_m[(r, j - ns)]
                     }
                 };
+                let aug = Mat::from_fn(dim, dim, |i, j| {
+                    let v = if i < n {
+                        f64::from(u8::from(j == i + n))
+                    } else if i < ns {
+                        eom(i - n, j)
+                    } else {
+                        0.0
+                    };
+                    v * h
+                });
+                let e = crate::expm(&aug)
+                    .ok_or_else(|| structure_err(structure, "matrix exponential", "non-finite".into()))?;
+                // Acceleration rows: the equation of motion applied to the propagated state,
+                // `a_{k+1} = [−M⁻¹K, −M⁻¹C] z_{k+1} + [−ι, M⁻¹G] w_k`.
                 let mut transition = Vec::with_capacity(ns * dim);
                 for i in 0..ns {
                     for j in 0..dim {

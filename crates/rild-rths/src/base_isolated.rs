@@ -959,42 +959,79 @@ fn write_figures(
         "roof-acceleration.svg",
         history("roof absolute acceleration", "acceleration (m/s²)", &|s| &s.roof_accel_m_per_s2),
     )?;
-    write("force.svg", history("damper force", "force (N)", &|s| &s.force_n))?;
+    // Forces are drawn in kN, the unit a reader compares with the damper's 200 kN rating.
+    let kn = |f: &[f64]| f.iter().map(|v| v * 1e-3).collect::<Vec<f64>>();
+    let reference_kn = kn(&reference.force_n);
+    let force_kn: Vec<(Vec<f64>, Vec<f64>)> =
+        signals.iter().map(|(_, s)| (kn(&s.force_n), kn(&s.desired_force_n))).collect();
+    let force_charts: Vec<Chart<'_>> = signals
+        .iter()
+        .zip(&force_kn)
+        .map(|((name, _), (f, _))| Chart {
+            title: format!("damper force: {}", name.as_str()),
+            x_label: "time (s)".into(),
+            y_label: "force (kN)".into(),
+            series: vec![
+                Series { label: "noncausal".into(), x: &time, y: &reference_kn, dashed: true },
+                Series { label: name.as_str().into(), x: &time, y: f, dashed: false },
+            ],
+            x_range: None,
+        })
+        .collect();
+    write("force.svg", render(&force_charts))?;
     let loops: Vec<Chart<'_>> = signals
         .iter()
-        .map(|(name, s)| Chart {
+        .zip(&force_kn)
+        .map(|((name, s), (f, _))| Chart {
             title: format!("force–drift loop: {}", name.as_str()),
             x_label: "isolation drift (m)".into(),
-            y_label: "damper force (N)".into(),
+            y_label: "damper force (kN)".into(),
             series: vec![
-                Series {
-                    label: "noncausal".into(),
-                    x: &reference.drift_m,
-                    y: &reference.force_n,
-                    dashed: true,
-                },
-                Series { label: name.as_str().into(), x: &s.drift_m, y: &s.force_n, dashed: false },
+                Series { label: "noncausal".into(), x: &reference.drift_m, y: &reference_kn, dashed: true },
+                Series { label: name.as_str().into(), x: &s.drift_m, y: f, dashed: false },
             ],
             x_range: None,
         })
         .collect();
     write("hysteresis.svg", render(&loops))?;
-    let tracking: Vec<Chart<'_>> = signals
+    // Desired against measured force over the whole record, and over the 10 s around the
+    // largest desired force, where the tracking law's switching can be seen.
+    let tracked: Vec<(&ControllerName, &Vec<f64>, &Vec<f64>)> = signals
         .iter()
-        .filter(|(_, s)| s.desired_force_n.iter().any(|f| *f != 0.0))
-        .map(|(name, s)| Chart {
-            title: format!("desired versus measured force: {}", name.as_str()),
-            x_label: "time (s)".into(),
-            y_label: "force (N)".into(),
-            series: vec![
-                Series { label: "desired".into(), x: &time, y: &s.desired_force_n, dashed: true },
-                Series { label: "measured".into(), x: &time, y: &s.force_n, dashed: false },
-            ],
-            x_range: None,
-        })
+        .zip(&force_kn)
+        .filter(|((_, s), _)| s.desired_force_n.iter().any(|f| *f != 0.0))
+        .map(|((name, _), (f, fd))| (name, f, fd))
         .collect();
-    if !tracking.is_empty() {
-        write("force-tracking.svg", render(&tracking))?;
+    let tracking_charts = |zoom: bool| -> Vec<Chart<'_>> {
+        tracked
+            .iter()
+            .map(|(name, f, fd)| {
+                let peak = fd
+                    .iter()
+                    .enumerate()
+                    .fold((0, 0.0_f64), |(i, m), (j, v)| if v.abs() > m { (j, v.abs()) } else { (i, m) })
+                    .0;
+                let centre = time.get(peak).copied().unwrap_or(0.0);
+                Chart {
+                    title: if zoom {
+                        format!("desired versus measured force, strongest 10 s: {}", name.as_str())
+                    } else {
+                        format!("desired versus measured force: {}", name.as_str())
+                    },
+                    x_label: "time (s)".into(),
+                    y_label: "force (kN)".into(),
+                    series: vec![
+                        Series { label: "desired".into(), x: &time, y: fd, dashed: true },
+                        Series { label: "measured".into(), x: &time, y: f, dashed: false },
+                    ],
+                    x_range: zoom.then(|| ((centre - 5.0).max(0.0), centre + 5.0)),
+                }
+            })
+            .collect()
+    };
+    if !tracked.is_empty() {
+        write("force-tracking.svg", render(&tracking_charts(false)))?;
+        write("force-tracking-zoom.svg", render(&tracking_charts(true)))?;
     }
     // Estimated response frequency of the adaptive laws against the CWT ridge of the
     // noncausal drift, and the same estimators run offline on the noncausal response.

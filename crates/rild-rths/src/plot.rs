@@ -50,6 +50,8 @@ const MARGIN_B: f64 = 46.0;
 /// Most points drawn per series: longer series are reduced by keeping each bucket's min and max,
 /// which preserves peaks (what a reader checks) while keeping files small.
 const MAX_POINTS: usize = 4000;
+/// Most points drawn per parametric curve (x not increasing), taken at a fixed stride.
+const MAX_PATH_POINTS: usize = 12_000;
 
 /// "Nice" tick positions covering `[lo, hi]` (1–2–5 steps).
 pub fn ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
@@ -82,6 +84,22 @@ pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
+/// A series cut to `range` first when its abscissae increase (a zoomed time history keeps its
+/// full resolution), then reduced.
+fn reduce_in(s: &Series<'_>, range: Option<(f64, f64)>) -> Vec<(f64, f64)> {
+    let n = s.x.len().min(s.y.len());
+    let (x, y) = (&s.x[..n], &s.y[..n]);
+    match range {
+        Some((lo, hi)) if x.windows(2).all(|w| w[1] >= w[0]) => {
+            // One point either side, so lines run to the panel's edges.
+            let a = x.partition_point(|v| *v < lo).saturating_sub(1);
+            let b = (x.partition_point(|v| *v <= hi) + 1).min(n);
+            if a >= b { Vec::new() } else { reduce(&x[a..b], &y[a..b]) }
+        }
+        _ => reduce(x, y),
+    }
+}
+
 fn reduce(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     let n = x.len().min(y.len());
     let finite = |i: usize| x[i].is_finite() && y[i].is_finite();
@@ -90,8 +108,12 @@ fn reduce(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     }
     if x.windows(2).any(|w| w[1] < w[0]) {
         // A parametric curve (a force–displacement loop): keep the path's order and take
-        // every k-th point; bucketing by index would join unrelated points.
-        let stride = n.div_ceil(MAX_POINTS);
+        // every k-th point, more of them than for a history (a loop cannot keep its peaks by
+        // bucketing, which would join unrelated points).
+        if n <= MAX_PATH_POINTS {
+            return (0..n).filter(|&i| finite(i)).map(|i| (x[i], y[i])).collect();
+        }
+        let stride = n.div_ceil(MAX_PATH_POINTS);
         return (0..n).step_by(stride).filter(|&i| finite(i)).map(|i| (x[i], y[i])).collect();
     }
     let bucket = n.div_ceil(MAX_POINTS / 2);
@@ -136,7 +158,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
     let plot_w = PLOT_W;
     let plot_h = PANEL_H - MARGIN_T - MARGIN_B;
     let (x0, y0) = (MARGIN_L, top + MARGIN_T);
-    let reduced: Vec<Vec<(f64, f64)>> = chart.series.iter().map(|s| reduce(s.x, s.y)).collect();
+    let reduced: Vec<Vec<(f64, f64)>> = chart.series.iter().map(|s| reduce_in(s, chart.x_range)).collect();
     let (xlo, xhi) =
         chart.x_range.or_else(|| bounds(reduced.iter().flatten().map(|p| p.0))).unwrap_or((0.0, 1.0));
     let in_range = |p: &&(f64, f64)| p.0 >= xlo && p.0 <= xhi;
@@ -266,6 +288,19 @@ mod tests {
         assert_eq!(ticks(0.0, 1.0, 5), vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]);
         let t = ticks(-0.37, 0.52, 5);
         assert!(t.first().unwrap() >= &-0.37 && t.last().unwrap() <= &0.52 && t.len() >= 4);
+    }
+
+    #[test]
+    fn a_zoomed_history_keeps_full_resolution() {
+        let x: Vec<f64> = (0..100_000).map(|i| f64::from(i) * 1e-3).collect();
+        let y: Vec<f64> = x.iter().map(|t| (50.0 * t).sin()).collect();
+        let s = Series { label: String::new(), x: &x, y: &y, dashed: false };
+        let zoomed = reduce_in(&s, Some((10.0, 11.0)));
+        // 1 s of 1 kHz samples plus one either side, none dropped.
+        assert_eq!(zoomed.len(), 1003);
+        assert!(zoomed.first().unwrap().0 < 10.0 && zoomed.last().unwrap().0 > 11.0);
+        assert!(reduce_in(&s, None).len() <= MAX_POINTS + 2);
+        assert!(reduce_in(&s, Some((200.0, 300.0))).len() <= 1);
     }
 
     #[test]

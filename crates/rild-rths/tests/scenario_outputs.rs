@@ -35,6 +35,7 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
         "force.svg",
         "hysteresis.svg",
         "force-tracking.svg",
+        "force-tracking-zoom.svg",
         "frequency.svg",
     ] {
         assert!(out.join(file).is_file(), "{file} missing");

@@ -21,6 +21,15 @@ pub struct CompensatorInput {
     pub measured_m: f64,
 }
 
+/// A loop step must be finite and positive.
+fn check_dt(dt_s: f64) -> Result<(), RthsError> {
+    if dt_s.is_finite() && dt_s > 0.0 {
+        Ok(())
+    } else {
+        Err(RthsError::Parameter { parameter: "dt_s", value: dt_s, reason: "must be finite and positive" })
+    }
+}
+
 /// A compensator: [`CompensatorInput`] in, actuator displacement command (m) out.
 pub trait Compensator: Process<CompensatorInput, f64> {
     /// A short description for tables and `summary.json` (e.g. `"poly3(τ=12.0 ms)"`).
@@ -77,9 +86,7 @@ impl PolynomialExtrapolation {
                 reason: "must be finite and non-negative",
             });
         }
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(RthsError::Parameter { parameter: "dt_s", value: dt_s, reason: "must be positive" });
-        }
+        check_dt(dt_s)?;
         let a = delay_ms * 1e-3 / dt_s;
         Ok(Self {
             order,
@@ -195,9 +202,7 @@ impl ModelBasedFeedForward {
                 reason: "must be finite",
             });
         }
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(RthsError::Parameter { parameter: "dt_s", value: dt_s, reason: "must be positive" });
-        }
+        check_dt(dt_s)?;
         let mut coefficients = [0.0; 4];
         for (c, a) in coefficients.iter_mut().zip(denominator) {
             *c = a / b0;
@@ -219,9 +224,7 @@ impl ModelBasedFeedForward {
                 reason: "must be finite",
             });
         }
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(RthsError::Parameter { parameter: "dt_s", value: dt_s, reason: "must be positive" });
-        }
+        check_dt(dt_s)?;
         Ok(Self { coefficients, feedback_gain, dt_s, previous_acceleration: 0.0 })
     }
 
@@ -341,9 +344,7 @@ impl AdaptiveModelBasedConfig {
                 reason: "must be finite and non-negative",
             });
         }
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(RthsError::Parameter { parameter: "dt_s", value: dt_s, reason: "must be positive" });
-        }
+        check_dt(dt_s)?;
         Ok(AdaptiveModelBased {
             coefficients: self.initial,
             lower: self.lower,

@@ -254,6 +254,17 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
     }
 }
 
+/// The `<svg>` element and a white background.
+fn open_document(width: f64, height: f64) -> String {
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif">"#
+    );
+    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    svg
+}
+
 /// Renders panels stacked vertically into one SVG document.
 ///
 /// ```
@@ -267,12 +278,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
 pub fn render(charts: &[Chart<'_>]) -> String {
     let height = PANEL_H * charts.len().max(1) as f64;
     let width = (MARGIN_L + PLOT_W + legend_width(charts)).ceil();
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut svg = open_document(width, height);
     for (i, chart) in charts.iter().enumerate() {
         draw_panel(&mut svg, chart, PANEL_H * i as f64);
     }
@@ -308,12 +314,7 @@ pub fn bar_charts(panels: &[BarPanel]) -> String {
     const TOP: f64 = 30.0;
     const BOTTOM: f64 = 40.0;
     let height = H * panels.len().max(1) as f64;
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{height}" viewBox="0 0 {W} {height}" font-family="Helvetica, Arial, sans-serif">"#
-    );
-    let _ = writeln!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut svg = open_document(W, height);
     for (p, panel) in panels.iter().enumerate() {
         let top = H * p as f64;
         let (x0, y0) = (LEFT, top + TOP);

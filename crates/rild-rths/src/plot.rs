@@ -195,19 +195,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
         );
     }
     for t in ticks(ylo, yhi, 5) {
-        let y = sy(t);
-        let _ = writeln!(
-            svg,
-            r##"<line x1="{x0:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/>"##,
-            x0 + plot_w
-        );
-        let _ = writeln!(
-            svg,
-            r#"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{}</text>"#,
-            x0 - 5.0,
-            y + 4.0,
-            format_tick(t)
-        );
+        y_gridline(svg, x0, plot_w, sy(t), &format_tick(t));
     }
     let _ = writeln!(
         svg,
@@ -252,6 +240,22 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
             escape(&series.label)
         );
     }
+}
+
+/// A horizontal grid line across the plot at `y` with its label left of the axis.
+fn y_gridline(svg: &mut String, x0: f64, plot_w: f64, y: f64, label: &str) {
+    let _ = writeln!(
+        svg,
+        r##"<line x1="{x0:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/>"##,
+        x0 + plot_w
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{}</text>"#,
+        x0 - 5.0,
+        y + 4.0,
+        label
+    );
 }
 
 /// The `<svg>` element and a white background.
@@ -339,19 +343,7 @@ pub fn bar_charts(panels: &[BarPanel]) -> String {
             r##"<rect x="{x0:.1}" y="{y0:.1}" width="{pw:.1}" height="{ph:.1}" fill="none" stroke="#444"/>"##
         );
         for e in (lo as i32)..=(hi as i32) {
-            let y = sy(10f64.powi(e));
-            let _ = writeln!(
-                svg,
-                r##"<line x1="{x0:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/>"##,
-                x0 + pw
-            );
-            let _ = writeln!(
-                svg,
-                r#"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{}</text>"#,
-                x0 - 5.0,
-                y + 4.0,
-                format_value(10f64.powi(e))
-            );
+            y_gridline(&mut svg, x0, pw, sy(10f64.powi(e)), &format_value(10f64.powi(e)));
         }
         let nc = panel.categories.len().max(1) as f64;
         let ng = panel.groups.len().max(1) as f64;

@@ -65,6 +65,10 @@ struct BaseIsolatedArgs {
     /// sensors.force.noise_rms=200`; applied after the flags above.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     set: Vec<String>,
+    /// Print the effective scenario (the file with every flag and `--set` applied) as RON and
+    /// exit: the list of fields `--set` can reach, and a record of what a run will use.
+    #[arg(long)]
+    print_scenario: bool,
     /// Run each controller against the wall clock at the loop rate (Linux, soft real time)
     /// and report deadline misses and step-latency percentiles; choose one --controller and a
     /// short record, since this takes the record's duration per controller.
@@ -126,6 +130,10 @@ fn base_isolated_cmd(a: &BaseIsolatedArgs) -> crate::Result {
     }
     let sets: Vec<Override> = a.set.iter().map(|s| Override::parse(s)).collect::<Result<_, _>>()?;
     let config = rild_rths::overrides::apply(&config, &sets)?;
+    if a.print_scenario {
+        println!("{}", base_isolated::config_to_ron(&config)?);
+        return Ok(());
+    }
     let options = RunOptions {
         out_dir: a.out.clone(),
         figures: !a.no_figures,

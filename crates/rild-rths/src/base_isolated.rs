@@ -196,6 +196,14 @@ pub fn read_config(path: &Path) -> Result<BaseIsolatedConfig, RthsError> {
     ron::from_str(&text).map_err(|e| RthsError::Scenario { path: path.to_owned(), message: e.to_string() })
 }
 
+/// The scenario as RON, in the file's own syntax (for `--print-scenario`: the effective
+/// settings after every override, which read back to the same configuration).
+pub fn config_to_ron(config: &BaseIsolatedConfig) -> Result<String, RthsError> {
+    let pretty = ron::ser::PrettyConfig::new().struct_names(false).indentor("    ".to_owned());
+    ron::ser::to_string_pretty(config, pretty)
+        .map_err(|e| RthsError::Component { component: "scenario", message: e.to_string() })
+}
+
 /// The default scenario file shipped with the toolkit.
 pub fn default_config_path() -> PathBuf {
     rild_structures::fixtures_dir().join("scenarios").join("base-isolated.ron")
@@ -790,6 +798,11 @@ pub fn run(
             settings: settings_json(config, &p),
         };
         write_json(&out_dir.join("summary.json"), &summary)?;
+        // The effective scenario (file plus overrides), so `--scenario <dir>/scenario.ron`
+        // reruns exactly this.
+        let scenario_path = out_dir.join("scenario.ron");
+        std::fs::write(&scenario_path, config_to_ron(config)? + "\n")
+            .map_err(|source| RthsError::Io { path: scenario_path.clone(), source })?;
         write_timeseries(&out_dir.join("timeseries.csv"), config, &ag, &reference, &signals)?;
         if options.figures {
             write_figures(

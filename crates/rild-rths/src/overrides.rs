@@ -112,6 +112,16 @@ mod tests {
     }
 
     #[test]
+    fn the_printed_scenario_reads_back_to_the_same_configuration() {
+        let base = read_config(&default_config_path()).unwrap();
+        let c = apply(&base, &[Override::parse("adaptive.sampling_range_s=3.4").unwrap()]).unwrap();
+        let text = crate::base_isolated::config_to_ron(&c).unwrap();
+        assert!(text.contains("sampling_range_s: 3.4"), "{text}");
+        let back: crate::base_isolated::BaseIsolatedConfig = ron::from_str(&text).unwrap();
+        assert_eq!(back, c);
+    }
+
+    #[test]
     fn bad_overrides_name_the_path() {
         let base = read_config(&default_config_path()).unwrap();
         let err = |s: &str| apply(&base, &[Override::parse(s).unwrap()]).unwrap_err().to_string();

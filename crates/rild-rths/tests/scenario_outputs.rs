@@ -29,6 +29,7 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
     let out = &results[0].out_dir;
     for file in [
         "summary.json",
+        "scenario.ron",
         "timeseries.csv",
         "drift.svg",
         "roof-acceleration.svg",
@@ -83,6 +84,8 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
         tracking["mean_abs_deviation_hz"].as_f64().unwrap()
             >= tracking["mean_bias_hz"].as_f64().unwrap().abs()
     );
+    // The written scenario reruns this exact configuration.
+    assert_eq!(base_isolated::read_config(&out.join("scenario.ron")).unwrap(), config);
     let header = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header = header.lines().next().unwrap();
     assert!(header.starts_with("time_s,ground_accel_m_per_s2,drift_noncausal_m"), "{header}");

@@ -25,6 +25,7 @@ enum Scenario {
 
 /// Options of `rths base-isolated`; each overrides the scenario file.
 #[derive(ClapArgs)]
+#[allow(clippy::struct_excessive_bools, reason = "each is an independent command-line switch")]
 struct BaseIsolatedArgs {
     /// Scenario file (RON).
     #[arg(long, default_value_os_t = base_isolated::default_config_path())]

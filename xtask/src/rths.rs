@@ -35,22 +35,22 @@ struct BaseIsolatedArgs {
     #[arg(long)]
     record: Vec<String>,
     /// Amplitude scale of the record at the same position.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     scale: Vec<f64>,
     /// Controllers to run (repeatable): cfb, adaptive-vd, adaptive-ad, passive-on, passive-off.
     #[arg(long)]
     controller: Vec<String>,
     /// Loss factor η of ideal RILD and of the CFB controllers.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     eta: Option<f64>,
     /// Compensator: none, poly1, poly2, poly3 (with --delay-ms), adaptive.
     #[arg(long)]
     compensator: Option<String>,
     /// Prediction horizon or initial delay estimate of the compensator (ms).
-    #[arg(long, default_value_t = 12.0)]
+    #[arg(long, default_value_t = 12.0, allow_hyphen_values = true)]
     delay_ms: f64,
     /// Loop step (s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
     /// Output folder (one subfolder per record).
     #[arg(long, default_value = "target/rild/base-isolated")]

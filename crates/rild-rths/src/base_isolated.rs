@@ -255,6 +255,7 @@ struct RunSignals {
 }
 
 /// Everything one record produced.
+#[derive(Debug)]
 pub struct RecordResult {
     /// `summary.json` content.
     pub summary: Summary,
@@ -616,6 +617,9 @@ fn floor_peaks(structure: &Structure, displacement: &[&[f64]], accel: &[&[f64]])
 
 /// Loads a record by name or path, scales it and resamples it to the loop step.
 pub fn load_ground_motion(name: &str, scale: f64, dt_s: f64) -> Result<Vec<f64>, RthsError> {
+    if !scale.is_finite() {
+        return Err(RthsError::Parameter { parameter: "scale", value: scale, reason: "must be finite" });
+    }
     let record = rild_structures::GroundMotion::load(name).map_err(|e| component("record")(&e))?;
     let resampled = record.scaled(scale).resampled(dt_s).map_err(|e| component("record")(&e))?;
     Ok(resampled.acceleration_m_per_s2)
@@ -830,6 +834,9 @@ pub fn run(
     Ok(results)
 }
 
+/// Longest loop step the scenario accepts (s).
+const MAX_DT_S: f64 = 0.01;
+
 fn validate(config: &BaseIsolatedConfig) -> Result<(), RthsError> {
     let positive = |parameter: &'static str, value: f64| {
         if value.is_finite() && value > 0.0 {
@@ -839,6 +846,13 @@ fn validate(config: &BaseIsolatedConfig) -> Result<(), RthsError> {
         }
     };
     positive("dt_s", config.dt_s)?;
+    if config.dt_s > MAX_DT_S {
+        return Err(RthsError::Parameter {
+            parameter: "dt_s",
+            value: config.dt_s,
+            reason: "must be at most 0.01 s: the loop must run at 100 Hz or faster to resolve the damper and the building",
+        });
+    }
     positive("loss_factor", config.loss_factor)?;
     positive("passive_on_current_a", config.passive_on_current_a)?;
     if config.records.is_empty() {

@@ -43,19 +43,41 @@ impl Override {
     }
 }
 
+/// The dotted path of the first `null` (a non-finite number serialised) in `tree`.
+fn first_null(tree: &serde_json::Value, at: &str) -> Option<String> {
+    let join = |key: &str| if at.is_empty() { key.to_owned() } else { format!("{at}.{key}") };
+    match tree {
+        serde_json::Value::Null => Some(at.to_owned()),
+        serde_json::Value::Object(map) => map.iter().find_map(|(k, v)| first_null(v, &join(k))),
+        serde_json::Value::Array(items) => {
+            items.iter().enumerate().find_map(|(i, v)| first_null(v, &join(&i.to_string())))
+        }
+        _ => None,
+    }
+}
+
 fn bad(text: &str, message: impl std::fmt::Display) -> RthsError {
     RthsError::Component { component: "--set", message: format!("`{text}`: {message}") }
 }
 
 /// Applies `overrides` in order to `config`. Unknown paths are refused with the fields that
 /// exist at that level; a value of the wrong type is refused naming the path.
-pub fn apply<T: Serialize + DeserializeOwned>(config: &T, overrides: &[Override]) -> Result<T, RthsError> {
+/// The scenario passes through JSON, which has no NaN or infinity: a scenario holding one
+/// is refused here (the scenario's own validation would refuse it anyway).
+pub fn apply<T: Serialize + DeserializeOwned + Clone>(
+    config: &T,
+    overrides: &[Override],
+) -> Result<T, RthsError> {
     if overrides.is_empty() {
-        return serde_json::to_value(config)
-            .and_then(serde_json::from_value)
-            .map_err(|e| bad("scenario", e.to_string()));
+        return Ok(config.clone());
     }
-    let mut tree = serde_json::to_value(config).map_err(|e| bad("scenario", e.to_string()))?;
+    let mut tree = serde_json::to_value(config).map_err(|e| bad("scenario", e))?;
+    if let Some(path) = first_null(&tree, "") {
+        return Err(bad(
+            &path,
+            "is not a finite number (NaN or infinity), which `--set` cannot carry; fix it in the scenario first",
+        ));
+    }
     for o in overrides {
         let mut node = &mut tree;
         let mut walked = String::new();
@@ -134,5 +156,9 @@ mod tests {
         assert!(typed.contains("dt_s") && typed.contains("fast"), "{typed}");
         let leaf = err("dt_s.x=1");
         assert!(leaf.contains("`dt_s` has no fields"), "{leaf}");
+        let mut nan = base.clone();
+        nan.records[0].scale = f64::NAN;
+        let carried = apply(&nan, &[Override::parse("dt_s=0.001").unwrap()]).unwrap_err().to_string();
+        assert!(carried.contains("records.0.scale") && carried.contains("not a finite number"), "{carried}");
     }
 }

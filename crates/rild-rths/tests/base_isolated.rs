@@ -100,3 +100,29 @@ fn each_limit_trips_with_its_name_value_and_time() {
     assert_eq!(trip.limit, Limit::NonFinite, "{trip}");
     assert_eq!(r.len(), 4001);
 }
+
+#[test]
+fn bad_scenario_values_are_refused_naming_field_and_value() {
+    let options = |dir: &str| base_isolated::RunOptions {
+        out_dir: std::env::temp_dir().join(format!("rild-bad-scenario-{}-{dir}", std::process::id())),
+        figures: false,
+        quiet: true,
+        paced: None,
+    };
+    let cases: [(&str, fn(&mut BaseIsolatedConfig), &str); 6] = [
+        ("dt-zero", |c| c.dt_s = 0.0, "dt_s = 0"),
+        ("dt-long", |c| c.dt_s = 0.3, "dt_s = 0.3: must be at most 0.01 s"),
+        ("eta", |c| c.loss_factor = -0.5, "loss_factor = -0.5"),
+        ("scale", |c| c.records[0].scale = f64::NAN, "records.scale = NaN"),
+        ("records", |c| c.records.clear(), "at least one record"),
+        ("csv", |c| c.csv_decimation = 0, "csv_decimation = 0"),
+    ];
+    for (name, spoil, expect) in cases {
+        let mut c = config();
+        spoil(&mut c);
+        let err = base_isolated::run(&c, &options(name), |_| {}).unwrap_err().to_string();
+        assert!(err.contains(expect), "{name}: {err}");
+        // Refused before anything was written.
+        assert!(!options(name).out_dir.exists(), "{name}: wrote outputs");
+    }
+}

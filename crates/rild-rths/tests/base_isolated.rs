@@ -109,7 +109,8 @@ fn bad_scenario_values_are_refused_naming_field_and_value() {
         quiet: true,
         paced: None,
     };
-    let cases: [(&str, fn(&mut BaseIsolatedConfig), &str); 6] = [
+    type Spoil = fn(&mut BaseIsolatedConfig);
+    let cases: [(&str, Spoil, &str); 6] = [
         ("dt-zero", |c| c.dt_s = 0.0, "dt_s = 0"),
         ("dt-long", |c| c.dt_s = 0.3, "dt_s = 0.3: must be at most 0.01 s"),
         ("eta", |c| c.loss_factor = -0.5, "loss_factor = -0.5"),

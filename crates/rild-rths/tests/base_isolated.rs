@@ -101,6 +101,9 @@ fn each_limit_trips_with_its_name_value_and_time() {
     assert_eq!(r.len(), 4001);
 }
 
+/// Breaks one field of a scenario.
+type Spoil = fn(&mut BaseIsolatedConfig);
+
 #[test]
 fn bad_scenario_values_are_refused_naming_field_and_value() {
     let options = |dir: &str| base_isolated::RunOptions {
@@ -109,7 +112,6 @@ fn bad_scenario_values_are_refused_naming_field_and_value() {
         quiet: true,
         paced: None,
     };
-    type Spoil = fn(&mut BaseIsolatedConfig);
     let cases: [(&str, Spoil, &str); 6] = [
         ("dt-zero", |c| c.dt_s = 0.0, "dt_s = 0"),
         ("dt-long", |c| c.dt_s = 0.3, "dt_s = 0.3: must be at most 0.01 s"),

@@ -49,6 +49,11 @@ impl ControllerName {
     pub const ALL: [Self; 5] =
         [Self::Cfb, Self::AdaptiveVd, Self::AdaptiveAd, Self::PassiveOn, Self::PassiveOff];
 
+    /// Whether the controller estimates the response frequency (adaptive V-D or A-D).
+    pub fn is_adaptive(self) -> bool {
+        matches!(self, Self::AdaptiveVd | Self::AdaptiveAd)
+    }
+
     /// Name as in `summary.json` and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -252,6 +257,14 @@ struct RunSignals {
     measured_m: Vec<f64>,
     frequency_rad_s: Vec<f64>,
     floors: Vec<FloorPeaks>,
+}
+
+impl RunSignals {
+    /// Whether the run had a controller asking for force (passive runs and the noncausal
+    /// reference do not).
+    fn has_desired_force(&self) -> bool {
+        self.desired_force_n.iter().any(|f| *f != 0.0)
+    }
 }
 
 /// Everything one record produced.
@@ -465,7 +478,7 @@ fn summarise(
             nrmse(&s.force_n, &r.force_n),
         )
     });
-    let has_desired = !s.desired_force_n.is_empty() && s.desired_force_n.iter().any(|f| *f != 0.0);
+    let has_desired = s.has_desired_force();
     let tracking = has_desired.then(|| nrmse(&s.force_n, &s.desired_force_n));
     let (tracking_dissipative, non_dissipative_share) =
         if has_desired { dissipative_tracking(s) } else { (None, None) };
@@ -776,7 +789,7 @@ pub fn run(
                 ));
             }
             row.latency = latency;
-            if matches!(name, ControllerName::AdaptiveVd | ControllerName::AdaptiveAd) {
+            if name.is_adaptive() {
                 let estimate = offline_estimate(config, &p, name, &reference)?;
                 row.frequency_tracking = Some(frequency_tracking(
                     &s.frequency_rad_s,
@@ -1026,7 +1039,7 @@ fn write_figures(
     let tracked: Vec<(&ControllerName, &Vec<f64>, &Vec<f64>)> = signals
         .iter()
         .zip(&force_kn)
-        .filter(|((_, s), _)| s.desired_force_n.iter().any(|f| *f != 0.0))
+        .filter(|((_, s), _)| s.has_desired_force())
         .map(|((name, _), (f, fd))| (name, f, fd))
         .collect();
     let tracking_charts = |zoom: bool| -> Vec<Chart<'_>> {
@@ -1068,7 +1081,7 @@ fn write_figures(
     let fixed = vec![config.cfb_frequency_hz; t_coarse.len()];
     let closed_loop: Vec<(String, Vec<f64>)> = signals
         .iter()
-        .filter(|(n, _)| matches!(n, ControllerName::AdaptiveVd | ControllerName::AdaptiveAd))
+        .filter(|(n, _)| n.is_adaptive())
         .map(|(n, s)| {
             (
                 n.as_str().to_owned(),

@@ -78,6 +78,7 @@ pub fn apply<T: Serialize + DeserializeOwned + Clone>(
             "is not a finite number (NaN or infinity), which `--set` cannot carry; fix it in the scenario first",
         ));
     }
+    let mut applied = config.clone();
     for o in overrides {
         let mut node = &mut tree;
         let mut walked = String::new();
@@ -97,14 +98,14 @@ pub fn apply<T: Serialize + DeserializeOwned + Clone>(
                 walked.push('.');
             }
             walked.push_str(key);
-            node = map.get_mut(key).ok_or_else(|| bad(&o.path, "vanished"))?;
+            node = &mut map[key];
         }
         *node = o.value.clone();
-        // Check each override on its own, so the error names the one at fault.
-        serde_json::from_value::<T>(tree.clone())
+        // Read back after each override, so an error names the one at fault.
+        applied = serde_json::from_value::<T>(tree.clone())
             .map_err(|e| bad(&format!("{}={}", o.path, o.value), e.to_string()))?;
     }
-    serde_json::from_value(tree).map_err(|e| bad("--set", e.to_string()))
+    Ok(applied)
 }
 
 #[cfg(test)]

@@ -77,17 +77,16 @@ pub struct IntegratorConfig {
 }
 
 enum Kind {
-    /// `transition` is `[Φ, Γ]` (2n rows); `acceleration` is
+    /// `transition` is `[Φ, Γ]` (2n rows). `with_acceleration` stacks under it
     /// `[−M⁻¹K, −M⁻¹C, [−ι, M⁻¹G]]·[[Φ, Γ], [0, I]]` (n rows), which maps the same `[z_k; w_k]`
-    /// to the accelerations at `t_{k+1}` with `w_k` held, so they never need a second pass
-    /// over the new state; `stacked` is both, for a step that wants the accelerations too (one
-    /// pass over the input instead of two). `previous` receives `z_{k+1}` and is then swapped
-    /// with the state (no copies), so afterwards it holds `z_k`.
+    /// to the accelerations at `t_{k+1}` with `w_k` held, so a step that needs them makes one
+    /// pass instead of a second one over the new state. (The transition rows are kept apart
+    /// too: a plain step then computes no accelerations.) `next` receives `z_{k+1}` and is
+    /// then swapped with the state, so no copy is made.
     Zoh {
         transition: PanelMatrix,
-        acceleration: PanelMatrix,
-        stacked: PanelMatrix,
-        previous: Vec<f64>,
+        with_acceleration: PanelMatrix,
+        next: Vec<f64>,
     },
     Cr {
         alpha_h: Vec<f64>,
@@ -276,14 +275,13 @@ impl Integrator {
                     }
                 }
                 Kind::Zoh {
-                    stacked: PanelMatrix::from_row_major(
+                    with_acceleration: PanelMatrix::from_row_major(
                         &[&transition[..], &acceleration[..]].concat(),
                         ns + n,
                         dim,
                     ),
                     transition: PanelMatrix::from_row_major(&transition, ns, dim),
-                    acceleration: PanelMatrix::from_row_major(&acceleration, n, dim),
-                    previous: vec![0.0; ns],
+                    next: vec![0.0; ns],
                 }
             }
             Scheme::Cr => {
@@ -349,46 +347,23 @@ impl Integrator {
         &self.z[self.n..]
     }
 
-    /// Relative accelerations (m/s²) at the current state with the last input held. ZOH maps
-    /// the previous state and the input straight to them (one `n × (2n + inputs)` product);
-    /// the other schemes use the equation of motion at the current state.
-    pub fn relative_acceleration_into(&self, out: &mut [f64]) {
-        match &self.kind {
-            Kind::Zoh { acceleration, previous, .. } => {
-                acceleration.mul_split_into([previous, &self.w], [out, &mut []]);
-            }
-            _ => self.equation_of_motion_acceleration_into(out),
-        }
-    }
-
-    /// [`Process::process`] followed by [`Self::relative_acceleration_into`], in one pass over
-    /// the state and input for ZOH (what a hybrid-simulation loop needs every step).
+    /// [`Process::process`] followed by [`Self::relative_acceleration_into`]; for ZOH both come
+    /// from one pass over the state and the input (what a hybrid-simulation loop needs every
+    /// step).
     pub fn process_with_acceleration(&mut self, input: StepInput<'_>, relative_acceleration: &mut [f64]) {
-        if matches!(self.kind, Kind::Zoh { .. }) {
-            self.set_input(&input);
-        }
-        if let Kind::Zoh { stacked, previous, .. } = &mut self.kind {
-            stacked.mul_split_into([&self.z, &self.w], [previous, relative_acceleration]);
-            std::mem::swap(&mut self.z, previous);
+        if let Kind::Zoh { with_acceleration, next, .. } = &mut self.kind {
+            hold_input(&mut self.w, &input);
+            with_acceleration.mul_split_into([&self.z, &self.w], [next, relative_acceleration]);
+            std::mem::swap(&mut self.z, next);
         } else {
             self.process(input);
-            self.equation_of_motion_acceleration_into(relative_acceleration);
-        }
-    }
-
-    fn set_input(&mut self, input: &StepInput<'_>) {
-        debug_assert_eq!(input.forces_n.len() + 1, self.w.len(), "one force per configured input");
-        self.w[0] = input.ground_acceleration_m_per_s2;
-        let nf = self.w.len() - 1;
-        for (i, slot) in self.w[1..].iter_mut().enumerate() {
-            *slot = if i < nf { input.forces_n.get(i).copied().unwrap_or(0.0) } else { 0.0 };
+            self.relative_acceleration_into(relative_acceleration);
         }
     }
 
     /// Relative accelerations (m/s²) from the equation of motion at the current state with the
-    /// last input held, whatever the scheme (an independent check of
-    /// [`Self::relative_acceleration_into`]).
-    pub fn equation_of_motion_acceleration_into(&self, out: &mut [f64]) {
+    /// last input held.
+    pub fn relative_acceleration_into(&self, out: &mut [f64]) {
         let n = self.n;
         for (i, o) in out.iter_mut().enumerate().take(n) {
             let row = i * n..(i + 1) * n;
@@ -431,9 +406,6 @@ impl Integrator {
     pub fn reset(&mut self) {
         self.z.fill(0.0);
         self.w.fill(0.0);
-        if let Kind::Zoh { previous, .. } = &mut self.kind {
-            previous.fill(0.0);
-        }
     }
 
     /// `a = −M⁻¹K x − M⁻¹C v + c` with `c = [−ι, M⁻¹G] w` precomputed.
@@ -446,15 +418,26 @@ impl Integrator {
     }
 }
 
+/// Writes `input` into the held input vector `w = [ẍ_g, forces…]`; missing forces are 0.
+fn hold_input(w: &mut [f64], input: &StepInput<'_>) {
+    debug_assert_eq!(input.forces_n.len() + 1, w.len(), "one force per configured input");
+    if let Some((ground, forces)) = w.split_first_mut() {
+        *ground = input.ground_acceleration_m_per_s2;
+        for (i, slot) in forces.iter_mut().enumerate() {
+            *slot = input.forces_n.get(i).copied().unwrap_or(0.0);
+        }
+    }
+}
+
 impl Process<StepInput<'_>, ()> for Integrator {
     fn process(&mut self, input: StepInput<'_>) {
-        self.set_input(&input);
+        hold_input(&mut self.w, &input);
         let n = self.n;
         let h = self.dt_s;
         match &mut self.kind {
-            Kind::Zoh { transition, previous, .. } => {
-                transition.mul_split_into([&self.z, &self.w], [previous, &mut []]);
-                std::mem::swap(&mut self.z, previous);
+            Kind::Zoh { transition, next, .. } => {
+                transition.mul_split_into([&self.z, &self.w], [next, &mut []]);
+                std::mem::swap(&mut self.z, next);
             }
             Kind::Cr { alpha_h, alpha_h2, a, aa } => {
                 mat_vec(&self.bw, &self.w, &mut self.c);

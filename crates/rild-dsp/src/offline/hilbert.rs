@@ -54,24 +54,27 @@ impl HilbertPlan {
 
     /// Computes the analytic signal of `x` into `out` (both of the planned length).
     pub fn analytic_signal_into(&mut self, x: &[f64], out: &mut [Complex<f64>]) -> Result<(), ConfigError> {
-        self.check("signal length", x.len())?;
-        self.check("output length", out.len())?;
-        self.transform(x);
-        let scale = 1.0 / self.buffer.len() as f64;
-        for (o, b) in out.iter_mut().zip(&self.buffer) {
-            *o = b * scale;
-        }
-        Ok(())
+        self.analytic_mapped_into(x, out, |z| z)
     }
 
     /// Computes the Hilbert transform `H{x}` (`H{cos} = sin`) into `out`.
     pub fn hilbert_into(&mut self, x: &[f64], out: &mut [f64]) -> Result<(), ConfigError> {
+        self.analytic_mapped_into(x, out, |z| z.im)
+    }
+
+    /// The analytic signal of `x`, scaled, passed through `map` into `out`.
+    fn analytic_mapped_into<T>(
+        &mut self,
+        x: &[f64],
+        out: &mut [T],
+        map: impl Fn(Complex<f64>) -> T,
+    ) -> Result<(), ConfigError> {
         self.check("signal length", x.len())?;
         self.check("output length", out.len())?;
         self.transform(x);
         let scale = 1.0 / self.buffer.len() as f64;
         for (o, b) in out.iter_mut().zip(&self.buffer) {
-            *o = b.im * scale;
+            *o = map(b * scale);
         }
         Ok(())
     }

@@ -1,8 +1,9 @@
 //! `cargo xtask bench`: ns per step of the full base-isolated hybrid-simulation loop.
 
 use clap::Args as ClapArgs;
-use rild_rths::base_isolated::{self, ControllerName};
+use rild_rths::fixed_step::FixedStepLoop as _;
 use rild_structures::Structure;
+use rild_studies::base_isolated::{self, ControllerName};
 
 /// Options of `cargo xtask bench`.
 #[derive(ClapArgs)]

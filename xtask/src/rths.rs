@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use clap::{Args as ClapArgs, Subcommand};
-use rild_rths::base_isolated::{self, CompensatorChoice, ControllerName, RecordChoice, RunOptions};
 use rild_rths::compensator::AdaptiveModelBasedConfig;
 use rild_rths::hybrid::Pacing;
-use rild_rths::overrides::Override;
+use rild_studies::base_isolated::{self, CompensatorChoice, ControllerName, RecordChoice, RunOptions};
+use rild_studies::overrides::Override;
 
 /// Arguments of `cargo xtask rths`.
 #[derive(ClapArgs)]
@@ -130,7 +130,7 @@ fn base_isolated_cmd(a: &BaseIsolatedArgs) -> crate::Result {
         };
     }
     let sets: Vec<Override> = a.set.iter().map(|s| Override::parse(s)).collect::<Result<_, _>>()?;
-    let config = rild_rths::overrides::apply(&config, &sets)?;
+    let config = rild_studies::overrides::apply(&config, &sets)?;
     if a.print_scenario {
         println!("{}", base_isolated::config_to_ron(&config)?);
         return Ok(());

@@ -4,13 +4,13 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use rild_rths::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
-use rild_rths::benchmark::controller::ControllerKind;
-use rild_rths::benchmark::report::{self, SweepOptions};
-use rild_rths::benchmark::signals::{
+use rild_studies::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
+use rild_studies::benchmark::controller::ControllerKind;
+use rild_studies::benchmark::report::{self, SweepOptions};
+use rild_studies::benchmark::signals::{
     CONVERTER_FULL_SCALE, CONVERTER_STEP, DISPLACEMENT_NOISE_POWER, FORCE_NOISE_POWER, NOISE_HOLD_S,
 };
-use rild_rths::benchmark::simulation::{DT_S, EL_CENTRO_SCALE};
+use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE};
 
 /// Arguments of `rths benchmark`.
 #[derive(clap::Args)]

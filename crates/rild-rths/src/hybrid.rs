@@ -1,6 +1,6 @@
 //! The fixed-step hybrid-simulation loop of rths.md, generic over its seven components.
 //!
-//! Order within one [`HybridSimulation::step`] call (rths.md, "The loop"):
+//! The actuator loop of the loop family ([`crate::fixed_step`]). Order within one `process` call (rths.md, "The loop"):
 //! 1. read the sensors (specimen displacement, velocity, acceleration, force);
 //! 2. controller → desired force, tracking law → device command;
 //! 3. numerical substructure advances with the ground acceleration and the measured force;
@@ -19,6 +19,8 @@ use rild_dsp::Process;
 use crate::compensator::{Compensator, CompensatorInput};
 use crate::interlock::{Limit, Limits, Trip};
 use crate::recorder::Recorder;
+
+pub use crate::fixed_step::{FixedStepLoop, Outcome, Pacing};
 
 /// What the numerical substructure receives each step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -118,15 +120,6 @@ pub const CHANNELS: [&str; 12] = [
     "controller_frequency_rad_per_s",
 ];
 
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Outcome {
-    /// Every sample of the excitation was run.
-    Completed,
-    /// An interlock stopped the run; everything before it is recorded.
-    Stopped(Trip),
-}
-
 /// Optional per-step probe of the controller for logging (e.g. the adaptive frequency).
 pub trait ControllerProbe {
     /// A value to record each step (rad/s for frequency estimates; NaN when not applicable).
@@ -147,19 +140,6 @@ pub enum MotionSource {
     /// actuator's acceleration carries the oil-column response to every damper force step;
     /// the structure's mass filters that out.
     Structure,
-}
-
-/// How a paced run waits for each step's release time.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Pacing {
-    /// Busy-wait on the clock (one core fully used): what a soft real-time loop on a
-    /// general-purpose OS does when it owns a core. It misses far fewer deadlines than
-    /// `Sleep`, whose wake-up latency is the scheduler's (crate README, "Paced mode").
-    #[default]
-    Spin,
-    /// Sleep until 100 µs before the release time, then spin.
-    Sleep,
 }
 
 /// The loop itself.
@@ -221,11 +201,6 @@ where
         self
     }
 
-    /// The recorder (everything recorded so far).
-    pub fn recorder(&self) -> &Recorder {
-        &self.recorder
-    }
-
     /// Consumes the loop, returning its recorder.
     pub fn into_recorder(self) -> Recorder {
         self.recorder
@@ -239,7 +214,7 @@ where
     /// Runs one step under ground acceleration `ag` (m/s²); returns a trip if an interlock
     /// fired (the step is recorded either way).
     #[inline]
-    pub fn step(&mut self, ag: f64) -> Option<Trip> {
+    fn step(&mut self, ag: f64) -> Option<Trip> {
         let t = self.step as f64 * self.dt_s;
         let c = &mut self.c;
         // 1. Sensors.
@@ -415,71 +390,39 @@ where
                 )
             })
     }
+}
 
-    /// Runs the whole excitation (or until an interlock trips). Allocation-free.
-    pub fn run(
-        &mut self,
-        ground_acceleration_m_per_s2: &[f64],
-        mut on_progress: impl FnMut(usize),
-    ) -> Outcome {
-        for (k, ag) in ground_acceleration_m_per_s2.iter().enumerate() {
-            if let Some(trip) = self.step(*ag) {
-                return Outcome::Stopped(trip);
-            }
-            if k % 65_536 == 0 {
-                on_progress(k);
-            }
-        }
-        Outcome::Completed
+impl<N, C, L, K, P, S, Sn> Process<f64, Option<Trip>> for HybridSimulation<N, C, L, K, P, S, Sn>
+where
+    N: NumericalSubstructure,
+    C: Controller<f64> + ControllerProbe,
+    L: TrackingLaw<f64>,
+    K: Compensator,
+    P: Plant,
+    S: Specimen,
+    Sn: Sensor,
+{
+    #[inline]
+    fn process(&mut self, ground_acceleration_m_per_s2: f64) -> Option<Trip> {
+        self.step(ground_acceleration_m_per_s2)
+    }
+}
+
+impl<N, C, L, K, P, S, Sn> FixedStepLoop for HybridSimulation<N, C, L, K, P, S, Sn>
+where
+    N: NumericalSubstructure,
+    C: Controller<f64> + ControllerProbe,
+    L: TrackingLaw<f64>,
+    K: Compensator,
+    P: Plant,
+    S: Specimen,
+    Sn: Sensor,
+{
+    fn dt_s(&self) -> f64 {
+        self.dt_s
     }
 
-    /// Runs against the wall clock: step `k` may start no earlier than `k·Δt` after the start,
-    /// waiting as `pacing` says. A step that finishes after its successor's start time is a
-    /// deadline miss. `latencies_ns` must hold one slot per step (allocated by the caller
-    /// beforehand, so the loop itself allocates nothing).
-    pub fn run_paced(
-        &mut self,
-        ground_acceleration_m_per_s2: &[f64],
-        latencies_ns: &mut [u64],
-        pacing: Pacing,
-    ) -> (Outcome, crate::latency::LatencyReport) {
-        use std::time::{Duration, Instant};
-        let period = Duration::from_secs_f64(self.dt_s);
-        let sleep_until_last = match pacing {
-            Pacing::Spin => None,
-            Pacing::Sleep => Some(Duration::from_micros(100)),
-        };
-        let start = Instant::now();
-        let mut misses = 0;
-        let mut outcome = Outcome::Completed;
-        let mut done = 0;
-        for (k, (ag, slot)) in ground_acceleration_m_per_s2.iter().zip(latencies_ns.iter_mut()).enumerate() {
-            let release = start + period * k as u32;
-            loop {
-                let now = Instant::now();
-                if now >= release {
-                    break;
-                }
-                let left = release - now;
-                match sleep_until_last {
-                    Some(margin) if left > margin => std::thread::sleep(left.saturating_sub(margin)),
-                    _ => std::hint::spin_loop(),
-                }
-            }
-            let began = Instant::now();
-            let trip = self.step(*ag);
-            let finished = Instant::now();
-            *slot = u64::try_from((finished - began).as_nanos()).unwrap_or(u64::MAX);
-            if finished > release + period {
-                misses += 1;
-            }
-            done = k + 1;
-            if let Some(trip) = trip {
-                outcome = Outcome::Stopped(trip);
-                break;
-            }
-        }
-        let report = crate::latency::LatencyReport::from_latencies(&mut latencies_ns[..done], misses);
-        (outcome, report)
+    fn recorder(&self) -> &Recorder {
+        &self.recorder
     }
 }

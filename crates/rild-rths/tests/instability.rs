@@ -7,6 +7,7 @@ use rild_control::{CommandUnit, ConstantCommandConfig};
 use rild_devices::{MaxwellConfig, MaxwellDiscretisation, PerfectSensor, ServoActuatorConfig};
 use rild_rths::compensator::PolynomialExtrapolation;
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
+use rild_rths::fixed_step::FixedStepLoop as _;
 use rild_rths::hybrid::{Components, HybridSimulation, Outcome, Sensors};
 use rild_rths::interlock::{Limit, Limits};
 

@@ -2,6 +2,7 @@
 //! global allocator wraps the system one, and a full run of `process` calls must leave the
 //! allocation, reallocation and deallocation counts unchanged.
 
+use rild_rths::fixed_step::FixedStepLoop as _;
 use std::alloc::System;
 
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};

@@ -16,17 +16,20 @@ use rild_dsp::Process as _;
 use rild_structures::{Element, ElementKind, FrequencyDomainModel, Padding, Scheme, Structure};
 use serde::{Deserialize, Serialize};
 
-use crate::RthsError;
-use crate::compensator::{
+use crate::plot::{Chart, Series, render};
+use crate::summary::{FloorPeaks, FrequencyTracking, RunSummary, Summary, table, write_csv, write_json};
+use rild_rths::RthsError;
+use rild_rths::compensator::{
     AdaptiveModelBasedConfig, Compensator, ModelBasedFeedForward, PassThrough, PolynomialExtrapolation,
 };
-use crate::components::{AnyCompensator, AnyController, AnyTrackingLaw};
-use crate::hybrid::{Components, ControllerProbe, HybridSimulation, MotionSource, Outcome, Pacing, Sensors};
-use crate::interlock::Limits;
-use crate::plot::{Chart, Series, render};
-use crate::sensor::ConditionedSensor;
-use crate::substructure::LinearSubstructure;
-use crate::summary::{FloorPeaks, FrequencyTracking, RunSummary, Summary, table, write_csv, write_json};
+use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
+use rild_rths::fixed_step::FixedStepLoop as _;
+use rild_rths::hybrid::{
+    Components, ControllerProbe, HybridSimulation, MotionSource, Outcome, Pacing, Sensors,
+};
+use rild_rths::interlock::Limits;
+use rild_rths::sensor::ConditionedSensor;
+use rild_rths::substructure::LinearSubstructure;
 
 /// The controllers of the study, in the order they are reported.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -673,7 +676,7 @@ fn noncausal(config: &BaseIsolatedConfig, p: &Prepared, ag: &[f64]) -> Result<Ru
     })
 }
 
-fn column(recorder: &crate::recorder::Recorder, name: &str) -> Vec<f64> {
+fn column(recorder: &rild_rths::recorder::Recorder, name: &str) -> Vec<f64> {
     recorder.column(name).unwrap_or_default()
 }
 
@@ -686,7 +689,7 @@ fn run_controller(
     ag: &[f64],
     paced: Option<Pacing>,
     progress: &dyn Fn(usize),
-) -> Result<(RunSignals, Option<String>, Option<crate::latency::LatencyReport>), RthsError> {
+) -> Result<(RunSignals, Option<String>, Option<rild_rths::latency::LatencyReport>), RthsError> {
     let mut sim = build_loop(config, &p.structure, name, ag.len())?;
     let (outcome, latency) = if let Some(pacing) = paced {
         let mut latencies = vec![0_u64; ag.len()];

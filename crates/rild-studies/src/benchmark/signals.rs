@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rild_dsp::Process;
 
-use crate::RthsError;
+use rild_rths::RthsError;
 
 /// Quantisation step of the benchmark's converters, `2⁻¹⁸` (in the signal's own unit).
 pub const CONVERTER_STEP: f64 = 1.0 / 262_144.0;

@@ -11,9 +11,9 @@ use super::cases::{BuildingCase, GroundMotion};
 use super::controller::ControllerKind;
 use super::criteria::Criteria;
 use super::simulation::{DT_S, LoopSettings, Problem, Recording, run};
-use crate::RthsError;
-use crate::compensator::Compensator;
 use crate::plot::{BarPanel, Chart, Series, bar_charts, render};
+use rild_rths::RthsError;
+use rild_rths::compensator::Compensator;
 
 /// Offset added to the seed for perturbed plant `i`: plant `i` is
 /// `BenchmarkPlantConfig::perturbed(seed + PLANT_SEED_OFFSET + i)`, away from the noise seeds

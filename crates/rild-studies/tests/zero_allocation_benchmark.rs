@@ -9,9 +9,9 @@ use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
 use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::Process;
-use rild_rths::benchmark::ControllerKind;
-use rild_rths::benchmark::cases::{BuildingCase, GroundMotion};
-use rild_rths::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings, Problem};
+use rild_studies::benchmark::ControllerKind;
+use rild_studies::benchmark::cases::{BuildingCase, GroundMotion};
+use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings, Problem};
 
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use rild_rths::base_isolated::{self, ControllerName, RecordChoice, RunOptions};
+use rild_studies::base_isolated::{self, ControllerName, RecordChoice, RunOptions};
 
 #[test]
 fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {

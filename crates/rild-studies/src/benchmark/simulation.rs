@@ -27,9 +27,9 @@ use super::signals::{
     BandLimitedWhiteNoise, Converter, DISPLACEMENT_NOISE_POWER, FORCE_NOISE_POWER, NOISE_HOLD_S,
 };
 use super::substructure::{Rk4, StateSpace};
-use crate::RthsError;
-use crate::compensator::{Compensator, CompensatorInput};
-use crate::interlock::{Limit, Limits, Trip};
+use rild_rths::RthsError;
+use rild_rths::compensator::{Compensator, CompensatorInput};
+use rild_rths::interlock::{Limit, Limits, Trip};
 
 /// Loop rate of the benchmark (Hz).
 pub const SAMPLE_RATE_HZ: f64 = 4096.0;

@@ -7,7 +7,7 @@
 use rild_dsp::Process;
 
 use super::cases::{Matrix3, Partition};
-use crate::RthsError;
+use rild_rths::RthsError;
 
 /// `ż = A z + B u` with `z = [x₁, x₂, x₃, ẋ₁, ẋ₂, ẋ₃]` (m, m/s; displacements relative to the
 /// ground, floor 1 first) and `u = [ẍ_g (m/s²), f_e (N)]`, from

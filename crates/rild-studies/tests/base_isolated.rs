@@ -1,9 +1,10 @@
 //! The base-isolated scenario's loop: determinism, and every interlock provoked.
 
-use rild_rths::base_isolated::{self, BaseIsolatedConfig, CompensatorChoice, ControllerName};
+use rild_rths::fixed_step::FixedStepLoop as _;
 use rild_rths::hybrid::Outcome;
 use rild_rths::interlock::Limit;
 use rild_structures::Structure;
+use rild_studies::base_isolated::{self, BaseIsolatedConfig, CompensatorChoice, ControllerName};
 
 fn config() -> BaseIsolatedConfig {
     base_isolated::read_config(&base_isolated::default_config_path())

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::RthsError;
+use rild_rths::RthsError;
 
 /// Mass of the physical substructure (the first story), `m_e` (kg).
 pub const SPECIMEN_MASS_KG: f64 = 29.13;

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::RthsError;
+use rild_rths::RthsError;
 
 /// One controller's row of `summary.json`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -45,7 +45,7 @@ pub struct RunSummary {
     /// (theory.md §5).
     pub loop_skew: f64,
     /// Step-latency statistics of a paced run (`--paced`), else `null`.
-    pub latency: Option<crate::latency::LatencyReport>,
+    pub latency: Option<rild_rths::latency::LatencyReport>,
     /// Force-tracking NRMSE over the samples where the desired force is dissipative
     /// (`f_d·ẋ ≥ 0`, what a semi-active damper can produce), fraction; `null` without a
     /// desired force.

@@ -4,8 +4,8 @@
 use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::{Complex, ContinuousFirstOrder, FirstOrder, Pi, PiCoefficients, Process};
 
-use crate::RthsError;
-use crate::compensator::{
+use rild_rths::RthsError;
+use rild_rths::compensator::{
     AdaptiveModelBased, AdaptiveModelBasedConfig, Compensator, CompensatorInput, ModelBasedFeedForward,
     PolynomialExtrapolation,
 };

@@ -10,17 +10,17 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::{Complex, Process};
-use rild_rths::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
-use rild_rths::benchmark::controller::{
+use rild_rths::compensator::CompensatorInput;
+use rild_rths::interlock::Limit;
+use rild_studies::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
+use rild_studies::benchmark::controller::{
     ControllerKind, FIT_BAND_HZ, SAMPLE_KI_PER_S, SAMPLE_KP, SAMPLE_LEAD_DENOMINATOR, SAMPLE_LEAD_NUMERATOR,
     SampleController, fit_inverse, plant_response,
 };
-use rild_rths::benchmark::criteria::{EvaluationSignals, evaluate, tracking_lag_samples};
-use rild_rths::benchmark::signals::{BandLimitedWhiteNoise, CONVERTER_STEP, Converter};
-use rild_rths::benchmark::simulation::{DT_S, EL_CENTRO_SCALE, LoopSettings, Problem, run};
-use rild_rths::benchmark::substructure::{Rk4, StateSpace};
-use rild_rths::compensator::CompensatorInput;
-use rild_rths::interlock::Limit;
+use rild_studies::benchmark::criteria::{EvaluationSignals, evaluate, tracking_lag_samples};
+use rild_studies::benchmark::signals::{BandLimitedWhiteNoise, CONVERTER_STEP, Converter};
+use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE, LoopSettings, Problem, run};
+use rild_studies::benchmark::substructure::{Rk4, StateSpace};
 
 fn case(n: usize) -> BuildingCase {
     BuildingCase::standard().unwrap().into_iter().find(|c| c.number == n).unwrap()

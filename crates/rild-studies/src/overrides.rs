@@ -8,7 +8,7 @@
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use crate::RthsError;
+use rild_rths::RthsError;
 
 /// One parsed `path=value` override.
 #[derive(Clone, Debug, PartialEq)]

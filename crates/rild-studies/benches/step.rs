@@ -3,8 +3,10 @@
 //! over-driven tracking law, four sensors and the recorder.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use rild_rths::base_isolated::{self, ControllerName};
+use rild_dsp::Process as _;
+use rild_rths::fixed_step::FixedStepLoop as _;
 use rild_structures::Structure;
+use rild_studies::base_isolated::{self, ControllerName};
 
 fn step(c: &mut Criterion) {
     let config = base_isolated::read_config(&base_isolated::default_config_path()).unwrap();
@@ -24,7 +26,7 @@ fn step(c: &mut Criterion) {
                 },
                 |sim| {
                     for a in chunk {
-                        std::hint::black_box(sim.step(*a));
+                        std::hint::black_box(sim.process(*a));
                     }
                 },
                 BatchSize::LargeInput,

@@ -16,6 +16,7 @@ use rild_control::{Controller, Measurement, TrackingInput, TrackingLaw};
 use rild_devices::{Device, DeviceInput, Plant, PlantInput, PlantOutput, Sensor};
 use rild_dsp::Process;
 
+use crate::channel::Channel;
 use crate::compensator::{Compensator, CompensatorInput};
 use crate::interlock::{Limit, Limits, Trip};
 use crate::recorder::Recorder;
@@ -103,21 +104,21 @@ pub struct Components<N, C, L, K, P, S, Sn> {
     pub sensors: Sensors<Sn>,
 }
 
-/// Fixed channel layout of the recorder: these come first, then `x_<dof>_m` and
-/// `a_abs_<dof>_m_per_s2` for every DOF.
-pub const CHANNELS: [&str; 12] = [
-    "time_s",
-    "ground_accel_m_per_s2",
-    "target_m",
-    "command_m",
-    "measured_m",
-    "specimen_velocity_m_per_s",
-    "desired_force_n",
-    "measured_force_n",
-    "specimen_force_n",
-    "device_command",
-    "coil_current_a",
-    "controller_frequency_rad_per_s",
+/// Fixed channel layout of the recorder: these come first, then the displacement and the
+/// absolute acceleration of every DOF.
+pub const CHANNELS: [Channel; 12] = [
+    Channel::Time,
+    Channel::GroundAcceleration,
+    Channel::TargetDisplacement,
+    Channel::TransferCommand,
+    Channel::InterfaceDisplacement,
+    Channel::InterfaceVelocity,
+    Channel::DesiredForce,
+    Channel::MeasuredForce,
+    Channel::SpecimenForce,
+    Channel::DeviceCommand,
+    Channel::CoilCurrent,
+    Channel::ControllerFrequency,
 ];
 
 /// Optional per-step probe of the controller for logging (e.g. the adaptive frequency).
@@ -176,9 +177,10 @@ where
         steps: usize,
         dof_labels: &[String],
     ) -> Self {
-        let mut names: Vec<String> = CHANNELS.iter().map(|s| (*s).to_owned()).collect();
-        names.extend(dof_labels.iter().map(|l| format!("x_{l}_m")));
-        names.extend(dof_labels.iter().map(|l| format!("a_abs_{l}_m_per_s2")));
+        let n = dof_labels.len();
+        let mut channels = CHANNELS.to_vec();
+        channels.extend((0..n).map(Channel::Displacement));
+        channels.extend((0..n).map(Channel::AbsoluteAcceleration));
         Self {
             c: components,
             motion_source: MotionSource::Specimen,
@@ -189,7 +191,7 @@ where
             plant_output: PlantOutput::default(),
             specimen_force_n: 0.0,
             command: 0.0,
-            recorder: Recorder::new(&names, steps),
+            recorder: Recorder::new(&channels, dof_labels, steps),
         }
     }
 

@@ -3,11 +3,14 @@
 //! page fault (a first touch of a fresh page costs about a microsecond: at 24 channels that
 //! was a fifth of the step).
 
-/// Recorder of `channels` signals for up to `capacity` steps. Samples are stored row by row
+use crate::channel::Channel;
+
+/// Recorder of typed [`Channel`]s for up to `capacity` steps. Samples are stored row by row
 /// (one step's channels side by side), so recording a step is one sequential write; columns
 /// are gathered when read, after the run.
 #[derive(Clone, Debug)]
 pub struct Recorder {
+    channels: Vec<Channel>,
     names: Vec<String>,
     /// `capacity × channels`, row-major, allocated and touched up front; `len` rows recorded.
     rows: Vec<f64>,
@@ -16,21 +19,29 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// Allocates and touches `capacity` samples for each named channel. Names carry SI units
-    /// (`x_base_m`, `f_measured_n`), as they head the CSV columns.
+    /// Allocates and touches `capacity` samples for each channel; `dof_labels` name the DOFs
+    /// in the column names (SI units in the suffix, as they head the CSV columns).
     ///
     /// ```
+    /// use rild_rths::channel::Channel;
     /// use rild_rths::recorder::Recorder;
-    /// let mut r = Recorder::new(&["time_s", "x_m"], 10);
+    /// let mut r = Recorder::new(&[Channel::Time, Channel::Displacement(0)], &["base".to_owned()], 10);
     /// r.record(&[0.0, 1.5]);
-    /// assert_eq!(r.column("x_m"), Some(vec![1.5]));
+    /// assert_eq!(r.column(Channel::Displacement(0)), Some(vec![1.5]));
+    /// assert_eq!(r.names(), ["time_s", "x_base_m"]);
     /// ```
-    pub fn new<S: AsRef<str>>(names: &[S], capacity: usize) -> Self {
-        let mut rows = Vec::with_capacity(capacity * names.len());
+    pub fn new(channels: &[Channel], dof_labels: &[String], capacity: usize) -> Self {
+        let mut rows = Vec::with_capacity(capacity * channels.len());
         // `resize` writes every element (unlike `vec![0.0; n]`, which maps zero pages
         // lazily), so the pages are resident before the run.
-        rows.resize(capacity * names.len(), 0.0);
-        Self { names: names.iter().map(|n| n.as_ref().to_owned()).collect(), rows, len: 0, capacity }
+        rows.resize(capacity * channels.len(), 0.0);
+        Self {
+            channels: channels.to_vec(),
+            names: channels.iter().map(|c| c.column_name(dof_labels)).collect(),
+            rows,
+            len: 0,
+            capacity,
+        }
     }
 
     /// Appends one sample per channel; `values.len()` must equal the channel count (checked in
@@ -77,14 +88,19 @@ impl Recorder {
         self.len == 0
     }
 
-    /// Channel names in order.
+    /// The channels in recording order.
+    pub fn channels(&self) -> &[Channel] {
+        &self.channels
+    }
+
+    /// Column names (with units) in channel order.
     pub fn names(&self) -> &[String] {
         &self.names
     }
 
-    /// The recorded samples of channel `name`, if it exists.
-    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let i = self.names.iter().position(|n| n == name)?;
+    /// The recorded samples of `channel`, if it is recorded.
+    pub fn column(&self, channel: Channel) -> Option<Vec<f64>> {
+        let i = self.channels.iter().position(|c| *c == channel)?;
         Some(self.gather(i))
     }
 
@@ -105,14 +121,16 @@ mod tests {
 
     #[test]
     fn records_up_to_capacity_then_drops() {
-        let mut r = Recorder::new(&["a", "b", "c"], 2);
+        let [a, b, c, d] = [Channel::Time, Channel::DesiredForce, Channel::Velocity(0), Channel::Velocity(1)];
+        let mut r = Recorder::new(&[a, b, c], &[], 2);
         assert!(r.record_parts(&[&[1.0], &[2.0, 3.0]]));
         assert!(r.record(&[4.0, 5.0, 6.0]));
         assert!(!r.record(&[7.0, 8.0, 9.0]));
         assert_eq!(r.len(), 2);
-        assert_eq!(r.column("a"), Some(vec![1.0, 4.0]));
-        assert_eq!(r.column("c"), Some(vec![3.0, 6.0]));
-        assert_eq!(r.column("d"), None);
+        assert_eq!(r.column(a), Some(vec![1.0, 4.0]));
+        assert_eq!(r.column(c), Some(vec![3.0, 6.0]));
+        assert_eq!(r.column(d), None);
+        assert_eq!(r.names(), ["time_s", "desired_force_n", "v_0_m_per_s"]);
         assert_eq!(r.columns().map(|c| c.len()).collect::<Vec<_>>(), [2, 2, 2]);
     }
 }

@@ -81,6 +81,10 @@ fn a_full_run_allocates_nothing_after_construction() {
     let recorder = sim.recorder();
     assert_eq!(recorder.len(), steps);
     // The run did something physical: the damper moved and produced force.
-    let peak_force = recorder.column("specimen_force_n").unwrap().iter().fold(0.0_f64, |m, f| m.max(f.abs()));
+    let peak_force = recorder
+        .column(rild_rths::channel::Channel::SpecimenForce)
+        .unwrap()
+        .iter()
+        .fold(0.0_f64, |m, f| m.max(f.abs()));
     assert!(peak_force > 10e3, "peak force {peak_force}");
 }

@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 use crate::plot::{Chart, Series, render};
 use crate::summary::{FloorPeaks, FrequencyTracking, RunSummary, Summary, table, write_csv, write_json};
 use rild_rths::RthsError;
+use rild_rths::channel::Channel;
 use rild_rths::compensator::{
     AdaptiveModelBasedConfig, Compensator, ModelBasedFeedForward, PassThrough, PolynomialExtrapolation,
 };
@@ -676,8 +677,8 @@ fn noncausal(config: &BaseIsolatedConfig, p: &Prepared, ag: &[f64]) -> Result<Ru
     })
 }
 
-fn column(recorder: &rild_rths::recorder::Recorder, name: &str) -> Vec<f64> {
-    recorder.column(name).unwrap_or_default()
+fn column(recorder: &rild_rths::recorder::Recorder, channel: Channel) -> Vec<f64> {
+    recorder.column(channel).unwrap_or_default()
 }
 
 /// Runs one controller; returns its signals, the interlock message if one tripped, and the
@@ -705,8 +706,10 @@ fn run_controller(
     let r = sim.into_recorder();
     let labels = p.structure.dof_labels();
     let link = &p.structure.links()[p.isolation_link];
-    let displacement: Vec<Vec<f64>> = labels.iter().map(|l| column(&r, &format!("x_{l}_m"))).collect();
-    let accel: Vec<Vec<f64>> = labels.iter().map(|l| column(&r, &format!("a_abs_{l}_m_per_s2"))).collect();
+    let displacement: Vec<Vec<f64>> =
+        (0..labels.len()).map(|i| column(&r, Channel::Displacement(i))).collect();
+    let accel: Vec<Vec<f64>> =
+        (0..labels.len()).map(|i| column(&r, Channel::AbsoluteAcceleration(i))).collect();
     let d: Vec<&[f64]> = displacement.iter().map(Vec::as_slice).collect();
     let a: Vec<&[f64]> = accel.iter().map(Vec::as_slice).collect();
     let floors = floor_peaks(&p.structure, &d, &a);
@@ -715,14 +718,14 @@ fn run_controller(
     Ok((
         RunSignals {
             drift_m: drift,
-            velocity_m_per_s: column(&r, "specimen_velocity_m_per_s"),
+            velocity_m_per_s: column(&r, Channel::InterfaceVelocity),
             base_accel_m_per_s2: accel[link.upper].clone(),
             roof_accel_m_per_s2: accel[p.roof].clone(),
-            force_n: column(&r, "specimen_force_n"),
-            desired_force_n: column(&r, "desired_force_n"),
-            target_m: column(&r, "target_m"),
-            measured_m: column(&r, "measured_m"),
-            frequency_rad_s: column(&r, "controller_frequency_rad_per_s"),
+            force_n: column(&r, Channel::SpecimenForce),
+            desired_force_n: column(&r, Channel::DesiredForce),
+            target_m: column(&r, Channel::TargetDisplacement),
+            measured_m: column(&r, Channel::InterfaceDisplacement),
+            frequency_rad_s: column(&r, Channel::ControllerFrequency),
             floors,
         },
         stopped,

@@ -47,8 +47,8 @@ fn same_scenario_gives_bit_identical_output() {
 fn residual_delay_s(c: &BaseIsolatedConfig, ag: &[f64]) -> f64 {
     let (outcome, r) = run(c, ControllerName::Cfb, ag);
     assert_eq!(outcome, Outcome::Completed);
-    let target = r.column("target_m").unwrap();
-    let measured = r.column("measured_m").unwrap();
+    let target = r.column(rild_rths::channel::Channel::TargetDisplacement).unwrap();
+    let measured = r.column(rild_rths::channel::Channel::InterfaceDisplacement).unwrap();
     rild_dsp::cross_correlation_delay(&target, &measured, c.dt_s, 200).unwrap().delay_s
 }
 

@@ -1,0 +1,93 @@
+//! Typed recorder channels: every loop of the family records its signals under a [`Channel`],
+//! and readers ask for a channel, not for a formatted column name. The CSV column name (SI
+//! unit in the suffix) is derived from the channel and the structure's DOF labels.
+
+/// One recorded signal. DOF indices count from 0 in the structure's DOF order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Channel {
+    /// Time of the sample (s).
+    Time,
+    /// Ground acceleration (m/s²).
+    GroundAcceleration,
+    /// Interface displacement the numerical substructure asks for (m).
+    TargetDisplacement,
+    /// Command sent to the transfer system (m for an actuator, m/s² for a table).
+    TransferCommand,
+    /// Measured interface displacement (m).
+    MeasuredDisplacement,
+    /// True interface displacement the transfer system imposed (m).
+    InterfaceDisplacement,
+    /// Interface velocity the specimen sees (m/s).
+    InterfaceVelocity,
+    /// Interface acceleration the specimen sees (m/s²).
+    InterfaceAcceleration,
+    /// Force the controller asks for (N, resisting-force convention).
+    DesiredForce,
+    /// Measured specimen force (N).
+    MeasuredForce,
+    /// True specimen force (N).
+    SpecimenForce,
+    /// Device command from the tracking law (V or A, as the law's unit says).
+    DeviceCommand,
+    /// Coil current of a current-driven damper (A).
+    CoilCurrent,
+    /// The controller's probe: its tuning frequency or frequency estimate (rad/s).
+    ControllerFrequency,
+    /// Displacement of a DOF relative to the ground (m).
+    Displacement(usize),
+    /// Velocity of a DOF relative to the ground (m/s).
+    Velocity(usize),
+    /// Absolute acceleration of a DOF (m/s²).
+    AbsoluteAcceleration(usize),
+}
+
+impl Channel {
+    /// SI unit of the channel (`"-"` where the unit depends on the device).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::Time => "s",
+            Self::TargetDisplacement
+            | Self::MeasuredDisplacement
+            | Self::InterfaceDisplacement
+            | Self::Displacement(_) => "m",
+            Self::InterfaceVelocity | Self::Velocity(_) => "m/s",
+            Self::GroundAcceleration | Self::InterfaceAcceleration | Self::AbsoluteAcceleration(_) => "m/s²",
+            Self::DesiredForce | Self::MeasuredForce | Self::SpecimenForce => "N",
+            Self::CoilCurrent => "A",
+            Self::ControllerFrequency => "rad/s",
+            Self::TransferCommand | Self::DeviceCommand => "-",
+        }
+    }
+
+    /// Column name with its unit suffix (`x_3_m`, `a_abs_roof_m_per_s2`, `desired_force_n`);
+    /// `dof_labels` name the DOFs (a DOF without a label is named by its index).
+    ///
+    /// ```
+    /// use rild_rths::channel::Channel;
+    /// let labels = ["0".to_owned(), "roof".to_owned()];
+    /// assert_eq!(Channel::AbsoluteAcceleration(1).column_name(&labels), "a_abs_roof_m_per_s2");
+    /// assert_eq!(Channel::DesiredForce.column_name(&labels), "desired_force_n");
+    /// ```
+    pub fn column_name(self, dof_labels: &[String]) -> String {
+        let label = |i: usize| dof_labels.get(i).cloned().unwrap_or_else(|| i.to_string());
+        match self {
+            Self::Time => "time_s".into(),
+            Self::GroundAcceleration => "ground_accel_m_per_s2".into(),
+            Self::TargetDisplacement => "target_m".into(),
+            Self::TransferCommand => "command".into(),
+            Self::MeasuredDisplacement => "measured_m".into(),
+            Self::InterfaceDisplacement => "interface_displacement_m".into(),
+            Self::InterfaceVelocity => "specimen_velocity_m_per_s".into(),
+            Self::InterfaceAcceleration => "specimen_accel_m_per_s2".into(),
+            Self::DesiredForce => "desired_force_n".into(),
+            Self::MeasuredForce => "measured_force_n".into(),
+            Self::SpecimenForce => "specimen_force_n".into(),
+            Self::DeviceCommand => "device_command".into(),
+            Self::CoilCurrent => "coil_current_a".into(),
+            Self::ControllerFrequency => "controller_frequency_rad_per_s".into(),
+            Self::Displacement(i) => format!("x_{}_m", label(i)),
+            Self::Velocity(i) => format!("v_{}_m_per_s", label(i)),
+            Self::AbsoluteAcceleration(i) => format!("a_abs_{}_m_per_s2", label(i)),
+        }
+    }
+}

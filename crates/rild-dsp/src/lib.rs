@@ -25,7 +25,10 @@ pub use calculus::{
 pub use downsample::Downsampler;
 pub use error::ConfigError;
 pub use first_order::{ContinuousFirstOrder, FirstOrder, FirstOrderCoefficients, Pi, PiCoefficients};
-pub use metrics::{dissipated_energy, nrmse, peak, peak_error, rms};
+pub use metrics::{
+    DissipativeTracking, dissipated_energy, dissipative_tracking, least_squares_slope, nrmse, peak, peak_error,
+    rms,
+};
 pub use moving::{
     MovingMean, MovingRms, MovingSlope, MovingSum, WindowedMean, WindowedRms, WindowedSlope, WindowedSum,
 };

@@ -82,6 +82,74 @@ pub fn dissipated_energy<T: Real>(force: &[T], velocity: &[T], dt_s: T) -> Resul
     Ok(total)
 }
 
+/// Least-squares slope of `y` against `x`, `Σ(x−x̄)(y−ȳ) / Σ(x−x̄)²`; zero when `x` is
+/// constant. The loop-skew measure of a force–displacement loop: ideal RILD is in quadrature
+/// with the displacement, so its slope is zero (theory.md §5).
+///
+/// ```
+/// let x = [0.0_f64, 1.0, 2.0, 3.0];
+/// let y = x.map(|v| 2.5 * v + 1.0);
+/// assert!((rild_dsp::least_squares_slope(&x, &y).unwrap() - 2.5).abs() < 1e-12);
+/// ```
+pub fn least_squares_slope<T: Real>(x: &[T], y: &[T]) -> Result<T, ConfigError> {
+    let n = non_empty("x length", x)?;
+    same_length("y length", y, n)?;
+    let count = T::from(n).unwrap_or_else(T::one);
+    let mean = |v: &[T]| v.iter().fold(T::zero(), |s, a| s + *a) / count;
+    let (mx, my) = (mean(x), mean(y));
+    let sxy = x.iter().zip(y).fold(T::zero(), |s, (a, b)| s + (*a - mx) * (*b - my));
+    let sxx = x.iter().fold(T::zero(), |s, a| s + (*a - mx) * (*a - mx));
+    Ok(if sxx > T::zero() { sxy / sxx } else { T::zero() })
+}
+
+/// How well a measured force follows a desired one where a semi-active device can follow it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DissipativeTracking<T> {
+    /// NRMSE of `measured` against `desired` over the samples where `desired·velocity ≥ 0`;
+    /// `None` when the desired force is zero there.
+    pub nrmse: Option<T>,
+    /// Share of `Σ desired²` in the samples where `desired·velocity < 0` (no semi-active device
+    /// can produce a force that feeds energy in); `None` when the desired force is zero.
+    pub non_dissipative_share: Option<T>,
+}
+
+/// Force tracking over the dissipative samples (see [`DissipativeTracking`]).
+///
+/// ```
+/// let v = [1.0, 1.0, -1.0, -1.0];
+/// let desired = [2.0, 2.0, 2.0, -2.0]; // the third sample asks for energy input
+/// let measured = [1.0, 2.0, 0.0, -2.0];
+/// let t = rild_dsp::dissipative_tracking(&desired, &measured, &v).unwrap();
+/// assert!((t.nrmse.unwrap() - (1.0_f64 / 12.0).sqrt()).abs() < 1e-12);
+/// assert!((t.non_dissipative_share.unwrap() - 0.25).abs() < 1e-12);
+/// ```
+pub fn dissipative_tracking<T: Real>(
+    desired: &[T],
+    measured: &[T],
+    velocity: &[T],
+) -> Result<DissipativeTracking<T>, ConfigError> {
+    let n = non_empty("desired length", desired)?;
+    same_length("measured length", measured, n)?;
+    same_length("velocity length", velocity, n)?;
+    let zero = T::zero();
+    let (mut error, mut wanted, mut total, mut outside) = (zero, zero, zero, zero);
+    for ((fd, f), v) in desired.iter().zip(measured).zip(velocity) {
+        let (fd, f) = (*fd, *f);
+        total = total + fd * fd;
+        if fd * *v >= zero {
+            error = error + (f - fd) * (f - fd);
+            wanted = wanted + fd * fd;
+        } else {
+            outside = outside + fd * fd;
+        }
+    }
+    let ratio = |a: T, b: T| (b > zero).then(|| a / b);
+    Ok(DissipativeTracking {
+        nrmse: ratio(error, wanted).map(num_traits::Float::sqrt),
+        non_dissipative_share: ratio(outside, total),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,8 +169,21 @@ mod tests {
         assert!((e - expect).abs() < 1e-6 * expect.abs(), "{e} vs {expect}");
     }
 
+    /// The slope of a sine against itself shifted by a quarter period is zero to rounding: a
+    /// quadrature loop has no skew.
+    #[test]
+    fn quadrature_loop_has_no_skew() {
+        let n = 4000;
+        let x: Vec<f64> = (0..n).map(|i| (f64::from(i) * core::f64::consts::TAU / 1000.0).sin()).collect();
+        let y: Vec<f64> = (0..n).map(|i| (f64::from(i) * core::f64::consts::TAU / 1000.0).cos()).collect();
+        assert!(least_squares_slope(&x, &y).unwrap().abs() < 1e-12);
+        assert_eq!(least_squares_slope(&[1.0, 1.0], &[0.0, 5.0]).unwrap(), 0.0);
+    }
+
     #[test]
     fn rejects_empty_and_mismatched() {
+        assert!(least_squares_slope::<f64>(&[], &[]).is_err());
+        assert!(dissipative_tracking(&[1.0], &[1.0], &[1.0, 2.0]).is_err());
         assert!(rms::<f64>(&[]).is_err());
         assert!(nrmse(&[1.0], &[1.0, 2.0]).is_err());
         assert!(nrmse(&[1.0], &[0.0]).is_err());

@@ -23,7 +23,7 @@ impl Override {
     /// Parses `path=value`.
     ///
     /// ```
-    /// use rild_rths::overrides::Override;
+    /// use rild_studies::overrides::Override;
     /// let o = Override::parse("adaptive.sampling_range_s=3.4").unwrap();
     /// assert_eq!(o.path, "adaptive.sampling_range_s");
     /// assert_eq!(o.value, serde_json::json!(3.4));

@@ -7,6 +7,7 @@ mod frequency;
 mod linalg;
 mod modal;
 mod model;
+mod peaks;
 mod records;
 mod road;
 mod time;
@@ -20,6 +21,7 @@ pub use model::{
     Link, LinkConfig, MatricesConfig, ModelConfig, QuarterCarConfig, SdofConfig, SdofDamping, SdofStiffness,
     ShearBuildingConfig, StoryRow, StoryUnits, Structure, StructureFile, fixtures_dir, structure_names,
 };
+pub use peaks::FloorPeaks;
 pub use records::{G0_M_PER_S2, GroundMotion, ground_motion_dir, record_names};
 pub use road::{
     ClassBoundary, ISO_8608_BAND_CYCLES_PER_M, ISO_8608_N0_CYCLES_PER_M, NoiseLevel, RoadClass, RoadInput,

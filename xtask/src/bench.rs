@@ -2,8 +2,11 @@
 
 use clap::Args as ClapArgs;
 use rild_rths::fixed_step::FixedStepLoop as _;
-use rild_structures::Structure;
-use rild_studies::base_isolated::{self, ControllerName};
+use rild_rths::recorder::Recorder;
+use rild_studies::actuator::{self, ActuatorRthsConfig};
+use rild_studies::base_isolated::BaseIsolated;
+use rild_studies::config::{ControllerSpec, read_scenario};
+use rild_studies::runner::{Study as _, load_ground_motion};
 
 /// Options of `cargo xtask bench`.
 #[derive(ClapArgs)]
@@ -27,18 +30,18 @@ pub struct Args {
 
 /// Runs the benchmark.
 pub fn run(args: &Args) -> crate::Result {
-    let config = base_isolated::read_config(&base_isolated::default_config_path())?;
-    let name = ControllerName::parse(&args.controller)?;
-    let structure = Structure::load(&config.structure)?;
-    let ag = base_isolated::load_ground_motion(&args.record, args.scale, config.dt_s)?;
+    let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario())?;
+    let name = ControllerSpec::parse(&args.controller, &config.controllers)?;
+    let prepared = actuator::prepare(&config)?;
+    let ag = load_ground_motion(&args.record, args.scale, config.dt_s)?;
     let mut per_step_ns = Vec::with_capacity(args.repetitions);
     for _ in 0..args.repetitions.max(1) {
         // Built outside the timed region: construction allocates, the loop does not.
-        let mut sim = base_isolated::build_loop(&config, &structure, name, ag.len())?;
+        let mut sim = actuator::build_loop(&config, &prepared, &name, ag.len())?;
         let start = std::time::Instant::now();
         let outcome = sim.run(&ag, |_| {});
         let elapsed = start.elapsed();
-        std::hint::black_box(sim.recorder().len());
+        std::hint::black_box(Recorder::len(sim.recorder()));
         if let rild_rths::hybrid::Outcome::Stopped(trip) = outcome {
             return Err(format!("the benchmark run was stopped: {trip}").into());
         }
@@ -49,7 +52,7 @@ pub fn run(args: &Args) -> crate::Result {
     let real_time_factor = config.dt_s * 1e9 / median;
     let report = serde_json::json!({
         "scenario": "base-isolated",
-        "controller": name.as_str(),
+        "controller": name.name(),
         "record": args.record,
         "steps": ag.len(),
         "ns_per_step_median": median,
@@ -64,7 +67,7 @@ pub fn run(args: &Args) -> crate::Result {
     } else {
         println!(
             "base-isolated loop ({}, {} steps of {} s, recorders on): median {:.1} ns/step (min {:.1}, max {:.1}) = {:.0}× real time",
-            name.as_str(),
+            name.name(),
             ag.len(),
             config.dt_s,
             median,

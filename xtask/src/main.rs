@@ -30,7 +30,9 @@ enum Command {
     Modal(modal::Args),
     /// ns per step and real-time factor of the base-isolated hybrid-simulation loop.
     Bench(bench::Args),
-    /// Real-time hybrid simulations (scenarios.md §1, §8).
+    /// Run a study by name: `cargo xtask run base-isolated | inter-story [flags]`.
+    Run(rths::RunArgs),
+    /// Real-time hybrid simulations (docs/studies.md §1, §2, §8); aliases of `run <study>`.
     Rths(rths::Args),
     /// Response of a structure with devices to a ground motion: timeseries.csv and summary.json.
     Response(response::Args),
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Modal(args) => modal::run(&args),
+        Command::Run(args) => rths::run_named(&args),
         Command::Rths(args) => rths::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Response(args) => response::run(&args),

@@ -1,12 +1,18 @@
-//! `cargo xtask rths <scenario>`: real-time hybrid simulations.
+//! `cargo xtask run <study>` and its aliases `cargo xtask rths base-isolated | inter-story |
+//! benchmark`: parse the flags, apply them to the study's scenario file, draw progress bars and
+//! print what the runner reports.
 
 use std::path::PathBuf;
 
 use clap::{Args as ClapArgs, Subcommand};
 use rild_rths::compensator::AdaptiveModelBasedConfig;
 use rild_rths::hybrid::Pacing;
-use rild_studies::base_isolated::{self, CompensatorChoice, ControllerName, RecordChoice, RunOptions};
+use rild_studies::actuator::ActuatorRthsConfig;
+use rild_studies::base_isolated::BaseIsolated;
+use rild_studies::config::{CompensatorChoice, ControllerSpec, RecordChoice, read_scenario, scenario_to_ron};
+use rild_studies::inter_story::InterStory;
 use rild_studies::overrides::Override;
+use rild_studies::runner::{self, Observer, RunOptions, Study};
 
 /// Arguments of `cargo xtask rths`.
 #[derive(ClapArgs)]
@@ -17,19 +23,31 @@ pub struct Args {
 
 #[derive(Subcommand)]
 enum Scenario {
-    /// 5-story base-isolated building, 200 kN MR damper on a simulated actuator (scenarios.md §1).
-    BaseIsolated(BaseIsolatedArgs),
-    /// The RTHS benchmark control problem (Silva et al. 2020; scenarios.md §8).
+    /// 5-story base-isolated building, 200 kN MR damper on a simulated actuator (docs/studies.md §1).
+    BaseIsolated(StudyArgs),
+    /// 14-story inter-story isolated building, 20 MR dampers across story 10 (docs/studies.md §2).
+    InterStory(StudyArgs),
+    /// The RTHS benchmark control problem (Silva et al. 2020; docs/studies.md §8).
     Benchmark(crate::rths_benchmark::Args),
 }
 
-/// Options of `rths base-isolated`; each overrides the scenario file.
+/// Arguments of `cargo xtask run`.
+#[derive(ClapArgs)]
+pub struct RunArgs {
+    /// The study: base-isolated or inter-story (the benchmark has its own flags: `cargo xtask
+    /// rths benchmark --help`).
+    study: String,
+    #[command(flatten)]
+    args: StudyArgs,
+}
+
+/// Options of a building study; each overrides the scenario file.
 #[derive(ClapArgs)]
 #[allow(clippy::struct_excessive_bools, reason = "each is an independent command-line switch")]
-struct BaseIsolatedArgs {
-    /// Scenario file (RON).
-    #[arg(long, default_value_os_t = base_isolated::default_config_path())]
-    scenario: PathBuf,
+pub struct StudyArgs {
+    /// Scenario file (RON); default `fixtures/scenarios/<study>.ron`.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
     /// Record name (e.g. kobe-jma-ns) or path; replaces the scenario's records (repeatable,
     /// each paired with the --scale at the same position, or 1.0).
     #[arg(long)]
@@ -37,7 +55,8 @@ struct BaseIsolatedArgs {
     /// Amplitude scale of the record at the same position.
     #[arg(long, allow_hyphen_values = true)]
     scale: Vec<f64>,
-    /// Controllers to run (repeatable): cfb, adaptive-vd, adaptive-ad, passive-on, passive-off.
+    /// Controllers to run (repeatable): cfb, adaptive-vd, adaptive-ad, passive-on, passive-off,
+    /// or a name the scenario defines (e.g. cfb-superstructure).
     #[arg(long)]
     controller: Vec<String>,
     /// Loss factor η of ideal RILD and of the CFB controllers.
@@ -52,9 +71,9 @@ struct BaseIsolatedArgs {
     /// Loop step (s).
     #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
-    /// Output folder (one subfolder per record).
-    #[arg(long, default_value = "target/rild/base-isolated")]
-    out: PathBuf,
+    /// Output folder (one subfolder per record); default `target/rild/<study>`.
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Print summary.json (an array, one object per record) to stdout and nothing else there.
     #[arg(long)]
     json: bool,
@@ -84,13 +103,27 @@ struct BaseIsolatedArgs {
 /// Runs `cargo xtask rths …`.
 pub fn run(args: &Args) -> crate::Result {
     match &args.scenario {
-        Scenario::BaseIsolated(a) => base_isolated_cmd(a),
+        Scenario::BaseIsolated(a) => study::<BaseIsolated>(a),
+        Scenario::InterStory(a) => study::<InterStory>(a),
         Scenario::Benchmark(a) => crate::rths_benchmark::run(a),
     }
 }
 
-fn base_isolated_cmd(a: &BaseIsolatedArgs) -> crate::Result {
-    let mut config = base_isolated::read_config(&a.scenario)?;
+/// Runs `cargo xtask run <study> …`.
+pub fn run_named(args: &RunArgs) -> crate::Result {
+    match args.study.as_str() {
+        BaseIsolated::NAME => study::<BaseIsolated>(&args.args),
+        InterStory::NAME => study::<InterStory>(&args.args),
+        "benchmark" => Err("the benchmark has its own flags: run `cargo xtask rths benchmark --help`".into()),
+        other => {
+            Err(format!("unknown study `{other}`; choose from base-isolated, inter-story, benchmark").into())
+        }
+    }
+}
+
+/// The scenario file with the flags and `--set` overrides applied.
+fn effective_config(a: &StudyArgs, default: &std::path::Path) -> crate::Result<ActuatorRthsConfig> {
+    let mut config: ActuatorRthsConfig = read_scenario(a.scenario.as_deref().unwrap_or(default))?;
     if !a.record.is_empty() {
         config.records = a
             .record
@@ -99,14 +132,18 @@ fn base_isolated_cmd(a: &BaseIsolatedArgs) -> crate::Result {
             .map(|(i, name)| RecordChoice {
                 name: name.clone(),
                 scale: a.scale.get(i).copied().unwrap_or(1.0),
+                scale_to_reference_drift_m: None,
+                note: None,
+                window_s: None,
             })
             .collect();
     } else if !a.scale.is_empty() {
         return Err("--scale needs --record".into());
     }
     if !a.controller.is_empty() {
+        let configured = config.controllers.clone();
         config.controllers =
-            a.controller.iter().map(|c| ControllerName::parse(c)).collect::<Result<_, _>>()?;
+            a.controller.iter().map(|c| ControllerSpec::parse(c, &configured)).collect::<Result<_, _>>()?;
     }
     if let Some(eta) = a.eta {
         config.loss_factor = eta;
@@ -130,23 +167,60 @@ fn base_isolated_cmd(a: &BaseIsolatedArgs) -> crate::Result {
         };
     }
     let sets: Vec<Override> = a.set.iter().map(|s| Override::parse(s)).collect::<Result<_, _>>()?;
-    let config = rild_studies::overrides::apply(&config, &sets)?;
+    Ok(rild_studies::overrides::apply(&config, &sets)?)
+}
+
+/// Progress bars on stderr (hidden for `--json`) and the runner's text on stdout.
+struct Console {
+    bar: indicatif::ProgressBar,
+    quiet: bool,
+}
+
+impl Observer for Console {
+    fn case_started(&self, label: &str, steps: usize) {
+        if self.quiet {
+            return;
+        }
+        self.bar.reset();
+        self.bar.set_length(steps as u64);
+        self.bar.set_message(label.to_owned());
+        self.bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    }
+
+    fn case_progress(&self, done: usize) {
+        self.bar.set_position(done as u64);
+    }
+
+    fn case_finished(&self) {
+        self.bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+
+    fn report(&self, text: &str) {
+        if !self.quiet {
+            println!("{text}");
+        }
+    }
+}
+
+fn study<S: Study>(a: &StudyArgs) -> crate::Result {
+    let config = effective_config(a, &S::default_scenario())?;
     if a.print_scenario {
-        println!("{}", base_isolated::config_to_ron(&config)?);
+        println!("{}", scenario_to_ron(&config)?);
         return Ok(());
     }
     let options = RunOptions {
-        out_dir: a.out.clone(),
+        out_dir: a.out.clone().unwrap_or_else(|| PathBuf::from("target/rild").join(S::NAME)),
         figures: !a.no_figures,
-        quiet: a.json,
         paced: a.paced.then_some(if a.pacing == "sleep" { Pacing::Sleep } else { Pacing::Spin }),
     };
+    let bar = indicatif::ProgressBar::hidden();
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg:>28} [{bar:40}] {percent:>3}%")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let console = Console { bar, quiet: a.json };
     let started = std::time::Instant::now();
-    let results = base_isolated::run(&config, &options, |text| {
-        if !a.json {
-            println!("{text}");
-        }
-    })?;
+    let results = runner::run::<S>(&config, &options, &console)?;
     if a.json {
         let all: Vec<_> = results.iter().map(|r| &r.summary).collect();
         println!("{}", serde_json::to_string_pretty(&all)?);

@@ -26,8 +26,8 @@ pub use downsample::Downsampler;
 pub use error::ConfigError;
 pub use first_order::{ContinuousFirstOrder, FirstOrder, FirstOrderCoefficients, Pi, PiCoefficients};
 pub use metrics::{
-    DissipativeTracking, dissipated_energy, dissipative_tracking, least_squares_slope, nrmse, peak, peak_error,
-    rms,
+    DissipativeTracking, dissipated_energy, dissipative_tracking, least_squares_slope, nrmse, peak,
+    peak_error, rms,
 };
 pub use moving::{
     MovingMean, MovingRms, MovingSlope, MovingSum, WindowedMean, WindowedRms, WindowedSlope, WindowedSum,

@@ -135,12 +135,12 @@ pub fn dissipative_tracking<T: Real>(
     let (mut error, mut wanted, mut total, mut outside) = (zero, zero, zero, zero);
     for ((fd, f), v) in desired.iter().zip(measured).zip(velocity) {
         let (fd, f) = (*fd, *f);
-        total = total + fd * fd;
+        total += fd * fd;
         if fd * *v >= zero {
-            error = error + (f - fd) * (f - fd);
-            wanted = wanted + fd * fd;
+            error += (f - fd) * (f - fd);
+            wanted += fd * fd;
         } else {
-            outside = outside + fd * fd;
+            outside += fd * fd;
         }
     }
     let ratio = |a: T, b: T| (b > zero).then(|| a / b);

@@ -16,6 +16,7 @@ pub struct LinearSubstructure {
     upper: usize,
     lower: Option<usize>,
     force: [f64; 1],
+    force_scale: f64,
     influence: Vec<f64>,
     relative_acceleration: Vec<f64>,
     absolute_acceleration: Vec<f64>,
@@ -54,10 +55,26 @@ impl LinearSubstructure {
             upper: l.upper,
             lower: l.lower,
             force: [0.0],
+            force_scale: 1.0,
             influence: structure.influence().to_vec(),
             relative_acceleration: vec![0.0; n],
             absolute_acceleration: vec![0.0; n],
         })
+    }
+
+    /// Feeds back `scale` times the measured specimen force: `n` identical devices in parallel
+    /// across the interface, one of them the physical specimen (they all see the same drift).
+    ///
+    /// ```
+    /// use rild_rths::substructure::LinearSubstructure;
+    /// let s = rild_structures::Structure::load("inter-story-isolated-14story").unwrap();
+    /// let sub = LinearSubstructure::new(&s, "10", rild_structures::Scheme::Zoh, 0.0005).unwrap().with_force_scale(20.0);
+    /// # let _ = sub;
+    /// ```
+    #[must_use]
+    pub fn with_force_scale(mut self, scale: f64) -> Self {
+        self.force_scale = scale;
+        self
     }
 
     fn across(&self, v: &[f64]) -> f64 {
@@ -68,7 +85,7 @@ impl LinearSubstructure {
 impl Process<SubstructureInput, InterfaceTarget> for LinearSubstructure {
     #[inline]
     fn process(&mut self, input: SubstructureInput) -> InterfaceTarget {
-        self.force[0] = input.specimen_force_n;
+        self.force[0] = self.force_scale * input.specimen_force_n;
         // Steps, and forms the accelerations at the new state with this step's inputs held
         // (what the next step starts from); the absolute ones add ιᵢ ẍ_g.
         self.integrator.process_with_acceleration(

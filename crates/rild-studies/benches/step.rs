@@ -5,22 +5,24 @@
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use rild_dsp::Process as _;
 use rild_rths::fixed_step::FixedStepLoop as _;
-use rild_structures::Structure;
-use rild_studies::base_isolated::{self, ControllerName};
+use rild_studies::actuator::{self, ActuatorRthsConfig};
+use rild_studies::base_isolated::BaseIsolated;
+use rild_studies::config::{ControllerSpec, read_scenario};
+use rild_studies::runner::{Study as _, load_ground_motion};
 
 fn step(c: &mut Criterion) {
-    let config = base_isolated::read_config(&base_isolated::default_config_path()).unwrap();
-    let structure = Structure::load(&config.structure).unwrap();
-    let ag = base_isolated::load_ground_motion("kobe-jma-ns", 0.3, config.dt_s).unwrap();
+    let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario()).unwrap();
+    let prepared = actuator::prepare(&config).unwrap();
+    let ag = load_ground_motion("kobe-jma-ns", 0.3, config.dt_s).unwrap();
     // Time 4096 steps from the strong-motion part (8–10 s), after the controller has warmed up.
     let start = (8.0 / config.dt_s) as usize;
     let chunk = &ag[start..start + 4096];
-    for name in [ControllerName::Cfb, ControllerName::AdaptiveVd, ControllerName::AdaptiveAd] {
-        c.bench_function(&format!("base-isolated step, {}", name.as_str()), |b| {
+    for name in [ControllerSpec::Cfb, ControllerSpec::AdaptiveVd, ControllerSpec::AdaptiveAd] {
+        c.bench_function(&format!("base-isolated step, {}", name.name()), |b| {
             b.iter_batched_ref(
                 || {
                     let mut sim =
-                        base_isolated::build_loop(&config, &structure, name, start + chunk.len()).unwrap();
+                        actuator::build_loop(&config, &prepared, &name, start + chunk.len()).unwrap();
                     sim.run(&ag[..start], |_| {});
                     sim
                 },

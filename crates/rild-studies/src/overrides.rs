@@ -8,7 +8,7 @@
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use rild_rths::RthsError;
+use crate::StudyError;
 
 /// One parsed `path=value` override.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,7 +30,7 @@ impl Override {
     /// assert_eq!(Override::parse("integrator=cr").unwrap().value, serde_json::json!("cr"));
     /// assert!(Override::parse("no equals sign").is_err());
     /// ```
-    pub fn parse(text: &str) -> Result<Self, RthsError> {
+    pub fn parse(text: &str) -> Result<Self, StudyError> {
         let (path, value) = text.split_once('=').ok_or_else(|| bad(text, "expected path=value"))?;
         let path = path.trim();
         if path.is_empty() || path.split('.').any(str::is_empty) {
@@ -56,8 +56,8 @@ fn first_null(tree: &serde_json::Value, at: &str) -> Option<String> {
     }
 }
 
-fn bad(text: &str, message: impl std::fmt::Display) -> RthsError {
-    RthsError::Component { component: "--set", message: format!("`{text}`: {message}") }
+fn bad(text: &str, message: impl std::fmt::Display) -> StudyError {
+    StudyError::Scenario { path: "--set".into(), message: format!("`{text}`: {message}") }
 }
 
 /// Applies `overrides` in order to `config`. Unknown paths are refused with the fields that
@@ -67,7 +67,7 @@ fn bad(text: &str, message: impl std::fmt::Display) -> RthsError {
 pub fn apply<T: Serialize + DeserializeOwned + Clone>(
     config: &T,
     overrides: &[Override],
-) -> Result<T, RthsError> {
+) -> Result<T, StudyError> {
     if overrides.is_empty() {
         return Ok(config.clone());
     }
@@ -111,11 +111,18 @@ pub fn apply<T: Serialize + DeserializeOwned + Clone>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::base_isolated::{default_config_path, read_config};
+    use crate::actuator::ActuatorRthsConfig;
+    use crate::base_isolated::BaseIsolated;
+    use crate::config::{read_scenario, scenario_to_ron};
+    use crate::runner::Study as _;
+
+    fn read_config() -> ActuatorRthsConfig {
+        read_scenario(&BaseIsolated::default_scenario()).unwrap()
+    }
 
     #[test]
     fn overrides_reach_nested_fields_and_keep_the_rest() {
-        let base = read_config(&default_config_path()).unwrap();
+        let base = read_config();
         let sets: Vec<Override> = [
             "tracking_deadband_n=5000",
             "adaptive.sampling_range_s=3.4",
@@ -136,17 +143,17 @@ mod tests {
 
     #[test]
     fn the_printed_scenario_reads_back_to_the_same_configuration() {
-        let base = read_config(&default_config_path()).unwrap();
+        let base = read_config();
         let c = apply(&base, &[Override::parse("adaptive.sampling_range_s=3.4").unwrap()]).unwrap();
-        let text = crate::base_isolated::config_to_ron(&c).unwrap();
+        let text = scenario_to_ron(&c).unwrap();
         assert!(text.contains("sampling_range_s: 3.4"), "{text}");
-        let back: crate::base_isolated::BaseIsolatedConfig = ron::from_str(&text).unwrap();
+        let back: ActuatorRthsConfig = ron::from_str(&text).unwrap();
         assert_eq!(back, c);
     }
 
     #[test]
     fn bad_overrides_name_the_path() {
-        let base = read_config(&default_config_path()).unwrap();
+        let base = read_config();
         let err = |s: &str| apply(&base, &[Override::parse(s).unwrap()]).unwrap_err().to_string();
         let unknown = err("adaptive.sampling_rate=3");
         assert!(

@@ -1,11 +1,9 @@
-//! `summary.json` (scenarios.md, shared schema), the CSV writer and the printed table.
-
-use std::io::Write as _;
-use std::path::Path;
+//! `summary.json` (the shared schema of every structural study, docs/studies.md) and the printed
+//! table.
 
 use serde::Serialize;
 
-use rild_rths::RthsError;
+pub use rild_structures::FloorPeaks;
 
 /// One controller's row of `summary.json`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -78,19 +76,6 @@ pub struct FrequencyTracking {
     pub offline_mean_abs_deviation_hz: f64,
 }
 
-/// Peaks of one floor.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-pub struct FloorPeaks {
-    /// Floor label as in the fixture.
-    pub floor: String,
-    /// Peak displacement relative to the ground (m).
-    pub peak_displacement_m: f64,
-    /// Peak drift of the story below this floor (m).
-    pub peak_drift_m: f64,
-    /// Peak absolute acceleration (m/s²).
-    pub peak_abs_accel_m_per_s2: f64,
-}
-
 /// The whole `summary.json` for one record.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Summary {
@@ -106,38 +91,9 @@ pub struct Summary {
     pub runs: Vec<RunSummary>,
     /// Model, controller and compensator settings, so a reader can reproduce the run.
     pub settings: serde_json::Value,
-}
-
-/// Writes `value` as pretty JSON to `path`.
-pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), RthsError> {
-    let text = serde_json::to_string_pretty(value)
-        .map_err(|e| RthsError::Io { path: path.to_owned(), source: e.into() })?;
-    std::fs::write(path, text + "\n").map_err(|source| RthsError::Io { path: path.to_owned(), source })
-}
-
-/// Writes columns as CSV with a header row; columns may differ in length (shorter ones leave
-/// empty cells, as a run stopped by an interlock does).
-pub fn write_csv(path: &Path, names: &[String], columns: &[&[f64]]) -> Result<(), RthsError> {
-    let io = |source| RthsError::Io { path: path.to_owned(), source };
-    let file = std::fs::File::create(path).map_err(io)?;
-    let mut out = std::io::BufWriter::new(file);
-    writeln!(out, "{}", names.join(",")).map_err(io)?;
-    let rows = columns.iter().map(|c| c.len()).max().unwrap_or(0);
-    let mut line = String::new();
-    for r in 0..rows {
-        line.clear();
-        for (i, c) in columns.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            if let Some(v) = c.get(r) {
-                use std::fmt::Write as _;
-                let _ = write!(line, "{v:.9e}");
-            }
-        }
-        writeln!(out, "{line}").map_err(io)?;
-    }
-    out.flush().map_err(io)
+    /// The record's note from the scenario (e.g. that it stands in for another record).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 /// Formats the runs as a fixed-width text table (peaks, RMS, NRMSE in %). `track_dis` is the
@@ -145,8 +101,10 @@ pub fn write_csv(path: &Path, names: &[String], columns: &[&[f64]]) -> Result<()
 /// estimate's mean offset from the CWT ridge.
 pub fn table(summary: &Summary) -> String {
     use std::fmt::Write as _;
+    // Names longer than the usual 14 characters widen the first column for every row.
+    let w = summary.runs.iter().map(|r| r.controller.chars().count()).max().unwrap_or(0).max(14);
     let mut s = format!(
-        "{:<14} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}  {}\n",
+        "{:<w$} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}  {}\n",
         "controller",
         "drift_pk",
         "drift_rms",
@@ -165,7 +123,7 @@ pub fn table(summary: &Summary) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<14} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",
+        "{:<w$} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",
         "",
         "(m)",
         "(m)",
@@ -185,7 +143,7 @@ pub fn table(summary: &Summary) -> String {
     for r in &summary.runs {
         let _ = writeln!(
             s,
-            "{:<14} {:>10.4} {:>10.4} {:>11.3} {:>11.3} {:>10.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>9} {:>9} {:>7.3} {:>7}  {}",
+            "{:<w$} {:>10.4} {:>10.4} {:>11.3} {:>11.3} {:>10.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>9} {:>9} {:>7.3} {:>7}  {}",
             r.controller,
             r.peak_drift_m,
             r.rms_drift_m,

@@ -3,27 +3,28 @@
 use rild_rths::fixed_step::FixedStepLoop as _;
 use rild_rths::hybrid::Outcome;
 use rild_rths::interlock::Limit;
-use rild_structures::Structure;
-use rild_studies::base_isolated::{self, BaseIsolatedConfig, CompensatorChoice, ControllerName};
+use rild_studies::actuator::{self, ActuatorRthsConfig as BaseIsolatedConfig};
+use rild_studies::base_isolated::BaseIsolated;
+use rild_studies::config::{CompensatorChoice, ControllerSpec as ControllerName, read_scenario};
+use rild_studies::runner::{self, Quiet, RunOptions, Study as _};
 
 fn config() -> BaseIsolatedConfig {
-    base_isolated::read_config(&base_isolated::default_config_path())
-        .expect("the shipped scenario file parses")
+    read_scenario(&BaseIsolated::default_scenario()).expect("the shipped scenario file parses")
 }
 
 fn kobe(scale: f64, seconds: f64, dt: f64) -> Vec<f64> {
-    let mut ag = base_isolated::load_ground_motion("kobe-jma-ns", scale, dt).unwrap();
+    let mut ag = runner::load_ground_motion("kobe-jma-ns", scale, dt).unwrap();
     ag.truncate((seconds / dt) as usize);
     ag
 }
 
 fn run(
     config: &BaseIsolatedConfig,
-    name: ControllerName,
+    name: &ControllerName,
     ag: &[f64],
 ) -> (Outcome, rild_rths::recorder::Recorder) {
-    let structure = Structure::load(&config.structure).unwrap();
-    let mut sim = base_isolated::build_loop(config, &structure, name, ag.len()).unwrap();
+    let prepared = actuator::prepare(config).unwrap();
+    let mut sim = actuator::build_loop(config, &prepared, name, ag.len()).unwrap();
     let outcome = sim.run(ag, |_| {});
     (outcome, sim.into_recorder())
 }
@@ -35,8 +36,8 @@ fn same_scenario_gives_bit_identical_output() {
     c.sensors.displacement.noise_rms = 1e-5;
     c.sensors.force.noise_rms = 50.0;
     let ag = kobe(0.3, 12.0, c.dt_s);
-    let (a, ra) = run(&c, ControllerName::AdaptiveVd, &ag);
-    let (b, rb) = run(&c, ControllerName::AdaptiveVd, &ag);
+    let (a, ra) = run(&c, &ControllerName::AdaptiveVd, &ag);
+    let (b, rb) = run(&c, &ControllerName::AdaptiveVd, &ag);
     assert_eq!(a, Outcome::Completed);
     assert_eq!(a, b);
     for (x, y) in ra.columns().zip(rb.columns()) {
@@ -45,7 +46,7 @@ fn same_scenario_gives_bit_identical_output() {
 }
 
 fn residual_delay_s(c: &BaseIsolatedConfig, ag: &[f64]) -> f64 {
-    let (outcome, r) = run(c, ControllerName::Cfb, ag);
+    let (outcome, r) = run(c, &ControllerName::Cfb, ag);
     assert_eq!(outcome, Outcome::Completed);
     let target = r.column(rild_rths::channel::Channel::TargetDisplacement).unwrap();
     let measured = r.column(rild_rths::channel::Channel::InterfaceDisplacement).unwrap();
@@ -85,7 +86,7 @@ fn each_limit_trips_with_its_name_value_and_time() {
     for (label, tweak, limit) in cases {
         let mut c = config();
         tweak(&mut c);
-        let (outcome, r) = run(&c, ControllerName::PassiveOn, &ag);
+        let (outcome, r) = run(&c, &ControllerName::PassiveOn, &ag);
         let trip = trip_of(outcome);
         assert_eq!(trip.limit, limit, "{label}: {trip}");
         let text = trip.to_string();
@@ -96,7 +97,7 @@ fn each_limit_trips_with_its_name_value_and_time() {
     let mut bad = ag.clone();
     bad[4000] = f64::NAN;
     c.limits.divergence_m = 10.0;
-    let (outcome, r) = run(&c, ControllerName::Cfb, &bad);
+    let (outcome, r) = run(&c, &ControllerName::Cfb, &bad);
     let trip = trip_of(outcome);
     assert_eq!(trip.limit, Limit::NonFinite, "{trip}");
     assert_eq!(r.len(), 4001);
@@ -107,24 +108,25 @@ type Spoil = fn(&mut BaseIsolatedConfig);
 
 #[test]
 fn bad_scenario_values_are_refused_naming_field_and_value() {
-    let options = |dir: &str| base_isolated::RunOptions {
+    let options = |dir: &str| RunOptions {
         out_dir: std::env::temp_dir().join(format!("rild-bad-scenario-{}-{dir}", std::process::id())),
         figures: false,
-        quiet: true,
         paced: None,
     };
-    let cases: [(&str, Spoil, &str); 6] = [
+    let cases: [(&str, Spoil, &str); 8] = [
         ("dt-zero", |c| c.dt_s = 0.0, "dt_s = 0"),
         ("dt-long", |c| c.dt_s = 0.3, "dt_s = 0.3: must be at most 0.01 s"),
         ("eta", |c| c.loss_factor = -0.5, "loss_factor = -0.5"),
         ("scale", |c| c.records[0].scale = f64::NAN, "records.scale = NaN"),
         ("records", |c| c.records.clear(), "at least one record"),
         ("csv", |c| c.csv_decimation = 0, "csv_decimation = 0"),
+        ("devices", |c| c.device_count = 0, "device_count = 0"),
+        ("window", |c| c.records[0].window_s = Some((5.0, 1.0)), "records[0].window_s = 1"),
     ];
     for (name, spoil, expect) in cases {
         let mut c = config();
         spoil(&mut c);
-        let err = base_isolated::run(&c, &options(name), |_| {}).unwrap_err().to_string();
+        let err = runner::run::<BaseIsolated>(&c, &options(name), &Quiet).unwrap_err().to_string();
         assert!(err.contains(expect), "{name}: {err}");
         // Refused before anything was written.
         assert!(!options(name).out_dir.exists(), "{name}: wrote outputs");

@@ -3,7 +3,10 @@
 
 use std::fmt::Write as _;
 
-use rild_studies::base_isolated::{self, ControllerName, RecordChoice, RunOptions};
+use rild_studies::actuator::ActuatorRthsConfig;
+use rild_studies::base_isolated::BaseIsolated;
+use rild_studies::config::{ControllerSpec, RecordChoice, read_scenario};
+use rild_studies::runner::{self, Quiet, RunOptions, Study as _};
 
 #[test]
 fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
@@ -20,11 +23,17 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
     let path = dir.join("kobe-first-10s.txt");
     std::fs::write(&path, text).unwrap();
 
-    let mut config = base_isolated::read_config(&base_isolated::default_config_path()).unwrap();
-    config.records = vec![RecordChoice { name: path.display().to_string(), scale: 0.3 }];
-    config.controllers = vec![ControllerName::Cfb, ControllerName::AdaptiveVd, ControllerName::PassiveOff];
-    let options = RunOptions { out_dir: dir.join("out"), figures: true, quiet: true, paced: None };
-    let results = base_isolated::run(&config, &options, |_| {}).unwrap();
+    let mut config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario()).unwrap();
+    config.records = vec![RecordChoice {
+        name: path.display().to_string(),
+        scale: 0.3,
+        scale_to_reference_drift_m: None,
+        note: Some("the first 10 s of Kobe".into()),
+        window_s: Some((2.0, 6.0)),
+    }];
+    config.controllers = vec![ControllerSpec::Cfb, ControllerSpec::AdaptiveVd, ControllerSpec::PassiveOff];
+    let options = RunOptions { out_dir: dir.join("out"), figures: true, paced: None };
+    let results = runner::run::<BaseIsolated>(&config, &options, &Quiet).unwrap();
     assert_eq!(results.len(), 1);
     let out = &results[0].out_dir;
     for file in [
@@ -33,6 +42,11 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
         "timeseries.csv",
         "drift.svg",
         "roof-acceleration.svg",
+        "acceleration.svg",
+        "drift-window.svg",
+        "acceleration-window.svg",
+        "roof-acceleration-window.svg",
+        "scalogram.svg",
         "force.svg",
         "hysteresis.svg",
         "force-tracking.svg",
@@ -85,7 +99,8 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
             >= tracking["mean_bias_hz"].as_f64().unwrap().abs()
     );
     // The written scenario reruns this exact configuration.
-    assert_eq!(base_isolated::read_config(&out.join("scenario.ron")).unwrap(), config);
+    assert_eq!(read_scenario::<ActuatorRthsConfig>(&out.join("scenario.ron")).unwrap(), config);
+    assert_eq!(summary["note"], "the first 10 s of Kobe");
     let header = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header = header.lines().next().unwrap();
     assert!(header.starts_with("time_s,ground_accel_m_per_s2,drift_noncausal_m"), "{header}");

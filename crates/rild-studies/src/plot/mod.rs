@@ -7,6 +7,9 @@
 
 use std::fmt::Write as _;
 
+mod heatmap;
+pub use heatmap::{Heatmap, heatmap};
+
 /// One line on a chart.
 #[derive(Clone, Debug)]
 pub struct Series<'a> {
@@ -67,7 +70,7 @@ pub fn ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
-fn format_tick(v: f64) -> String {
+pub(crate) fn format_tick(v: f64) -> String {
     if v == 0.0 {
         return "0".to_owned();
     }
@@ -259,7 +262,7 @@ fn y_gridline(svg: &mut String, x0: f64, plot_w: f64, y: f64, label: &str) {
 }
 
 /// The `<svg>` element and a white background.
-fn open_document(width: f64, height: f64) -> String {
+pub(crate) fn open_document(width: f64, height: f64) -> String {
     let mut svg = String::new();
     let _ = writeln!(
         svg,

@@ -1,0 +1,404 @@
+//! The actuator-RTHS experiment that the building studies share (docs/studies.md §1–2): a
+//! linear building as the numerical substructure, `device_count` identical 200 kN MR dampers
+//! across one story of which one is the physical specimen on a simulated servo-hydraulic
+//! actuator (its measured force times `device_count` is fed back), a controller and the
+//! over-driven / back-driven tracking law, compared with ideal noncausal RILD across the same
+//! story. A study of this kind is a scenario file plus the few lines that name it
+//! ([`crate::base_isolated`], [`crate::inter_story`]).
+
+use rild_control::{
+    AdaptiveCfbConfig, CfbConfig, CommandUnit, ConstantCommandConfig, FrequencyEstimator, Measurement,
+    OverdrivenClippedConfig,
+};
+use rild_devices::{
+    LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator, ServoActuatorConfig,
+};
+use rild_dsp::Process as _;
+use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
+use rild_rths::hybrid::{Components, ControllerProbe, HybridSimulation, MotionSource, Sensors};
+use rild_rths::interlock::Limits;
+use rild_rths::sensor::ConditionedSensor;
+use rild_rths::substructure::LinearSubstructure;
+use rild_structures::{Scheme, Structure};
+use serde::{Deserialize, Serialize};
+
+use crate::StudyError;
+use crate::config::{AdaptiveSettings, CompensatorChoice, ControllerSpec, RecordChoice, SensorSettings};
+use crate::error::positive;
+use crate::signals::{Signal, Signals};
+
+/// The scenario file of an actuator-RTHS building study. Units are in the field names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorRthsConfig {
+    /// Structure fixture name or path.
+    pub structure: String,
+    /// Label of the isolation story (the dampers' story).
+    pub isolation_story: String,
+    /// Label of the roof DOF (for the roof-acceleration figure).
+    pub roof_floor: String,
+    /// Identical dampers in parallel across the isolation story; one is the specimen and its
+    /// measured force is multiplied by this.
+    #[serde(default = "one")]
+    pub device_count: usize,
+    /// Loop step (s).
+    pub dt_s: f64,
+    /// Integration scheme of the numerical substructure: `zoh`, `cr`, `rk4` or `newmark`.
+    pub integrator: String,
+    /// Loss factor `η` of the ideal RILD and of every CFB controller.
+    pub loss_factor: f64,
+    /// Records run in turn.
+    pub records: Vec<RecordChoice>,
+    /// Controllers compared with the noncausal reference.
+    pub controllers: Vec<ControllerSpec>,
+    /// Fixed CFB tuning frequency (Hz).
+    pub cfb_frequency_hz: f64,
+    /// Nominal frequency of the adaptive controllers (Hz), used until the window fills.
+    pub nominal_frequency_hz: f64,
+    /// Adaptive estimator settings.
+    pub adaptive: AdaptiveSettings,
+    /// Where the controllers' velocity and acceleration come from: `structure` (sensors on
+    /// the building, here the numerical substructure) or `specimen` (the actuator).
+    pub controller_motion: MotionSource,
+    /// Coil current of passive-on (A).
+    pub passive_on_current_a: f64,
+    /// Deadband of the over-driven / back-driven clipped law (N).
+    pub tracking_deadband_n: f64,
+    /// The 200 kN MR damper.
+    pub damper: LargeMrDamperConfig,
+    /// The actuator driving it.
+    pub actuator: ServoActuatorConfig,
+    /// Delay and dynamics compensation.
+    pub compensator: CompensatorChoice,
+    /// Sensors.
+    pub sensors: SensorSettings,
+    /// Safety interlocks.
+    pub limits: Limits,
+    /// Every how many loop samples a row goes into `timeseries.csv` and the figures
+    /// (1 = full rate); the metrics always use every sample.
+    pub csv_decimation: usize,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// Longest loop step accepted (s).
+const MAX_DT_S: f64 = 0.01;
+/// Most devices in parallel accepted.
+const MAX_DEVICES: usize = 1000;
+
+/// Checks the values a run depends on, before anything is built or written.
+pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
+    positive("dt_s", config.dt_s)?;
+    if config.dt_s > MAX_DT_S {
+        return Err(StudyError::parameter(
+            "dt_s",
+            config.dt_s,
+            "must be at most 0.01 s: the loop must run at 100 Hz or faster to resolve the damper and the building",
+        ));
+    }
+    positive("loss_factor", config.loss_factor)?;
+    positive("passive_on_current_a", config.passive_on_current_a)?;
+    positive("cfb_frequency_hz", config.cfb_frequency_hz)?;
+    if !(1..=MAX_DEVICES).contains(&config.device_count) {
+        return Err(StudyError::parameter("device_count", config.device_count as f64, "must be 1 to 1000"));
+    }
+    if config.records.is_empty() {
+        return Err(StudyError::parameter("records", 0.0, "at least one record is needed"));
+    }
+    for (i, r) in config.records.iter().enumerate() {
+        if !(r.scale.is_finite() && r.scale > 0.0) {
+            return Err(StudyError::parameter("records.scale", r.scale, "must be finite and positive"));
+        }
+        if let Some(d) = r.scale_to_reference_drift_m {
+            positive(&format!("records[{i}].scale_to_reference_drift_m"), d)?;
+        }
+        if let Some((a, b)) = r.window_s
+            && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
+        {
+            return Err(StudyError::parameter(
+                format!("records[{i}].window_s"),
+                b,
+                "must be (start, end) with 0 ≤ start < end",
+            ));
+        }
+    }
+    for c in &config.controllers {
+        if let ControllerSpec::CfbAt { name, frequency_hz } = c {
+            positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
+        }
+    }
+    if config.csv_decimation == 0 {
+        return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
+    }
+    Ok(())
+}
+
+/// The structure and the indices a run needs, resolved once.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// The building.
+    pub structure: Structure,
+    /// Index of the isolation link.
+    pub link: usize,
+    /// Index of the floor just above the isolation story.
+    pub floor: usize,
+    /// Index of the roof DOF.
+    pub roof: usize,
+    /// Stiffness of the isolation story (N/m), the `k` of `ηk`.
+    pub stiffness_n_per_m: f64,
+}
+
+/// Loads the structure and resolves the labels.
+pub fn prepare(config: &ActuatorRthsConfig) -> Result<Prepared, StudyError> {
+    let structure = Structure::load(&config.structure).map_err(|source| StudyError::Structure {
+        context: format!("structure {}", config.structure),
+        source,
+    })?;
+    let lookup = |field: &'static str, label: String| {
+        move |source| StudyError::Structure { context: format!("{field} {label:?}"), source }
+    };
+    let link = structure
+        .link_index(&config.isolation_story)
+        .map_err(lookup("isolation_story", config.isolation_story.clone()))?;
+    let roof =
+        structure.dof_index(&config.roof_floor).map_err(lookup("roof_floor", config.roof_floor.clone()))?;
+    let l = &structure.links()[link];
+    let (floor, stiffness_n_per_m) = (l.upper, l.stiffness_n_per_m);
+    Ok(Prepared { structure, link, floor, roof, stiffness_n_per_m })
+}
+
+fn scheme(name: &str) -> Result<Scheme, StudyError> {
+    match name {
+        "zoh" => Ok(Scheme::Zoh),
+        "cr" => Ok(Scheme::Cr),
+        "rk4" => Ok(Scheme::Rk4),
+        "newmark" => Ok(Scheme::Newmark),
+        other => Err(StudyError::Scenario {
+            path: "integrator".into(),
+            message: format!("unknown integrator `{other}`; choose from zoh, cr, rk4, newmark"),
+        }),
+    }
+}
+
+/// The controller of `spec` for one device: `k` is the isolation stiffness over the device
+/// count, so the devices together ask for `ηk_story·x̃`.
+pub fn build_controller(
+    config: &ActuatorRthsConfig,
+    spec: &ControllerSpec,
+    k: f64,
+) -> Result<AnyController, StudyError> {
+    let dt = config.dt_s;
+    let err = |source| StudyError::Control { component: format!("controller {}", spec.name()), source };
+    let cfb = |frequency_hz: f64| -> Result<AnyController, StudyError> {
+        let c = CfbConfig {
+            loss_factor: config.loss_factor,
+            stiffness_n_per_m: k,
+            frequency_hz,
+            clip_to_dissipative: false,
+        };
+        Ok(AnyController::Cfb(c.build(dt).map_err(err)?))
+    };
+    let adaptive = |estimator| -> Result<AnyController, StudyError> {
+        let a = &config.adaptive;
+        let c = AdaptiveCfbConfig {
+            loss_factor: config.loss_factor,
+            stiffness_n_per_m: k,
+            estimator,
+            nominal_frequency_hz: config.nominal_frequency_hz,
+            sampling_rate_hz: a.sampling_rate_hz,
+            sampling_range_s: a.sampling_range_s,
+            min_frequency_hz: a.min_frequency_hz,
+            max_frequency_hz: a.max_frequency_hz,
+            min_rms_displacement_m: a.min_rms_displacement_m,
+            clip_to_dissipative: false,
+        };
+        Ok(AnyController::Adaptive(Box::new(c.build(dt).map_err(err)?)))
+    };
+    match spec {
+        ControllerSpec::Cfb => cfb(config.cfb_frequency_hz),
+        ControllerSpec::CfbAt { frequency_hz, .. } => cfb(*frequency_hz),
+        ControllerSpec::AdaptiveVd => adaptive(FrequencyEstimator::VelocityDisplacement),
+        ControllerSpec::AdaptiveAd => adaptive(FrequencyEstimator::AccelerationDisplacement),
+        ControllerSpec::PassiveOn | ControllerSpec::PassiveOff => Ok(AnyController::Passive),
+    }
+}
+
+fn build_law(
+    config: &ActuatorRthsConfig,
+    spec: &ControllerSpec,
+    damper: &LargeMrDamper,
+) -> Result<AnyTrackingLaw, StudyError> {
+    let dt = config.dt_s;
+    let err = |source| StudyError::Control { component: "tracking law".into(), source };
+    // The damper is driven by a voltage-limited coil driver; passive-on holds its current
+    // with the steady holding voltage R·i.
+    let constant = |current_a: f64| -> Result<AnyTrackingLaw, StudyError> {
+        let c =
+            ConstantCommandConfig { command: damper.holding_voltage_v(current_a), unit: CommandUnit::Volts };
+        Ok(AnyTrackingLaw::Constant(c.build(dt).map_err(err)?))
+    };
+    match spec {
+        ControllerSpec::PassiveOn => constant(config.passive_on_current_a),
+        ControllerSpec::PassiveOff => constant(0.0),
+        _ => Ok(AnyTrackingLaw::Overdriven(
+            OverdrivenClippedConfig {
+                coil_resistance_ohm: config.damper.coil_resistance_ohm,
+                coil_inductance_h: config.damper.coil_inductance_h,
+                max_voltage_v: config.damper.driver_max_voltage_v,
+                max_current_a: config.damper.max_current_a,
+                deadband_n: config.tracking_deadband_n,
+            }
+            .build(dt)
+            .map_err(err)?,
+        )),
+    }
+}
+
+/// The loop type of an actuator-RTHS building study.
+pub type ActuatorLoop = HybridSimulation<
+    LinearSubstructure,
+    AnyController,
+    AnyTrackingLaw,
+    AnyCompensator,
+    ServoActuator,
+    LargeMrDamper,
+    ConditionedSensor<LabSensor>,
+>;
+
+/// Builds the hybrid simulation of one controller for `steps` samples.
+pub fn build_loop(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+    spec: &ControllerSpec,
+    steps: usize,
+) -> Result<ActuatorLoop, StudyError> {
+    let dt = config.dt_s;
+    let device = |component| move |source| StudyError::Device { component, source };
+    let specimen = config.damper.build(dt).map_err(device("damper"))?;
+    let mut actuator = config.actuator;
+    if actuator.interface_damping_n_s_per_m == 0.0 {
+        // The damper's pre-yield branch is far stiffer than the explicit one-sample coupling
+        // tolerates at 2 kHz: use the linearly implicit coupling at its tangent damping.
+        actuator.interface_damping_n_s_per_m = specimen.max_tangent_damping_n_s_per_m();
+    }
+    let plant = actuator.build(dt).map_err(device("actuator"))?;
+    let s = &config.sensors;
+    let sensor = |c: &LabSensorConfig, component, lowpass_hz| -> Result<_, StudyError> {
+        Ok(ConditionedSensor::new(c.build().map_err(device(component))?, lowpass_hz, dt)?)
+    };
+    let devices = config.device_count as f64;
+    let components = Components {
+        substructure: LinearSubstructure::new(
+            &p.structure,
+            &config.isolation_story,
+            scheme(&config.integrator)?,
+            dt,
+        )?
+        .with_force_scale(devices),
+        controller: build_controller(config, spec, p.stiffness_n_per_m / devices)?,
+        tracking_law: build_law(config, spec, &specimen)?,
+        compensator: config.compensator.build(dt)?,
+        plant,
+        specimen,
+        sensors: Sensors {
+            displacement: sensor(&s.displacement, "sensors.displacement", 0.0)?,
+            velocity: sensor(&s.velocity, "sensors.velocity", s.anti_alias_hz)?,
+            acceleration: sensor(&s.acceleration, "sensors.acceleration", s.anti_alias_hz)?,
+            force: sensor(&s.force, "sensors.force", 0.0)?,
+        },
+    };
+    Ok(HybridSimulation::new(components, config.limits, dt, steps, p.structure.dof_labels())
+        .with_motion_source(config.controller_motion))
+}
+
+/// The adaptive law `spec` fed the reference response offline (drift, its velocity and a
+/// central-difference acceleration): its frequency estimate (rad/s) at every sample.
+pub fn offline_estimate(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+    spec: &ControllerSpec,
+    drift_m: &[f64],
+    velocity_m_per_s: &[f64],
+) -> Result<Vec<f64>, StudyError> {
+    let mut controller = build_controller(config, spec, p.stiffness_n_per_m / config.device_count as f64)?;
+    let (x, v) = (drift_m, velocity_m_per_s);
+    let n = x.len().min(v.len());
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = if i == 0 || i + 1 >= n { 0.0 } else { (v[i + 1] - v[i - 1]) / (2.0 * config.dt_s) };
+        controller.process(Measurement::device(x[i], v[i], a, 0.0));
+        out.push(controller.probe());
+    }
+    Ok(out)
+}
+
+/// The settings block of `summary.json`.
+pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::Value {
+    serde_json::json!({
+        "structure": p.structure.name(),
+        "structure_description": p.structure.description(),
+        "isolation_story": config.isolation_story,
+        "isolation_stiffness_n_per_m": p.stiffness_n_per_m,
+        "device_count": config.device_count,
+        "integrator": config.integrator,
+        "loss_factor": config.loss_factor,
+        "cfb_frequency_hz": config.cfb_frequency_hz,
+        "nominal_frequency_hz": config.nominal_frequency_hz,
+        "adaptive": config.adaptive,
+        "controller_motion": config.controller_motion,
+        "passive_on_current_a": config.passive_on_current_a,
+        "tracking": { "law": "over-driven/back-driven clipped-optimal", "deadband_n": config.tracking_deadband_n },
+        "damper": config.damper,
+        "actuator": config.actuator,
+        "compensator": config.compensator,
+        "sensors": config.sensors,
+        "limits": config.limits,
+        "reference": "noncausal frequency-domain solution with ideal RILD across the isolation story (docs/theory.md)",
+    })
+}
+
+/// The signals a study keeps from one run's recorder: interface drift (the specimen's
+/// displacement relative to the floor below, from the substructure), the specimen's velocity,
+/// the accelerations of the floor above the interface and of the roof, the total device and
+/// desired forces (one specimen times `devices`), target and achieved interface displacement,
+/// the controller's frequency, and every floor's peaks. Columns are gathered one or two at a
+/// time, so a long run never holds its whole recorder twice.
+pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
+    use rild_rths::channel::Channel;
+    let column = |c: Channel| r.column(c).unwrap_or_default();
+    let s = &p.structure;
+    let mut floors = Vec::with_capacity(s.links().len());
+    for (i, link) in s.links().iter().enumerate() {
+        let upper = column(Channel::Displacement(link.upper));
+        let lower = link.lower.map(|l| column(Channel::Displacement(l)));
+        let accel = column(Channel::AbsoluteAcceleration(link.upper));
+        let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
+        dofs[link.upper] = &upper;
+        if let (Some(l), Some(lower)) = (link.lower, &lower) {
+            dofs[l] = lower;
+        }
+        let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
+        accels[link.upper] = &accel;
+        floors.push(s.floor_peaks(&dofs, &accels).swap_remove(i));
+    }
+    let link = &s.links()[p.link];
+    let upper = column(Channel::Displacement(link.upper));
+    let drift = match link.lower {
+        Some(l) => upper.iter().zip(&column(Channel::Displacement(l))).map(|(u, d)| u - d).collect(),
+        None => upper.iter().map(|u| u - 0.0).collect(),
+    };
+    let scaled = |c: Channel| column(c).into_iter().map(|f| devices * f).collect::<Vec<f64>>();
+    let mut out = Signals::with_floors(floors);
+    out.insert(Signal::Drift(p.link), drift);
+    out.insert(Signal::DriftVelocity(p.link), column(Channel::InterfaceVelocity));
+    out.insert(Signal::AbsoluteAcceleration(p.floor), column(Channel::AbsoluteAcceleration(p.floor)));
+    out.insert(Signal::AbsoluteAcceleration(p.roof), column(Channel::AbsoluteAcceleration(p.roof)));
+    out.insert(Signal::DeviceForce, scaled(Channel::SpecimenForce));
+    out.insert(Signal::DesiredForce, scaled(Channel::DesiredForce));
+    out.insert(Signal::TargetDisplacement, column(Channel::TargetDisplacement));
+    out.insert(Signal::AchievedDisplacement, column(Channel::InterfaceDisplacement));
+    out.insert(Signal::FrequencyEstimate, column(Channel::ControllerFrequency));
+    out
+}

@@ -1,0 +1,198 @@
+//! Configuration pieces every study file shares: records, controllers, adaptive-estimator
+//! settings, compensator and sensors, and reading and writing scenario files (RON).
+
+use std::path::Path;
+
+use rild_devices::LabSensorConfig;
+use rild_rths::compensator::{
+    AdaptiveModelBasedConfig, ModelBasedFeedForward, PassThrough, PolynomialExtrapolation,
+};
+use rild_rths::components::AnyCompensator;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use crate::StudyError;
+
+/// A record, its amplitude scale and how the study shows it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordChoice {
+    /// Record name (`hachinohe-ns`, …) or path to a record file.
+    pub name: String,
+    /// Amplitude scale (e.g. 0.5 for "50% Hachinohe"); replaced by the scale found when
+    /// `scale_to_reference_drift_m` is set.
+    pub scale: f64,
+    /// Scale the record so that the noncausal reference's peak interface drift is this (m).
+    /// The reference is linear in the input, so the scale is exact: target / drift at scale 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale_to_reference_drift_m: Option<f64>,
+    /// A line printed with the record's results and kept in `summary.json` (e.g. that the
+    /// record stands in for another).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// A time window (s) of the record drawn on its own in the history figures (the strong
+    /// motion of a long record).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window_s: Option<(f64, f64)>,
+}
+
+/// The controllers a study can compare with its reference.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerSpec {
+    /// Fixed-frequency CFB at the study's `cfb_frequency_hz`.
+    Cfb,
+    /// Fixed-frequency CFB at another frequency, under its own name.
+    CfbAt {
+        /// Name in the tables and on the command line (`cfb-superstructure`).
+        name: String,
+        /// Tuning frequency (Hz).
+        frequency_hz: f64,
+    },
+    /// Adaptive CFB, velocity–displacement estimator.
+    AdaptiveVd,
+    /// Adaptive CFB, acceleration–displacement estimator.
+    AdaptiveAd,
+    /// Constant coil current `passive_on_current_a`.
+    PassiveOn,
+    /// Zero coil current.
+    PassiveOff,
+}
+
+impl ControllerSpec {
+    /// The built-in controllers, in the order they are reported.
+    pub const BUILT_IN: [Self; 5] =
+        [Self::Cfb, Self::AdaptiveVd, Self::AdaptiveAd, Self::PassiveOn, Self::PassiveOff];
+
+    /// Name as in `summary.json` and on the command line.
+    pub fn name(&self) -> &str {
+        match self {
+            Self::Cfb => "cfb",
+            Self::CfbAt { name, .. } => name,
+            Self::AdaptiveVd => "adaptive-vd",
+            Self::AdaptiveAd => "adaptive-ad",
+            Self::PassiveOn => "passive-on",
+            Self::PassiveOff => "passive-off",
+        }
+    }
+
+    /// Whether the controller estimates the response frequency (adaptive V-D or A-D).
+    pub fn is_adaptive(&self) -> bool {
+        matches!(self, Self::AdaptiveVd | Self::AdaptiveAd)
+    }
+
+    /// Whether the controller asks for a force (every one but the passive settings).
+    pub fn has_desired_force(&self) -> bool {
+        !matches!(self, Self::PassiveOn | Self::PassiveOff)
+    }
+
+    /// Finds a command-line name among `configured` (the scenario's own list, which may hold
+    /// `cfb_at` entries) and the built-in controllers.
+    pub fn parse(name: &str, configured: &[Self]) -> Result<Self, StudyError> {
+        configured.iter().chain(Self::BUILT_IN.iter()).find(|c| c.name() == name).cloned().ok_or_else(|| {
+            let mut names: Vec<&str> =
+                configured.iter().chain(Self::BUILT_IN.iter()).map(Self::name).collect();
+            names.dedup();
+            StudyError::Scenario {
+                path: "--controller".into(),
+                message: format!("unknown controller `{name}`; choose from {}", names.join(", ")),
+            }
+        })
+    }
+}
+
+/// Settings shared by both adaptive controllers (docs/theory.md, adaptive CFB).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptiveSettings {
+    /// Down-sampled rate of the estimators (Hz); must divide the loop rate.
+    pub sampling_rate_hz: f64,
+    /// Window length, the "sampling range" (s).
+    pub sampling_range_s: f64,
+    /// Lower saturation of the estimate (Hz).
+    pub min_frequency_hz: f64,
+    /// Upper saturation of the estimate (Hz).
+    pub max_frequency_hz: f64,
+    /// RMS displacement over the window below which the nominal frequency is used (m).
+    pub min_rms_displacement_m: f64,
+}
+
+/// The actuator command compensator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CompensatorChoice {
+    /// No compensation.
+    None,
+    /// Polynomial extrapolation of `order` (1–3) predicting `delay_ms` ahead.
+    Polynomial {
+        /// Order.
+        order: usize,
+        /// Prediction horizon (ms).
+        delay_ms: f64,
+    },
+    /// Model-based feed-forward `u = Σ cᵢ x⁽ⁱ⁾` plus proportional feedback.
+    ModelBased {
+        /// `[c₀, c₁ (s), c₂ (s²), c₃ (s³)]`.
+        coefficients: [f64; 4],
+        /// Gain on `x_target − x_measured` (dimensionless).
+        feedback_gain: f64,
+    },
+    /// Adaptive model-based compensation.
+    Adaptive(AdaptiveModelBasedConfig),
+}
+
+impl CompensatorChoice {
+    /// Builds the compensator for loop step `dt_s`.
+    pub fn build(&self, dt_s: f64) -> Result<AnyCompensator, StudyError> {
+        Ok(match self {
+            Self::None => AnyCompensator::PassThrough(PassThrough),
+            Self::Polynomial { order, delay_ms } => {
+                AnyCompensator::Polynomial(PolynomialExtrapolation::new(*order, *delay_ms, dt_s)?)
+            }
+            Self::ModelBased { coefficients, feedback_gain } => AnyCompensator::ModelBased(
+                ModelBasedFeedForward::from_coefficients(*coefficients, *feedback_gain, dt_s)?,
+            ),
+            Self::Adaptive(config) => AnyCompensator::Adaptive(config.build(dt_s)?),
+        })
+    }
+}
+
+/// The four sensors of an actuator test.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorSettings {
+    /// Anti-aliasing 2-pole Butterworth low-pass (Hz) on the velocity and acceleration signals
+    /// the controller reads (0 = none). The adaptive estimators down-sample these signals, and
+    /// the actuator's acceleration carries the damper's force steps at the oil-column
+    /// frequency, which would otherwise alias into the estimate.
+    pub anti_alias_hz: f64,
+    /// LVDT on the specimen (m).
+    pub displacement: LabSensorConfig,
+    /// Specimen velocity (m/s).
+    pub velocity: LabSensorConfig,
+    /// Specimen acceleration (m/s²).
+    pub acceleration: LabSensorConfig,
+    /// Load cell (N).
+    pub force: LabSensorConfig,
+}
+
+/// Reads a scenario file, naming the file and the parser's line and field on error.
+pub fn read_scenario<T: DeserializeOwned>(path: &Path) -> Result<T, StudyError> {
+    let text =
+        std::fs::read_to_string(path).map_err(|source| StudyError::Io { path: path.to_owned(), source })?;
+    ron::from_str(&text).map_err(|e| StudyError::Scenario { path: path.to_owned(), message: e.to_string() })
+}
+
+/// A scenario as RON, in the files' own syntax (for `--print-scenario` and the `scenario.ron`
+/// each output folder keeps: the effective settings, which read back to the same value).
+pub fn scenario_to_ron<T: Serialize>(config: &T) -> Result<String, StudyError> {
+    let pretty = ron::ser::PrettyConfig::new().struct_names(false).indentor("    ".to_owned());
+    ron::ser::to_string_pretty(config, pretty)
+        .map_err(|e| StudyError::Scenario { path: "scenario".into(), message: e.to_string() })
+}
+
+/// Folder name of a record's outputs: the record's file stem and its scale in percent.
+pub fn record_folder(name: &str, scale: f64) -> String {
+    let stem = Path::new(name).file_stem().and_then(|s| s.to_str()).unwrap_or(name);
+    format!("{stem}-{}pct", (scale * 100.0).round())
+}

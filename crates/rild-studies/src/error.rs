@@ -1,0 +1,112 @@
+//! Errors of reading, building and running a study. Each variant keeps the typed error of the
+//! crate it came from as its source and adds what the study was doing (the file, the field,
+//! the component), so a message names both.
+
+use std::path::PathBuf;
+
+/// Why a study could not run or write its outputs. A run that an interlock stops is not an
+/// error: its row reports the trip and keeps its data.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// A scenario value is outside its admissible range.
+    #[error("{parameter} = {value}: {reason}")]
+    Parameter {
+        /// Field path as in the scenario file (`records[1].scale`).
+        parameter: String,
+        /// The offending value.
+        value: f64,
+        /// What is required.
+        reason: String,
+    },
+    /// A scenario file could not be read or parsed.
+    #[error("{path}: {message}")]
+    Scenario {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, with line and field where the parser knows them.
+        message: String,
+    },
+    /// The runtime refused a component (loop, substructure, compensator).
+    #[error(transparent)]
+    Runtime(#[from] rild_rths::RthsError),
+    /// A structure fixture could not be loaded or a label was not found.
+    #[error("{context}: {source}")]
+    Structure {
+        /// What was being looked up.
+        context: String,
+        /// The structure's own error.
+        #[source]
+        source: rild_structures::StructureError,
+    },
+    /// A record could not be loaded or resampled.
+    #[error("record {record}: {source}")]
+    Record {
+        /// Record name or path.
+        record: String,
+        /// The reader's error.
+        #[source]
+        source: rild_structures::RecordError,
+    },
+    /// A frequency-domain or modal analysis failed.
+    #[error("{context}: {source}")]
+    Analysis {
+        /// Which analysis.
+        context: &'static str,
+        /// The solver's error.
+        #[source]
+        source: rild_structures::AnalysisError,
+    },
+    /// A controller or tracking law refused its configuration.
+    #[error("{component}: {source}")]
+    Control {
+        /// Which component (`controller cfb`, `tracking law`).
+        component: String,
+        /// The controller crate's error.
+        #[source]
+        source: rild_control::ControlError,
+    },
+    /// A device, plant or sensor refused its configuration.
+    #[error("{component}: {source}")]
+    Device {
+        /// Which component (`damper`, `actuator`, `sensors.force`).
+        component: &'static str,
+        /// The device crate's error.
+        #[source]
+        source: rild_devices::Error,
+    },
+    /// An offline signal tool (CWT, delay estimate) refused its input.
+    #[error("{context}: {source}")]
+    Signal {
+        /// Which tool.
+        context: &'static str,
+        /// The DSP crate's error.
+        #[source]
+        source: rild_dsp::ConfigError,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl StudyError {
+    /// A [`StudyError::Parameter`].
+    pub fn parameter(parameter: impl Into<String>, value: f64, reason: impl Into<String>) -> Self {
+        Self::Parameter { parameter: parameter.into(), value, reason: reason.into() }
+    }
+}
+
+/// Checks that `value` is finite and positive, naming the field.
+pub fn positive(parameter: &str, value: f64) -> Result<(), StudyError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(StudyError::parameter(parameter, value, "must be finite and positive"))
+    }
+}

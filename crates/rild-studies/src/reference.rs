@@ -1,0 +1,70 @@
+//! The noncausal reference of a structural study: the frequency-domain solution with ideal
+//! RILD (`ηk·x̃`, `x̃ = −H{x}`) across the interface link in place of the device
+//! (docs/theory.md, noncausal solution). Outputs are solved in groups and reduced to floor
+//! peaks as they come, so a long record on a tall building never holds every per-DOF history
+//! at once.
+
+use rild_structures::{Element, ElementKind, FrequencyDomainModel, Output, Padding, Structure};
+
+use crate::StudyError;
+use crate::signals::{Signal, Signals};
+
+/// What the reference is of.
+#[derive(Clone, Copy, Debug)]
+pub struct ReferenceSpec<'a> {
+    /// The whole structure.
+    pub structure: &'a Structure,
+    /// Link index of the interface (where ideal RILD acts).
+    pub link: usize,
+    /// Loss factor `η` of the ideal RILD, on the link's stiffness.
+    pub loss_factor: f64,
+    /// DOFs whose absolute acceleration is kept as a history.
+    pub keep_floors: &'a [usize],
+}
+
+/// The reference response to `ground_m_per_s2` sampled at `dt_s`: the interface drift, its
+/// velocity, the RILD force, the kept floors' absolute accelerations, and every floor's peaks.
+pub fn noncausal(
+    spec: &ReferenceSpec<'_>,
+    ground_m_per_s2: &[f64],
+    dt_s: f64,
+) -> Result<Signals, StudyError> {
+    let err = |source| StudyError::Analysis { context: "noncausal reference", source };
+    let s = spec.structure;
+    let label = &s.links()[spec.link].label;
+    let element =
+        Element::new(s, label, ElementKind::Rild { loss_factor: spec.loss_factor }).map_err(|source| {
+            StudyError::Analysis { context: "ideal RILD across the isolation story", source }
+        })?;
+    let model = FrequencyDomainModel::new(s, &[element]).map_err(err)?;
+    let padding = Padding::default();
+    let solve = |outputs: &[Output]| model.response(ground_m_per_s2, dt_s, outputs, &padding).map_err(err);
+    let n = s.dof_count();
+    let displacement = solve(&(0..n).map(Output::Displacement).collect::<Vec<_>>())?;
+    let d: Vec<&[f64]> = displacement.iter().map(Vec::as_slice).collect();
+    let mut floors = s.floor_peaks(&d, &[]);
+    drop(displacement);
+    let acceleration = solve(&(0..n).map(Output::AbsoluteAcceleration).collect::<Vec<_>>())?;
+    for (floor, link) in floors.iter_mut().zip(s.links()) {
+        floor.peak_abs_accel_m_per_s2 = rild_dsp::peak(&acceleration[link.upper]).unwrap_or(0.0);
+    }
+    let mut out = Signals::with_floors(floors);
+    for &i in spec.keep_floors {
+        out.insert(Signal::AbsoluteAcceleration(i), acceleration[i].clone());
+    }
+    drop(acceleration);
+    let link = &s.links()[spec.link];
+    let mut outputs = vec![Output::Drift(spec.link), Output::ElementForce(0), Output::Velocity(link.upper)];
+    outputs.extend(link.lower.map(Output::Velocity));
+    let mut r = solve(&outputs)?.into_iter();
+    let (drift, force, upper) = (r.next(), r.next(), r.next());
+    let velocity = match (upper, r.next()) {
+        (Some(u), Some(l)) => u.iter().zip(&l).map(|(u, l)| u - l).collect(),
+        (Some(u), None) => u.iter().map(|u| u - 0.0).collect(),
+        _ => Vec::new(),
+    };
+    out.insert(Signal::Drift(spec.link), drift.unwrap_or_default());
+    out.insert(Signal::DeviceForce, force.unwrap_or_default());
+    out.insert(Signal::DriftVelocity(spec.link), velocity);
+    Ok(out)
+}

@@ -1,0 +1,317 @@
+//! The shared runner of the building studies: validation, per-record loading and scaling,
+//! the noncausal reference, every case with progress, metrics, frequency tracking against the
+//! CWT ridge, and the outputs (`summary.json`, `timeseries.csv`, `scenario.ron`, figures),
+//! written atomically as each record finishes. A study supplies only what is its own through
+//! [`Study`]: its name, its scenario file, extra lines of description and extra figures.
+
+use std::path::PathBuf;
+
+use rild_rths::fixed_step::{FixedStepLoop as _, Outcome, Pacing};
+use rild_rths::latency::LatencyReport;
+
+use crate::actuator::{self, ActuatorRthsConfig, Prepared};
+use crate::config::{ControllerSpec, RecordChoice, record_folder, scenario_to_ron};
+use crate::figures::{self, FigureSet};
+use crate::metrics::{MetricSpec, cwt_ridge, frequency_tracking, summarise};
+use crate::outputs::{create_dir, write_json, write_text};
+use crate::reference::{ReferenceSpec, noncausal};
+use crate::signals::{Signal, Signals};
+use crate::summary::{Summary, table};
+use crate::{StudyError, timeseries};
+
+/// What a study adds to the shared runner.
+pub trait Study {
+    /// Name in `summary.json`, on the command line and of the default scenario file.
+    const NAME: &'static str;
+
+    /// The scenario file shipped with the toolkit.
+    fn default_scenario() -> PathBuf {
+        rild_structures::fixtures_dir().join("scenarios").join(format!("{}.ron", Self::NAME))
+    }
+
+    /// Lines printed once before the records (e.g. modal frequencies the settings refer to).
+    fn describe(_config: &ActuatorRthsConfig, _prepared: &Prepared) -> Result<Vec<String>, StudyError> {
+        Ok(Vec::new())
+    }
+
+    /// Figures beyond the shared set.
+    fn extra_figures(_figures: &FigureSet<'_>) -> Result<(), StudyError> {
+        Ok(())
+    }
+}
+
+/// Receives the runner's progress and text; the command line draws bars and prints.
+pub trait Observer {
+    /// A case of `steps` samples starts.
+    fn case_started(&self, _label: &str, _steps: usize) {}
+    /// `done` samples of the current case have run.
+    fn case_progress(&self, _done: usize) {}
+    /// The current case ended.
+    fn case_finished(&self) {}
+    /// A block of text for the reader (record header and table, paced latencies).
+    fn report(&self, _text: &str) {}
+}
+
+/// An observer that ignores everything.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Quiet;
+
+impl Observer for Quiet {}
+
+/// Options of one invocation.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Output root; each record gets its own folder below it.
+    pub out_dir: PathBuf,
+    /// Whether to write figures.
+    pub figures: bool,
+    /// Run against the wall clock at the loop rate, waiting as this says, and report step
+    /// latencies; `None` runs as fast as possible.
+    pub paced: Option<Pacing>,
+}
+
+/// Everything one record produced.
+#[derive(Debug)]
+pub struct RecordResult {
+    /// `summary.json` content.
+    pub summary: Summary,
+    /// Folder the outputs were written to.
+    pub out_dir: PathBuf,
+}
+
+/// One case's kept signals (decimated for figures and CSV) under its name.
+#[derive(Clone, Debug)]
+pub struct CaseSignals {
+    /// The controller.
+    pub controller: ControllerSpec,
+    /// Its signals every `csv_decimation` samples.
+    pub signals: Signals,
+    /// The offline estimate on the reference, every `csv_decimation` samples (adaptive laws).
+    pub offline_rad_s: Option<Vec<f64>>,
+}
+
+/// Runs study `S` for every record of `config`. Returns each record's summary; outputs are
+/// written as each record finishes, so a later failure loses nothing already computed.
+pub fn run<S: Study>(
+    config: &ActuatorRthsConfig,
+    options: &RunOptions,
+    observer: &dyn Observer,
+) -> Result<Vec<RecordResult>, StudyError> {
+    actuator::validate(config)?;
+    let p = actuator::prepare(config)?;
+    let description = S::describe(config, &p)?;
+    if !description.is_empty() {
+        observer.report(&description.join("\n"));
+    }
+    let spec = MetricSpec {
+        link: p.link,
+        floor: p.floor,
+        dt_s: config.dt_s,
+        eta_k_n_per_m: config.loss_factor * p.stiffness_n_per_m,
+    };
+    let keep = [p.floor, p.roof];
+    let reference_spec = ReferenceSpec {
+        structure: &p.structure,
+        link: p.link,
+        loss_factor: config.loss_factor,
+        keep_floors: &keep,
+    };
+    let mut results = Vec::new();
+    for record in &config.records {
+        let (ag, scale) = load_scaled(record, config.dt_s, &reference_spec)?;
+        let reference = noncausal(&reference_spec, &ag, config.dt_s)?;
+        let mut rows = vec![summarise("noncausal", &reference, None, &spec, None)];
+        let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), config.dt_s)?;
+        let mut cases = Vec::new();
+        for controller in &config.controllers {
+            observer.case_started(&format!("{} · {}", record.name, controller.name()), ag.len());
+            let run = run_case(config, &p, controller, &ag, options.paced, observer);
+            observer.case_finished();
+            let (signals, stopped, latency) = run?;
+            let mut row = summarise(controller.name(), &signals, Some(&reference), &spec, stopped);
+            if let Some(l) = latency {
+                observer.report(&format!(
+                    "{} paced at {} Hz: {} steps, {} deadline misses, latency p50 {} ns, p99 {} ns, p99.9 {} ns, max {} ns",
+                    controller.name(),
+                    1.0 / config.dt_s,
+                    l.steps,
+                    l.deadline_misses,
+                    l.p50_ns,
+                    l.p99_ns,
+                    l.p999_ns,
+                    l.max_ns
+                ));
+            }
+            row.latency = latency;
+            let mut offline = None;
+            if controller.is_adaptive() {
+                let estimate = actuator::offline_estimate(
+                    config,
+                    &p,
+                    controller,
+                    reference.get(Signal::Drift(p.link)),
+                    reference.get(Signal::DriftVelocity(p.link)),
+                )?;
+                row.frequency_tracking = Some(frequency_tracking(
+                    signals.get(Signal::FrequencyEstimate),
+                    &estimate,
+                    &ridge,
+                    config.nominal_frequency_hz,
+                ));
+                offline = Some(estimate.into_iter().step_by(config.csv_decimation).collect());
+            }
+            rows.push(row);
+            cases.push(CaseSignals {
+                controller: controller.clone(),
+                signals: signals.decimated(config.csv_decimation),
+                offline_rad_s: offline,
+            });
+        }
+        let out_dir = options.out_dir.join(record_folder(&record.name, scale));
+        create_dir(&out_dir)?;
+        let summary = Summary {
+            scenario: S::NAME.to_owned(),
+            record: record.name.clone(),
+            scale,
+            dt_s: config.dt_s,
+            runs: rows,
+            settings: actuator::settings_json(config, &p),
+            note: record.note.clone(),
+        };
+        write_json(&out_dir.join("summary.json"), &summary)?;
+        // The effective scenario (file plus overrides), so `--scenario <dir>/scenario.ron`
+        // reruns exactly this.
+        write_text(&out_dir.join("scenario.ron"), &(scenario_to_ron(config)? + "\n"))?;
+        let reference = reference.decimated(config.csv_decimation);
+        let step = config.csv_decimation;
+        let ground: Vec<f64> = ag.iter().step_by(step).copied().collect();
+        timeseries::write(
+            &out_dir.join("timeseries.csv"),
+            &p,
+            config.dt_s * step as f64,
+            &ground,
+            &reference,
+            &cases,
+        )?;
+        if options.figures {
+            let set = FigureSet {
+                out_dir: &out_dir,
+                config,
+                prepared: &p,
+                record,
+                dt_s: config.dt_s * step as f64,
+                reference: &reference,
+                cases: &cases,
+                ridge: &ridge,
+                decimation: step,
+            };
+            figures::shared(&set)?;
+            S::extra_figures(&set)?;
+        }
+        observer.report(&header(config, &p, record, scale, ag.len(), &summary)?);
+        results.push(RecordResult { summary, out_dir });
+    }
+    Ok(results)
+}
+
+/// The record resampled to the loop step and scaled: by its `scale`, or by the scale that
+/// makes the reference's peak interface drift `scale_to_reference_drift_m`.
+fn load_scaled(
+    record: &RecordChoice,
+    dt_s: f64,
+    reference: &ReferenceSpec<'_>,
+) -> Result<(Vec<f64>, f64), StudyError> {
+    let scale = match record.scale_to_reference_drift_m {
+        None => record.scale,
+        Some(target) => {
+            let unit = load_ground_motion(&record.name, 1.0, dt_s)?;
+            let drift = noncausal(reference, &unit, dt_s)?;
+            let peak = rild_dsp::peak(drift.get(Signal::Drift(reference.link))).unwrap_or(0.0);
+            if !(peak > 0.0) {
+                return Err(StudyError::parameter(
+                    "records.scale_to_reference_drift_m",
+                    target,
+                    "the record produces no drift to scale",
+                ));
+            }
+            target / peak
+        }
+    };
+    Ok((load_ground_motion(&record.name, scale, dt_s)?, scale))
+}
+
+/// Loads a record by name or path, scales it and resamples it to the loop step.
+pub fn load_ground_motion(name: &str, scale: f64, dt_s: f64) -> Result<Vec<f64>, StudyError> {
+    crate::error::positive("scale", scale)?;
+    let err = |source| StudyError::Record { record: name.to_owned(), source };
+    let record = rild_structures::GroundMotion::load(name).map_err(err)?;
+    Ok(record.scaled(scale).resampled(dt_s).map_err(err)?.acceleration_m_per_s2)
+}
+
+fn header(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+    record: &RecordChoice,
+    scale: f64,
+    samples: usize,
+    summary: &Summary,
+) -> Result<String, StudyError> {
+    let scaled_by = match record.scale_to_reference_drift_m {
+        Some(d) => format!(" (scale found: noncausal peak isolation drift {d} m)"),
+        None => String::new(),
+    };
+    let devices = if config.device_count > 1 {
+        format!(
+            ", {} dampers in parallel (one specimen, force ×{})",
+            config.device_count, config.device_count
+        )
+    } else {
+        String::new()
+    };
+    let note = record.note.as_ref().map_or(String::new(), |n| format!("\nnote: {n}"));
+    Ok(format!(
+        "record {} × {}{scaled_by} ({} s at Δt = {} s), structure {}{devices}, η = {}, compensator {}{note}\n{}",
+        record.name,
+        format_scale(scale),
+        samples as f64 * config.dt_s,
+        config.dt_s,
+        p.structure.name(),
+        config.loss_factor,
+        rild_rths::compensator::Compensator::describe(&config.compensator.build(config.dt_s)?),
+        table(summary)
+    ))
+}
+
+/// A scale as given (0.5), or to four significant digits when it was found.
+fn format_scale(scale: f64) -> String {
+    let short = format!("{scale}");
+    if short.len() <= 6 { short } else { format!("{scale:.4}") }
+}
+
+type CaseOutcome = (Signals, Option<String>, Option<LatencyReport>);
+
+/// Runs one controller; returns its signals at the loop rate, the interlock message if one
+/// tripped, and the latency statistics of a paced run.
+fn run_case(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+    controller: &ControllerSpec,
+    ag: &[f64],
+    paced: Option<Pacing>,
+    observer: &dyn Observer,
+) -> Result<CaseOutcome, StudyError> {
+    let mut sim = actuator::build_loop(config, p, controller, ag.len())?;
+    let (outcome, latency) = if let Some(pacing) = paced {
+        let mut latencies = vec![0_u64; ag.len()];
+        let (outcome, report) = sim.run_paced(ag, &mut latencies, pacing);
+        (outcome, Some(report))
+    } else {
+        (sim.run(ag, |k| observer.case_progress(k)), None)
+    };
+    let stopped = match outcome {
+        Outcome::Completed => None,
+        Outcome::Stopped(trip) => Some(trip.to_string()),
+    };
+    let signals = actuator::signals_of(&sim.into_recorder(), p, config.device_count as f64);
+    Ok((signals, stopped, latency))
+}

@@ -355,7 +355,7 @@ pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
         "compensator": config.compensator,
         "sensors": config.sensors,
         "limits": config.limits,
-        "reference": "noncausal frequency-domain solution with ideal RILD across the isolation story (docs/theory.md)",
+        "reference": "noncausal frequency-domain solution with ideal RILD across the isolation story",
     })
 }
 

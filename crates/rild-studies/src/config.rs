@@ -101,7 +101,7 @@ impl ControllerSpec {
     }
 }
 
-/// Settings shared by both adaptive controllers (docs/theory.md, adaptive CFB).
+/// Settings shared by both adaptive controllers (`rild_control::AdaptiveCfbConfig`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AdaptiveSettings {

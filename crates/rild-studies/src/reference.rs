@@ -1,6 +1,6 @@
 //! The noncausal reference of a structural study: the frequency-domain solution with ideal
 //! RILD (`ηk·x̃`, `x̃ = −H{x}`) across the interface link in place of the device
-//! (docs/theory.md, noncausal solution). Outputs are solved in groups and reduced to floor
+//! (`rild_structures::FrequencyDomainModel`). Outputs are solved in groups and reduced to floor
 //! peaks as they come, so a long record on a tall building never holds every per-DOF history
 //! at once.
 

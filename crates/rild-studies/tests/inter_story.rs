@@ -1,0 +1,49 @@
+//! The inter-story study on a short record: the scale that makes the reference drift a target
+//! is found exactly, and the twenty dampers' force is twenty times the specimen's.
+
+use std::fmt::Write as _;
+
+use rild_studies::actuator::ActuatorRthsConfig;
+use rild_studies::config::{ControllerSpec, RecordChoice, read_scenario};
+use rild_studies::inter_story::InterStory;
+use rild_studies::runner::{self, Quiet, RunOptions, Study as _};
+
+#[test]
+fn a_record_scaled_to_a_reference_drift_and_twenty_dampers() {
+    let dir = std::env::temp_dir().join(format!("rild-inter-story-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let record = rild_structures::GroundMotion::load("hachinohe-ns").unwrap();
+    let mut text = String::from(
+        "# name: hachinohe-first-8s\n# dt_s: 0.01\n# npts: 800\n# columns: time_s ground_acceleration_m_per_s2\n",
+    );
+    for (i, a) in record.acceleration_m_per_s2.iter().take(800).enumerate() {
+        writeln!(text, "{:.4} {a:.6}", i as f64 * 0.01).unwrap();
+    }
+    let path = dir.join("hachinohe-first-8s.txt");
+    std::fs::write(&path, text).unwrap();
+
+    let mut config: ActuatorRthsConfig = read_scenario(&InterStory::default_scenario()).unwrap();
+    assert_eq!(config.device_count, 20);
+    config.records = vec![RecordChoice {
+        name: path.display().to_string(),
+        scale: 1.0,
+        scale_to_reference_drift_m: Some(0.01),
+        note: None,
+        window_s: None,
+    }];
+    config.controllers = vec![ControllerSpec::PassiveOff];
+    let options = RunOptions { out_dir: dir.join("out"), figures: false, paced: None };
+    let results = runner::run::<InterStory>(&config, &options, &Quiet).unwrap();
+    let summary = &results[0].summary;
+    assert_eq!(summary.scenario, "inter-story");
+    // The reference is linear in the input, so the found scale hits the target to rounding.
+    let reference = &summary.runs[0];
+    assert!((reference.peak_drift_m - 0.01).abs() < 1e-12, "{}", reference.peak_drift_m);
+    assert!(summary.scale > 0.0 && summary.scale < 1.0, "{}", summary.scale);
+    // One passive-off damper resists with its 14 kN yield force plus viscous drag (well under
+    // 40 kN at these drifts): twenty of them between 20 × 10 kN and 20 × 40 kN.
+    let off = &summary.runs[1];
+    assert!(off.peak_force_n > 2e5 && off.peak_force_n < 8e5, "{}", off.peak_force_n);
+    assert!(off.stopped.is_none());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

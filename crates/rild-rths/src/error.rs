@@ -33,6 +33,33 @@ pub enum RthsError {
         /// The component's own error text.
         message: String,
     },
+    /// A structure label was not found.
+    #[error("{context}: {source}")]
+    Structure {
+        /// What was being looked up.
+        context: &'static str,
+        /// The structure's error.
+        #[source]
+        source: rild_structures::StructureError,
+    },
+    /// An integrator could not be built for the structure.
+    #[error("{context}: {source}")]
+    Analysis {
+        /// Which component.
+        context: &'static str,
+        /// The integrator's error.
+        #[source]
+        source: rild_structures::AnalysisError,
+    },
+    /// A filter refused its parameters.
+    #[error("{context}: {source}")]
+    Filter {
+        /// Which filter and parameter (`sensor conditioning lowpass_hz`).
+        context: &'static str,
+        /// The DSP crate's error, with the value.
+        #[source]
+        source: rild_dsp::ConfigError,
+    },
     /// Writing outputs failed.
     #[error("writing {path}: {source}")]
     Io {

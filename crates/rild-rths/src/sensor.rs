@@ -26,12 +26,8 @@ impl<S: Sensor> ConditionedSensor<S> {
         let filter = if lowpass_hz == 0.0 {
             None
         } else {
-            let c = BiquadCoefficients::butterworth_lowpass(lowpass_hz, dt_s).map_err(|e| {
-                RthsError::Component {
-                    component: "sensor conditioning",
-                    message: format!("lowpass_hz = {lowpass_hz}: {e}"),
-                }
-            })?;
+            let c = BiquadCoefficients::butterworth_lowpass(lowpass_hz, dt_s)
+                .map_err(|source| RthsError::Filter { context: "sensor conditioning low-pass", source })?;
             Some(Biquad::new(c))
         };
         Ok(Self { inner, filter })

@@ -39,15 +39,13 @@ impl LinearSubstructure {
         scheme: Scheme,
         dt_s: f64,
     ) -> Result<Self, RthsError> {
-        let component = |e: &dyn std::fmt::Display| RthsError::Component {
-            component: "numerical substructure",
-            message: e.to_string(),
-        };
-        let link = structure.link_index(interface_story).map_err(|e| component(&e))?;
+        let link = structure
+            .link_index(interface_story)
+            .map_err(|source| RthsError::Structure { context: "numerical substructure interface", source })?;
         let integrator =
             IntegratorConfig { scheme, dt_s, forces: vec![ForceInput::Link(link)], elements: vec![] }
                 .build(structure)
-                .map_err(|e| component(&e))?;
+                .map_err(|source| RthsError::Analysis { context: "numerical substructure", source })?;
         let l = &structure.links()[link];
         let n = structure.dof_count();
         Ok(Self {

@@ -132,3 +132,20 @@ fn bad_scenario_values_are_refused_naming_field_and_value() {
         assert!(!options(name).out_dir.exists(), "{name}: wrote outputs");
     }
 }
+
+#[test]
+fn errors_name_the_field_and_keep_their_source() {
+    let mut c = config();
+    c.isolation_story = "13".into();
+    let options =
+        RunOptions { out_dir: std::env::temp_dir().join("rild-never-written"), figures: false, paced: None };
+    let err = runner::run::<BaseIsolated>(&c, &options, &Quiet).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("isolation_story") && text.contains("\"13\""), "{text}");
+    assert!(std::error::Error::source(&err).is_some(), "the structure's error is kept as the source");
+    c = config();
+    c.records[0].name = "no-such-record".into();
+    let err = runner::run::<BaseIsolated>(&c, &options, &Quiet).unwrap_err();
+    assert!(err.to_string().contains("no-such-record"), "{err}");
+    assert!(std::error::Error::source(&err).is_some());
+}

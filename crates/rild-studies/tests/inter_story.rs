@@ -1,7 +1,7 @@
 //! The inter-story study on a short record: the scale that makes the reference drift a target
 //! is found exactly, and the twenty dampers' force is twenty times the specimen's.
 
-use std::fmt::Write as _;
+mod common;
 
 use rild_studies::actuator::ActuatorRthsConfig;
 use rild_studies::config::{ControllerSpec, RecordChoice, read_scenario};
@@ -12,15 +12,7 @@ use rild_studies::runner::{self, Quiet, RunOptions, Study as _};
 fn a_record_scaled_to_a_reference_drift_and_twenty_dampers() {
     let dir = std::env::temp_dir().join(format!("rild-inter-story-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let record = rild_structures::GroundMotion::load("hachinohe-ns").unwrap();
-    let mut text = String::from(
-        "# name: hachinohe-first-8s\n# dt_s: 0.01\n# npts: 800\n# columns: time_s ground_acceleration_m_per_s2\n",
-    );
-    for (i, a) in record.acceleration_m_per_s2.iter().take(800).enumerate() {
-        writeln!(text, "{:.4} {a:.6}", i as f64 * 0.01).unwrap();
-    }
-    let path = dir.join("hachinohe-first-8s.txt");
-    std::fs::write(&path, text).unwrap();
+    let path = common::record_prefix(&dir, "hachinohe-ns", 8.0);
 
     let mut config: ActuatorRthsConfig = read_scenario(&InterStory::default_scenario()).unwrap();
     assert_eq!(config.device_count, 20);

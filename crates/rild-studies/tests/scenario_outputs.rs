@@ -1,7 +1,7 @@
-//! `base_isolated::run` end to end on a short record: every output file is written, and
+//! The base-isolated study end to end on a short record: every output file is written, and
 //! `summary.json` carries the shared schema's names.
 
-use std::fmt::Write as _;
+mod common;
 
 use rild_studies::actuator::ActuatorRthsConfig;
 use rild_studies::base_isolated::BaseIsolated;
@@ -12,16 +12,7 @@ use rild_studies::runner::{self, Quiet, RunOptions, Study as _};
 fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
     let dir = std::env::temp_dir().join(format!("rild-scenario-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    // The first 10 s of Kobe, written in the shared record format.
-    let record = rild_structures::GroundMotion::load("kobe-jma-ns").unwrap();
-    let mut text = String::from(
-        "# name: kobe-first-10s\n# dt_s: 0.02\n# npts: 500\n# columns: time_s ground_acceleration_m_per_s2\n",
-    );
-    for (i, a) in record.acceleration_m_per_s2.iter().take(500).enumerate() {
-        writeln!(text, "{:.4} {a:.6}", i as f64 * 0.02).unwrap();
-    }
-    let path = dir.join("kobe-first-10s.txt");
-    std::fs::write(&path, text).unwrap();
+    let path = common::record_prefix(&dir, "kobe-jma-ns", 10.0);
 
     let mut config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario()).unwrap();
     config.records = vec![RecordChoice {

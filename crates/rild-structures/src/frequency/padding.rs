@@ -1,0 +1,85 @@
+//! Zero padding of the record before the FFT, and the FFT-friendly length it rounds up to.
+
+use super::FrequencyDomainModel;
+use crate::AnalysisError;
+
+/// Zero padding of the record before the FFT.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Padding {
+    /// Padded length as a multiple of the record length, before the decay time is added
+    /// (≥ 1; theory.md §3 asks for at least 2).
+    pub factor: f64,
+    /// Extra trailing time (s); `None` chooses `ln(10⁶)/σ_min` from the model's eigenvalues.
+    pub decay_time_s: Option<f64>,
+}
+
+impl Default for Padding {
+    /// Factor 2 plus the automatic decay time.
+    fn default() -> Self {
+        Self { factor: 2.0, decay_time_s: None }
+    }
+}
+
+impl FrequencyDomainModel {
+    /// FFT length used for a record of `samples` samples at `dt_s` with `padding`.
+    pub fn padded_length(
+        &self,
+        samples: usize,
+        dt_s: f64,
+        padding: &Padding,
+    ) -> Result<usize, AnalysisError> {
+        if !(padding.factor.is_finite() && padding.factor >= 1.0) {
+            return Err(AnalysisError::Parameter {
+                parameter: "padding.factor",
+                value: padding.factor,
+                reason: "must be at least 1",
+            });
+        }
+        let decay = match padding.decay_time_s {
+            Some(t) if t.is_finite() && t >= 0.0 => t,
+            Some(t) => {
+                return Err(AnalysisError::Parameter {
+                    parameter: "padding.decay_time_s",
+                    value: t,
+                    reason: "must be finite and non-negative",
+                });
+            }
+            None => {
+                let s = self.slowest_decay_rate_per_s;
+                if !(s.is_finite() && s > 1e-9) {
+                    return Err(AnalysisError::Parameter {
+                        parameter: "slowest_decay_rate_per_s",
+                        value: s,
+                        reason: "a mode is (nearly) undamped: give padding.decay_time_s explicitly",
+                    });
+                }
+                1e6_f64.ln() / s
+            }
+        };
+        let required = (padding.factor * samples as f64 + decay / dt_s).ceil() as usize;
+        Ok(fft_friendly_length(required.max(samples).max(2)))
+    }
+}
+
+/// Smallest even `N ≥ n` whose prime factors are 2, 3, 5 and 7 (fast mixed-radix FFT sizes).
+///
+/// ```
+/// assert_eq!(rild_structures::fft_friendly_length(1_000_001), 1_000_188); // 2²·3⁶·7³
+/// ```
+pub fn fft_friendly_length(n: usize) -> usize {
+    let smooth = |mut m: usize| {
+        for p in [2, 3, 5, 7] {
+            while m.is_multiple_of(p) {
+                m /= p;
+            }
+        }
+        m == 1
+    };
+    let mut m = n.max(2);
+    loop {
+        if m.is_multiple_of(2) && smooth(m) {
+            return m;
+        }
+        m += 1;
+    }
+}

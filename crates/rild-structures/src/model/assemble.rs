@@ -1,0 +1,287 @@
+//! Assembly of `M`, `C`, `K`, the influence vector and the links from each model kind, after
+//! validating every number.
+
+use std::path::Path;
+
+use faer::Mat;
+
+use super::structure::add_link;
+use super::validate::{DAMPING_UNITS, MASS_UNITS, STIFFNESS_UNITS, Validator};
+use super::{
+    Link, MatricesConfig, ModelConfig, QuarterCarConfig, SdofConfig, SdofDamping, SdofStiffness,
+    ShearBuildingConfig, Structure, StructureFile,
+};
+use crate::StructureError;
+
+impl StructureFile {
+    /// Validates and assembles; `file` names the source in error messages.
+    pub fn build(&self, file: &Path) -> Result<Structure, StructureError> {
+        let v = Validator { file };
+        let name = self.name.clone();
+        let description = self.description.clone();
+        match &self.model {
+            ModelConfig::Sdof(c) => c.assemble(&v, name, description),
+            ModelConfig::ShearBuilding(c) => c.assemble(&v, name, description),
+            ModelConfig::QuarterCar(c) => c.assemble(&v, name, description),
+            ModelConfig::Matrices(c) => c.assemble(&v, name, description),
+        }
+    }
+}
+
+impl SdofConfig {
+    fn assemble(
+        &self,
+        v: &Validator,
+        name: String,
+        description: String,
+    ) -> Result<Structure, StructureError> {
+        let m = v.positive("model.mass_kg", self.mass_kg)?;
+        let k = match self.stiffness {
+            SdofStiffness::NPerM(k) => v.positive("model.stiffness.NPerM", k)?,
+            SdofStiffness::NaturalFrequencyHz(f) => {
+                let w = 2.0 * std::f64::consts::PI * v.positive("model.stiffness.NaturalFrequencyHz", f)?;
+                m * w * w
+            }
+        };
+        let c = match self.damping {
+            SdofDamping::RatioOfCritical(z) => {
+                2.0 * v.non_negative("model.damping.RatioOfCritical", z)? * (k * m).sqrt()
+            }
+            SdofDamping::NSPerM(c) => v.non_negative("model.damping.NSPerM", c)?,
+        };
+        Ok(Structure::chain(name, description, &["1".into()], &[m], &[("1".into(), k, c)]))
+    }
+}
+
+impl ShearBuildingConfig {
+    fn assemble(
+        &self,
+        v: &Validator,
+        name: String,
+        description: String,
+    ) -> Result<Structure, StructureError> {
+        let mu = v.unit("model.units.mass", &self.units.mass, MASS_UNITS)?;
+        let ku = v.unit("model.units.stiffness", &self.units.stiffness, STIFFNESS_UNITS)?;
+        let cu = v.unit("model.units.damping", &self.units.damping, DAMPING_UNITS)?;
+        if self.stories.is_empty() {
+            return Err(v.err("model.stories", &"[]", "needs at least one story"));
+        }
+        if !self.damping_scale.is_empty() && self.damping_scale.len() != self.stories.len() {
+            return Err(v.err(
+                "model.damping_scale",
+                &format!("{} entries", self.damping_scale.len()),
+                &format!("must be empty or have one entry per story ({})", self.stories.len()),
+            ));
+        }
+        let mut masses = Vec::with_capacity(self.stories.len());
+        let mut links = Vec::with_capacity(self.stories.len());
+        let mut labels = Vec::with_capacity(self.stories.len());
+        for (i, row) in self.stories.iter().enumerate() {
+            let m = v.positive(&format!("model.stories[{i}].mass"), row.mass)? * mu;
+            let k = v.positive(&format!("model.stories[{i}].stiffness"), row.stiffness)? * ku;
+            let mut c = v.non_negative(&format!("model.stories[{i}].damping"), row.damping)? * cu;
+            if let Some(&s) = self.damping_scale.get(i) {
+                c *= v.non_negative(&format!("model.damping_scale[{i}]"), s)?;
+            }
+            let label = self.first_floor.saturating_add(i64::try_from(i).unwrap_or(i64::MAX)).to_string();
+            masses.push(m);
+            links.push((label.clone(), k, c));
+            labels.push(label);
+        }
+        Ok(Structure::chain(name, description, &labels, &masses, &links))
+    }
+}
+
+impl QuarterCarConfig {
+    fn assemble(
+        &self,
+        v: &Validator,
+        name: String,
+        description: String,
+    ) -> Result<Structure, StructureError> {
+        let ms = v.positive("model.sprung_mass_kg", self.sprung_mass_kg)?;
+        let mu = v.positive("model.unsprung_mass_kg", self.unsprung_mass_kg)?;
+        let ks = v.positive("model.suspension_stiffness_n_per_m", self.suspension_stiffness_n_per_m)?;
+        let cs = v.non_negative("model.suspension_damping_n_s_per_m", self.suspension_damping_n_s_per_m)?;
+        let kt = v.positive("model.tire_stiffness_n_per_m", self.tire_stiffness_n_per_m)?;
+        let ct = v.non_negative("model.tire_damping_n_s_per_m", self.tire_damping_n_s_per_m)?;
+        let links = vec![
+            Link {
+                label: "suspension".into(),
+                lower: Some(1),
+                upper: 0,
+                stiffness_n_per_m: ks,
+                damping_n_s_per_m: cs,
+            },
+            Link {
+                label: "tire".into(),
+                lower: None,
+                upper: 1,
+                stiffness_n_per_m: kt,
+                damping_n_s_per_m: ct,
+            },
+        ];
+        Ok(Structure::from_links(
+            name,
+            description,
+            vec!["sprung".into(), "unsprung".into()],
+            &[ms, mu],
+            links,
+        ))
+    }
+}
+
+impl MatricesConfig {
+    fn assemble(
+        &self,
+        v: &Validator,
+        name: String,
+        description: String,
+    ) -> Result<Structure, StructureError> {
+        let n = self.mass_kg.len();
+        if n == 0 {
+            return Err(v.err("model.mass_kg", &"[]", "needs at least one DOF"));
+        }
+        let read = |field: &str, rows: &Vec<Vec<f64>>| -> Result<Mat<f64>, StructureError> {
+            if rows.len() != n {
+                return Err(v.err(field, &format!("{} rows", rows.len()), &format!("must have {n} rows")));
+            }
+            let mut m = Mat::zeros(n, n);
+            for (i, row) in rows.iter().enumerate() {
+                if row.len() != n {
+                    return Err(v.err(
+                        &format!("{field}[{i}]"),
+                        &format!("{} entries", row.len()),
+                        &format!("must have {n} entries"),
+                    ));
+                }
+                for (j, &x) in row.iter().enumerate() {
+                    m[(i, j)] = v.finite(&format!("{field}[{i}][{j}]"), x)?;
+                }
+            }
+            for i in 0..n {
+                for j in 0..i {
+                    let (a, b) = (m[(i, j)], m[(j, i)]);
+                    if (a - b).abs() > 1e-12 * (a.abs() + b.abs()) {
+                        return Err(v.err(
+                            &format!("{field}[{i}][{j}]"),
+                            &a,
+                            &format!("must equal [{j}][{i}] = {b}"),
+                        ));
+                    }
+                }
+            }
+            Ok(m)
+        };
+        let mass = read("model.mass_kg", &self.mass_kg)?;
+        let damping = read("model.damping_n_s_per_m", &self.damping_n_s_per_m)?;
+        let stiffness = read("model.stiffness_n_per_m", &self.stiffness_n_per_m)?;
+        if mass.llt(faer::Side::Lower).is_err() {
+            return Err(v.err("model.mass_kg", &"matrix", "must be positive definite"));
+        }
+        for (field, m) in [("model.damping_n_s_per_m", &damping), ("model.stiffness_n_per_m", &stiffness)] {
+            let eig =
+                m.self_adjoint_eigenvalues(faer::Side::Lower).map_err(|e| StructureError::Numerical {
+                    structure: name.clone(),
+                    operation: "eigenvalues",
+                    reason: format!("{e:?}"),
+                })?;
+            let scale = eig.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+            if let Some(&lo) = eig.iter().find(|&&e| e < -1e-10 * scale) {
+                return Err(v.err(field, &format!("eigenvalue {lo:e}"), "must be positive semi-definite"));
+            }
+        }
+        let dof_labels = if self.dof_labels.is_empty() {
+            (1..=n).map(|i| i.to_string()).collect()
+        } else if self.dof_labels.len() == n {
+            self.dof_labels.clone()
+        } else {
+            return Err(v.err(
+                "model.dof_labels",
+                &format!("{} labels", self.dof_labels.len()),
+                &format!("must be empty or have {n} labels"),
+            ));
+        };
+        let influence = if self.influence.is_empty() {
+            vec![1.0; n]
+        } else if self.influence.len() == n {
+            for (i, &x) in self.influence.iter().enumerate() {
+                v.finite(&format!("model.influence[{i}]"), x)?;
+            }
+            self.influence.clone()
+        } else {
+            return Err(v.err(
+                "model.influence",
+                &format!("{} entries", self.influence.len()),
+                &format!("must be empty or have {n} entries"),
+            ));
+        };
+        let mut links = Vec::with_capacity(self.links.len());
+        for (i, l) in self.links.iter().enumerate() {
+            if l.upper >= n {
+                return Err(v.err(&format!("model.links[{i}].upper"), &l.upper, &format!("must be < {n}")));
+            }
+            if let Some(lo) = l.lower
+                && (lo >= n || lo == l.upper)
+            {
+                return Err(v.err(
+                    &format!("model.links[{i}].lower"),
+                    &lo,
+                    &format!("must be < {n} and differ from upper"),
+                ));
+            }
+            let k = v.positive(&format!("model.links[{i}].stiffness_n_per_m"), l.stiffness_n_per_m)?;
+            links.push(Link {
+                label: l.label.clone(),
+                lower: l.lower,
+                upper: l.upper,
+                stiffness_n_per_m: k,
+                damping_n_s_per_m: 0.0,
+            });
+        }
+        Ok(Structure { name, description, dof_labels, mass, damping, stiffness, influence, links })
+    }
+}
+
+impl Structure {
+    /// A chain (shear building) from floor masses and `(label, k, c)` of the story under each.
+    pub(super) fn chain(
+        name: String,
+        description: String,
+        labels: &[String],
+        masses: &[f64],
+        stories: &[(String, f64, f64)],
+    ) -> Self {
+        let links = stories
+            .iter()
+            .enumerate()
+            .map(|(i, (label, k, c))| Link {
+                label: label.clone(),
+                lower: i.checked_sub(1),
+                upper: i,
+                stiffness_n_per_m: *k,
+                damping_n_s_per_m: *c,
+            })
+            .collect();
+        Self::from_links(name, description, labels.to_vec(), masses, links)
+    }
+
+    /// Assembles diagonal `M` and `C`, `K` from link springs and dashpots; influence all ones.
+    pub(super) fn from_links(
+        name: String,
+        description: String,
+        dof_labels: Vec<String>,
+        masses: &[f64],
+        links: Vec<Link>,
+    ) -> Self {
+        let n = masses.len();
+        let mass = Mat::from_fn(n, n, |i, j| if i == j { masses[i] } else { 0.0 });
+        let mut damping = Mat::zeros(n, n);
+        let mut stiffness = Mat::zeros(n, n);
+        for l in &links {
+            add_link(&mut stiffness, l, l.stiffness_n_per_m);
+            add_link(&mut damping, l, l.damping_n_s_per_m);
+        }
+        Self { name, description, dof_labels, mass, damping, stiffness, influence: vec![1.0; n], links }
+    }
+}

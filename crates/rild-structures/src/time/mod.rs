@@ -21,13 +21,19 @@
 //! - `Newmark`: average acceleration (`γ = 1/2`, `β = 1/4`), implicit, with `f_{k+1} = f_k`
 //!   (held input) and `a_k` from the equation of motion.
 
+mod cr;
+mod newmark;
+mod rk4;
+#[cfg(test)]
+mod tests;
+mod zoh;
+
 use faer::Mat;
-use faer::linalg::solvers::Solve;
 use rild_dsp::Process;
 
-use crate::linalg::{PanelMatrix, dot, mat_vec, to_row_major};
+use crate::linalg::{dot, mat_vec, to_row_major};
 use crate::modal::mass_solve;
-use crate::{AnalysisError, Element, ElementKind, Structure, StructureError};
+use crate::{AnalysisError, Element, ElementKind, Structure};
 
 /// Where an external force acts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,36 +82,12 @@ pub struct IntegratorConfig {
     pub elements: Vec<Element>,
 }
 
+/// The coefficients and scratch of the chosen scheme.
 enum Kind {
-    /// `transition` is `[Φ, Γ]` (2n rows). `with_acceleration` stacks under it
-    /// `[−M⁻¹K, −M⁻¹C, [−ι, M⁻¹G]]·[[Φ, Γ], [0, I]]` (n rows), which maps the same `[z_k; w_k]`
-    /// to the accelerations at `t_{k+1}` with `w_k` held, so a step that needs them makes one
-    /// pass instead of a second one over the new state. (The transition rows are kept apart
-    /// too: a plain step then computes no accelerations.) `next` receives `z_{k+1}` and is
-    /// then swapped with the state, so no copy is made.
-    Zoh {
-        transition: PanelMatrix,
-        with_acceleration: PanelMatrix,
-        next: Vec<f64>,
-    },
-    Cr {
-        alpha_h: Vec<f64>,
-        alpha_h2: Vec<f64>,
-        a: Vec<f64>,
-        aa: Vec<f64>,
-    },
-    Rk4 {
-        k: [Vec<f64>; 4],
-        tmp: Vec<f64>,
-    },
-    Newmark {
-        p_m: Vec<f64>,
-        p_c: Vec<f64>,
-        a: Vec<f64>,
-        r1: Vec<f64>,
-        r2: Vec<f64>,
-        x_new: Vec<f64>,
-    },
+    Zoh(zoh::Zoh),
+    Cr(cr::Cr),
+    Rk4(rk4::Rk4),
+    Newmark(newmark::Newmark),
 }
 
 /// A built integrator: state `z = [x; ẋ]` (relative to the ground), coefficients per scheme.
@@ -139,14 +121,6 @@ impl IntegratorConfig {
     pub fn build(&self, structure: &Structure) -> Result<Integrator, AnalysisError> {
         Integrator::new(structure, self)
     }
-}
-
-fn structure_err(structure: &Structure, operation: &'static str, reason: String) -> AnalysisError {
-    AnalysisError::Structure(StructureError::Numerical {
-        structure: structure.name().to_string(),
-        operation,
-        reason,
-    })
 }
 
 impl Integrator {
@@ -233,84 +207,10 @@ impl Integrator {
         let ni = 1 + nf;
         let bw_m = Mat::from_fn(n, ni, |i, j| if j == 0 { -iota[i] } else { mg[(i, j - 1)] });
         let kind = match config.scheme {
-            Scheme::Zoh => {
-                let ns = 2 * n;
-                let dim = ns + ni;
-                // Row `r` of the equation of motion over `[x; ẋ; w]`: `[−M⁻¹K, −M⁻¹C, [−ι, M⁻¹G]]`.
-                let eom = |r: usize, j: usize| {
-                    if j < n {
-                        -mk_m[(r, j)]
-                    } else if j < ns {
-                        -mc_m[(r, j - n)]
-                    } else {
-                        bw_m[(r, j - ns)]
-                    }
-                };
-                let aug = Mat::from_fn(dim, dim, |i, j| {
-                    let v = if i < n {
-                        f64::from(u8::from(j == i + n))
-                    } else if i < ns {
-                        eom(i - n, j)
-                    } else {
-                        0.0
-                    };
-                    v * h
-                });
-                let e = crate::expm(&aug)
-                    .ok_or_else(|| structure_err(structure, "matrix exponential", "non-finite".into()))?;
-                // Acceleration rows: the equation of motion applied to the propagated state,
-                // `a_{k+1} = [−M⁻¹K, −M⁻¹C] z_{k+1} + [−ι, M⁻¹G] w_k`.
-                let mut transition = Vec::with_capacity(ns * dim);
-                for i in 0..ns {
-                    for j in 0..dim {
-                        transition.push(e[(i, j)]);
-                    }
-                }
-                let mut acceleration = Vec::with_capacity(n * dim);
-                for r in 0..n {
-                    for j in 0..dim {
-                        let through_state: f64 = (0..ns).map(|q| eom(r, q) * e[(q, j)]).sum();
-                        let held = if j >= ns { bw_m[(r, j - ns)] } else { 0.0 };
-                        acceleration.push(through_state + held);
-                    }
-                }
-                Kind::Zoh {
-                    with_acceleration: PanelMatrix::from_row_major(
-                        &[&transition[..], &acceleration[..]].concat(),
-                        ns + n,
-                        dim,
-                    ),
-                    transition: PanelMatrix::from_row_major(&transition, ns, dim),
-                    next: vec![0.0; ns],
-                }
-            }
-            Scheme::Cr => {
-                let lhs = Mat::from_fn(n, n, |i, j| {
-                    4.0 * m[(i, j)] + 2.0 * h * damping[(i, j)] + h * h * stiffness[(i, j)]
-                });
-                let rhs = Mat::from_fn(n, n, |i, j| 4.0 * m[(i, j)]);
-                let alpha = lhs.partial_piv_lu().solve(&rhs);
-                let alpha_h = (0..n * n).map(|p| h * alpha[(p / n, p % n)]).collect();
-                let alpha_h2 = (0..n * n).map(|p| h * h * alpha[(p / n, p % n)]).collect();
-                Kind::Cr { alpha_h, alpha_h2, a: vec![0.0; n], aa: vec![0.0; n] }
-            }
-            Scheme::Rk4 => Kind::Rk4 { k: std::array::from_fn(|_| vec![0.0; 2 * n]), tmp: vec![0.0; 2 * n] },
-            Scheme::Newmark => {
-                let khat = Mat::from_fn(n, n, |i, j| {
-                    stiffness[(i, j)] + 2.0 / h * damping[(i, j)] + 4.0 / (h * h) * m[(i, j)]
-                });
-                let lu = khat.partial_piv_lu();
-                let p_m = lu.solve(m);
-                let p_c = lu.solve(&damping);
-                Kind::Newmark {
-                    p_m: to_row_major(&p_m),
-                    p_c: to_row_major(&p_c),
-                    a: vec![0.0; n],
-                    r1: vec![0.0; n],
-                    r2: vec![0.0; n],
-                    x_new: vec![0.0; n],
-                }
-            }
+            Scheme::Zoh => Kind::Zoh(zoh::Zoh::new(structure, &mk_m, &mc_m, &bw_m, h)?),
+            Scheme::Cr => Kind::Cr(cr::Cr::new(m, &damping, &stiffness, h)),
+            Scheme::Rk4 => Kind::Rk4(rk4::Rk4::new(n)),
+            Scheme::Newmark => Kind::Newmark(newmark::Newmark::new(m, &damping, &stiffness, h)),
         };
         Ok(Self {
             scheme: config.scheme,
@@ -351,10 +251,9 @@ impl Integrator {
     /// from one pass over the state and the input (what a hybrid-simulation loop needs every
     /// step).
     pub fn process_with_acceleration(&mut self, input: StepInput<'_>, relative_acceleration: &mut [f64]) {
-        if let Kind::Zoh { with_acceleration, next, .. } = &mut self.kind {
+        if let Kind::Zoh(zoh) = &mut self.kind {
             hold_input(&mut self.w, &input);
-            with_acceleration.mul_split_into([&self.z, &self.w], [next, relative_acceleration]);
-            std::mem::swap(&mut self.z, next);
+            zoh.step_with_acceleration(&mut self.z, &self.w, relative_acceleration);
         } else {
             self.process(input);
             self.relative_acceleration_into(relative_acceleration);
@@ -407,14 +306,14 @@ impl Integrator {
         self.z.fill(0.0);
         self.w.fill(0.0);
     }
+}
 
-    /// `a = −M⁻¹K x − M⁻¹C v + c` with `c = [−ι, M⁻¹G] w` precomputed.
-    fn accel(mk: &[f64], mc: &[f64], c: &[f64], z: &[f64], out: &mut [f64]) {
-        let n = c.len();
-        let (x, v) = z.split_at(n);
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = c[i] - dot(&mk[i * n..(i + 1) * n], x) - dot(&mc[i * n..(i + 1) * n], v);
-        }
+/// `a = −M⁻¹K x − M⁻¹C v + c` with `c = [−ι, M⁻¹G] w` precomputed.
+fn accel(mk: &[f64], mc: &[f64], c: &[f64], z: &[f64], out: &mut [f64]) {
+    let n = c.len();
+    let (x, v) = z.split_at(n);
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = c[i] - dot(&mk[i * n..(i + 1) * n], x) - dot(&mc[i * n..(i + 1) * n], v);
     }
 }
 
@@ -432,67 +331,23 @@ fn hold_input(w: &mut [f64], input: &StepInput<'_>) {
 impl Process<StepInput<'_>, ()> for Integrator {
     fn process(&mut self, input: StepInput<'_>) {
         hold_input(&mut self.w, &input);
-        let n = self.n;
         let h = self.dt_s;
+        // The schemes other than ZOH evaluate the equation of motion, so they share the
+        // held-input term `c = [−ι, M⁻¹G] w`, formed once per step.
         match &mut self.kind {
-            Kind::Zoh { transition, next, .. } => {
-                transition.mul_split_into([&self.z, &self.w], [next, &mut []]);
-                std::mem::swap(&mut self.z, next);
-            }
-            Kind::Cr { alpha_h, alpha_h2, a, aa } => {
+            Kind::Zoh(zoh) => zoh.step(&mut self.z, &self.w),
+            Kind::Cr(cr) => {
                 mat_vec(&self.bw, &self.w, &mut self.c);
-                Self::accel(&self.mk, &self.mc, &self.c, &self.z, a);
-                let (x, v) = self.z.split_at_mut(n);
-                mat_vec(alpha_h2, a, aa);
-                for i in 0..n {
-                    x[i] += h * v[i] + aa[i];
-                }
-                mat_vec(alpha_h, a, aa);
-                for i in 0..n {
-                    v[i] += aa[i];
-                }
+                cr.step(&self.mk, &self.mc, &self.c, &mut self.z, h);
             }
-            Kind::Rk4 { k, tmp } => {
+            Kind::Rk4(rk4) => {
                 mat_vec(&self.bw, &self.w, &mut self.c);
-                let ns = 2 * n;
-                let stages = [0.0, 0.5 * h, 0.5 * h, h];
-                for s in 0..4 {
-                    if s == 0 {
-                        tmp.copy_from_slice(&self.z);
-                    } else {
-                        for i in 0..ns {
-                            tmp[i] = self.z[i] + stages[s] * k[s - 1][i];
-                        }
-                    }
-                    let (dx, dv) = k[s].split_at_mut(n);
-                    dx.copy_from_slice(&tmp[n..]);
-                    Self::accel(&self.mk, &self.mc, &self.c, tmp, dv);
-                }
-                for (i, zi) in self.z.iter_mut().enumerate() {
-                    *zi += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
-                }
+                rk4.step(&self.mk, &self.mc, &self.c, &mut self.z, h);
             }
-            Kind::Newmark { p_m, p_c, a, r1, r2, x_new } => {
+            Kind::Newmark(newmark) => {
                 mat_vec(&self.bw, &self.w, &mut self.c);
-                Self::accel(&self.mk, &self.mc, &self.c, &self.z, a);
-                let (x, v) = self.z.split_at_mut(n);
-                // p̂ = M(c + 4x/h² + 4v/h + a) + C(2x/h + v), x_{k+1} = K̂⁻¹ p̂.
-                for i in 0..n {
-                    r1[i] = self.c[i] + 4.0 / (h * h) * x[i] + 4.0 / h * v[i] + a[i];
-                    r2[i] = 2.0 / h * x[i] + v[i];
-                }
-                for i in 0..n {
-                    x_new[i] = dot(&p_m[i * n..(i + 1) * n], r1) + dot(&p_c[i * n..(i + 1) * n], r2);
-                }
-                for i in 0..n {
-                    let a_new = 4.0 / (h * h) * (x_new[i] - x[i]) - 4.0 / h * v[i] - a[i];
-                    v[i] += 0.5 * h * (a[i] + a_new);
-                }
-                x.copy_from_slice(x_new);
+                newmark.step(&self.mk, &self.mc, &self.c, &mut self.z, h);
             }
         }
     }
 }
-
-#[cfg(test)]
-mod tests;

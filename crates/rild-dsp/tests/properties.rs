@@ -155,7 +155,8 @@ proptest! {
         }
     }
 
-    /// Butterworth of any order: |H(f_c)| = 1/√2 (−3.01 dB) to 1e-9, and the asymptotic slope
+    /// Butterworth of any order: |H(f_c)| = 1/√2 (−3.01 dB) to 1e-9 or the coefficient-rounding
+    /// floor of poles near z = 1 where that is larger, and the asymptotic slope
     /// ±20·N dB/decade measured over one octave well inside the stop band, to 2 % (the
     /// residuals are the bilinear warping, < 0.3 % below 0.02·f_s, and the
     /// `1 + (f_c/f)^{2N}` term, < 1 % an octave from 10·f_c).
@@ -171,7 +172,12 @@ proptest! {
         for band in [Band::LowPass, Band::HighPass] {
             let bw = Butterworth::new(band, order, fc, dt).unwrap();
             let at_cutoff = bw.discrete_response(w(fc), dt).norm();
-            prop_assert!((at_cutoff - 0.5_f64.sqrt()).abs() < 1e-9, "{band:?} N={order}: {at_cutoff}");
+            // Each biquad's poles sit within ≈ ω_c·Δt of z = 1, so a coefficient rounding of ε
+            // moves its response near the cutoff by about ε/(ω_c·Δt)²; N/2 sections, a few
+            // coefficients each: 4·N·ε/(ω_c·Δt)² (1e-9 where that is smaller).
+            let rounding = 4.0 * order as f64 * f64::EPSILON / (w(fc) * dt).powi(2);
+            let tolerance = rounding.max(1e-9);
+            prop_assert!((at_cutoff - 0.5_f64.sqrt()).abs() < tolerance, "{band:?} N={order}: {at_cutoff}");
             let (f1, f2) = match band {
                 Band::LowPass => (10.0 * fc, 20.0 * fc),
                 Band::HighPass => (fc / 20.0, fc / 10.0),

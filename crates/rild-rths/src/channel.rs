@@ -11,7 +11,8 @@ pub enum Channel {
     GroundAcceleration,
     /// Interface displacement the numerical substructure asks for (m).
     TargetDisplacement,
-    /// Command sent to the transfer system (m for an actuator, m/s² for a table).
+    /// Command sent to the transfer system (m for an actuator or a displacement-controlled
+    /// shake table).
     TransferCommand,
     /// Measured interface displacement (m).
     MeasuredDisplacement,
@@ -33,12 +34,30 @@ pub enum Channel {
     CoilCurrent,
     /// The controller's probe: its tuning frequency or frequency estimate (rad/s).
     ControllerFrequency,
-    /// Displacement of a DOF relative to the ground (m).
+    /// Displacement of a DOF relative to its base (m): the ground, or for a specimen on a shake
+    /// table the table.
     Displacement(usize),
-    /// Velocity of a DOF relative to the ground (m/s).
+    /// Velocity of a DOF relative to its base (m/s).
     Velocity(usize),
     /// Absolute acceleration of a DOF (m/s²).
     AbsoluteAcceleration(usize),
+    /// Resisting force of element `i` across its link (N), in the loop's element order.
+    ElementForce(usize),
+    /// Desired force of element `i`'s controller (N).
+    ElementDesiredForce(usize),
+    /// Command of element `i`'s device (V or A, as the device's unit).
+    ElementCommand(usize),
+    /// Acceleration the shake table is asked to reproduce (m/s²).
+    TableTargetAcceleration,
+    /// Acceleration the shake table achieved (m/s²).
+    TableAcceleration,
+    /// Shake-table displacement (m).
+    TableDisplacement,
+    /// Shake-table velocity (m/s).
+    TableVelocity,
+    /// Base shear of a specimen on a shake table (N): the force it exerts against the table's
+    /// motion, `ιᵀM ẍ_abs`.
+    BaseShear,
 }
 
 impl Channel {
@@ -49,13 +68,23 @@ impl Channel {
             Self::TargetDisplacement
             | Self::MeasuredDisplacement
             | Self::InterfaceDisplacement
-            | Self::Displacement(_) => "m",
-            Self::InterfaceVelocity | Self::Velocity(_) => "m/s",
-            Self::GroundAcceleration | Self::InterfaceAcceleration | Self::AbsoluteAcceleration(_) => "m/s²",
-            Self::DesiredForce | Self::MeasuredForce | Self::SpecimenForce => "N",
+            | Self::Displacement(_)
+            | Self::TableDisplacement => "m",
+            Self::InterfaceVelocity | Self::Velocity(_) | Self::TableVelocity => "m/s",
+            Self::GroundAcceleration
+            | Self::InterfaceAcceleration
+            | Self::AbsoluteAcceleration(_)
+            | Self::TableTargetAcceleration
+            | Self::TableAcceleration => "m/s²",
+            Self::DesiredForce
+            | Self::MeasuredForce
+            | Self::SpecimenForce
+            | Self::ElementForce(_)
+            | Self::ElementDesiredForce(_)
+            | Self::BaseShear => "N",
             Self::CoilCurrent => "A",
             Self::ControllerFrequency => "rad/s",
-            Self::TransferCommand | Self::DeviceCommand => "-",
+            Self::TransferCommand | Self::DeviceCommand | Self::ElementCommand(_) => "-",
         }
     }
 
@@ -67,6 +96,7 @@ impl Channel {
     /// let labels = ["0".to_owned(), "roof".to_owned()];
     /// assert_eq!(Channel::AbsoluteAcceleration(1).column_name(&labels), "a_abs_roof_m_per_s2");
     /// assert_eq!(Channel::DesiredForce.column_name(&labels), "desired_force_n");
+    /// assert_eq!(Channel::ElementForce(2).column_name(&labels), "element_2_force_n");
     /// ```
     pub fn column_name(self, dof_labels: &[String]) -> String {
         let label = |i: usize| dof_labels.get(i).cloned().unwrap_or_else(|| i.to_string());
@@ -88,6 +118,14 @@ impl Channel {
             Self::Displacement(i) => format!("x_{}_m", label(i)),
             Self::Velocity(i) => format!("v_{}_m_per_s", label(i)),
             Self::AbsoluteAcceleration(i) => format!("a_abs_{}_m_per_s2", label(i)),
+            Self::ElementForce(i) => format!("element_{i}_force_n"),
+            Self::ElementDesiredForce(i) => format!("element_{i}_desired_force_n"),
+            Self::ElementCommand(i) => format!("element_{i}_command"),
+            Self::TableTargetAcceleration => "table_target_accel_m_per_s2".into(),
+            Self::TableAcceleration => "table_accel_m_per_s2".into(),
+            Self::TableDisplacement => "table_displacement_m".into(),
+            Self::TableVelocity => "table_velocity_m_per_s".into(),
+            Self::BaseShear => "base_shear_n".into(),
         }
     }
 }

@@ -19,6 +19,15 @@ pub enum Limit {
     /// The numerical substructure's response grew past the divergence bound (the loop went
     /// unstable, typically from under-compensated delay).
     Divergence,
+    /// Element `i` of a loop's structure (in the loop's element order: a numerical
+    /// substructure's elements first, then the specimen's) beyond its stroke.
+    DeviceStroke(usize),
+    /// Shake-table displacement beyond its stroke.
+    TableStroke,
+    /// Shake-table velocity beyond its limit.
+    TableVelocity,
+    /// Shake-table acceleration beyond its limit.
+    TableAcceleration,
 }
 
 impl Limit {
@@ -30,13 +39,30 @@ impl Limit {
             Self::SpecimenStroke => "specimen stroke",
             Self::NonFinite => "non-finite signal",
             Self::Divergence => "numerical substructure divergence",
+            Self::DeviceStroke(_) => "device stroke",
+            Self::TableStroke => "table stroke",
+            Self::TableVelocity => "table velocity",
+            Self::TableAcceleration => "table acceleration",
+        }
+    }
+
+    /// The limit's name, with the element it belongs to where there is one.
+    fn name(self) -> String {
+        match self {
+            Self::DeviceStroke(i) => format!("{} (element {i})", self.label()),
+            _ => self.label().to_owned(),
         }
     }
 
     fn unit(self) -> &'static str {
         match self {
-            Self::ActuatorStroke | Self::SpecimenStroke | Self::Divergence => "m",
-            Self::ActuatorVelocity => "m/s",
+            Self::ActuatorStroke
+            | Self::SpecimenStroke
+            | Self::Divergence
+            | Self::DeviceStroke(_)
+            | Self::TableStroke => "m",
+            Self::ActuatorVelocity | Self::TableVelocity => "m/s",
+            Self::TableAcceleration => "m/s²",
             Self::ActuatorForce => "N",
             Self::NonFinite => "",
         }
@@ -65,7 +91,7 @@ impl fmt::Display for Trip {
             write!(
                 f,
                 "{} limit tripped ({}): value {:.6} at t = {:.4} s",
-                self.limit.label(),
+                self.limit.name(),
                 self.signal,
                 self.value,
                 self.time_s
@@ -74,7 +100,7 @@ impl fmt::Display for Trip {
             write!(
                 f,
                 "{} tripped: {} = {} at t = {:.4} s",
-                self.limit.label(),
+                self.limit.name(),
                 self.signal,
                 self.value,
                 self.time_s
@@ -84,7 +110,7 @@ impl fmt::Display for Trip {
             write!(
                 f,
                 "{} limit ±{} {unit} tripped: {} = {:.6} {unit} at t = {:.4} s",
-                self.limit.label(),
+                self.limit.name(),
                 self.threshold,
                 self.signal,
                 self.value,
@@ -104,7 +130,8 @@ pub struct Limits {
     pub actuator_velocity_m_per_s: f64,
     /// Actuator force (N, magnitude).
     pub actuator_force_n: f64,
-    /// Specimen stroke (m, magnitude).
+    /// Specimen stroke (m, magnitude). The numerical and shake-table loops apply it to the
+    /// drift of every device element (as [`Limit::DeviceStroke`]).
     pub specimen_stroke_m: f64,
     /// Bound on any numerical-substructure displacement (m) beyond which the loop is declared
     /// divergent.
@@ -150,5 +177,9 @@ mod tests {
         let n = Limits::check(Limit::SpecimenStroke, "specimen displacement", f64::NAN, 1.0, 1.0).unwrap();
         assert_eq!(n.limit, Limit::NonFinite);
         assert!(Limits::check(Limit::ActuatorForce, "f", 5.0, f64::INFINITY, 0.0).is_none());
+        let d = Limits::check(Limit::DeviceStroke(2), "element drift", -0.05, 0.04, 3.0).unwrap();
+        assert!(d.to_string().starts_with("device stroke (element 2) limit ±0.04 m tripped"), "{d}");
+        let a = Limits::check(Limit::TableAcceleration, "table acceleration", 12.0, 10.0, 1.0).unwrap();
+        assert!(a.to_string().contains("±10 m/s² tripped"), "{a}");
     }
 }

@@ -3,11 +3,14 @@
 pub mod channel;
 pub mod compensator;
 pub mod components;
+pub mod controlled;
+pub mod element;
 mod error;
 pub mod fixed_step;
 pub mod hybrid;
 pub mod interlock;
 pub mod latency;
+pub mod numerical;
 pub mod recorder;
 pub mod sensor;
 pub mod substructure;

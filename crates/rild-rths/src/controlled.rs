@@ -1,0 +1,344 @@
+//! A controlled structure: a linear structure integrated by a rild-structures [`Integrator`]
+//! (any scheme) with [`LinkElement`]s across its links, and optionally an external interface
+//! force at one DOF (where a shake-table specimen's base shear acts on a numerical
+//! substructure). The numerical loop ([`crate::numerical`]) steps one; the shake-table loop
+//! ([`crate::shake_table`]) steps the specimen and, for dynamic substructuring, a second one.
+//!
+//! **Coupling.** Within one step the elements read the motion of the current state `z_k` and
+//! return their forces `f_k`, then the structure advances from `t_k` to `t_{k+1}` with `ẍ_g(t_k)`
+//! and `f_k` held over the step (zero-order hold). This is the explicit one-step coupling of the
+//! RTHS loop: a device's force responds to the motion at `t_k` and acts until `t_{k+1}`, so it
+//! lags the motion by up to one step (`Δt/2` on average, a phase lag of `ωΔt/2`). Linear
+//! dashpots and springs ([`LinkElement::linear`]) are folded into the integrator's matrices
+//! instead and carry no lag.
+
+use rild_devices::Status;
+use rild_structures::{Element, ForceInput, Integrator, IntegratorConfig, Scheme, StepInput, Structure};
+
+use crate::RthsError;
+use crate::channel::Channel;
+use crate::element::{ElementOutput, LinkElement, LinkMotion, Reports};
+use crate::interlock::{Limit, Limits, Trip};
+
+/// Where an element sits and which force slot of the integrator it drives.
+#[derive(Clone, Copy, Debug)]
+struct Placement {
+    upper: usize,
+    lower: Option<usize>,
+    /// `None` for a linear element folded into the matrices.
+    slot: Option<usize>,
+    reports: Reports,
+}
+
+impl Placement {
+    #[inline]
+    fn across(&self, v: &[f64]) -> f64 {
+        v[self.upper] - self.lower.map_or(0.0, |i| v[i])
+    }
+}
+
+/// A linear structure with elements across its links; see the module docs for the coupling.
+pub struct ControlledStructure<E> {
+    integrator: Integrator,
+    elements: Vec<E>,
+    placements: Vec<Placement>,
+    motions: Vec<LinkMotion>,
+    outputs: Vec<ElementOutput>,
+    /// One per stepped element, then the interface force if there is one.
+    forces: Vec<f64>,
+    interface: Option<(usize, usize)>,
+    /// Relative accelerations at the current state with the previous step's inputs held.
+    held_acceleration: Vec<f64>,
+    /// Absolute accelerations at the current state with the current step's inputs.
+    absolute_acceleration: Vec<f64>,
+    /// `ιᵀM`, so that the base shear is one dot product.
+    base_mass: Vec<f64>,
+    labels: Vec<String>,
+}
+
+impl<E: LinkElement> ControlledStructure<E> {
+    /// Builds the integrator (`scheme`, step `dt_s`) for `structure` with each `(link, element)`
+    /// of `elements` across link index `link` ([`Structure::link_index`] finds it by label).
+    ///
+    /// ```
+    /// use rild_rths::controlled::ControlledStructure;
+    /// use rild_rths::element::LinearElement;
+    /// use rild_structures::{ElementKind, Scheme, Structure};
+    /// let s = Structure::load("isolated-specimen-sdof").unwrap();
+    /// let dashpot = LinearElement::new(ElementKind::Viscous { damping_n_s_per_m: 500.0 }).unwrap();
+    /// let c = ControlledStructure::new(&s, Scheme::Zoh, 0.001, vec![(0, dashpot)]).unwrap();
+    /// assert_eq!((c.dof_count(), c.element_count()), (1, 1));
+    /// assert!(ControlledStructure::<LinearElement>::new(&s, Scheme::Zoh, -1.0, vec![]).is_err());
+    /// ```
+    pub fn new(
+        structure: &Structure,
+        scheme: Scheme,
+        dt_s: f64,
+        elements: Vec<(usize, E)>,
+    ) -> Result<Self, RthsError> {
+        Self::build(structure, scheme, dt_s, elements, None)
+    }
+
+    /// Like [`Self::new`], with an external interface force at the DOF labelled `interface_dof`
+    /// (a specimen's base shear on a numerical substructure; set each step by the loop).
+    ///
+    /// ```
+    /// use rild_rths::controlled::ControlledStructure;
+    /// use rild_rths::element::LinearElement;
+    /// use rild_structures::{Scheme, Structure};
+    /// let s = Structure::load("base-isolated-5story").unwrap();
+    /// let top = s.dof_labels().last().unwrap().clone();
+    /// let c = ControlledStructure::<LinearElement>::with_interface(&s, Scheme::Zoh, 0.001, vec![], &top).unwrap();
+    /// assert_eq!(c.interface_dof(), Some(5));
+    /// ```
+    pub fn with_interface(
+        structure: &Structure,
+        scheme: Scheme,
+        dt_s: f64,
+        elements: Vec<(usize, E)>,
+        interface_dof: &str,
+    ) -> Result<Self, RthsError> {
+        let dof = structure.dof_index(interface_dof).map_err(|e| component(&e))?;
+        Self::build(structure, scheme, dt_s, elements, Some(dof))
+    }
+
+    fn build(
+        structure: &Structure,
+        scheme: Scheme,
+        dt_s: f64,
+        elements: Vec<(usize, E)>,
+        interface_dof: Option<usize>,
+    ) -> Result<Self, RthsError> {
+        let links = structure.links();
+        let mut forces = Vec::new();
+        let mut folded = Vec::new();
+        let mut placements = Vec::with_capacity(elements.len());
+        for (i, (link, element)) in elements.iter().enumerate() {
+            let l = links.get(*link).ok_or_else(|| RthsError::Component {
+                component: "controlled structure",
+                message: format!("elements[{i}].link = {link}, but the structure has {} links", links.len()),
+            })?;
+            let slot = if let Some(kind) = element.linear() {
+                folded.push(Element { link: *link, kind });
+                None
+            } else {
+                forces.push(ForceInput::Link(*link));
+                Some(forces.len() - 1)
+            };
+            placements.push(Placement { upper: l.upper, lower: l.lower, slot, reports: element.reports() });
+        }
+        let interface = interface_dof.map(|dof| {
+            forces.push(ForceInput::Dof(dof));
+            (dof, forces.len() - 1)
+        });
+        let integrator = IntegratorConfig { scheme, dt_s, forces, elements: folded }
+            .build(structure)
+            .map_err(|e| component(&e))?;
+        let n = structure.dof_count();
+        let iota = structure.influence();
+        let m = structure.mass();
+        let base_mass = (0..n).map(|j| (0..n).map(|i| iota[i] * m[(i, j)]).sum()).collect();
+        let count = elements.len();
+        let slots = placements.iter().filter(|p| p.slot.is_some()).count() + usize::from(interface.is_some());
+        Ok(Self {
+            integrator,
+            elements: elements.into_iter().map(|(_, e)| e).collect(),
+            placements,
+            motions: vec![LinkMotion::default(); count],
+            outputs: vec![ElementOutput::force(0.0); count],
+            forces: vec![0.0; slots],
+            interface,
+            held_acceleration: vec![0.0; n],
+            absolute_acceleration: vec![0.0; n],
+            base_mass,
+            labels: structure.dof_labels().to_vec(),
+        })
+    }
+
+    /// Integration step (s).
+    pub fn dt_s(&self) -> f64 {
+        self.integrator.dt_s()
+    }
+
+    /// Number of DOFs.
+    pub fn dof_count(&self) -> usize {
+        self.held_acceleration.len()
+    }
+
+    /// Number of elements.
+    pub fn element_count(&self) -> usize {
+        self.elements.len()
+    }
+
+    /// The DOF labels of the structure.
+    pub fn dof_labels(&self) -> &[String] {
+        &self.labels
+    }
+
+    /// The interface DOF, if the structure has one.
+    pub fn interface_dof(&self) -> Option<usize> {
+        self.interface.map(|(dof, _)| dof)
+    }
+
+    /// The elements, in the order given at construction.
+    pub fn elements(&self) -> &[E] {
+        &self.elements
+    }
+
+    /// Displacements relative to the base at the current state (m).
+    pub fn displacement_m(&self) -> &[f64] {
+        self.integrator.displacement_m()
+    }
+
+    /// Velocities relative to the base at the current state (m/s).
+    pub fn velocity_m_per_s(&self) -> &[f64] {
+        self.integrator.velocity_m_per_s()
+    }
+
+    /// Absolute accelerations at the current state with the current step's inputs (m/s²).
+    pub fn absolute_acceleration_m_per_s2(&self) -> &[f64] {
+        &self.absolute_acceleration
+    }
+
+    /// The elements' outputs of the current step.
+    pub fn element_outputs(&self) -> &[ElementOutput] {
+        &self.outputs
+    }
+
+    /// Base shear `ιᵀM ẍ_abs` (N) at the current state: the force the structure exerts against
+    /// the motion of its base (resisting convention, as a plant's reaction).
+    pub fn base_shear_n(&self) -> f64 {
+        self.base_mass.iter().zip(&self.absolute_acceleration).map(|(m, a)| m * a).sum()
+    }
+
+    /// The recorder channels of the elements' outputs, numbered from `offset`.
+    pub(crate) fn element_channels(&self, offset: usize) -> Vec<Channel> {
+        let mut channels = Vec::new();
+        for (i, p) in self.placements.iter().enumerate() {
+            channels.push(Channel::ElementForce(offset + i));
+            if p.reports.desired_force {
+                channels.push(Channel::ElementDesiredForce(offset + i));
+            }
+            if p.reports.command {
+                channels.push(Channel::ElementCommand(offset + i));
+            }
+        }
+        channels
+    }
+
+    /// Writes the elements' outputs in the order of [`Self::element_channels`]; returns how many
+    /// values it wrote.
+    pub(crate) fn write_element_row(&self, row: &mut [f64]) -> usize {
+        let mut values = self.placements.iter().zip(&self.outputs).flat_map(|(p, o)| {
+            [
+                Some(o.force_n),
+                p.reports.desired_force.then_some(o.desired_force_n),
+                p.reports.command.then_some(o.command),
+            ]
+            .into_iter()
+            .flatten()
+        });
+        let mut written = 0;
+        for (slot, value) in row.iter_mut().zip(&mut values) {
+            *slot = value;
+            written += 1;
+        }
+        written
+    }
+
+    /// The elements read the motion of the current state and set their forces for this step,
+    /// then the absolute accelerations at the current state are formed with `ẍ_g` and those
+    /// forces (and the interface force already set).
+    #[inline]
+    pub(crate) fn drive(&mut self, ground_acceleration_m_per_s2: f64) {
+        let x = self.integrator.displacement_m();
+        let v = self.integrator.velocity_m_per_s();
+        let a = &self.held_acceleration;
+        for (((element, p), motion), out) in
+            self.elements.iter_mut().zip(&self.placements).zip(&mut self.motions).zip(&mut self.outputs)
+        {
+            *motion = LinkMotion {
+                drift_m: p.across(x),
+                drift_velocity_m_per_s: p.across(v),
+                drift_acceleration_m_per_s2: p.across(a),
+            };
+            *out = element.process(*motion);
+            if let Some(f) = p.slot.and_then(|s| self.forces.get_mut(s)) {
+                *f = out.force_n;
+            }
+        }
+        self.integrator.absolute_acceleration_with_input_into(
+            ground_acceleration_m_per_s2,
+            &self.forces,
+            &mut self.absolute_acceleration,
+        );
+    }
+
+    /// Advances from `t_k` to `t_{k+1}` with `ẍ_g` and this step's forces held.
+    #[inline]
+    pub(crate) fn advance(&mut self, ground_acceleration_m_per_s2: f64) {
+        self.integrator.process_with_acceleration(
+            StepInput { ground_acceleration_m_per_s2, forces_n: &self.forces },
+            &mut self.held_acceleration,
+        );
+    }
+
+    /// The interlocks of the structure and its elements at time `t`: non-finite forces and
+    /// device flags, divergence (`divergence_signal` names the structure), and each device's
+    /// drift against `specimen_stroke_m` and its own stroke flag. Elements are numbered from
+    /// `offset` in the trip.
+    pub(crate) fn check(
+        &self,
+        limits: &Limits,
+        divergence_signal: &'static str,
+        offset: usize,
+        t: f64,
+    ) -> Option<Trip> {
+        let worst = self
+            .integrator
+            .displacement_m()
+            .iter()
+            .fold(0.0_f64, |m, x| if x.is_nan() { f64::NAN } else { m.max(x.abs()) });
+        let model_flag = |flag: bool, limit: Limit, signal: &'static str, value: f64| {
+            flag.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
+        };
+        Limits::check(Limit::Divergence, divergence_signal, worst, limits.divergence_m, t).or_else(|| {
+            self.elements.iter().zip(&self.motions).zip(&self.outputs).enumerate().find_map(
+                |(i, ((element, motion), out))| {
+                    let status: Status = element.status();
+                    let stroke = Limit::DeviceStroke(offset + i);
+                    Limits::check(Limit::NonFinite, "element force", out.force_n, f64::INFINITY, t)
+                        .or_else(|| {
+                            model_flag(
+                                status.non_finite_input,
+                                Limit::NonFinite,
+                                "device model input flag",
+                                f64::NAN,
+                            )
+                        })
+                        .or_else(|| {
+                            Limits::check(
+                                stroke,
+                                "element drift",
+                                motion.drift_m,
+                                limits.specimen_stroke_m,
+                                t,
+                            )
+                        })
+                        .or_else(|| {
+                            model_flag(
+                                status.stroke_exceeded,
+                                stroke,
+                                "device model stroke flag",
+                                motion.drift_m,
+                            )
+                        })
+                },
+            )
+        })
+    }
+}
+
+fn component(e: &dyn std::fmt::Display) -> RthsError {
+    RthsError::Component { component: "controlled structure", message: e.to_string() }
+}

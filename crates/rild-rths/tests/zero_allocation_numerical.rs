@@ -1,0 +1,100 @@
+//! Proves that the numerical loop allocates nothing after construction, with every kind of
+//! element at once (folded dashpot, passive Maxwell device, MR damper driven by an adaptive CFB
+//! and the over-driven law, CFB ideal actuator): a counting global allocator wraps the system
+//! one, and a full run must leave the allocation, reallocation and deallocation counts
+//! unchanged. One test binary per loop, because the count is process-wide.
+
+use std::alloc::System;
+
+use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+
+use rild_control::{AdaptiveCfbConfig, FrequencyEstimator, OverdrivenClippedConfig};
+use rild_devices::LargeMrDamperConfig;
+use rild_rths::channel::Channel;
+use rild_rths::components::{ADAPTIVE_WINDOW_CAPACITY, AnyController, AnyDevice, AnyElement, AnyTrackingLaw};
+use rild_rths::controlled::ControlledStructure;
+use rild_rths::element::ControlledDevice;
+use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
+use rild_rths::interlock::Limits;
+use rild_rths::numerical::NumericalLoop;
+use rild_structures::{Element, Scheme, Structure};
+
+// `stats_alloc` wraps the system allocator and counts every call, without `unsafe` here.
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+#[test]
+fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
+    let dt = 0.0005;
+    let steps = 40_000;
+    let s = Structure::load("base-isolated-5story").unwrap();
+    let k0 = s.links()[0].stiffness_n_per_m;
+    let adaptive = AdaptiveCfbConfig {
+        loss_factor: 0.6,
+        stiffness_n_per_m: k0,
+        estimator: FrequencyEstimator::AccelerationDisplacement,
+        nominal_frequency_hz: 0.25,
+        sampling_rate_hz: 250.0,
+        sampling_range_s: 4.0,
+        min_frequency_hz: 0.1,
+        max_frequency_hz: 5.0,
+        min_rms_displacement_m: 1e-4,
+        clip_to_dissipative: true,
+    }
+    .build::<f64, ADAPTIVE_WINDOW_CAPACITY>(dt)
+    .unwrap();
+    let damper = LargeMrDamperConfig::default();
+    let law = OverdrivenClippedConfig {
+        coil_resistance_ohm: damper.coil_resistance_ohm,
+        coil_inductance_h: damper.coil_inductance_h,
+        max_voltage_v: damper.driver_max_voltage_v,
+        max_current_a: damper.max_current_a,
+        deadband_n: 2000.0,
+    }
+    .build(dt)
+    .unwrap();
+    let mr = ControlledDevice::new(
+        AnyDevice::LargeMr(Box::new(damper.build(dt).unwrap())),
+        AnyController::Adaptive(Box::new(adaptive)),
+        AnyTrackingLaw::Overdriven(law),
+    )
+    .unwrap();
+    let spec = |text: &str| AnyElement::from_element(&s, &Element::parse(&s, text).unwrap(), dt).unwrap();
+    let maxwell = AnyElement::from_element(
+        &s,
+        &Element {
+            link: 2,
+            kind: rild_structures::ElementKind::Maxwell { stiffness_n_per_m: 1e7, damping_n_s_per_m: 1e6 },
+        },
+        dt,
+    )
+    .unwrap();
+    let elements = vec![
+        (0, AnyElement::Controlled(Box::new(mr))),
+        (0, spec("cfb:story=0:eta=0.3:freq_hz=0.25")),
+        (1, spec("viscous:story=1:c=2e6")),
+        (2, maxwell),
+    ];
+    let structure = ControlledStructure::new(&s, Scheme::Zoh, dt, elements).unwrap();
+    let mut sim = NumericalLoop::new(structure, Limits::OFF, steps);
+    let ground: Vec<f64> =
+        (0..steps).map(|i| 0.3 * (2.0 * std::f64::consts::PI * 0.3 * i as f64 * dt).sin()).collect();
+
+    let region = Region::new(GLOBAL);
+    let outcome = sim.run(&ground, |_| {});
+    let stats = region.change();
+
+    assert_eq!(outcome, Outcome::Completed);
+    assert_eq!(
+        (stats.allocations, stats.reallocations, stats.deallocations),
+        (0, 0, 0),
+        "the loop touched the heap: {stats:?}"
+    );
+    let recorder = sim.recorder();
+    assert_eq!(recorder.len(), steps);
+    let peak = |c| recorder.column(c).unwrap().iter().fold(0.0_f64, |m: f64, f| m.max(f.abs()));
+    // Every element did something physical.
+    for e in 0..4 {
+        assert!(peak(Channel::ElementForce(e)) > 1e3, "element {e}: {}", peak(Channel::ElementForce(e)));
+    }
+}

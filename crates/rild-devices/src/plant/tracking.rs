@@ -74,6 +74,9 @@ impl DoubleIntegratorTrackerConfig {
         Ok(DoubleIntegratorTracker {
             zoh,
             gain: c.non_negative("feedback_gain", self.feedback_gain)?,
+            omega: w,
+            zeta: z,
+            input: 0.0,
             state: [0.0; 2],
         })
     }
@@ -85,7 +88,33 @@ impl DoubleIntegratorTrackerConfig {
 pub struct DoubleIntegratorTracker {
     zoh: Zoh<2, 1>,
     gain: f64,
+    omega: f64,
+    zeta: f64,
+    /// The filter's input of the last sample (target plus feedback), held over it.
+    input: f64,
     state: [f64; 2],
+}
+
+impl DoubleIntegratorTracker {
+    /// The command's displacement (m), velocity (m/s) and acceleration (m/s²) after the last
+    /// sample: the filter's state and its derivative, for a compensator that needs the
+    /// command's exact derivatives rather than differences of it.
+    ///
+    /// ```
+    /// use rild_devices::{DoubleIntegratorTrackerConfig, TrackingInput};
+    /// use rild_dsp::Process;
+    /// let mut t = DoubleIntegratorTrackerConfig::default().build(0.001).unwrap();
+    /// for _ in 0..100 {
+    ///     t.process(TrackingInput { target_acceleration_m_per_s2: 1.0, measured_acceleration_m_per_s2: 0.0 });
+    /// }
+    /// let [x, v, a] = t.command_motion();
+    /// // Over 0.1 s, short against 1/ω_c (3.2 s), the filter is nearly 1/s²: v ≈ t, a ≈ the target.
+    /// assert!((v - 0.1).abs() < 5e-3 && (a - 1.0).abs() < 0.05 && x > 0.0);
+    /// ```
+    pub fn command_motion(&self) -> [f64; 3] {
+        let [x, v] = self.state;
+        [x, v, self.input - 2.0 * self.zeta * self.omega * v - self.omega * self.omega * x]
+    }
 }
 
 impl Process<TrackingInput, f64> for DoubleIntegratorTracker {
@@ -94,6 +123,7 @@ impl Process<TrackingInput, f64> for DoubleIntegratorTracker {
             + self.gain * (x.target_acceleration_m_per_s2 - x.measured_acceleration_m_per_s2);
         if a.is_finite() {
             self.state = self.zoh.step(&self.state, &[a]);
+            self.input = a;
         }
         self.state[0]
     }
@@ -102,5 +132,6 @@ impl Process<TrackingInput, f64> for DoubleIntegratorTracker {
 impl AccelerationTracker for DoubleIntegratorTracker {
     fn reset(&mut self) {
         self.state = [0.0; 2];
+        self.input = 0.0;
     }
 }

@@ -4,8 +4,8 @@
 //! combinatorial set of generic instantiations.
 
 use rild_control::{
-    AdaptiveCfb, Cfb, CfbConfig, ConstantCommand, Controller, Measurement, Needs, OverdrivenClipped,
-    TrackingInput, TrackingLaw,
+    AdaptiveCfb, Cfb, CfbConfig, ConstantCommand, Controller, Measurement, MrVoltageInverse, Needs,
+    OverdrivenClipped, TrackingInput, TrackingLaw,
 };
 use rild_devices::{
     BoucWenMrDamper, CommandUnit as DeviceUnit, Coulomb, Device, DeviceInput, LargeMrDamper, Maxwell,
@@ -87,6 +87,8 @@ pub enum AnyTrackingLaw {
     Overdriven(OverdrivenClipped<f64>),
     /// Constant command.
     Constant(ConstantCommand<f64>),
+    /// Feed-forward inverse of the small MR damper's force law (volts).
+    MrVoltageInverse(MrVoltageInverse<f64>),
 }
 
 impl Process<TrackingInput<f64>, f64> for AnyTrackingLaw {
@@ -95,6 +97,7 @@ impl Process<TrackingInput<f64>, f64> for AnyTrackingLaw {
         match self {
             Self::Overdriven(l) => l.process(x),
             Self::Constant(l) => l.process(x),
+            Self::MrVoltageInverse(l) => l.process(x),
         }
     }
 }
@@ -104,6 +107,7 @@ impl TrackingLaw<f64> for AnyTrackingLaw {
         match self {
             Self::Overdriven(l) => l.command_unit(),
             Self::Constant(l) => l.command_unit(),
+            Self::MrVoltageInverse(l) => l.command_unit(),
         }
     }
 }

@@ -246,6 +246,16 @@ impl<E: LinkElement> ControlledStructure<E> {
         written
     }
 
+    /// Sets the external interface force (N, positive in the DOF's positive direction).
+    #[inline]
+    pub(crate) fn set_interface_force(&mut self, force_n: f64) {
+        if let Some((_, slot)) = self.interface
+            && let Some(f) = self.forces.get_mut(slot)
+        {
+            *f = force_n;
+        }
+    }
+
     /// The elements read the motion of the current state and set their forces for this step,
     /// then the absolute accelerations at the current state are formed with `ẍ_g` and those
     /// forces (and the interface force already set).

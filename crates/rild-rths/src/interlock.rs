@@ -38,7 +38,7 @@ impl Limit {
             Self::ActuatorForce => "actuator force",
             Self::SpecimenStroke => "specimen stroke",
             Self::NonFinite => "non-finite signal",
-            Self::Divergence => "numerical substructure divergence",
+            Self::Divergence => "divergence",
             Self::DeviceStroke(_) => "device stroke",
             Self::TableStroke => "table stroke",
             Self::TableVelocity => "table velocity",

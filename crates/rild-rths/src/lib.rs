@@ -13,6 +13,8 @@ pub mod latency;
 pub mod numerical;
 pub mod recorder;
 pub mod sensor;
+pub mod shake_table;
 pub mod substructure;
+pub mod table;
 
 pub use error::RthsError;

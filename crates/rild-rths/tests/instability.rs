@@ -65,7 +65,10 @@ fn uncompensated_delay_diverges_and_the_interlock_stops_the_run() {
     let (outcome, recorded) = run(20.0, AnyCompensator::PassThrough(rild_rths::compensator::PassThrough));
     let Outcome::Stopped(trip) = outcome else { panic!("the loop stayed stable") };
     assert_eq!(trip.limit, Limit::Divergence, "{trip}");
-    assert!(trip.to_string().contains("numerical substructure divergence"), "{trip}");
+    assert!(
+        trip.to_string().contains("divergence limit ±0.2 m tripped: numerical substructure displacement"),
+        "{trip}"
+    );
     // Every step up to and including the tripping one is kept.
     assert_eq!(recorded as f64, (trip.time_s / 0.0005).round() + 1.0);
 }

@@ -23,8 +23,18 @@ use rild_structures::{Element, Scheme, Structure};
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-#[test]
+/// Runs without libtest (`harness = false` in Cargo.toml), so no other thread of the test
+/// runner allocates while the loop runs.
+fn main() {
+    a_full_run_of_the_numerical_loop_allocates_nothing_after_construction();
+    println!("test a_full_run_of_the_numerical_loop_allocates_nothing_after_construction ... ok");
+}
+
 fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
+    // faer's factorisations read its global parallelism, whose default starts rayon's global
+    // pool while the integrator is built; the workers' start-up allocates on their own threads
+    // and would be counted here. The loop never uses them, so keep faer sequential.
+    faer::set_global_parallelism(faer::Par::Seq);
     let dt = 0.0005;
     let steps = 40_000;
     let s = Structure::load("base-isolated-5story").unwrap();

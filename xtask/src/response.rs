@@ -3,18 +3,21 @@
 
 use std::path::PathBuf;
 
-use rild_dsp::{AllPass, Process};
-use rild_structures::{
-    Element, ElementKind, ForceInput, FrequencyDomainModel, GroundMotion, IntegratorConfig, Output, Padding,
-    Scheme, StepInput, Structure,
-};
+use rild_rths::RthsError;
+use rild_rths::channel::Channel;
+use rild_rths::components::AnyElement;
+use rild_rths::controlled::ControlledStructure;
+use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
+use rild_rths::interlock::Limits;
+use rild_rths::numerical::NumericalLoop;
+use rild_structures::{Element, FrequencyDomainModel, GroundMotion, Output, Padding, Scheme, Structure};
 
 /// Solution method.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub enum MethodArg {
     /// Noncausal frequency-domain solve (any device).
     Frequency,
-    /// Time integration (viscous and CFB devices only).
+    /// Time integration through rild-rths' numerical loop (viscous and CFB devices only).
     Time,
 }
 
@@ -159,60 +162,31 @@ fn time(
             .into());
         }
     }
-    // Viscous devices go into the integrator's damping; CFB devices are external forces from
-    // the rild-dsp all-pass on their story drift, one sample behind the state as in a loop.
-    let viscous: Vec<Element> =
-        elements.iter().copied().filter(|e| matches!(e.kind, ElementKind::Viscous { .. })).collect();
-    let mut cfb: Vec<(usize, usize, f64, AllPass<f64>)> = Vec::new();
-    for (i, e) in elements.iter().enumerate() {
-        if let ElementKind::Cfb { loss_factor, filter_frequency_rad_s } = e.kind {
-            let k = structure.links()[e.link].stiffness_n_per_m;
-            cfb.push((i, e.link, loss_factor * k, AllPass::new(filter_frequency_rad_s, dt)?));
-        }
-    }
     let scheme = match integrator {
         IntegratorArg::Zoh => Scheme::Zoh,
         IntegratorArg::Cr => Scheme::Cr,
         IntegratorArg::Rk4 => Scheme::Rk4,
         IntegratorArg::Newmark => Scheme::Newmark,
     };
-    let config = IntegratorConfig {
-        scheme,
-        dt_s: dt,
-        forces: cfb.iter().map(|c| ForceInput::Link(c.1)).collect(),
-        elements: viscous,
-    };
-    let mut integ = config.build(structure)?;
+    // Viscous devices are folded into the integrator's damping; CFB devices are ideal actuators
+    // (rild-control's Cfb on their story drift), one step behind the state as in any loop.
+    let placed = elements
+        .iter()
+        .map(|e| Ok((e.link, AnyElement::from_element(structure, e, dt)?)))
+        .collect::<Result<Vec<_>, RthsError>>()?;
     let len = record.acceleration_m_per_s2.len();
-    let mut columns = vec![vec![0.0; len]; 2 * n + elements.len()];
-    let mut forces = vec![0.0; cfb.len()];
-    let mut acc = vec![0.0; n];
-    let drift = |x: &[f64], link: usize| {
-        let l = &structure.links()[link];
-        x[l.upper] - l.lower.map_or(0.0, |lo| x[lo])
-    };
-    // Sample i is the state at t_i: record it, then step with the input at t_i.
-    for (i, &ag) in record.acceleration_m_per_s2.iter().enumerate() {
-        for (slot, (_, link, gain, ap)) in forces.iter_mut().zip(cfb.iter_mut()) {
-            *slot = *gain * ap.process(drift(integ.displacement_m(), *link));
-        }
-        let x = integ.displacement_m();
-        for d in 0..n {
-            columns[d][i] = x[d];
-        }
-        // Absolute acceleration at t_i with the input at t_i (the equation of motion).
-        integ.absolute_acceleration_with_input_into(ag, &forces, &mut acc);
-        for d in 0..n {
-            columns[n + d][i] = acc[d];
-        }
-        let v = integ.velocity_m_per_s();
-        for (j, e) in elements.iter().enumerate() {
-            columns[2 * n + j][i] = match e.kind {
-                ElementKind::Viscous { damping_n_s_per_m } => damping_n_s_per_m * drift(v, e.link),
-                _ => cfb.iter().position(|c| c.0 == j).map_or(0.0, |p| forces[p]),
-            };
-        }
-        integ.process(StepInput { ground_acceleration_m_per_s2: ag, forces_n: &forces });
+    let mut sim =
+        NumericalLoop::new(ControlledStructure::new(structure, scheme, dt, placed)?, Limits::OFF, len);
+    if let Outcome::Stopped(trip) = sim.run(&record.acceleration_m_per_s2, |_| {}) {
+        return Err(trip.to_string().into());
     }
-    Ok(columns)
+    let channels = (0..n)
+        .map(Channel::Displacement)
+        .chain((0..n).map(Channel::AbsoluteAcceleration))
+        .chain((0..elements.len()).map(Channel::ElementForce));
+    channels
+        .map(|c| {
+            sim.recorder().column(c).ok_or_else(|| format!("the numerical loop did not record {c:?}").into())
+        })
+        .collect()
 }

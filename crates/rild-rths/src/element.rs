@@ -24,6 +24,11 @@ use rild_structures::ElementKind;
 use crate::RthsError;
 use crate::hybrid::Specimen;
 
+// The remaining device models as controlled-device candidates (the others are in `hybrid`);
+// none has a coil current to report.
+impl Specimen for rild_devices::BoucWenMrDamper {}
+impl Specimen for rild_devices::Coulomb {}
+
 /// Motion across an element's link at the start of a step (`t_k`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LinkMotion {

@@ -3,13 +3,18 @@
 pub mod channel;
 pub mod compensator;
 pub mod components;
+pub mod controlled;
+pub mod element;
 mod error;
 pub mod fixed_step;
 pub mod hybrid;
 pub mod interlock;
 pub mod latency;
+pub mod numerical;
 pub mod recorder;
 pub mod sensor;
+pub mod shake_table;
 pub mod substructure;
+pub mod table;
 
 pub use error::RthsError;

@@ -21,8 +21,17 @@ use common::Sdof;
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-#[test]
+/// Runs without libtest (`harness = false` in Cargo.toml), so no other thread of the test
+/// runner allocates while the loop runs (with libtest it failed about one run in eight).
+fn main() {
+    a_full_run_allocates_nothing_after_construction();
+    println!("test a_full_run_allocates_nothing_after_construction ... ok");
+}
+
 fn a_full_run_allocates_nothing_after_construction() {
+    // faer's factorisations start rayon's global pool while the integrator is built; its
+    // workers allocate on their own threads and would be counted. Keep faer sequential.
+    faer::set_global_parallelism(faer::Par::Seq);
     let dt = 0.0005;
     let steps = 40_000;
     let k = 3.287e6;

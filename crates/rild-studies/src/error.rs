@@ -29,7 +29,7 @@ pub enum StudyError {
     },
     /// The runtime refused a component (loop, substructure, compensator).
     #[error(transparent)]
-    Runtime(#[from] rild_rths::RthsError),
+    Runtime(Box<rild_rths::RthsError>),
     /// A structure fixture could not be loaded or a label was not found.
     #[error("{context}: {source}")]
     Structure {
@@ -93,6 +93,12 @@ pub enum StudyError {
         #[source]
         source: std::io::Error,
     },
+}
+
+impl From<rild_rths::RthsError> for StudyError {
+    fn from(error: rild_rths::RthsError) -> Self {
+        Self::Runtime(Box::new(error))
+    }
 }
 
 impl StudyError {

@@ -57,7 +57,7 @@ impl BuildingCase {
     /// positive definite, `K` symmetric with positive eigenvalues, `0 ≤ ζ < 1`).
     ///
     /// ```
-    /// use rild_rths::benchmark::cases::BuildingCase;
+    /// use rild_studies::benchmark::cases::BuildingCase;
     /// let m = [[1000.0, 0.0, 0.0], [0.0, 1000.0, 0.0], [0.0, 0.0, 1000.0]];
     /// let k = [[2e6, -1e6, 0.0], [-1e6, 2e6, -1e6], [0.0, -1e6, 1e6]];
     /// let case = BuildingCase::new(1, m, k, [0.05; 3]).unwrap();

@@ -36,7 +36,7 @@ impl SampleController {
     /// The published controller at step `dt_s` (1/4096 s).
     ///
     /// ```
-    /// use rild_rths::benchmark::controller::SampleController;
+    /// use rild_studies::benchmark::controller::SampleController;
     /// use rild_rths::compensator::{CompensatorInput, Compensator};
     /// use rild_dsp::Process;
     /// let mut c = SampleController::new(1.0 / 4096.0).unwrap();
@@ -135,7 +135,7 @@ pub fn plant_response(
 ///
 /// ```
 /// use rild_devices::BenchmarkPlantConfig;
-/// use rild_rths::benchmark::controller::fit_inverse;
+/// use rild_studies::benchmark::controller::fit_inverse;
 /// let c = fit_inverse(&BenchmarkPlantConfig::default(), 1.0 / 4096.0, 20.0, 4).unwrap();
 /// assert!((c[0] - 1.0 / 1.007514).abs() < 1e-6);
 /// ```
@@ -234,7 +234,7 @@ impl FeedForwardPi {
     /// From inverse-model coefficients and PI gains, at step `dt_s`.
     ///
     /// ```
-    /// use rild_rths::benchmark::controller::FeedForwardPi;
+    /// use rild_studies::benchmark::controller::FeedForwardPi;
     /// let c = FeedForwardPi::new([1.0, 0.02, 1e-4, 0.0], 0.2, 20.0, 1.0 / 4096.0).unwrap();
     /// assert_eq!(c.coefficients()[1], 0.02);
     /// ```

@@ -134,7 +134,7 @@ pub fn peak_error_percent(a: &[f64], b: &[f64]) -> f64 {
 /// evaluated up to the stop).
 ///
 /// ```
-/// use rild_rths::benchmark::criteria::{evaluate, EvaluationSignals};
+/// use rild_studies::benchmark::criteria::{evaluate, EvaluationSignals};
 /// let y: Vec<f64> = (0..2000).map(|k| (k as f64 * 0.01).sin()).collect();
 /// let s = EvaluationSignals { target_m: &y, measured_m: &y, substructure_floors_m: [&y, &y],
 ///     reference_floors_m: [&y, &y, &y], dt_s: 1.0 / 4096.0 };

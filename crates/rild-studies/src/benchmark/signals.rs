@@ -34,7 +34,7 @@ impl Converter {
     ///
     /// ```
     /// use rild_dsp::Process;
-    /// use rild_rths::benchmark::signals::Converter;
+    /// use rild_studies::benchmark::signals::Converter;
     /// let mut c = Converter::new(0.5, 2.0).unwrap();
     /// assert_eq!(c.process(0.74), 0.5);
     /// assert_eq!(c.process(-9.0), -2.0);
@@ -92,7 +92,7 @@ impl BandLimitedWhiteNoise {
     ///
     /// ```
     /// use rild_dsp::Process;
-    /// use rild_rths::benchmark::signals::BandLimitedWhiteNoise;
+    /// use rild_studies::benchmark::signals::BandLimitedWhiteNoise;
     /// let mut n = BandLimitedWhiteNoise::new(1e-3, 2e-4, 1e-4, 7).unwrap();
     /// let (a, b) = (n.process(0.0), n.process(0.0));
     /// assert_eq!(a, b); // two loop samples inside one 0.2 ms hold

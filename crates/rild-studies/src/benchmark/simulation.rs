@@ -57,8 +57,8 @@ impl Problem {
     /// `record` scaled by `scale`, resampled to 4096 Hz, optionally cut to `duration_s`.
     ///
     /// ```
-    /// use rild_rths::benchmark::cases::{BuildingCase, GroundMotion};
-    /// use rild_rths::benchmark::simulation::{Problem, EL_CENTRO_SCALE};
+    /// use rild_studies::benchmark::cases::{BuildingCase, GroundMotion};
+    /// use rild_studies::benchmark::simulation::{Problem, EL_CENTRO_SCALE};
     /// let case = BuildingCase::standard().unwrap().remove(0);
     /// let p = Problem::new(case, &GroundMotion::el_centro().unwrap(), EL_CENTRO_SCALE, Some(3.0)).unwrap();
     /// assert_eq!(p.len(), 12_289);
@@ -294,9 +294,9 @@ impl<'p, C: Compensator> BenchmarkLoop<'p, C> {
     ///
     /// ```
     /// use rild_devices::BenchmarkPlantConfig;
-    /// use rild_rths::benchmark::cases::{BuildingCase, GroundMotion};
-    /// use rild_rths::benchmark::simulation::{BenchmarkLoop, LoopSettings, Problem, DT_S};
-    /// use rild_rths::benchmark::SampleController;
+    /// use rild_studies::benchmark::cases::{BuildingCase, GroundMotion};
+    /// use rild_studies::benchmark::simulation::{BenchmarkLoop, LoopSettings, Problem, DT_S};
+    /// use rild_studies::benchmark::SampleController;
     /// let case = BuildingCase::standard().unwrap().remove(0);
     /// let p = Problem::new(case, &GroundMotion::el_centro().unwrap(), 0.4, Some(6.0)).unwrap();
     /// let c = SampleController::new(DT_S).unwrap();

@@ -29,7 +29,7 @@ impl StateSpace {
     /// drops the force input (the full reference structure).
     ///
     /// ```
-    /// use rild_rths::benchmark::substructure::StateSpace;
+    /// use rild_studies::benchmark::substructure::StateSpace;
     /// let i = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     /// let ss = StateSpace::new(&i, &[[0.0; 3]; 3], &i, &i, true).unwrap();
     /// assert_eq!(ss.derivative(&[0.0; 6], [1.0, 0.0])[3], -1.0);
@@ -123,7 +123,7 @@ impl Rk4 {
     ///
     /// ```
     /// use rild_dsp::Process;
-    /// use rild_rths::benchmark::substructure::{Rk4, StateSpace};
+    /// use rild_studies::benchmark::substructure::{Rk4, StateSpace};
     /// let i = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     /// let ss = StateSpace::new(&i, &[[0.0; 3]; 3], &i, &i, false).unwrap();
     /// let mut rk = Rk4::new(ss, 1e-3).unwrap();

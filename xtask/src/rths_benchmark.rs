@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use rild_studies::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
+use rild_studies::benchmark::cases::{BuildingCase, el_centro, fixtures_dir};
 use rild_studies::benchmark::controller::ControllerKind;
 use rild_studies::benchmark::report::{self, SweepOptions};
 use rild_studies::benchmark::signals::{
@@ -79,7 +79,7 @@ pub fn run(args: &Args) -> crate::Result {
         duration_s: args.duration_s,
     };
     let cases = BuildingCase::standard()?;
-    let record = GroundMotion::el_centro()?;
+    let record = el_centro()?;
     let start = Instant::now();
     let total_runs = options.cases.len() * options.controllers.len() * (options.perturbed + 1);
     let sweep = report::sweep(&options, &cases, &record, |done, total| {
@@ -96,7 +96,7 @@ pub fn run(args: &Args) -> crate::Result {
         println!(
             "record: El Centro 1940 NS ({}), scaled {EL_CENTRO_SCALE}, PGA {:.3} m/s² after scaling, resampled 0.02 s → {:.0} Hz by linear interpolation, {:.2} s",
             fixtures_dir().join("elcentro-1940-ns.txt").canonicalize().unwrap_or_default().display(),
-            EL_CENTRO_SCALE * record.peak_m_per_s2(),
+            EL_CENTRO_SCALE * record.pga_m_per_s2(),
             1.0 / DT_S,
             options.duration_s.unwrap_or(record.duration_s()).min(record.duration_s()),
         );

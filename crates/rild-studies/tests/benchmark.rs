@@ -12,7 +12,7 @@ use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::{Complex, Process};
 use rild_rths::compensator::CompensatorInput;
 use rild_rths::interlock::Limit;
-use rild_studies::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
+use rild_studies::benchmark::cases::{BuildingCase, el_centro, fixtures_dir};
 use rild_studies::benchmark::controller::{
     ControllerKind, FIT_BAND_HZ, SAMPLE_KI_PER_S, SAMPLE_KP, SAMPLE_LEAD_DENOMINATOR, SAMPLE_LEAD_NUMERATOR,
     SampleController, fit_inverse, plant_response,
@@ -27,7 +27,7 @@ fn case(n: usize) -> BuildingCase {
 }
 
 fn problem(n: usize, duration_s: Option<f64>) -> Problem {
-    Problem::new(case(n), &GroundMotion::el_centro().unwrap(), EL_CENTRO_SCALE, duration_s).unwrap()
+    Problem::new(case(n), &el_centro().unwrap(), EL_CENTRO_SCALE, duration_s).unwrap()
 }
 
 #[test]
@@ -360,10 +360,22 @@ fn an_unstable_loop_trips_an_interlock_and_keeps_its_samples() {
 
 #[test]
 fn bad_inputs_are_named() {
-    let e = GroundMotion::parse("# header\n0.0 0\n0.02 x\n", Path::new("rec.txt")).unwrap_err().to_string();
-    assert!(e.contains("rec.txt") && e.contains("line 3") && e.contains("\"x\""), "{e}");
-    let e = GroundMotion::parse("0.0 0\n0.02 1\n0.05 1\n", Path::new("rec.txt")).unwrap_err().to_string();
-    assert!(e.contains("uniform spacing"), "{e}");
+    // The shared record reader names the file and the line.
+    let header = "# dt_s: 0.02\n# npts: 2\n";
+    let e = rild_structures::GroundMotion::parse_shared(
+        &format!("{header}0.0 0\n0.02 x\n"),
+        Path::new("rec.txt"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("rec.txt:4") && e.contains("`x`"), "{e}");
+    let e = rild_structures::GroundMotion::parse_shared(
+        &format!("{header}0.0 0\n0.05 1\n"),
+        Path::new("rec.txt"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("non-uniform time step"), "{e}");
     let dir = std::env::temp_dir().join(format!("rild-benchmark-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("cases.json");

@@ -10,7 +10,7 @@ use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::Process;
 use rild_studies::benchmark::ControllerKind;
-use rild_studies::benchmark::cases::{BuildingCase, GroundMotion};
+use rild_studies::benchmark::cases::{BuildingCase, el_centro};
 use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings, Problem};
 
 #[global_allocator]
@@ -19,8 +19,7 @@ static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 #[test]
 fn the_benchmark_loop_allocates_nothing_after_construction() {
     let case = BuildingCase::standard().unwrap().remove(0);
-    let problem =
-        Problem::new(case, &GroundMotion::el_centro().unwrap(), EL_CENTRO_SCALE, Some(8.0)).unwrap();
+    let problem = Problem::new(case, &el_centro().unwrap(), EL_CENTRO_SCALE, Some(8.0)).unwrap();
     for kind in ControllerKind::ALL {
         let controller = kind.build(DT_S).unwrap();
         let mut sim = BenchmarkLoop::new(

@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use rild_structures::GroundMotion;
 use serde::Deserialize;
 
 use rild_rths::RthsError;
@@ -207,95 +208,17 @@ pub struct Partition {
     pub specimen_stiffness_n_per_m: f64,
 }
 
-/// A ground-acceleration record sampled uniformly.
-#[derive(Clone, Debug, PartialEq)]
-pub struct GroundMotion {
-    /// Sample interval (s).
-    pub dt_s: f64,
-    /// Ground acceleration (m/s²), the first sample at `t = 0`.
-    pub acceleration_m_per_s2: Vec<f64>,
-}
-
-impl GroundMotion {
-    /// Parses the plain-text record format of `data/` (`#` header lines, then rows of
-    /// `time_s acceleration_m_s2`, uniformly spaced from `t = 0`).
-    pub fn parse(text: &str, path: &Path) -> Result<Self, RthsError> {
-        let err = |line: usize, message: String| RthsError::Scenario {
-            path: path.to_owned(),
-            message: format!("line {line}: {message}"),
-        };
-        let mut t = Vec::new();
-        let mut a = Vec::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let mut fields = line.split_whitespace();
-            let mut number = |what: &str| -> Result<f64, RthsError> {
-                let field = fields.next().ok_or_else(|| err(i + 1, format!("missing {what}")))?;
-                let v: f64 =
-                    field.parse().map_err(|_| err(i + 1, format!("{what} {field:?} is not a number")))?;
-                if v.is_finite() { Ok(v) } else { Err(err(i + 1, format!("{what} {field:?} is not finite"))) }
-            };
-            t.push(number("time_s")?);
-            a.push(number("acceleration")?);
-        }
-        if a.len() < 2 {
-            return Err(err(0, "fewer than two samples".to_owned()));
-        }
-        let dt = t[1] - t[0];
-        if !(dt > 0.0) || t[0].abs() > 1e-9 {
-            return Err(err(
-                0,
-                format!("record must start at t = 0 with increasing time (t0 = {}, dt = {dt})", t[0]),
-            ));
-        }
-        for (k, tk) in t.iter().enumerate() {
-            if (tk - k as f64 * dt).abs() > 1e-6 * dt.max(1.0) {
-                return Err(err(0, format!("sample {k}: time {tk} s breaks the uniform spacing {dt} s")));
-            }
-        }
-        Ok(Self { dt_s: dt, acceleration_m_per_s2: a })
-    }
-
-    /// Reads a record file (see [`GroundMotion::parse`]).
-    pub fn read(path: &Path) -> Result<Self, RthsError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| RthsError::Scenario { path: path.to_owned(), message: e.to_string() })?;
-        Self::parse(&text, path)
-    }
-
-    /// The benchmark's El Centro 1940 record (unscaled, 0.02 s) from [`fixtures_dir`].
-    pub fn el_centro() -> Result<Self, RthsError> {
-        Self::read(&fixtures_dir().join("elcentro-1940-ns.txt"))
-    }
-
-    /// Peak absolute acceleration (m/s²).
-    pub fn peak_m_per_s2(&self) -> f64 {
-        self.acceleration_m_per_s2.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
-    }
-
-    /// Duration of the record, `(n − 1)·dt` (s).
-    pub fn duration_s(&self) -> f64 {
-        (self.acceleration_m_per_s2.len() - 1) as f64 * self.dt_s
-    }
-
-    /// `scale ×` the record resampled at `dt_s` by linear interpolation between its samples
-    /// (what a Simulink 1-D lookup table or MATLAB `interp1` does), at `t = k·dt_s` for every
-    /// `t ≤` [`GroundMotion::duration_s`].
-    pub fn resampled(&self, dt_s: f64, scale: f64) -> Vec<f64> {
-        let a = &self.acceleration_m_per_s2;
-        let n = (self.duration_s() / dt_s + 1e-9).floor() as usize + 1;
-        (0..n)
-            .map(|k| {
-                let x = k as f64 * dt_s / self.dt_s;
-                let i = (x.floor() as usize).min(a.len() - 2);
-                let frac = x - i as f64;
-                scale * (a[i] + frac * (a[i + 1] - a[i]))
-            })
-            .collect()
-    }
+/// The benchmark's El Centro 1940 NS record (unscaled, 0.02 s, m/s²) from [`fixtures_dir`],
+/// in the shared record format that `rild_structures::GroundMotion` reads.
+///
+/// ```
+/// let r = rild_studies::benchmark::cases::el_centro().unwrap();
+/// assert_eq!((r.dt_s, r.acceleration_m_per_s2.len()), (0.02, 2060));
+/// ```
+pub fn el_centro() -> Result<GroundMotion, RthsError> {
+    // The record error already names the file and the line.
+    GroundMotion::read_shared(&fixtures_dir().join("elcentro-1940-ns.txt"))
+        .map_err(|e| RthsError::Component { component: "El Centro record", message: e.to_string() })
 }
 
 fn cholesky(m: &Matrix3) -> Option<Matrix3> {

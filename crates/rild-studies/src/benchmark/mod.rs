@@ -2,7 +2,8 @@
 //! scenario (rths.md, "The external check"; `cargo xtask rths benchmark`).
 //!
 //! - [`cases`]: the reference structures of cases 1–4 (`C` rebuilt from modal damping), the
-//!   partition into the physical first story and the numerical rest, the El Centro record.
+//!   partition into the physical first story and the numerical rest, the El Centro record
+//!   (read by `rild_structures::GroundMotion`).
 //! - [`substructure`]: the 3-DOF state space with inputs `[ẍ_g, f_e]` and its RK4 at 4096 Hz.
 //! - [`signals`]: the A/D and D/A converters (quantiser 2⁻¹⁸, saturation ±3.8, on the signal
 //!   itself as the benchmark's code does) and Simulink-style band-limited white noise.
@@ -28,7 +29,7 @@ pub mod signals;
 pub mod simulation;
 pub mod substructure;
 
-pub use cases::{BuildingCase, GroundMotion, Partition};
+pub use cases::{BuildingCase, Partition, el_centro};
 pub use controller::{BenchmarkController, ControllerKind, FeedForwardPi, SampleController};
 pub use criteria::Criteria;
 pub use report::{BenchmarkSummary, CaseResult, Spread, Sweep, SweepOptions, TrackingFloor, sweep};

@@ -7,7 +7,9 @@ use std::path::Path;
 use rild_devices::BenchmarkPlantConfig;
 use serde::Serialize;
 
-use super::cases::{BuildingCase, GroundMotion};
+use rild_structures::GroundMotion;
+
+use super::cases::BuildingCase;
 use super::controller::ControllerKind;
 use super::criteria::Criteria;
 use super::simulation::{DT_S, LoopSettings, Problem, Recording, run};

@@ -21,7 +21,9 @@
 use rild_devices::{BenchmarkPlant, BenchmarkPlantConfig, PlantInput};
 use rild_dsp::Process;
 
-use super::cases::{BuildingCase, GroundMotion, Partition};
+use rild_structures::GroundMotion;
+
+use super::cases::{BuildingCase, Partition};
 use super::criteria::{Criteria, EvaluationSignals, evaluate};
 use super::signals::{
     BandLimitedWhiteNoise, Converter, DISPLACEMENT_NOISE_POWER, FORCE_NOISE_POWER, NOISE_HOLD_S,
@@ -54,13 +56,13 @@ pub struct Problem {
 }
 
 impl Problem {
-    /// `record` scaled by `scale`, resampled to 4096 Hz, optionally cut to `duration_s`.
+    /// `record` resampled to 4096 Hz, scaled by `scale`, optionally cut to `duration_s`.
     ///
     /// ```
-    /// use rild_studies::benchmark::cases::{BuildingCase, GroundMotion};
+    /// use rild_studies::benchmark::cases::{BuildingCase, el_centro};
     /// use rild_studies::benchmark::simulation::{Problem, EL_CENTRO_SCALE};
     /// let case = BuildingCase::standard().unwrap().remove(0);
-    /// let p = Problem::new(case, &GroundMotion::el_centro().unwrap(), EL_CENTRO_SCALE, Some(3.0)).unwrap();
+    /// let p = Problem::new(case, &el_centro().unwrap(), EL_CENTRO_SCALE, Some(3.0)).unwrap();
     /// assert_eq!(p.len(), 12_289);
     /// ```
     pub fn new(
@@ -72,7 +74,13 @@ impl Problem {
         if !scale.is_finite() {
             return Err(RthsError::Parameter { parameter: "scale", value: scale, reason: "must be finite" });
         }
-        let mut ground = record.resampled(DT_S, scale);
+        // Scaling after interpolating makes each sample `scale × interpolated value`, the
+        // product the benchmark's lookup table and gain form (scaling first rounds differently).
+        let mut ground = record
+            .resampled(DT_S)
+            .map_err(|e| RthsError::Component { component: "ground motion", message: e.to_string() })?
+            .scaled(scale)
+            .acceleration_m_per_s2;
         if let Some(d) = duration_s {
             if !(d.is_finite() && d > 0.0) {
                 return Err(RthsError::Parameter {
@@ -294,11 +302,11 @@ impl<'p, C: Compensator> BenchmarkLoop<'p, C> {
     ///
     /// ```
     /// use rild_devices::BenchmarkPlantConfig;
-    /// use rild_studies::benchmark::cases::{BuildingCase, GroundMotion};
+    /// use rild_studies::benchmark::cases::{BuildingCase, el_centro};
     /// use rild_studies::benchmark::simulation::{BenchmarkLoop, LoopSettings, Problem, DT_S};
     /// use rild_studies::benchmark::SampleController;
     /// let case = BuildingCase::standard().unwrap().remove(0);
-    /// let p = Problem::new(case, &GroundMotion::el_centro().unwrap(), 0.4, Some(6.0)).unwrap();
+    /// let p = Problem::new(case, &el_centro().unwrap(), 0.4, Some(6.0)).unwrap();
     /// let c = SampleController::new(DT_S).unwrap();
     /// let rec = BenchmarkLoop::new(&p, &BenchmarkPlantConfig::default(), c, LoopSettings::default()).unwrap().run();
     /// assert!(rec.stable() && rec.len() == p.len());

@@ -59,7 +59,8 @@ pub fn cross_correlation_delay(
 
 /// [`cross_correlation_delay`] searching only the lags `min_lag..=max_lag`
 /// (`|lag| ≤ n − 3`), e.g. `0..=49` for the RTHS benchmark's J1. The parabolic refinement
-/// is applied only when the best lag lies strictly inside the range.
+/// is applied only when the best lag lies strictly inside the range. On a tie the smallest
+/// lag wins.
 ///
 /// ```
 /// let signal = |t: f64| (0.05 * t).sin() + (0.031 * t).cos();
@@ -127,7 +128,9 @@ pub fn cross_correlation_delay_between(
         let den = (sxx * syy).sqrt();
         if den > 0.0 { (sxy - sx * sy / len) / den } else { 0.0 }
     };
-    let best = (min_lag..=max_lag).max_by(|&p, &q| rho(p).total_cmp(&rho(q))).unwrap_or(min_lag);
+    // The first (smallest) lag wins a tie, so signals that do not correlate at all (a constant
+    // one has ρ = 0 at every lag) report `min_lag` rather than the far end of the range.
+    let best = (min_lag..=max_lag).fold(min_lag, |best, k| if rho(k) > rho(best) { k } else { best });
     let (ym, y0, yp) = (rho(best - 1), rho(best), rho(best + 1));
     let den = ym - 2.0 * y0 + yp;
     let inside = best > min_lag && best < max_lag;
@@ -242,6 +245,56 @@ mod tests {
         let d = cross_correlation_delay_between(&x, &y, 1.0, 0, 80).unwrap();
         assert_eq!(d.best_lag, 60);
         assert!((d.lag_samples - 60.0).abs() < 0.05);
+    }
+
+    /// Pearson correlation of the overlap, summed directly: the definition the FFT and prefix
+    /// sums compute.
+    fn naive_rho(reference: &[f64], measured: &[f64], k: isize) -> f64 {
+        let n = reference.len();
+        let shift = k.unsigned_abs();
+        let (r, m) = if k >= 0 {
+            (&reference[..n - shift], &measured[shift..])
+        } else {
+            (&reference[shift..], &measured[..n - shift])
+        };
+        let len = r.len() as f64;
+        let (mr, mm) = (r.iter().sum::<f64>() / len, m.iter().sum::<f64>() / len);
+        let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+        for (x, y) in r.iter().zip(m) {
+            sxy += (x - mr) * (y - mm);
+            sxx += (x - mr) * (x - mr);
+            syy += (y - mm) * (y - mm);
+        }
+        sxy / (sxx * syy).sqrt()
+    }
+
+    /// The best integer lag and its correlation agree with a direct evaluation of every lag's
+    /// Pearson correlation, on a noisy, offset, lagged signal (a pseudo-random sequence from an
+    /// LCG, so the test needs no generator crate). The correlations agree to 1e-12, far below
+    /// the gaps between neighbouring lags, so the arg max is the same.
+    #[test]
+    fn best_lag_matches_a_naive_pearson_search() {
+        let mut state = 12_345_u64;
+        let mut noise = || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1_u64 << 53) as f64 - 0.5
+        };
+        let signal = |t: f64| (0.013 * t).sin() + 0.4 * (0.071 * t + 0.3).cos();
+        let n = 3000;
+        let reference: Vec<f64> = (0..n).map(|i| signal(f64::from(i))).collect();
+        let measured: Vec<f64> =
+            (0..n).map(|i| 5.0 + 0.9 * signal(f64::from(i) - 17.0) + 0.2 * noise()).collect();
+        for (lo, hi) in [(0, 49), (-30, 30), (20, 25)] {
+            let d = cross_correlation_delay_between(&reference, &measured, 1.0, lo, hi).unwrap();
+            let (best, rho) = (lo..=hi)
+                .map(|k| (k, naive_rho(&reference, &measured, k)))
+                .fold((lo, f64::NEG_INFINITY), |b, (k, r)| if r > b.1 { (k, r) } else { b });
+            assert_eq!(d.best_lag, best, "range {lo}..={hi}");
+            assert!((d.correlation - rho).abs() < 1e-12, "range {lo}..={hi}: {} vs {rho}", d.correlation);
+        }
+        // A constant signal correlates with nothing: every lag ties at 0 and the first wins.
+        let d = cross_correlation_delay_between(&reference, &vec![1.0; n as usize], 1.0, 0, 49).unwrap();
+        assert_eq!((d.best_lag, d.correlation), (0, 0.0));
     }
 
     #[test]

@@ -83,37 +83,27 @@ fn peak(x: &[f64]) -> f64 {
     x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
 }
 
-/// Pearson correlation of two equally long slices (0 when either is constant).
-pub fn pearson(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    if n < 2 {
-        return 0.0;
-    }
-    let (a, b) = (&a[..n], &b[..n]);
-    let ma = a.iter().sum::<f64>() / n as f64;
-    let mb = b.iter().sum::<f64>() / n as f64;
-    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        let (dx, dy) = (x - ma, y - mb);
-        sab += dx * dy;
-        saa += dx * dx;
-        sbb += dy * dy;
-    }
-    if saa == 0.0 || sbb == 0.0 { 0.0 } else { sab / (saa * sbb).sqrt() }
-}
-
-/// The lag `L ∈ 0..=max_lag` (samples) maximising `corr(measured[L..], commanded[..n−L])`,
-/// i.e. how many samples the measured signal trails the commanded one; the first maximum wins.
+/// The lag `L ∈ 0..=max_lag` (samples) maximising the Pearson correlation
+/// `corr(measured[L..n], commanded[..n−L])` (correlating only the overlap), i.e. how many
+/// samples the measured signal trails the commanded one; the first maximum wins. It is the best
+/// integer lag of [`rild_dsp::cross_correlation_delay_between`] over `0..=max_lag` (J1 counts
+/// whole samples, so its sub-sample refinement is not used). rild-dsp needs three overlapping
+/// samples, so the search stops at lag `n − 3`, and signals shorter than three samples give 0.
 pub fn tracking_lag_samples(measured: &[f64], commanded: &[f64], max_lag: usize) -> usize {
     let n = measured.len().min(commanded.len());
-    let mut best = (0, f64::NEG_INFINITY);
-    for lag in 0..=max_lag.min(n.saturating_sub(2)) {
-        let r = pearson(&measured[lag..n], &commanded[..n - lag]);
-        if r > best.1 {
-            best = (lag, r);
-        }
-    }
-    best.0
+    let Some(longest) = n.checked_sub(3) else {
+        return 0;
+    };
+    // The sample interval only scales the estimate's delay in seconds, which J1 does not read;
+    // with the lengths and lags checked above the search cannot fail.
+    rild_dsp::cross_correlation_delay_between(
+        &commanded[..n],
+        &measured[..n],
+        1.0,
+        0,
+        max_lag.min(longest).cast_signed(),
+    )
+    .map_or(0, |d| d.best_lag.unsigned_abs())
 }
 
 /// `std(a − b)/std(b)·100`.

@@ -12,6 +12,7 @@ use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::{Complex, Process};
 use rild_rths::compensator::CompensatorInput;
 use rild_rths::interlock::Limit;
+use rild_structures::{IntegratorConfig, Scheme, StepInput};
 use rild_studies::benchmark::cases::{BuildingCase, el_centro, fixtures_dir};
 use rild_studies::benchmark::controller::{
     ControllerKind, FIT_BAND_HZ, SAMPLE_KI_PER_S, SAMPLE_KP, SAMPLE_LEAD_DENOMINATOR, SAMPLE_LEAD_NUMERATOR,
@@ -20,7 +21,7 @@ use rild_studies::benchmark::controller::{
 use rild_studies::benchmark::criteria::{EvaluationSignals, evaluate, tracking_lag_samples};
 use rild_studies::benchmark::signals::{BandLimitedWhiteNoise, CONVERTER_STEP, Converter};
 use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE, LoopSettings, Problem, run};
-use rild_studies::benchmark::substructure::{Rk4, StateSpace};
+use rild_studies::benchmark::substructure::Substructure;
 
 fn case(n: usize) -> BuildingCase {
     BuildingCase::standard().unwrap().into_iter().find(|c| c.number == n).unwrap()
@@ -217,16 +218,21 @@ fn damping_rebuilt_from_modal_ratios_matches_the_shipped_matrices() {
 
 #[test]
 fn rk4_converges_at_fourth_order_and_settles_on_the_static_solution() {
+    // The reference structure on rild-structures' RK4, as `Problem` integrates it.
     let c = case(4);
-    let full =
-        StateSpace::new(&c.mass_kg, &c.damping_n_s_per_m, &c.stiffness_n_per_m, &c.mass_kg, false).unwrap();
+    let full = c.structure().unwrap();
     let at = |steps_per_s: usize, seconds: usize| {
-        let mut rk = Rk4::new(full, 1.0 / steps_per_s as f64).unwrap();
-        let mut z = [0.0; 6];
+        let config = IntegratorConfig {
+            scheme: Scheme::Rk4,
+            dt_s: 1.0 / steps_per_s as f64,
+            forces: vec![],
+            elements: vec![],
+        };
+        let mut rk = config.build(&full).unwrap();
         for _ in 0..steps_per_s * seconds {
-            z = rk.process([1.0, 0.0]);
+            rk.process(StepInput { ground_acceleration_m_per_s2: 1.0, forces_n: &[] });
         }
-        z
+        rk.displacement_m().to_vec()
     };
     let fine = at(65_536, 1);
     let errors: Vec<f64> = [1024, 2048, 4096].iter().map(|&r| (at(r, 1)[2] - fine[2]).abs()).collect();
@@ -237,12 +243,38 @@ fn rk4_converges_at_fourth_order_and_settles_on_the_static_solution() {
     }
     // Under a constant 1 m/s² ground acceleration the response settles on x = −K⁻¹ M ι
     // (the 3 % damped 3.6 Hz mode has decayed by e^-27 after 40 s).
-    let z = at(4096, 40);
+    let x = at(4096, 40);
     let m = &c.mass_kg;
     let load: Vec<f64> = (0..3).map(|i| -m[i].iter().sum::<f64>()).collect();
     for i in 0..3 {
-        let kx: f64 = (0..3).map(|j| c.stiffness_n_per_m[i][j] * z[j]).sum();
+        let kx: f64 = (0..3).map(|j| c.stiffness_n_per_m[i][j] * x[j]).sum();
         assert!((kx - load[i]).abs() < 1e-8 * load[i].abs(), "floor {}: K x = {kx}, load {}", i + 1, load[i]);
+    }
+}
+
+#[test]
+fn numerical_substructure_carries_the_ground_term_on_the_reference_mass() {
+    // Every case has a diagonal mass matrix, so at rest the equation
+    // M_n ẍ = −M ι ẍ_g − e₁ f_e gives each floor's acceleration in closed form:
+    // ẍ₁ = −(m₁ ẍ_g + f_e)/(m₁ − m_e), ẍ₂ = ẍ₃ = −ẍ_g.
+    for c in BuildingCase::standard().unwrap() {
+        let p = c.partition().unwrap();
+        let m1 = c.mass_kg[0][0];
+        let mut off_diagonal = (0..3).flat_map(|i| (0..3).filter(move |&j| j != i).map(move |j| (i, j)));
+        assert!(off_diagonal.all(|(i, j)| c.mass_kg[i][j] == 0.0), "case {}: mass not diagonal", c.number);
+        let sub = Substructure::new(&p, DT_S).unwrap();
+        for (ag, f) in [(1.0, 0.0), (0.0, 1.0), (-2.5, 300.0)] {
+            let a = sub.relative_acceleration_m_per_s2(ag, f);
+            let want = [-(m1 * ag + f) / (m1 - p.specimen_mass_kg), -ag, -ag];
+            for (floor, (got, want)) in a.iter().zip(want).enumerate() {
+                assert!(
+                    (got - want).abs() < 1e-12 * want.abs().max(1.0),
+                    "case {} floor {}: {got} vs {want}",
+                    c.number,
+                    floor + 1
+                );
+            }
+        }
     }
 }
 

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use rild_structures::GroundMotion;
+use rild_structures::{GroundMotion, MatricesConfig, ModelConfig, Structure, StructureFile};
 use serde::Deserialize;
 
 use rild_rths::RthsError;
@@ -191,6 +191,23 @@ impl BuildingCase {
     }
 }
 
+impl BuildingCase {
+    /// The reference structure as a rild-structures model (`M`, the rebuilt `C`, `K`; ground
+    /// influence 1 on every floor), for its integrators.
+    ///
+    /// ```
+    /// let case = rild_studies::benchmark::BuildingCase::standard().unwrap().remove(0);
+    /// assert_eq!(case.structure().unwrap().dof_count(), 3);
+    /// ```
+    pub fn structure(&self) -> Result<Structure, RthsError> {
+        matrices_structure(
+            format!("rths-benchmark-case-{}", self.number),
+            format!("RTHS benchmark case {}: the reference 3-DOF structure", self.number),
+            [&self.mass_kg, &self.damping_n_s_per_m, &self.stiffness_n_per_m],
+        )
+    }
+}
+
 /// A reference structure split into its numerical substructure and the physical first story.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Partition {
@@ -206,6 +223,43 @@ pub struct Partition {
     pub specimen_damping_n_s_per_m: f64,
     /// `k_e` (N/m).
     pub specimen_stiffness_n_per_m: f64,
+}
+
+impl Partition {
+    /// The numerical substructure as a rild-structures model (`M_n`, `C_n`, `K_n`; its ground
+    /// term is completed by [`super::substructure::Substructure`]).
+    pub fn structure(&self) -> Result<Structure, RthsError> {
+        matrices_structure(
+            "rths-benchmark-numerical-substructure".to_owned(),
+            "RTHS benchmark numerical substructure: the reference minus the physical first story".to_owned(),
+            [&self.mass_kg, &self.damping_n_s_per_m, &self.stiffness_n_per_m],
+        )
+    }
+}
+
+/// A 3-DOF rild-structures model from `[M, C, K]`; floors are labelled 1–3, so recorder
+/// columns read `x_2_m` for floor 2.
+fn matrices_structure(
+    name: String,
+    description: String,
+    [m, c, k]: [&Matrix3; 3],
+) -> Result<Structure, RthsError> {
+    let rows = |a: &Matrix3| a.iter().map(|r| r.to_vec()).collect();
+    let file = StructureFile {
+        name,
+        description,
+        model: ModelConfig::Matrices(MatricesConfig {
+            dof_labels: Vec::new(),
+            mass_kg: rows(m),
+            damping_n_s_per_m: rows(c),
+            stiffness_n_per_m: rows(k),
+            influence: Vec::new(),
+            links: Vec::new(),
+        }),
+    };
+    // The structure error names the field and the value that failed validation.
+    Structure::from_file(&file)
+        .map_err(|e| RthsError::Component { component: "benchmark structure", message: e.to_string() })
 }
 
 /// The benchmark's El Centro 1940 NS record (unscaled, 0.02 s, m/s²) from [`fixtures_dir`],
@@ -261,7 +315,7 @@ fn transpose(a: &Matrix3) -> Matrix3 {
     t
 }
 
-pub(crate) fn matmul(a: &Matrix3, b: &Matrix3) -> Matrix3 {
+fn matmul(a: &Matrix3, b: &Matrix3) -> Matrix3 {
     let mut c = [[0.0; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {

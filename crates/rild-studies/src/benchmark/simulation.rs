@@ -21,14 +21,14 @@
 use rild_devices::{BenchmarkPlant, BenchmarkPlantConfig, PlantInput};
 use rild_dsp::Process;
 
-use rild_structures::GroundMotion;
+use rild_structures::{GroundMotion, IntegratorConfig, Scheme, StepInput};
 
 use super::cases::{BuildingCase, Partition};
 use super::criteria::{Criteria, EvaluationSignals, evaluate};
 use super::signals::{
     BandLimitedWhiteNoise, Converter, DISPLACEMENT_NOISE_POWER, FORCE_NOISE_POWER, NOISE_HOLD_S,
 };
-use super::substructure::{Rk4, StateSpace};
+use super::substructure::Substructure;
 use rild_rths::RthsError;
 use rild_rths::compensator::{Compensator, CompensatorInput};
 use rild_rths::interlock::{Limit, Limits, Trip};
@@ -52,7 +52,6 @@ pub struct Problem {
     pub ground_m_per_s2: Vec<f64>,
     /// Reference displacements of floors 1–3 at `t_k` (m).
     pub reference_floors_m: [Vec<f64>; 3],
-    substructure: StateSpace,
 }
 
 impl Problem {
@@ -92,28 +91,21 @@ impl Problem {
             ground.truncate((d / DT_S).round() as usize + 1);
         }
         let partition = case.partition()?;
-        let substructure = StateSpace::numerical(&partition, &case.mass_kg)?;
-        let full = StateSpace::new(
-            &case.mass_kg,
-            &case.damping_n_s_per_m,
-            &case.stiffness_n_per_m,
-            &case.mass_kg,
-            false,
-        )?;
-        let mut rk = Rk4::new(full, DT_S)?;
+        let mut rk = IntegratorConfig { scheme: Scheme::Rk4, dt_s: DT_S, forces: vec![], elements: vec![] }
+            .build(&case.structure()?)
+            .map_err(|e| RthsError::Component { component: "reference structure", message: e.to_string() })?;
         let mut reference = [
             Vec::with_capacity(ground.len()),
             Vec::with_capacity(ground.len()),
             Vec::with_capacity(ground.len()),
         ];
         for &ag in &ground {
-            let z = rk.state();
-            for (floor, r) in reference.iter_mut().enumerate() {
-                r.push(z[floor]);
+            for (r, x) in reference.iter_mut().zip(rk.displacement_m()) {
+                r.push(*x);
             }
-            rk.process([ag, 0.0]);
+            rk.process(StepInput { ground_acceleration_m_per_s2: ag, forces_n: &[] });
         }
-        Ok(Self { case, partition, ground_m_per_s2: ground, reference_floors_m: reference, substructure })
+        Ok(Self { case, partition, ground_m_per_s2: ground, reference_floors_m: reference })
     }
 
     /// Number of loop samples.
@@ -126,9 +118,9 @@ impl Problem {
         self.ground_m_per_s2.is_empty()
     }
 
-    /// The numerical substructure's state-space model.
-    pub fn substructure(&self) -> &StateSpace {
-        &self.substructure
+    /// The numerical substructure of this problem's partition, at rest.
+    pub fn substructure(&self) -> Result<Substructure, RthsError> {
+        Substructure::new(&self.partition, DT_S)
     }
 
     /// The partitioned loop with a perfect transfer system: the specimen follows the target
@@ -149,16 +141,19 @@ impl Problem {
         damping_n_s_per_m: f64,
     ) -> Result<Recording, RthsError> {
         let m_e = self.partition.specimen_mass_kg;
-        let mut rk = Rk4::new(self.substructure, DT_S)?;
+        let mut sub = self.substructure()?;
         let mut rec = Recording::with_capacity(self.len());
-        let b_f = self.substructure.matrices().1[3][1];
+        // ẍ₁ is affine in the specimen force; at rest and without ground motion a unit force
+        // gives its coefficient alone.
+        let b_f = sub.relative_acceleration_m_per_s2(0.0, 1.0)[0];
         for &ag in &self.ground_m_per_s2 {
-            let z = rk.state();
+            let (x, v) = (sub.displacement_m(), sub.velocity_m_per_s());
+            let (x1, x2, x3, v1) = (x[0], x[1], x[2], v[0]);
             // ẍ₁ = a₀ + b_f f and f = m_e ẍ₁ + c_e ẋ₁ + k_e x₁, solved together.
-            let a0 = self.substructure.derivative(&z, [ag, 0.0])[3];
-            let f = (m_e * a0 + damping_n_s_per_m * z[3] + stiffness_n_per_m * z[0]) / (1.0 - m_e * b_f);
-            rec.push(z[0], z[0], z[0], z[0], f, z[1], z[2]);
-            rk.process([ag, f]);
+            let a0 = sub.relative_acceleration_m_per_s2(ag, 0.0)[0];
+            let f = (m_e * a0 + damping_n_s_per_m * v1 + stiffness_n_per_m * x1) / (1.0 - m_e * b_f);
+            rec.push(x1, x1, x1, x1, f, x2, x3);
+            sub.process([ag, f]);
         }
         Ok(rec)
     }
@@ -287,7 +282,7 @@ pub struct BenchmarkLoop<'p, C> {
     problem: &'p Problem,
     plant: BenchmarkPlant,
     controller: C,
-    substructure: Rk4,
+    substructure: Substructure,
     noise_x: BandLimitedWhiteNoise,
     noise_f: BandLimitedWhiteNoise,
     ad: Option<Converter>,
@@ -344,7 +339,7 @@ impl<'p, C: Compensator> BenchmarkLoop<'p, C> {
             problem,
             plant,
             controller,
-            substructure: Rk4::new(problem.substructure, DT_S)?,
+            substructure: problem.substructure()?,
             noise_x,
             noise_f,
             ad: converter,
@@ -391,12 +386,14 @@ impl<C: Compensator> Process<f64, Option<Trip>> for BenchmarkLoop<'_, C> {
         let x_meas = self.noise_x.process(out.0);
         let x_meas = self.ad.as_mut().map_or(x_meas, |c| c.process(x_meas));
         let f_meas = self.noise_f.process(out.2);
-        let z = self.substructure.state();
+        let (x, v) = (self.substructure.displacement_m(), self.substructure.velocity_m_per_s());
+        let z = [x[0], x[1], x[2]];
         let input = CompensatorInput {
             target_m: z[0],
-            target_velocity_m_per_s: z[3],
-            target_acceleration_m_per_s2: self.substructure.model().derivative(&z, [ground_m_per_s2, f_meas])
-                [3],
+            target_velocity_m_per_s: v[0],
+            target_acceleration_m_per_s2: self
+                .substructure
+                .relative_acceleration_m_per_s2(ground_m_per_s2, f_meas)[0],
             measured_m: x_meas,
         };
         let u = self.controller.process(input);
@@ -416,7 +413,7 @@ impl<C: Compensator> Process<f64, Option<Trip>> for BenchmarkLoop<'_, C> {
             .or_else(|| Limits::check(Limit::ActuatorForce, "load-cell force", out.2, s.force_limit_n, t))
             .or_else(|| Limits::check(Limit::NonFinite, "actuator command", u, f64::INFINITY, t))
             .or_else(|| {
-                let worst = z[..3]
+                let worst = z
                     .iter()
                     .copied()
                     .fold(0.0_f64, |m, v| if v.abs() > m.abs() || v.is_nan() { v } else { m });

@@ -10,7 +10,7 @@ use rild_studies::benchmark::report::{self, SweepOptions};
 use rild_studies::benchmark::signals::{
     CONVERTER_FULL_SCALE, CONVERTER_STEP, DISPLACEMENT_NOISE_POWER, FORCE_NOISE_POWER, NOISE_HOLD_S,
 };
-use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE};
+use rild_studies::benchmark::simulation::{BENCHMARK_LIMITS, DT_S, EL_CENTRO_SCALE};
 
 /// Arguments of `rths benchmark`.
 #[derive(clap::Args)]
@@ -105,10 +105,14 @@ pub fn run(args: &Args) -> crate::Result {
             1.0 / DT_S,
             options.seed
         );
+        let limits = BENCHMARK_LIMITS;
         println!(
-            "plants: nominal + {} perturbed (BenchmarkPlantConfig::perturbed(seed + {} + i)); limits 8900 N, ±7 mm, 300 mm/s",
+            "plants: nominal + {} perturbed (BenchmarkPlantConfig::perturbed(seed + {} + i)); limits {:.0} N, ±{:.0} mm, {:.0} mm/s",
             options.perturbed,
-            report::PLANT_SEED_OFFSET
+            report::PLANT_SEED_OFFSET,
+            limits.actuator_force_n,
+            limits.actuator_stroke_m * 1e3,
+            limits.actuator_velocity_m_per_s * 1e3,
         );
         println!("controllers (tuned once from the nominal plant, the same for every case):");
         let mut seen = Vec::new();

@@ -10,6 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::{Complex, Process};
+use rild_rths::channel::Channel;
 use rild_rths::compensator::CompensatorInput;
 use rild_rths::interlock::Limit;
 use rild_structures::{IntegratorConfig, Scheme, StepInput};
@@ -19,8 +20,9 @@ use rild_studies::benchmark::controller::{
     SampleController, fit_inverse, plant_response,
 };
 use rild_studies::benchmark::criteria::{EvaluationSignals, evaluate, tracking_lag_samples};
+use rild_studies::benchmark::problem::Problem;
 use rild_studies::benchmark::signals::{BandLimitedWhiteNoise, CONVERTER_STEP, Converter};
-use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE, LoopSettings, Problem, run};
+use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE, LoopSettings, run};
 use rild_studies::benchmark::substructure::Substructure;
 
 fn case(n: usize) -> BuildingCase {
@@ -306,7 +308,7 @@ fn sample_controller_short_run_is_stable_with_the_closed_loop_delay() {
         LoopSettings::default(),
     )
     .unwrap();
-    assert!(rec.stable(), "{:?}", rec.trip);
+    assert!(rec.stable(), "{:?}", rec.trip());
     assert_eq!(rec.len(), p.len());
     let j = p.criteria(&rec);
     // Independent estimate: the phase delay of the discrete closed loop
@@ -381,13 +383,17 @@ fn an_unstable_loop_trips_an_interlock_and_keeps_its_samples() {
     let wild = SampleController::with_gains(20.0, 95.0, SAMPLE_LEAD_NUMERATOR, SAMPLE_LEAD_DENOMINATOR, DT_S)
         .unwrap();
     let rec = run(&p, &BenchmarkPlantConfig::default(), wild, LoopSettings::default()).unwrap();
-    let trip = rec.trip.expect("the loop must trip");
+    let trip = rec.trip().expect("the loop must trip");
     assert!(
         matches!(trip.limit, Limit::ActuatorStroke | Limit::ActuatorVelocity | Limit::ActuatorForce),
         "{trip}"
     );
     assert_eq!(rec.len(), (trip.time_s / DT_S).round() as usize + 1);
     assert!(rec.len() < p.len());
+    // The tripping sample is the last one recorded.
+    if trip.limit == Limit::ActuatorStroke {
+        assert_eq!(rec.column(Channel::InterfaceDisplacement).last(), Some(&trip.value));
+    }
 }
 
 #[test]

@@ -8,10 +8,11 @@ use std::alloc::System;
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
 use rild_devices::BenchmarkPlantConfig;
-use rild_dsp::Process;
+use rild_rths::fixed_step::{FixedStepLoop, Outcome};
 use rild_studies::benchmark::ControllerKind;
 use rild_studies::benchmark::cases::{BuildingCase, el_centro};
-use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings, Problem};
+use rild_studies::benchmark::problem::Problem;
+use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings};
 
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
@@ -30,13 +31,7 @@ fn the_benchmark_loop_allocates_nothing_after_construction() {
         )
         .unwrap();
         let region = Region::new(GLOBAL);
-        let mut tripped = false;
-        for &ag in &problem.ground_m_per_s2 {
-            if sim.process(ag).is_some() {
-                tripped = true;
-                break;
-            }
-        }
+        let outcome = sim.run(&problem.ground_m_per_s2, |_| {});
         let stats = region.change();
         assert_eq!(
             (stats.allocations, stats.reallocations, stats.deallocations),
@@ -46,6 +41,8 @@ fn the_benchmark_loop_allocates_nothing_after_construction() {
         );
         // The loop ran: all samples, or (for a controller the noisy plant destabilises) up to
         // a clean interlock stop.
+        let tripped = matches!(outcome, Outcome::Stopped(_));
         assert!(tripped || sim.steps() == problem.len(), "{}: {} steps", kind.name(), sim.steps());
+        assert_eq!(sim.recorder().len(), sim.steps() + usize::from(tripped), "{}", kind.name());
     }
 }

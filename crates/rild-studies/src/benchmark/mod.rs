@@ -4,13 +4,18 @@
 //! - [`cases`]: the reference structures of cases 1–4 (`C` rebuilt from modal damping), the
 //!   partition into the physical first story and the numerical rest, the El Centro record
 //!   (read by `rild_structures::GroundMotion`).
-//! - [`substructure`]: the 3-DOF state space with inputs `[ẍ_g, f_e]` and its RK4 at 4096 Hz.
+//! - [`substructure`]: the numerical substructure on rild-structures' RK4 at 4096 Hz, its
+//!   ground term on the reference mass.
 //! - [`signals`]: the A/D and D/A converters (quantiser 2⁻¹⁸, saturation ±3.8, on the signal
 //!   itself as the benchmark's code does) and Simulink-style band-limited white noise.
 //! - [`controller`]: the sample controller (PI `2 + 95/s` on the phase-lead pre-filtered
 //!   target, Tustin) and the project's compensators, tuned once from the nominal plant.
-//! - [`simulation`]: the loop around [`rild_devices::BenchmarkPlant`] with the actuator limits
-//!   as interlocks, and the purely numerical reference response.
+//! - [`problem`]: a case with its record, the purely numerical reference response and the
+//!   perfect-tracking runs.
+//! - [`simulation`]: the loop around [`rild_devices::BenchmarkPlant`], a
+//!   [`rild_rths::fixed_step::FixedStepLoop`] with the actuator limits as
+//!   [`rild_rths::interlock::Limits`].
+//! - [`recording`]: the run's typed channels ([`rild_rths::channel::Channel`]) and outcome.
 //! - [`criteria`]: the criteria J1 to J9.
 //! - [`report`]: the sweep over cases, controllers, nominal and perturbed plants; tables,
 //!   JSON and figures.
@@ -24,6 +29,8 @@
 pub mod cases;
 pub mod controller;
 pub mod criteria;
+pub mod problem;
+pub mod recording;
 pub mod report;
 pub mod signals;
 pub mod simulation;
@@ -32,5 +39,7 @@ pub mod substructure;
 pub use cases::{BuildingCase, Partition, el_centro};
 pub use controller::{BenchmarkController, ControllerKind, FeedForwardPi, SampleController};
 pub use criteria::Criteria;
+pub use problem::Problem;
+pub use recording::Recording;
 pub use report::{BenchmarkSummary, CaseResult, Spread, Sweep, SweepOptions, TrackingFloor, sweep};
-pub use simulation::{BenchmarkLoop, DT_S, LoopSettings, Problem, Recording};
+pub use simulation::{BENCHMARK_LIMITS, BenchmarkLoop, DT_S, LoopSettings};

@@ -12,10 +12,24 @@ use rild_structures::GroundMotion;
 use super::cases::BuildingCase;
 use super::controller::ControllerKind;
 use super::criteria::Criteria;
-use super::simulation::{DT_S, LoopSettings, Problem, Recording, run};
+use super::problem::Problem;
+use super::recording::Recording;
+use super::simulation::{DT_S, LoopSettings, run};
 use crate::plot::{BarPanel, Chart, Series, bar_charts, render};
 use rild_rths::RthsError;
+use rild_rths::channel::Channel;
 use rild_rths::compensator::Compensator;
+
+/// The channels of each nominal run in `timeseries.csv` (the true `x_m` and floor 1, which is
+/// the target, are left out).
+pub const CSV_CHANNELS: [Channel; 6] = [
+    Channel::TargetDisplacement,
+    Channel::MeasuredDisplacement,
+    Channel::TransferCommand,
+    Channel::MeasuredForce,
+    Channel::Displacement(1),
+    Channel::Displacement(2),
+];
 
 /// Offset added to the seed for perturbed plant `i`: plant `i` is
 /// `BenchmarkPlantConfig::perturbed(seed + PLANT_SEED_OFFSET + i)`, away from the noise seeds
@@ -193,13 +207,13 @@ pub fn sweep(
             let description = controller.describe();
             let nominal = run(&problem, &BenchmarkPlantConfig::default(), controller, settings)?;
             let mut stops = Vec::new();
-            if let Some(t) = nominal.trip {
+            if let Some(t) = nominal.trip() {
                 stops.push(format!("nominal: {t}"));
             }
             let mut perturbed = Vec::with_capacity(plants.len());
             for (i, plant) in plants.iter().enumerate() {
                 let rec = run(&problem, plant, kind.build(DT_S)?, settings)?;
-                if let Some(t) = rec.trip {
+                if let Some(t) = rec.trip() {
                     stops.push(format!("perturbed {i}: {t}"));
                 }
                 perturbed.push(problem.criteria(&rec));
@@ -293,10 +307,10 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError
         let series_mm: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = runs
             .iter()
             .map(|r| {
-                let rec = &r.recording;
-                let error: Vec<f64> =
-                    rec.measured_m.iter().zip(&rec.target_m).map(|(x, y)| (x - y) * 1e3).collect();
-                (mm(&rec.target_m), mm(&rec.measured_m), error)
+                let target = r.recording.column(Channel::TargetDisplacement);
+                let measured = r.recording.column(Channel::MeasuredDisplacement);
+                let error: Vec<f64> = measured.iter().zip(&target).map(|(x, y)| (x - y) * 1e3).collect();
+                (mm(&target), mm(&measured), error)
             })
             .collect();
         let peak_k = problem.reference_floors_m[0]
@@ -380,16 +394,13 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError
         }
         for r in &runs {
             let name = r.controller.name();
-            for (signal, x) in [
-                ("target_m", &r.recording.target_m),
-                ("measured_m", &r.recording.measured_m),
-                ("command_m", &r.recording.command_m),
-                ("force_n", &r.recording.force_n),
-                ("floor2_m", &r.recording.floor2_m),
-                ("floor3_m", &r.recording.floor3_m),
-            ] {
-                names.push(format!("{name}_{signal}"));
-                columns.push(decimated(x));
+            let recorder = r.recording.recorder();
+            // Columns are named by their channel (unit in the suffix, floors by label).
+            for (channel, column) in recorder.channels().iter().zip(recorder.names()) {
+                if CSV_CHANNELS.contains(channel) {
+                    names.push(format!("{name}_{column}"));
+                    columns.push(decimated(&r.recording.column(*channel)));
+                }
             }
         }
         let refs: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();

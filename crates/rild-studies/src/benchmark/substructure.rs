@@ -33,6 +33,7 @@ pub struct Substructure {
     integrator: Integrator,
     specimen_mass_kg: f64,
     force_n: [f64; 1],
+    dof_labels: Vec<String>,
 }
 
 impl core::fmt::Debug for Substructure {
@@ -70,7 +71,17 @@ impl Substructure {
         }
         .build(&structure)
         .map_err(|e| RthsError::Component { component: "numerical substructure", message: e.to_string() })?;
-        Ok(Self { integrator, specimen_mass_kg: partition.specimen_mass_kg, force_n: [0.0] })
+        Ok(Self {
+            integrator,
+            specimen_mass_kg: partition.specimen_mass_kg,
+            force_n: [0.0],
+            dof_labels: structure.dof_labels().to_vec(),
+        })
+    }
+
+    /// The floors' labels (`1`, `2`, `3`), as recorder columns name them.
+    pub fn dof_labels(&self) -> &[String] {
+        &self.dof_labels
     }
 
     /// Displacements of floors 1–3 relative to the ground (m).

@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use rild_studies::benchmark::cases::{BuildingCase, el_centro, fixtures_dir};
 use rild_studies::benchmark::controller::ControllerKind;
+use rild_studies::benchmark::outputs;
 use rild_studies::benchmark::report::{self, SweepOptions};
 use rild_studies::benchmark::signals::{
     CONVERTER_FULL_SCALE, CONVERTER_STEP, DISPLACEMENT_NOISE_POWER, FORCE_NOISE_POWER, NOISE_HOLD_S,
@@ -128,7 +129,7 @@ pub fn run(args: &Args) -> crate::Result {
         );
         println!("\n{total_runs} runs in {elapsed:.1} s");
     }
-    let written = report::write_outputs(&args.out, &sweep)?;
+    let written = outputs::write_outputs(&args.out, &sweep)?;
     let summary = serde_json::json!({
         "scenario": "rths-benchmark",
         "record": "elcentro-1940-ns",

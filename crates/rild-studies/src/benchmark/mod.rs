@@ -17,8 +17,9 @@
 //!   [`rild_rths::interlock::Limits`].
 //! - [`recording`]: the run's typed channels ([`rild_rths::channel::Channel`]) and outcome.
 //! - [`criteria`]: the criteria J1 to J9.
-//! - [`report`]: the sweep over cases, controllers, nominal and perturbed plants; tables,
-//!   JSON and figures.
+//! - [`report`]: the sweep over cases, controllers, nominal and perturbed plants; tables and
+//!   JSON.
+//! - [`outputs`]: the sweep's figures and `timeseries.csv`.
 //!
 //! Known differences from the published Simulink implementation: the noise comes from a
 //! ChaCha8 stream, not MATLAB's generator, so individual runs differ sample by sample (the
@@ -29,6 +30,7 @@
 pub mod cases;
 pub mod controller;
 pub mod criteria;
+pub mod outputs;
 pub mod problem;
 pub mod recording;
 pub mod report;

@@ -34,8 +34,9 @@ fn check_pair(reference: &[f64], measured: &[f64], dt_s: f64) -> Result<usize, C
 /// parts `reference[n]` and `measured[n + k]` (the RTHS benchmark's J1 uses the same
 /// statistic over `k ∈ [0, 49]`), refined by the vertex of the parabola through
 /// `ρ(k−1), ρ(k), ρ(k+1)`. The lagged products come from one zero-padded FFT
-/// cross-correlation (no circular wrap) and the overlap means and variances from prefix
-/// sums, so the cost is O(n log n). Correlating only the overlap (rather than tapering the
+/// cross-correlation (no circular wrap), or from direct sums when the range of lags is short
+/// enough for them to be cheaper, and the overlap means and variances from prefix sums, so the
+/// cost is O(n log n) or O(n · lags), whichever is less. Correlating only the overlap (rather than tapering the
 /// sum by the shrinking overlap) keeps the peak of a broad correlation from being pulled
 /// towards zero lag.
 ///
@@ -81,26 +82,18 @@ pub fn cross_correlation_delay_between(
     let limit = (n - 3) as f64;
     let lo = ConfigError::in_range("min_lag", min_lag as f64, -limit, limit)?;
     ConfigError::in_range("max_lag", max_lag as f64, lo, limit)?;
-    let size = (2 * n).next_power_of_two();
     // Removing the global means first keeps the prefix-sum differences well conditioned.
     let mean_r = reference.iter().sum::<f64>() / n as f64;
     let mean_m = measured.iter().sum::<f64>() / n as f64;
     let r: Vec<f64> = reference.iter().map(|v| v - mean_r).collect();
     let m: Vec<f64> = measured.iter().map(|v| v - mean_m).collect();
-    let load = |x: &[f64]| -> Vec<Complex<f64>> {
-        (0..size).map(|i| Complex::new(x.get(i).copied().unwrap_or(0.0), 0.0)).collect()
+    // The refinement reads one lag beyond each end of the range.
+    let (first, last) = (min_lag - 1, max_lag + 1);
+    let products = if prefers_direct_sums(n, (last - first).unsigned_abs() + 1) {
+        lagged_products_direct(&r, &m, first, last)
+    } else {
+        lagged_products_fft(&r, &m, first, last)
     };
-    let mut planner = FftPlanner::new();
-    let forward = planner.plan_fft_forward(size);
-    let inverse = planner.plan_fft_inverse(size);
-    let mut a = load(&r);
-    let mut b = load(&m);
-    forward.process(&mut a);
-    forward.process(&mut b);
-    for (x, y) in a.iter_mut().zip(&b) {
-        *x = x.conj() * y;
-    }
-    inverse.process(&mut a);
     let prefix = |x: &[f64], square: bool| -> Vec<f64> {
         let mut p = Vec::with_capacity(x.len() + 1);
         p.push(0.0);
@@ -119,8 +112,7 @@ pub fn cross_correlation_delay_between(
         let shift = k.unsigned_abs();
         let overlap = n - shift;
         let (r_lo, m_lo) = if k >= 0 { (0, shift) } else { (shift, 0) };
-        let index = if k >= 0 { shift } else { size - shift };
-        let sxy = a.get(index).map_or(0.0, |c| c.re / size as f64);
+        let sxy = products.get((k - first).unsigned_abs()).copied().unwrap_or(0.0);
         let len = overlap as f64;
         let (sx, sy) = (range(&pr, r_lo, r_lo + overlap), range(&pm, m_lo, m_lo + overlap));
         let sxx = range(&pr2, r_lo, r_lo + overlap) - sx * sx / len;
@@ -137,6 +129,63 @@ pub fn cross_correlation_delay_between(
     let delta = if inside && den < 0.0 { (0.5 * (ym - yp) / den).clamp(-0.5, 0.5) } else { 0.0 };
     let lag = best as f64 + delta;
     Ok(DelayEstimate { lag_samples: lag, delay_s: lag * dt_s, best_lag: best, correlation: y0 })
+}
+
+/// Whether summing the lagged products directly, `lags · n` multiply-adds, costs less than
+/// the FFT cross-correlation: three transforms of the zero-padded length and their planning,
+/// a few times `size · log2(size)` operations. A short range of lags over a long record (the
+/// RTHS benchmark's 50 lags over 168 674 samples) is several times faster summed directly.
+fn prefers_direct_sums(n: usize, lags: usize) -> bool {
+    let size = (2 * n).next_power_of_two() as f64;
+    (lags as f64) * (n as f64) <= 4.0 * size * size.log2()
+}
+
+/// `Σ r[i]·m[i + k]` over the overlap of two equally long signals, for every lag
+/// `k ∈ first..=last` (`|k| < n`), by direct sums (four accumulators, so the sums pipeline).
+fn lagged_products_direct(r: &[f64], m: &[f64], first: isize, last: isize) -> Vec<f64> {
+    let n = r.len();
+    (first..=last)
+        .map(|k| {
+            let shift = k.unsigned_abs().min(n);
+            let (x, y) = if k >= 0 { (&r[..n - shift], &m[shift..]) } else { (&r[shift..], &m[..n - shift]) };
+            let mut acc = [0.0; 4];
+            let (xs, ys) = (x.chunks_exact(4), y.chunks_exact(4));
+            let tail: f64 = xs.remainder().iter().zip(ys.remainder()).map(|(a, b)| a * b).sum();
+            for (a, b) in xs.zip(ys) {
+                for j in 0..4 {
+                    acc[j] += a[j] * b[j];
+                }
+            }
+            (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+        })
+        .collect()
+}
+
+/// [`lagged_products_direct`] from one zero-padded FFT cross-correlation (no circular wrap):
+/// O(n log n) whatever the number of lags.
+fn lagged_products_fft(r: &[f64], m: &[f64], first: isize, last: isize) -> Vec<f64> {
+    let n = r.len();
+    let size = (2 * n).next_power_of_two();
+    let load = |x: &[f64]| -> Vec<Complex<f64>> {
+        (0..size).map(|i| Complex::new(x.get(i).copied().unwrap_or(0.0), 0.0)).collect()
+    };
+    let mut planner = FftPlanner::new();
+    let forward = planner.plan_fft_forward(size);
+    let inverse = planner.plan_fft_inverse(size);
+    let mut a = load(r);
+    let mut b = load(m);
+    forward.process(&mut a);
+    forward.process(&mut b);
+    for (x, y) in a.iter_mut().zip(&b) {
+        *x = x.conj() * y;
+    }
+    inverse.process(&mut a);
+    (first..=last)
+        .map(|k| {
+            let index = if k >= 0 { k.unsigned_abs() } else { size - k.unsigned_abs() };
+            a.get(index).map_or(0.0, |c| c.re / size as f64)
+        })
+        .collect()
 }
 
 /// Result of [`frequency_evaluation_index`].
@@ -270,8 +319,9 @@ mod tests {
 
     /// The best integer lag and its correlation agree with a direct evaluation of every lag's
     /// Pearson correlation, on a noisy, offset, lagged signal (a pseudo-random sequence from an
-    /// LCG, so the test needs no generator crate). The correlations agree to 1e-12, far below
-    /// the gaps between neighbouring lags, so the arg max is the same.
+    /// LCG, so the test needs no generator crate), through both ways of forming the lagged
+    /// products. The correlations agree to 1e-12, far below the gaps between neighbouring
+    /// lags, so the arg max is the same.
     #[test]
     fn best_lag_matches_a_naive_pearson_search() {
         let mut state = 12_345_u64;
@@ -284,7 +334,9 @@ mod tests {
         let reference: Vec<f64> = (0..n).map(|i| signal(f64::from(i))).collect();
         let measured: Vec<f64> =
             (0..n).map(|i| 5.0 + 0.9 * signal(f64::from(i) - 17.0) + 0.2 * noise()).collect();
-        for (lo, hi) in [(0, 49), (-30, 30), (20, 25)] {
+        // Short ranges take the direct sums, the widest the FFT.
+        assert!(prefers_direct_sums(3000, 63) && !prefers_direct_sums(3000, 1003));
+        for (lo, hi) in [(0, 49), (-30, 30), (20, 25), (-500, 500)] {
             let d = cross_correlation_delay_between(&reference, &measured, 1.0, lo, hi).unwrap();
             let (best, rho) = (lo..=hi)
                 .map(|k| (k, naive_rho(&reference, &measured, k)))
@@ -295,6 +347,21 @@ mod tests {
         // A constant signal correlates with nothing: every lag ties at 0 and the first wins.
         let d = cross_correlation_delay_between(&reference, &vec![1.0; n as usize], 1.0, 0, 49).unwrap();
         assert_eq!((d.best_lag, d.correlation), (0, 0.0));
+    }
+
+    /// The direct and the FFT lagged products are the same sums: they agree to rounding,
+    /// relative to the Cauchy–Schwarz bound `sqrt(Σr² Σm²)` of every product.
+    #[test]
+    fn direct_and_fft_lagged_products_agree() {
+        let r: Vec<f64> = (0..1001).map(|i| (0.37 * f64::from(i)).sin() + 0.1 * f64::from(i % 7)).collect();
+        let m: Vec<f64> = (0..1001).map(|i| (0.37 * f64::from(i) - 1.1).cos() * 2.0).collect();
+        let bound = (r.iter().map(|v| v * v).sum::<f64>() * m.iter().map(|v| v * v).sum::<f64>()).sqrt();
+        let (direct, fft) =
+            (lagged_products_direct(&r, &m, -999, 999), lagged_products_fft(&r, &m, -999, 999));
+        assert_eq!(direct.len(), 1999);
+        for (k, (d, f)) in direct.iter().zip(&fft).enumerate() {
+            assert!((d - f).abs() < 1e-12 * bound, "lag {}: {d} vs {f}", k.cast_signed() - 999);
+        }
     }
 
     #[test]

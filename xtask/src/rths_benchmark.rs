@@ -4,13 +4,14 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use rild_studies::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
+use rild_studies::benchmark::cases::{BuildingCase, el_centro, fixtures_dir};
 use rild_studies::benchmark::controller::ControllerKind;
+use rild_studies::benchmark::outputs;
 use rild_studies::benchmark::report::{self, SweepOptions};
 use rild_studies::benchmark::signals::{
     CONVERTER_FULL_SCALE, CONVERTER_STEP, DISPLACEMENT_NOISE_POWER, FORCE_NOISE_POWER, NOISE_HOLD_S,
 };
-use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE};
+use rild_studies::benchmark::simulation::{BENCHMARK_LIMITS, DT_S, EL_CENTRO_SCALE};
 
 /// Arguments of `rths benchmark`.
 #[derive(clap::Args)]
@@ -79,7 +80,7 @@ pub fn run(args: &Args) -> crate::Result {
         duration_s: args.duration_s,
     };
     let cases = BuildingCase::standard()?;
-    let record = GroundMotion::el_centro()?;
+    let record = el_centro()?;
     let start = Instant::now();
     let total_runs = options.cases.len() * options.controllers.len() * (options.perturbed + 1);
     let sweep = report::sweep(&options, &cases, &record, |done, total| {
@@ -96,7 +97,7 @@ pub fn run(args: &Args) -> crate::Result {
         println!(
             "record: El Centro 1940 NS ({}), scaled {EL_CENTRO_SCALE}, PGA {:.3} m/s² after scaling, resampled 0.02 s → {:.0} Hz by linear interpolation, {:.2} s",
             fixtures_dir().join("elcentro-1940-ns.txt").canonicalize().unwrap_or_default().display(),
-            EL_CENTRO_SCALE * record.peak_m_per_s2(),
+            EL_CENTRO_SCALE * record.pga_m_per_s2(),
             1.0 / DT_S,
             options.duration_s.unwrap_or(record.duration_s()).min(record.duration_s()),
         );
@@ -105,10 +106,14 @@ pub fn run(args: &Args) -> crate::Result {
             1.0 / DT_S,
             options.seed
         );
+        let limits = BENCHMARK_LIMITS;
         println!(
-            "plants: nominal + {} perturbed (BenchmarkPlantConfig::perturbed(seed + {} + i)); limits 8900 N, ±7 mm, 300 mm/s",
+            "plants: nominal + {} perturbed (BenchmarkPlantConfig::perturbed(seed + {} + i)); limits {:.0} N, ±{:.0} mm, {:.0} mm/s",
             options.perturbed,
-            report::PLANT_SEED_OFFSET
+            report::PLANT_SEED_OFFSET,
+            limits.actuator_force_n,
+            limits.actuator_stroke_m * 1e3,
+            limits.actuator_velocity_m_per_s * 1e3,
         );
         println!("controllers (tuned once from the nominal plant, the same for every case):");
         let mut seen = Vec::new();
@@ -124,7 +129,7 @@ pub fn run(args: &Args) -> crate::Result {
         );
         println!("\n{total_runs} runs in {elapsed:.1} s");
     }
-    let written = report::write_outputs(&args.out, &sweep)?;
+    let written = outputs::write_outputs(&args.out, &sweep)?;
     let summary = serde_json::json!({
         "scenario": "rths-benchmark",
         "record": "elcentro-1940-ns",

@@ -1,6 +1,6 @@
 //! The RTHS benchmark scenario: converters, noise, the sample controller's discretisation,
-//! J1–J9, the RK4 substructure against the reference, and short closed-loop runs. Full-length
-//! runs and the 4 × 21 sweep belong to `cargo xtask rths benchmark`.
+//! J1–J9, and short closed-loop runs (the structures are in `benchmark_structures.rs`).
+//! Full-length runs and the 4 × 21 sweep belong to `cargo xtask rths benchmark`.
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -10,24 +10,25 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rild_devices::BenchmarkPlantConfig;
 use rild_dsp::{Complex, Process};
+use rild_rths::channel::Channel;
 use rild_rths::compensator::CompensatorInput;
 use rild_rths::interlock::Limit;
-use rild_studies::benchmark::cases::{BuildingCase, GroundMotion, fixtures_dir};
+use rild_studies::benchmark::cases::{BuildingCase, el_centro};
 use rild_studies::benchmark::controller::{
     ControllerKind, FIT_BAND_HZ, SAMPLE_KI_PER_S, SAMPLE_KP, SAMPLE_LEAD_DENOMINATOR, SAMPLE_LEAD_NUMERATOR,
     SampleController, fit_inverse, plant_response,
 };
 use rild_studies::benchmark::criteria::{EvaluationSignals, evaluate, tracking_lag_samples};
+use rild_studies::benchmark::problem::Problem;
 use rild_studies::benchmark::signals::{BandLimitedWhiteNoise, CONVERTER_STEP, Converter};
-use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE, LoopSettings, Problem, run};
-use rild_studies::benchmark::substructure::{Rk4, StateSpace};
+use rild_studies::benchmark::simulation::{DT_S, EL_CENTRO_SCALE, LoopSettings, run};
 
 fn case(n: usize) -> BuildingCase {
     BuildingCase::standard().unwrap().into_iter().find(|c| c.number == n).unwrap()
 }
 
 fn problem(n: usize, duration_s: Option<f64>) -> Problem {
-    Problem::new(case(n), &GroundMotion::el_centro().unwrap(), EL_CENTRO_SCALE, duration_s).unwrap()
+    Problem::new(case(n), &el_centro().unwrap(), EL_CENTRO_SCALE, duration_s).unwrap()
 }
 
 #[test]
@@ -187,84 +188,6 @@ fn criteria_on_synthetic_signals() {
 }
 
 #[test]
-fn damping_rebuilt_from_modal_ratios_matches_the_shipped_matrices() {
-    let text = std::fs::read_to_string(fixtures_dir().join("building-cases.json")).unwrap();
-    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let cases = BuildingCase::standard().unwrap();
-    assert_eq!(cases.iter().map(|c| c.number).collect::<Vec<_>>(), [1, 2, 3, 4]);
-    for c in &cases {
-        let shipped = &json["cases"][format!("case_{}", c.number)]["damping_n_s_per_m"];
-        let scale = (0..3)
-            .flat_map(|i| (0..3).map(move |j| (i, j)))
-            .map(|(i, j)| shipped[i][j].as_f64().unwrap().abs())
-            .fold(0.0, f64::max);
-        for i in 0..3 {
-            for j in 0..3 {
-                let s = shipped[i][j].as_f64().unwrap();
-                // The shipped C corresponds to ratios within 1.2e-4 relative of the nominal
-                // ones (see fixtures PROVENANCE.md): agreement to 5e-5 of its largest entry.
-                assert!(
-                    (c.damping_n_s_per_m[i][j] - s).abs() < 5e-5 * scale,
-                    "case {} C[{i}][{j}]",
-                    c.number
-                );
-            }
-        }
-    }
-    // Case 1 fundamental frequency (3.61 Hz; eigen-solve of the shipped M and K).
-    assert!((cases[0].natural_frequencies_hz[0] - 3.612393).abs() < 1e-5);
-}
-
-#[test]
-fn rk4_converges_at_fourth_order_and_settles_on_the_static_solution() {
-    let c = case(4);
-    let full =
-        StateSpace::new(&c.mass_kg, &c.damping_n_s_per_m, &c.stiffness_n_per_m, &c.mass_kg, false).unwrap();
-    let at = |steps_per_s: usize, seconds: usize| {
-        let mut rk = Rk4::new(full, 1.0 / steps_per_s as f64).unwrap();
-        let mut z = [0.0; 6];
-        for _ in 0..steps_per_s * seconds {
-            z = rk.process([1.0, 0.0]);
-        }
-        z
-    };
-    let fine = at(65_536, 1);
-    let errors: Vec<f64> = [1024, 2048, 4096].iter().map(|&r| (at(r, 1)[2] - fine[2]).abs()).collect();
-    for pair in errors.windows(2) {
-        // Halving the step divides the global error by 2⁴ = 16 (asymptotically; 13–19 here).
-        let ratio = pair[0] / pair[1];
-        assert!((13.0..19.0).contains(&ratio), "error ratio {ratio} ({errors:?})");
-    }
-    // Under a constant 1 m/s² ground acceleration the response settles on x = −K⁻¹ M ι
-    // (the 3 % damped 3.6 Hz mode has decayed by e^-27 after 40 s).
-    let z = at(4096, 40);
-    let m = &c.mass_kg;
-    let load: Vec<f64> = (0..3).map(|i| -m[i].iter().sum::<f64>()).collect();
-    for i in 0..3 {
-        let kx: f64 = (0..3).map(|j| c.stiffness_n_per_m[i][j] * z[j]).sum();
-        assert!((kx - load[i]).abs() < 1e-8 * load[i].abs(), "floor {}: K x = {kx}, load {}", i + 1, load[i]);
-    }
-}
-
-#[test]
-fn partitioned_substructure_with_perfect_tracking_reproduces_the_reference() {
-    // What remains against the monolithic RK4 is the explicit coupling: the specimen force is
-    // held over each 0.24 ms step, on average a delay of Δt/2 on k_e, i.e. a damping change
-    // −k_e·Δt/2 = −145 N·s/m on floor 1. With the mass-normalised first mode that lowers ζ₁ by
-    // 4.3e-4: 0.85 % of ζ₁ = 5 % (case 1), 1.42 % of 3 % (case 4). The responses must differ by
-    // less than that relative damping change, on every floor, RMS and peak.
-    for (n, relative_damping_change_percent) in [(1, 0.85), (4, 1.42)] {
-        let p = problem(n, None);
-        let rec = p.perfect_tracking().unwrap();
-        let j = p.criteria(&rec);
-        assert_eq!((j.j1, j.j2, j.j3), (0.0, 0.0, 0.0));
-        for (i, v) in j.values().iter().enumerate().skip(3) {
-            assert!(*v < relative_damping_change_percent, "case {n} J{} = {v}", i + 1);
-        }
-    }
-}
-
-#[test]
 fn sample_controller_short_run_is_stable_with_the_closed_loop_delay() {
     let p = problem(1, Some(8.0));
     let rec = run(
@@ -274,7 +197,7 @@ fn sample_controller_short_run_is_stable_with_the_closed_loop_delay() {
         LoopSettings::default(),
     )
     .unwrap();
-    assert!(rec.stable(), "{:?}", rec.trip);
+    assert!(rec.stable(), "{:?}", rec.trip());
     assert_eq!(rec.len(), p.len());
     let j = p.criteria(&rec);
     // Independent estimate: the phase delay of the discrete closed loop
@@ -349,21 +272,37 @@ fn an_unstable_loop_trips_an_interlock_and_keeps_its_samples() {
     let wild = SampleController::with_gains(20.0, 95.0, SAMPLE_LEAD_NUMERATOR, SAMPLE_LEAD_DENOMINATOR, DT_S)
         .unwrap();
     let rec = run(&p, &BenchmarkPlantConfig::default(), wild, LoopSettings::default()).unwrap();
-    let trip = rec.trip.expect("the loop must trip");
+    let trip = rec.trip().expect("the loop must trip");
     assert!(
         matches!(trip.limit, Limit::ActuatorStroke | Limit::ActuatorVelocity | Limit::ActuatorForce),
         "{trip}"
     );
     assert_eq!(rec.len(), (trip.time_s / DT_S).round() as usize + 1);
     assert!(rec.len() < p.len());
+    // The tripping sample is the last one recorded.
+    if trip.limit == Limit::ActuatorStroke {
+        assert_eq!(rec.column(Channel::InterfaceDisplacement).last(), Some(&trip.value));
+    }
 }
 
 #[test]
 fn bad_inputs_are_named() {
-    let e = GroundMotion::parse("# header\n0.0 0\n0.02 x\n", Path::new("rec.txt")).unwrap_err().to_string();
-    assert!(e.contains("rec.txt") && e.contains("line 3") && e.contains("\"x\""), "{e}");
-    let e = GroundMotion::parse("0.0 0\n0.02 1\n0.05 1\n", Path::new("rec.txt")).unwrap_err().to_string();
-    assert!(e.contains("uniform spacing"), "{e}");
+    // The shared record reader names the file and the line.
+    let header = "# dt_s: 0.02\n# npts: 2\n";
+    let e = rild_structures::GroundMotion::parse_shared(
+        &format!("{header}0.0 0\n0.02 x\n"),
+        Path::new("rec.txt"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("rec.txt:4") && e.contains("`x`"), "{e}");
+    let e = rild_structures::GroundMotion::parse_shared(
+        &format!("{header}0.0 0\n0.05 1\n"),
+        Path::new("rec.txt"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("non-uniform time step"), "{e}");
     let dir = std::env::temp_dir().join(format!("rild-benchmark-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("cases.json");

@@ -8,10 +8,11 @@ use std::alloc::System;
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
 use rild_devices::BenchmarkPlantConfig;
-use rild_dsp::Process;
+use rild_rths::fixed_step::{FixedStepLoop, Outcome};
 use rild_studies::benchmark::ControllerKind;
-use rild_studies::benchmark::cases::{BuildingCase, GroundMotion};
-use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings, Problem};
+use rild_studies::benchmark::cases::{BuildingCase, el_centro};
+use rild_studies::benchmark::problem::Problem;
+use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings};
 
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
@@ -19,8 +20,7 @@ static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 #[test]
 fn the_benchmark_loop_allocates_nothing_after_construction() {
     let case = BuildingCase::standard().unwrap().remove(0);
-    let problem =
-        Problem::new(case, &GroundMotion::el_centro().unwrap(), EL_CENTRO_SCALE, Some(8.0)).unwrap();
+    let problem = Problem::new(case, &el_centro().unwrap(), EL_CENTRO_SCALE, Some(8.0)).unwrap();
     for kind in ControllerKind::ALL {
         let controller = kind.build(DT_S).unwrap();
         let mut sim = BenchmarkLoop::new(
@@ -31,13 +31,7 @@ fn the_benchmark_loop_allocates_nothing_after_construction() {
         )
         .unwrap();
         let region = Region::new(GLOBAL);
-        let mut tripped = false;
-        for &ag in &problem.ground_m_per_s2 {
-            if sim.process(ag).is_some() {
-                tripped = true;
-                break;
-            }
-        }
+        let outcome = sim.run(&problem.ground_m_per_s2, |_| {});
         let stats = region.change();
         assert_eq!(
             (stats.allocations, stats.reallocations, stats.deallocations),
@@ -47,6 +41,8 @@ fn the_benchmark_loop_allocates_nothing_after_construction() {
         );
         // The loop ran: all samples, or (for a controller the noisy plant destabilises) up to
         // a clean interlock stop.
+        let tripped = matches!(outcome, Outcome::Stopped(_));
         assert!(tripped || sim.steps() == problem.len(), "{}: {} steps", kind.name(), sim.steps());
+        assert_eq!(sim.recorder().len(), sim.steps() + usize::from(tripped), "{}", kind.name());
     }
 }

@@ -17,8 +17,17 @@ use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, 
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-#[test]
+/// Runs without libtest (`harness = false` in Cargo.toml), so no other thread of the test
+/// runner allocates while the loop runs.
+fn main() {
+    the_benchmark_loop_allocates_nothing_after_construction();
+    println!("test the_benchmark_loop_allocates_nothing_after_construction ... ok");
+}
+
 fn the_benchmark_loop_allocates_nothing_after_construction() {
+    // faer's factorisations start rayon's global pool while the integrators are built; its
+    // workers allocate on their own threads and would be counted. Keep faer sequential.
+    faer::set_global_parallelism(faer::Par::Seq);
     let case = BuildingCase::standard().unwrap().remove(0);
     let problem = Problem::new(case, &el_centro().unwrap(), EL_CENTRO_SCALE, Some(8.0)).unwrap();
     for kind in ControllerKind::ALL {

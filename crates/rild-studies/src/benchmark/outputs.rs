@@ -138,8 +138,10 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError
         }
         let refs: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
         let path = dir.join("timeseries.csv");
-        crate::outputs::write_csv(&path, &names, &refs)
-            .map_err(|e| RthsError::Io { path: path.clone(), source: std::io::Error::other(e.to_string()) })?;
+        crate::outputs::write_csv(&path, &names, &refs).map_err(|e| RthsError::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
         written.push(path.display().to_string());
     }
     Ok(written)

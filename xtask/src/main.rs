@@ -38,6 +38,16 @@ enum Command {
     Response(response::Args),
 }
 
+/// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
+/// an error.
+fn print_out(text: &str) -> Result {
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {

@@ -197,7 +197,7 @@ impl Observer for Console {
 
     fn report(&self, text: &str) {
         if !self.quiet {
-            println!("{text}");
+            let _ = crate::print_out(&format!("{text}\n"));
         }
     }
 }
@@ -205,8 +205,7 @@ impl Observer for Console {
 fn study<S: Study>(a: &StudyArgs) -> crate::Result {
     let config = effective_config(a, &S::default_scenario())?;
     if a.print_scenario {
-        println!("{}", scenario_to_ron(&config)?);
-        return Ok(());
+        return crate::print_out(&(scenario_to_ron(&config)? + "\n"));
     }
     let options = RunOptions {
         out_dir: a.out.clone().unwrap_or_else(|| PathBuf::from("target/rild").join(S::NAME)),
@@ -223,12 +222,12 @@ fn study<S: Study>(a: &StudyArgs) -> crate::Result {
     let results = runner::run::<S>(&config, &options, &console)?;
     if a.json {
         let all: Vec<_> = results.iter().map(|r| &r.summary).collect();
-        println!("{}", serde_json::to_string_pretty(&all)?);
+        crate::print_out(&(serde_json::to_string_pretty(&all)? + "\n"))?;
     } else {
         for r in &results {
-            println!("wrote {}", r.out_dir.display());
+            crate::print_out(&format!("wrote {}\n", r.out_dir.display()))?;
         }
-        println!("done in {:.1} s", started.elapsed().as_secs_f64());
+        crate::print_out(&format!("done in {:.1} s\n", started.elapsed().as_secs_f64()))?;
     }
     Ok(())
 }

@@ -90,9 +90,12 @@ impl ControllerSpec {
     /// `cfb_at` entries) and the built-in controllers.
     pub fn parse(name: &str, configured: &[Self]) -> Result<Self, StudyError> {
         configured.iter().chain(Self::BUILT_IN.iter()).find(|c| c.name() == name).cloned().ok_or_else(|| {
-            let mut names: Vec<&str> =
-                configured.iter().chain(Self::BUILT_IN.iter()).map(Self::name).collect();
-            names.dedup();
+            let mut names: Vec<&str> = Vec::new();
+            for n in configured.iter().chain(Self::BUILT_IN.iter()).map(Self::name) {
+                if !names.contains(&n) {
+                    names.push(n);
+                }
+            }
             StudyError::Scenario {
                 path: "--controller".into(),
                 message: format!("unknown controller `{name}`; choose from {}", names.join(", ")),

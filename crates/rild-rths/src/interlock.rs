@@ -148,6 +148,31 @@ impl Limits {
         divergence_m: f64::INFINITY,
     };
 
+    /// Refuses a limit that is not positive (NaN included; `inf` is allowed and means off),
+    /// naming the field: a negative or zero limit would trip at the first step, and NaN would
+    /// never trip.
+    ///
+    /// ```
+    /// use rild_rths::interlock::Limits;
+    /// let bad = Limits { actuator_force_n: -1.0, ..Limits::OFF };
+    /// assert_eq!(bad.validate().unwrap_err(), ("actuator_force_n", -1.0));
+    /// assert!(Limits::OFF.validate().is_ok());
+    /// ```
+    pub fn validate(&self) -> Result<(), (&'static str, f64)> {
+        for (field, value) in [
+            ("actuator_stroke_m", self.actuator_stroke_m),
+            ("actuator_velocity_m_per_s", self.actuator_velocity_m_per_s),
+            ("actuator_force_n", self.actuator_force_n),
+            ("specimen_stroke_m", self.specimen_stroke_m),
+            ("divergence_m", self.divergence_m),
+        ] {
+            if !(value > 0.0) {
+                return Err((field, value));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks `value` of `signal` against `threshold` (non-finite always trips).
     #[inline]
     pub fn check(

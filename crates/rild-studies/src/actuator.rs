@@ -132,7 +132,9 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
     if config.csv_decimation == 0 {
         return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
     }
-    Ok(())
+    config.limits.validate().map_err(|(field, value)| {
+        StudyError::parameter(format!("limits.{field}"), value, "must be positive (inf turns the limit off)")
+    })
 }
 
 /// The structure and the indices a run needs, resolved once.

@@ -113,7 +113,7 @@ fn bad_scenario_values_are_refused_naming_field_and_value() {
         figures: false,
         paced: None,
     };
-    let cases: [(&str, Spoil, &str); 8] = [
+    let cases: [(&str, Spoil, &str); 10] = [
         ("dt-zero", |c| c.dt_s = 0.0, "dt_s = 0"),
         ("dt-long", |c| c.dt_s = 0.3, "dt_s = 0.3: must be at most 0.01 s"),
         ("eta", |c| c.loss_factor = -0.5, "loss_factor = -0.5"),
@@ -121,6 +121,8 @@ fn bad_scenario_values_are_refused_naming_field_and_value() {
         ("records", |c| c.records.clear(), "at least one record"),
         ("csv", |c| c.csv_decimation = 0, "csv_decimation = 0"),
         ("devices", |c| c.device_count = 0, "device_count = 0"),
+        ("limit-negative", |c| c.limits.actuator_force_n = -1.0, "limits.actuator_force_n = -1"),
+        ("limit-nan", |c| c.limits.divergence_m = f64::NAN, "limits.divergence_m = NaN"),
         ("window", |c| c.records[0].window_s = Some((5.0, 1.0)), "records[0].window_s = 1"),
     ];
     for (name, spoil, expect) in cases {

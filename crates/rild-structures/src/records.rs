@@ -26,8 +26,14 @@ fn format_err(file: &Path, line: usize, message: impl Into<String>) -> RecordErr
     RecordError::Format { file: file.to_path_buf(), line, message: message.into() }
 }
 
+/// The file's text, without a UTF-8 byte-order mark (editors on Windows add one).
 fn read_text(path: &Path) -> Result<String, RecordError> {
-    std::fs::read_to_string(path).map_err(|source| RecordError::Io { file: path.to_path_buf(), source })
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| RecordError::Io { file: path.to_path_buf(), source })?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_owned(),
+        None => text,
+    })
 }
 
 fn parse_num(file: &Path, line: usize, token: &str, what: &str) -> Result<f64, RecordError> {
@@ -55,6 +61,18 @@ impl GroundMotion {
         let as_path = Path::new(name_or_path);
         if as_path.is_file() {
             return Self::read(as_path);
+        }
+        // A directory, or something that looks like a path (a separator or an extension) but
+        // is not there, is a file error, not an unknown fixture name.
+        let io = |kind, message: &str| RecordError::Io {
+            file: as_path.to_path_buf(),
+            source: std::io::Error::new(kind, message.to_owned()),
+        };
+        if as_path.is_dir() {
+            return Err(io(std::io::ErrorKind::IsADirectory, "is a directory, not a record file"));
+        }
+        if name_or_path.contains(['/', '\\']) || as_path.extension().is_some() {
+            return Err(io(std::io::ErrorKind::NotFound, "no such record file"));
         }
         let path = crate::fixtures_dir().join("ground-motions").join(format!("{name_or_path}.txt"));
         if path.is_file() {

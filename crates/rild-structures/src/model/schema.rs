@@ -9,6 +9,7 @@ use crate::StructureError;
 
 /// One structure fixture file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StructureFile {
     /// Short name, the one it is loaded by (`base-isolated-5story`).
     pub name: String,
@@ -51,6 +52,7 @@ pub enum SdofDamping {
 
 /// SDOF on the ground: one DOF labelled `1`, one link (story `1`) to the ground.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SdofConfig {
     /// Mass (kg).
     pub mass_kg: f64,
@@ -64,6 +66,7 @@ pub struct SdofConfig {
 /// `10^5`) followed by a base unit. Mass: `kg`, `t`; stiffness: `N/m`, `kN/m`, `MN/m`;
 /// damping: `N*s/m`, `kN*s/m`, `MN*s/m` (`·` may replace `*`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StoryUnits {
     /// Unit of the mass column, e.g. `"kg"` or `"1e3 kg"`.
     pub mass: String,
@@ -75,6 +78,7 @@ pub struct StoryUnits {
 
 /// One row of a story table: the floor mass and the story below it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StoryRow {
     /// Floor mass, in [`StoryUnits::mass`].
     pub mass: f64,
@@ -87,6 +91,7 @@ pub struct StoryRow {
 /// Shear building: row `i` is floor `first_floor + i` and the story under it, which connects
 /// it to the floor below (the ground for the first row).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ShearBuildingConfig {
     /// Number of the lowest floor as printed (0 for a base mat, 1 otherwise). Floors and
     /// stories are labelled by these numbers in outputs and device specs.
@@ -110,6 +115,7 @@ fn one() -> i64 {
 /// (coordinates relative to the road), so the road acceleration enters like a ground
 /// acceleration with influence vector `[1, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct QuarterCarConfig {
     /// Sprung mass `m_s` (kg).
     pub sprung_mass_kg: f64,
@@ -129,6 +135,7 @@ pub struct QuarterCarConfig {
 /// A connection between two DOFs (or a DOF and the ground) in a [`MatricesConfig`], across
 /// which devices can be placed. It is not added to `K`: the matrices already hold it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LinkConfig {
     /// Label used by device specs.
     pub label: String,
@@ -142,6 +149,7 @@ pub struct LinkConfig {
 
 /// General matrices in SI units, row-major.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MatricesConfig {
     /// DOF labels (empty: `1`, `2`, …).
     #[serde(default)]

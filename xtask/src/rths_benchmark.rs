@@ -146,8 +146,7 @@ pub fn run(args: &Args) -> crate::Result {
         },
     });
     let path = args.out.join("summary.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&summary)? + "\n")
-        .map_err(|e| format!("writing {}: {e}", path.display()))?;
+    rild_studies::outputs::write_json(&path, &summary)?;
     if !args.json {
         println!("wrote {} and {}", path.display(), written.join(", "));
     }

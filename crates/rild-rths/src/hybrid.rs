@@ -1,6 +1,5 @@
-//! The fixed-step hybrid-simulation loop of rths.md, generic over its seven components.
-//!
-//! The actuator loop of the loop family ([`crate::fixed_step`]). Order within one `process` call (rths.md, "The loop"):
+//! The actuator loop of the loop family ([`crate::fixed_step`]), generic over its seven
+//! components. Order within one `process` call:
 //! 1. read the sensors (specimen displacement, velocity, acceleration, force);
 //! 2. controller → desired force, tracking law → device command;
 //! 3. numerical substructure advances with the ground acceleration and the measured force;

@@ -3,9 +3,7 @@
 //! allocation, reallocation and deallocation counts unchanged.
 
 use rild_rths::fixed_step::FixedStepLoop as _;
-use std::alloc::System;
-
-use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+mod counting;
 
 use rild_control::{CfbConfig, OverdrivenClippedConfig};
 use rild_devices::{LargeMrDamperConfig, PerfectSensor, ServoActuatorConfig};
@@ -17,21 +15,14 @@ use rild_rths::interlock::Limits;
 mod common;
 use common::Sdof;
 
-// `stats_alloc` wraps the system allocator and counts every call, without `unsafe` here.
-#[global_allocator]
-static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// Runs without libtest (`harness = false` in Cargo.toml), so no other thread of the test
-/// runner allocates while the loop runs (with libtest it failed about one run in eight).
 fn main() {
-    a_full_run_allocates_nothing_after_construction();
-    println!("test a_full_run_allocates_nothing_after_construction ... ok");
+    counting::run_test(
+        "a_full_run_allocates_nothing_after_construction",
+        a_full_run_allocates_nothing_after_construction,
+    );
 }
 
 fn a_full_run_allocates_nothing_after_construction() {
-    // faer's factorisations start rayon's global pool while the integrator is built; its
-    // workers allocate on their own threads and would be counted. Keep faer sequential.
-    faer::set_global_parallelism(faer::Par::Seq);
     let dt = 0.0005;
     let steps = 40_000;
     let k = 3.287e6;
@@ -77,16 +68,8 @@ fn a_full_run_allocates_nothing_after_construction() {
         (0..steps).map(|i| 0.2 * (2.0 * std::f64::consts::PI * 0.3 * i as f64 * dt).sin()).collect();
     let mut sim = HybridSimulation::new(components, Limits::OFF, dt, steps, &["base".to_owned()]);
 
-    let region = Region::new(GLOBAL);
-    let outcome = sim.run(&ground, |_| {});
-    let stats = region.change();
-
+    let outcome = counting::assert_allocation_free("a full run", || sim.run(&ground, |_| {}));
     assert_eq!(outcome, Outcome::Completed);
-    assert_eq!(
-        (stats.allocations, stats.reallocations, stats.deallocations),
-        (0, 0, 0),
-        "the loop touched the heap: {stats:?}"
-    );
     let recorder = sim.recorder();
     assert_eq!(recorder.len(), steps);
     // The run did something physical: the damper moved and produced force.

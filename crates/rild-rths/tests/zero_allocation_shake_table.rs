@@ -4,9 +4,7 @@
 //! reallocation and deallocation counts unchanged. One test binary per loop, because the count
 //! is process-wide.
 
-use std::alloc::System;
-
-use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+mod counting;
 
 use rild_control::{CfbConfig, MrVoltageInverseConfig};
 use rild_devices::{DoubleIntegratorTrackerConfig, ShakeTableConfig, SmallMrDamperConfig};
@@ -21,22 +19,14 @@ use rild_rths::shake_table::{ShakeTableLoop, TableLimits, TableTarget};
 use rild_rths::table::{CompensatedTracker, ControlledTable};
 use rild_structures::{Element, Scheme, Structure};
 
-// `stats_alloc` wraps the system allocator and counts every call, without `unsafe` here.
-#[global_allocator]
-static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// Runs without libtest (`harness = false` in Cargo.toml), so no other thread of the test
-/// runner allocates while the loop runs.
 fn main() {
-    a_full_run_of_the_shake_table_loop_allocates_nothing_after_construction();
-    println!("test a_full_run_of_the_shake_table_loop_allocates_nothing_after_construction ... ok");
+    counting::run_test(
+        "a_full_run_of_the_shake_table_loop_allocates_nothing_after_construction",
+        a_full_run_of_the_shake_table_loop_allocates_nothing_after_construction,
+    );
 }
 
 fn a_full_run_of_the_shake_table_loop_allocates_nothing_after_construction() {
-    // faer's factorisations read its global parallelism, whose default starts rayon's global
-    // pool while the integrator is built; the workers' start-up allocates on their own threads
-    // and would be counted here. The loop never uses them, so keep faer sequential.
-    faer::set_global_parallelism(faer::Par::Seq);
     let dt = 0.0005;
     let steps = 40_000;
     let lower = Structure::load("base-isolated-5story").unwrap();
@@ -83,16 +73,9 @@ fn a_full_run_of_the_shake_table_loop_allocates_nothing_after_construction() {
     let ground: Vec<f64> =
         (0..steps).map(|i| 0.05 * (2.0 * std::f64::consts::PI * 0.3 * i as f64 * dt).sin()).collect();
 
-    let region = Region::new(GLOBAL);
-    let outcome = sim.run(&ground, |_| {});
-    let stats = region.change();
-
+    let outcome =
+        counting::assert_allocation_free("a full run of the shake table loop", || sim.run(&ground, |_| {}));
     assert_eq!(outcome, Outcome::Completed);
-    assert_eq!(
-        (stats.allocations, stats.reallocations, stats.deallocations),
-        (0, 0, 0),
-        "the loop touched the heap: {stats:?}"
-    );
     let recorder = sim.recorder();
     assert_eq!(recorder.len(), steps);
     let peak = |c| recorder.column(c).unwrap().iter().fold(0.0_f64, |m: f64, f| m.max(f.abs()));

@@ -55,18 +55,27 @@ impl Structure {
         displacement_m: &[&[f64]],
         absolute_acceleration_m_per_s2: &[&[f64]],
     ) -> Vec<FloorPeaks> {
-        let peak = |y: Option<&&[f64]>| y.map_or(0.0, |y| y.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
         (0..self.links().len())
-            .map(|link| {
-                let upper = self.links()[link].upper;
-                let drift = self.across_link(link, displacement_m);
-                FloorPeaks {
-                    floor: self.dof_labels().get(upper).cloned().unwrap_or_default(),
-                    peak_displacement_m: peak(displacement_m.get(upper)),
-                    peak_drift_m: peak(Some(&drift.as_slice())),
-                    peak_abs_accel_m_per_s2: peak(absolute_acceleration_m_per_s2.get(upper)),
-                }
-            })
+            .map(|link| self.link_peaks(link, displacement_m, absolute_acceleration_m_per_s2))
             .collect()
+    }
+
+    /// The peaks of the floor above link `link` (see [`Structure::floor_peaks`]); only the
+    /// series of that link's two DOFs are read, so the others may be empty.
+    pub fn link_peaks(
+        &self,
+        link: usize,
+        displacement_m: &[&[f64]],
+        absolute_acceleration_m_per_s2: &[&[f64]],
+    ) -> FloorPeaks {
+        let peak = |y: Option<&&[f64]>| y.map_or(0.0, |y| y.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+        let upper = self.links().get(link).map_or(usize::MAX, |l| l.upper);
+        let drift = self.across_link(link, displacement_m);
+        FloorPeaks {
+            floor: self.dof_labels().get(upper).cloned().unwrap_or_default(),
+            peak_displacement_m: peak(displacement_m.get(upper)),
+            peak_drift_m: peak(Some(&drift.as_slice())),
+            peak_abs_accel_m_per_s2: peak(absolute_acceleration_m_per_s2.get(upper)),
+        }
     }
 }

@@ -372,25 +372,26 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
     let column = |c: Channel| r.column(c).unwrap_or_default();
     let s = &p.structure;
     let mut floors = Vec::with_capacity(s.links().len());
+    let mut drift = Vec::new();
     for (i, link) in s.links().iter().enumerate() {
-        let upper = column(Channel::Displacement(link.upper));
-        let lower = link.lower.map(|l| column(Channel::Displacement(l)));
+        // Only this link's two DOFs are gathered; the other slots stay empty.
+        let gathered: Vec<(usize, Vec<f64>)> = [Some(link.upper), link.lower]
+            .into_iter()
+            .flatten()
+            .map(|d| (d, column(Channel::Displacement(d))))
+            .collect();
         let accel = column(Channel::AbsoluteAcceleration(link.upper));
         let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
-        dofs[link.upper] = &upper;
-        if let (Some(l), Some(lower)) = (link.lower, &lower) {
-            dofs[l] = lower;
+        for (d, x) in &gathered {
+            dofs[*d] = x;
         }
         let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
         accels[link.upper] = &accel;
-        floors.push(s.floor_peaks(&dofs, &accels).swap_remove(i));
+        floors.push(s.link_peaks(i, &dofs, &accels));
+        if i == p.link {
+            drift = s.across_link(i, &dofs);
+        }
     }
-    let link = &s.links()[p.link];
-    let upper = column(Channel::Displacement(link.upper));
-    let drift = match link.lower {
-        Some(l) => upper.iter().zip(&column(Channel::Displacement(l))).map(|(u, d)| u - d).collect(),
-        None => upper.iter().map(|u| u - 0.0).collect(),
-    };
     let scaled = |c: Channel| column(c).into_iter().map(|f| devices * f).collect::<Vec<f64>>();
     let mut out = Signals::with_floors(floors);
     out.insert(Signal::Drift(p.link), drift);

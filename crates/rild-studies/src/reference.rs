@@ -57,12 +57,14 @@ pub fn noncausal(
     let mut outputs = vec![Output::Drift(spec.link), Output::ElementForce(0), Output::Velocity(link.upper)];
     outputs.extend(link.lower.map(Output::Velocity));
     let mut r = solve(&outputs)?.into_iter();
-    let (drift, force, upper) = (r.next(), r.next(), r.next());
-    let velocity = match (upper, r.next()) {
-        (Some(u), Some(l)) => u.iter().zip(&l).map(|(u, l)| u - l).collect(),
-        (Some(u), None) => u.iter().map(|u| u - 0.0).collect(),
-        _ => Vec::new(),
-    };
+    let (drift, force) = (r.next(), r.next());
+    let mut velocities: Vec<&[f64]> = vec![&[]; n];
+    let (upper, lower) = (r.next().unwrap_or_default(), r.next().unwrap_or_default());
+    velocities[link.upper] = &upper;
+    if let Some(l) = link.lower {
+        velocities[l] = &lower;
+    }
+    let velocity = s.across_link(spec.link, &velocities);
     out.insert(Signal::Drift(spec.link), drift.unwrap_or_default());
     out.insert(Signal::DeviceForce, force.unwrap_or_default());
     out.insert(Signal::DriftVelocity(spec.link), velocity);

@@ -1,11 +1,8 @@
 //! The RTHS benchmark's loop allocates nothing after construction either: every controller
 //! of `cargo xtask rths benchmark`, noise and converters on, on the benchmark's plant. (A
-//! separate test binary from `zero_allocation.rs`: the counting allocator is process-wide,
-//! so a test running in parallel would spoil the counts.)
+//! separate test binary: the counting allocator of `counting` is process-wide.)
 
-use std::alloc::System;
-
-use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+mod counting;
 
 use rild_devices::BenchmarkPlantConfig;
 use rild_rths::fixed_step::{FixedStepLoop, Outcome};
@@ -14,20 +11,14 @@ use rild_studies::benchmark::cases::{BuildingCase, el_centro};
 use rild_studies::benchmark::problem::Problem;
 use rild_studies::benchmark::simulation::{BenchmarkLoop, DT_S, EL_CENTRO_SCALE, LoopSettings};
 
-#[global_allocator]
-static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// Runs without libtest (`harness = false` in Cargo.toml), so no other thread of the test
-/// runner allocates while the loop runs.
 fn main() {
-    the_benchmark_loop_allocates_nothing_after_construction();
-    println!("test the_benchmark_loop_allocates_nothing_after_construction ... ok");
+    counting::run_test(
+        "the_benchmark_loop_allocates_nothing_after_construction",
+        the_benchmark_loop_allocates_nothing_after_construction,
+    );
 }
 
 fn the_benchmark_loop_allocates_nothing_after_construction() {
-    // faer's factorisations start rayon's global pool while the integrators are built; its
-    // workers allocate on their own threads and would be counted. Keep faer sequential.
-    faer::set_global_parallelism(faer::Par::Seq);
     let case = BuildingCase::standard().unwrap().remove(0);
     let problem = Problem::new(case, &el_centro().unwrap(), EL_CENTRO_SCALE, Some(8.0)).unwrap();
     for kind in ControllerKind::ALL {
@@ -39,15 +30,8 @@ fn the_benchmark_loop_allocates_nothing_after_construction() {
             LoopSettings::default(),
         )
         .unwrap();
-        let region = Region::new(GLOBAL);
-        let outcome = sim.run(&problem.ground_m_per_s2, |_| {});
-        let stats = region.change();
-        assert_eq!(
-            (stats.allocations, stats.reallocations, stats.deallocations),
-            (0, 0, 0),
-            "{}: the loop touched the heap: {stats:?}",
-            kind.name()
-        );
+        let outcome =
+            counting::assert_allocation_free(kind.name(), || sim.run(&problem.ground_m_per_s2, |_| {}));
         // The loop ran: all samples, or (for a controller the noisy plant destabilises) up to
         // a clean interlock stop.
         let tripped = matches!(outcome, Outcome::Stopped(_));

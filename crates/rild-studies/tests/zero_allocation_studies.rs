@@ -6,9 +6,7 @@
 //! actuator). A counting global allocator wraps the system one; each run must leave the
 //! allocation, reallocation and deallocation counts unchanged.
 
-use std::alloc::System;
-
-use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+mod counting;
 
 use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
 use rild_studies::actuator::{self, ActuatorRthsConfig};
@@ -17,14 +15,11 @@ use rild_studies::config::read_scenario;
 use rild_studies::inter_story::InterStory;
 use rild_studies::runner::{Study, load_ground_motion};
 
-#[global_allocator]
-static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// Runs without libtest (`harness = false` in Cargo.toml), so no other thread of the test
-/// runner allocates while the loops run.
 fn main() {
-    every_study_loop_allocates_nothing_after_construction();
-    println!("test every_study_loop_allocates_nothing_after_construction ... ok");
+    counting::run_test(
+        "every_study_loop_allocates_nothing_after_construction",
+        every_study_loop_allocates_nothing_after_construction,
+    );
 }
 
 fn check<S: Study>(record: &str, scale: f64, seconds: f64) {
@@ -37,15 +32,8 @@ fn check<S: Study>(record: &str, scale: f64, seconds: f64) {
     ag.truncate((seconds / config.dt_s) as usize);
     for controller in &config.controllers {
         let mut sim = actuator::build_loop(&config, &prepared, controller, ag.len()).unwrap();
-        let region = Region::new(GLOBAL);
-        let outcome = sim.run(&ag, |_| {});
-        let stats = region.change();
         let name = format!("{} {}", S::NAME, controller.name());
-        assert_eq!(
-            (stats.allocations, stats.reallocations, stats.deallocations),
-            (0, 0, 0),
-            "{name}: the loop touched the heap: {stats:?}"
-        );
+        let outcome = counting::assert_allocation_free(&name, || sim.run(&ag, |_| {}));
         // The run did the work: every sample, and the adaptive laws past their window.
         assert_eq!(outcome, Outcome::Completed, "{name}");
         assert_eq!(sim.recorder().len(), ag.len(), "{name}");
@@ -53,9 +41,6 @@ fn check<S: Study>(record: &str, scale: f64, seconds: f64) {
 }
 
 fn every_study_loop_allocates_nothing_after_construction() {
-    // faer's factorisations start rayon's global pool while the integrators are built; its
-    // workers allocate on their own threads and would be counted. Keep faer sequential.
-    faer::set_global_parallelism(faer::Par::Seq);
     check::<BaseIsolated>("kobe-jma-ns", 0.3, 12.0);
     check::<InterStory>("hachinohe-ns", 0.2, 12.0);
 }

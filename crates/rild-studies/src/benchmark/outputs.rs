@@ -2,11 +2,12 @@
 
 use std::path::Path;
 
-use rild_rths::RthsError;
 use rild_rths::channel::Channel;
 
 use super::report::{CaseResult, NominalRun, Sweep};
 use super::simulation::DT_S;
+use crate::StudyError;
+use crate::outputs::{create_dir, write_csv, write_text};
 use crate::plot::{BarPanel, Chart, Series, bar_charts, render};
 
 /// The channels of each nominal run in `timeseries.csv` (the true `x_m` and floor 1, which is
@@ -24,12 +25,8 @@ pub const CSV_CHANNELS: [Channel; 6] = [
 /// (target vs measured, full record and a 1 s zoom around the target's peak, one panel pair
 /// per controller), `case{n}-tracking-error.svg`, and `criteria.svg` (nominal J's per case as
 /// bar charts); `timeseries.csv` holds the first case's nominal runs every 4th sample (1024 Hz).
-pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError> {
-    let io = |path: &Path| {
-        let path = path.to_owned();
-        move |source| RthsError::Io { path: path.clone(), source }
-    };
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
+pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, StudyError> {
+    create_dir(dir)?;
     let mut written = Vec::new();
     for problem in &sweep.problems {
         let number = problem.case.number;
@@ -73,7 +70,7 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError
             }
         }
         let path = dir.join(format!("case{number}-displacement.svg"));
-        std::fs::write(&path, render(&charts)).map_err(io(&path))?;
+        write_text(&path, &render(&charts))?;
         written.push(path.display().to_string());
 
         let error_chart = |range: Option<(f64, f64)>| Chart {
@@ -96,7 +93,7 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError
             x_range: range,
         };
         let path = dir.join(format!("case{number}-tracking-error.svg"));
-        std::fs::write(&path, render(&[error_chart(None), error_chart(Some(zoom))])).map_err(io(&path))?;
+        write_text(&path, &render(&[error_chart(None), error_chart(Some(zoom))]))?;
         written.push(path.display().to_string());
     }
 
@@ -111,7 +108,7 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError
         });
     }
     let path = dir.join("criteria.svg");
-    std::fs::write(&path, bar_charts(&panels)).map_err(io(&path))?;
+    write_text(&path, &bar_charts(&panels))?;
     written.push(path.display().to_string());
 
     if let Some(problem) = sweep.problems.first() {
@@ -138,10 +135,7 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep) -> Result<Vec<String>, RthsError
         }
         let refs: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
         let path = dir.join("timeseries.csv");
-        crate::outputs::write_csv(&path, &names, &refs).map_err(|e| RthsError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
+        write_csv(&path, &names, &refs)?;
         written.push(path.display().to_string());
     }
     Ok(written)

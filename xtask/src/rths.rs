@@ -7,9 +7,9 @@ use std::path::PathBuf;
 use clap::{Args as ClapArgs, Subcommand};
 use rild_rths::compensator::AdaptiveModelBasedConfig;
 use rild_rths::hybrid::Pacing;
-use rild_studies::actuator::ActuatorRthsConfig;
 use rild_studies::base_isolated::BaseIsolated;
 use rild_studies::config::{CompensatorChoice, ControllerSpec, RecordChoice, read_scenario, scenario_to_ron};
+use rild_studies::experiment::Experiment;
 use rild_studies::inter_story::InterStory;
 use rild_studies::overrides::Override;
 use rild_studies::runner::{self, Observer, RunOptions, Study};
@@ -122,10 +122,10 @@ pub fn run_named(args: &RunArgs) -> crate::Result {
 }
 
 /// The scenario file with the flags and `--set` overrides applied.
-fn effective_config(a: &StudyArgs, default: &std::path::Path) -> crate::Result<ActuatorRthsConfig> {
-    let mut config: ActuatorRthsConfig = read_scenario(a.scenario.as_deref().unwrap_or(default))?;
+fn effective_config<E: Experiment>(a: &StudyArgs, default: &std::path::Path) -> crate::Result<E> {
+    let mut config: E = read_scenario(a.scenario.as_deref().unwrap_or(default))?;
     if !a.record.is_empty() {
-        config.records = a
+        let records = a
             .record
             .iter()
             .enumerate()
@@ -137,22 +137,24 @@ fn effective_config(a: &StudyArgs, default: &std::path::Path) -> crate::Result<A
                 window_s: None,
             })
             .collect();
+        config.set_records(records);
     } else if !a.scale.is_empty() {
         return Err("--scale needs --record".into());
     }
     if !a.controller.is_empty() {
-        let configured = config.controllers.clone();
-        config.controllers =
+        let configured = config.controllers().to_vec();
+        let controllers =
             a.controller.iter().map(|c| ControllerSpec::parse(c, &configured)).collect::<Result<_, _>>()?;
+        config.set_controllers(controllers);
     }
     if let Some(eta) = a.eta {
-        config.loss_factor = eta;
+        config.set_loss_factor(eta);
     }
     if let Some(dt) = a.dt {
-        config.dt_s = dt;
+        config.set_dt_s(dt);
     }
     if let Some(c) = &a.compensator {
-        config.compensator = match c.as_str() {
+        let choice = match c.as_str() {
             "none" => CompensatorChoice::None,
             "poly1" => CompensatorChoice::Polynomial { order: 1, delay_ms: a.delay_ms },
             "poly2" => CompensatorChoice::Polynomial { order: 2, delay_ms: a.delay_ms },
@@ -165,6 +167,7 @@ fn effective_config(a: &StudyArgs, default: &std::path::Path) -> crate::Result<A
                 .into());
             }
         };
+        config.set_compensator(choice);
     }
     let sets: Vec<Override> = a.set.iter().map(|s| Override::parse(s)).collect::<Result<_, _>>()?;
     Ok(rild_studies::overrides::apply(&config, &sets)?)
@@ -203,7 +206,7 @@ impl Observer for Console {
 }
 
 fn study<S: Study>(a: &StudyArgs) -> crate::Result {
-    let config = effective_config(a, &S::default_scenario())?;
+    let config: S::Config = effective_config(a, &S::default_scenario())?;
     if a.print_scenario {
         return crate::print_out(&(scenario_to_ron(&config)? + "\n"));
     }

@@ -47,6 +47,8 @@ pub enum Channel {
     ElementDesiredForce(usize),
     /// Command of element `i`'s device (V or A, as the device's unit).
     ElementCommand(usize),
+    /// Tuning frequency or frequency estimate of element `i`'s controller (rad/s).
+    ElementFrequency(usize),
     /// Acceleration the shake table is asked to reproduce (m/s²).
     TableTargetAcceleration,
     /// Acceleration the shake table achieved (m/s²).
@@ -83,7 +85,7 @@ impl Channel {
             | Self::ElementDesiredForce(_)
             | Self::BaseShear => "N",
             Self::CoilCurrent => "A",
-            Self::ControllerFrequency => "rad/s",
+            Self::ControllerFrequency | Self::ElementFrequency(_) => "rad/s",
             Self::TransferCommand | Self::DeviceCommand | Self::ElementCommand(_) => "-",
         }
     }
@@ -121,6 +123,7 @@ impl Channel {
             Self::ElementForce(i) => format!("element_{i}_force_n"),
             Self::ElementDesiredForce(i) => format!("element_{i}_desired_force_n"),
             Self::ElementCommand(i) => format!("element_{i}_command"),
+            Self::ElementFrequency(i) => format!("element_{i}_frequency_rad_per_s"),
             Self::TableTargetAcceleration => "table_target_accel_m_per_s2".into(),
             Self::TableAcceleration => "table_accel_m_per_s2".into(),
             Self::TableDisplacement => "table_displacement_m".into(),

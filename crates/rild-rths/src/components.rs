@@ -310,7 +310,20 @@ impl Process<LinkMotion, ElementOutput> for AnyElement {
 
 impl LinkElement for AnyElement {
     fn reports(&self) -> Reports {
-        each_element!(self, e => e.reports())
+        let adaptive = match self {
+            Self::Controlled(d) => matches!(d.controller(), AnyController::Adaptive(_)),
+            Self::Actuator(a) => matches!(a.controller(), AnyController::Adaptive(_)),
+            Self::Linear(_) | Self::Passive(_) => false,
+        };
+        Reports { frequency: adaptive, ..each_element!(self, e => e.reports()) }
+    }
+
+    fn frequency_rad_s(&self) -> f64 {
+        match self {
+            Self::Controlled(d) => d.controller().probe(),
+            Self::Actuator(a) => a.controller().probe(),
+            Self::Linear(_) | Self::Passive(_) => f64::NAN,
+        }
     }
 
     fn status(&self) -> Status {

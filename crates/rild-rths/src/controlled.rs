@@ -222,6 +222,9 @@ impl<E: LinkElement> ControlledStructure<E> {
             if p.reports.command {
                 channels.push(Channel::ElementCommand(offset + i));
             }
+            if p.reports.frequency {
+                channels.push(Channel::ElementFrequency(offset + i));
+            }
         }
         channels
     }
@@ -229,15 +232,17 @@ impl<E: LinkElement> ControlledStructure<E> {
     /// Writes the elements' outputs in the order of [`Self::element_channels`]; returns how many
     /// values it wrote.
     pub(crate) fn write_element_row(&self, row: &mut [f64]) -> usize {
-        let mut values = self.placements.iter().zip(&self.outputs).flat_map(|(p, o)| {
-            [
-                Some(o.force_n),
-                p.reports.desired_force.then_some(o.desired_force_n),
-                p.reports.command.then_some(o.command),
-            ]
-            .into_iter()
-            .flatten()
-        });
+        let mut values =
+            self.placements.iter().zip(&self.outputs).zip(&self.elements).flat_map(|((p, o), e)| {
+                [
+                    Some(o.force_n),
+                    p.reports.desired_force.then_some(o.desired_force_n),
+                    p.reports.command.then_some(o.command),
+                    p.reports.frequency.then(|| e.frequency_rad_s()),
+                ]
+                .into_iter()
+                .flatten()
+            });
         let mut written = 0;
         for (slot, value) in row.iter_mut().zip(&mut values) {
             *slot = value;

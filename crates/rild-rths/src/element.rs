@@ -74,6 +74,8 @@ pub struct Reports {
     pub desired_force: bool,
     /// [`ElementOutput::command`] is meaningful.
     pub command: bool,
+    /// [`LinkElement::frequency_rad_s`] is meaningful (an adaptive controller's estimate).
+    pub frequency: bool,
 }
 
 /// An element across a link: [`LinkMotion`] in, [`ElementOutput`] out, once per step. Like every
@@ -82,6 +84,12 @@ pub trait LinkElement: Process<LinkMotion, ElementOutput> {
     /// Which optional outputs it reports.
     fn reports(&self) -> Reports {
         Reports::default()
+    }
+
+    /// The controller's tuning frequency or current frequency estimate (rad/s); NaN for
+    /// elements without a controller.
+    fn frequency_rad_s(&self) -> f64 {
+        f64::NAN
     }
 
     /// The device's latched range flags (none for elements without a device model).
@@ -297,7 +305,7 @@ impl<D: Specimen, C: Controller<f64>, L: TrackingLaw<f64>> Process<LinkMotion, E
 
 impl<D: Specimen, C: Controller<f64>, L: TrackingLaw<f64>> LinkElement for ControlledDevice<D, C, L> {
     fn reports(&self) -> Reports {
-        Reports { desired_force: true, command: true }
+        Reports { desired_force: true, command: true, frequency: false }
     }
 
     fn status(&self) -> Status {

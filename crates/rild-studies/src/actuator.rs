@@ -15,16 +15,20 @@ use rild_devices::{
 };
 use rild_dsp::Process as _;
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
+use rild_rths::fixed_step::Pacing;
 use rild_rths::hybrid::{Components, ControllerProbe, HybridSimulation, MotionSource, Sensors};
 use rild_rths::interlock::Limits;
 use rild_rths::sensor::ConditionedSensor;
 use rild_rths::substructure::LinearSubstructure;
-use rild_structures::{Scheme, Structure};
+use rild_structures::Scheme;
 use serde::{Deserialize, Serialize};
 
 use crate::StudyError;
 use crate::config::{AdaptiveSettings, CompensatorChoice, ControllerSpec, RecordChoice, SensorSettings};
 use crate::error::positive;
+pub use crate::experiment::Prepared;
+use crate::experiment::{CaseOutcome, Experiment, drive};
+use crate::runner::Observer;
 use crate::signals::{Signal, Signals};
 
 /// The scenario file of an actuator-RTHS building study. Units are in the field names.
@@ -137,41 +141,12 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
     })
 }
 
-/// The structure and the indices a run needs, resolved once.
-#[derive(Clone, Debug)]
-pub struct Prepared {
-    /// The building.
-    pub structure: Structure,
-    /// Index of the isolation link.
-    pub link: usize,
-    /// Index of the floor just above the isolation story.
-    pub floor: usize,
-    /// Index of the roof DOF.
-    pub roof: usize,
-    /// Stiffness of the isolation story (N/m), the `k` of `ηk`.
-    pub stiffness_n_per_m: f64,
-}
-
 /// Loads the structure and resolves the labels.
 pub fn prepare(config: &ActuatorRthsConfig) -> Result<Prepared, StudyError> {
-    let structure = Structure::load(&config.structure).map_err(|source| StudyError::Structure {
-        context: format!("structure {}", config.structure),
-        source,
-    })?;
-    let lookup = |field: &'static str, label: String| {
-        move |source| StudyError::Structure { context: format!("{field} {label:?}"), source }
-    };
-    let link = structure
-        .link_index(&config.isolation_story)
-        .map_err(lookup("isolation_story", config.isolation_story.clone()))?;
-    let roof =
-        structure.dof_index(&config.roof_floor).map_err(lookup("roof_floor", config.roof_floor.clone()))?;
-    let l = &structure.links()[link];
-    let (floor, stiffness_n_per_m) = (l.upper, l.stiffness_n_per_m);
-    Ok(Prepared { structure, link, floor, roof, stiffness_n_per_m })
+    Prepared::load(&config.structure, &config.isolation_story, &config.roof_floor)
 }
 
-fn scheme(name: &str) -> Result<Scheme, StudyError> {
+pub(crate) fn scheme(name: &str) -> Result<Scheme, StudyError> {
     match name {
         "zoh" => Ok(Scheme::Zoh),
         "cr" => Ok(Scheme::Cr),
@@ -404,4 +379,106 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
     out.insert(Signal::AchievedDisplacement, column(Channel::InterfaceDisplacement));
     out.insert(Signal::FrequencyEstimate, column(Channel::ControllerFrequency));
     out
+}
+
+impl Experiment for ActuatorRthsConfig {
+    fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    fn loss_factor(&self) -> f64 {
+        self.loss_factor
+    }
+
+    fn records(&self) -> &[RecordChoice] {
+        &self.records
+    }
+
+    fn controllers(&self) -> &[ControllerSpec] {
+        &self.controllers
+    }
+
+    fn cfb_frequency_hz(&self) -> f64 {
+        self.cfb_frequency_hz
+    }
+
+    fn nominal_frequency_hz(&self) -> f64 {
+        self.nominal_frequency_hz
+    }
+
+    fn csv_decimation(&self) -> usize {
+        self.csv_decimation
+    }
+
+    fn set_records(&mut self, records: Vec<RecordChoice>) {
+        self.records = records;
+    }
+
+    fn set_controllers(&mut self, controllers: Vec<ControllerSpec>) {
+        self.controllers = controllers;
+    }
+
+    fn set_loss_factor(&mut self, loss_factor: f64) {
+        self.loss_factor = loss_factor;
+    }
+
+    fn set_dt_s(&mut self, dt_s: f64) {
+        self.dt_s = dt_s;
+    }
+
+    fn set_compensator(&mut self, compensator: CompensatorChoice) {
+        self.compensator = compensator;
+    }
+
+    fn validate(&self) -> Result<(), StudyError> {
+        validate(self)
+    }
+
+    fn prepare(&self) -> Result<Prepared, StudyError> {
+        prepare(self)
+    }
+
+    fn run_case(
+        &self,
+        p: &Prepared,
+        controller: &ControllerSpec,
+        ground: &[f64],
+        paced: Option<Pacing>,
+        observer: &dyn Observer,
+    ) -> Result<CaseOutcome, StudyError> {
+        let mut sim = build_loop(self, p, controller, ground.len())?;
+        let (stopped, latency) = drive(&mut sim, ground, paced, observer);
+        let signals = signals_of(&sim.into_recorder(), p, self.device_count as f64);
+        Ok(CaseOutcome { signals, stopped, latency, calibrated: None })
+    }
+
+    fn offline_estimate(
+        &self,
+        p: &Prepared,
+        controller: &ControllerSpec,
+        drift_m: &[f64],
+        velocity_m_per_s: &[f64],
+    ) -> Result<Vec<f64>, StudyError> {
+        offline_estimate(self, p, controller, drift_m, velocity_m_per_s)
+    }
+
+    fn settings_json(&self, p: &Prepared) -> serde_json::Value {
+        settings_json(self, p)
+    }
+
+    fn header_details(&self, _p: &Prepared) -> Result<String, StudyError> {
+        let devices = if self.device_count > 1 {
+            format!(
+                ", {} dampers in parallel (one specimen, force ×{})",
+                self.device_count, self.device_count
+            )
+        } else {
+            String::new()
+        };
+        Ok(format!(
+            "{devices}, η = {}, compensator {}",
+            self.loss_factor,
+            rild_rths::compensator::Compensator::describe(&self.compensator.build(self.dt_s)?)
+        ))
+    }
 }

@@ -5,6 +5,7 @@
 //! Everything is in `fixtures/scenarios/base-isolated.ron`; the experiment is
 //! [`crate::actuator`]'s and the runner [`crate::runner`]'s.
 
+use crate::actuator::ActuatorRthsConfig;
 use crate::runner::Study;
 
 /// The study.
@@ -13,4 +14,6 @@ pub struct BaseIsolated;
 
 impl Study for BaseIsolated {
     const NAME: &'static str = "base-isolated";
+
+    type Config = ActuatorRthsConfig;
 }

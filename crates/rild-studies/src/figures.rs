@@ -8,8 +8,8 @@ use std::f64::consts::TAU;
 use std::path::Path;
 
 use crate::StudyError;
-use crate::actuator::{ActuatorRthsConfig, Prepared};
 use crate::config::RecordChoice;
+use crate::experiment::Prepared;
 use crate::metrics::Ridge;
 use crate::outputs::write_text;
 use crate::plot::{Chart, Heatmap, Series, heatmap, render};
@@ -21,8 +21,8 @@ use crate::signals::{Signal, Signals};
 pub struct FigureSet<'a> {
     /// Folder of the record's outputs.
     pub out_dir: &'a Path,
-    /// The scenario.
-    pub config: &'a ActuatorRthsConfig,
+    /// The fixed CFB's tuning frequency (Hz), drawn with the adaptive estimates.
+    pub cfb_frequency_hz: f64,
     /// Its structure and indices.
     pub prepared: &'a Prepared,
     /// The record.
@@ -194,7 +194,7 @@ fn frequency(f: &FigureSet<'_>) -> Result<(), StudyError> {
     let stride = (ridge.decimation / f.decimation.max(1)).max(1);
     let on_grid = |w: &[f64]| -> Vec<f64> { w.iter().step_by(stride).map(|w| w / TAU).collect() };
     let mut lines: Vec<(String, Vec<f64>, bool)> =
-        vec![("fixed ω_f".into(), vec![f.config.cfb_frequency_hz; t.len()], true)];
+        vec![("fixed ω_f".into(), vec![f.cfb_frequency_hz; t.len()], true)];
     for c in f.cases {
         if let crate::config::ControllerSpec::CfbAt { name, frequency_hz } = &c.controller {
             lines.push((format!("{name} ω_f"), vec![*frequency_hz; t.len()], true));

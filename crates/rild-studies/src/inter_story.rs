@@ -25,6 +25,8 @@ pub struct InterStory;
 impl Study for InterStory {
     const NAME: &'static str = "inter-story";
 
+    type Config = ActuatorRthsConfig;
+
     fn describe(config: &ActuatorRthsConfig, p: &Prepared) -> Result<Vec<String>, StudyError> {
         let modal = |s: &Structure, what: &str| -> Result<String, StudyError> {
             let m = s.modal().map_err(|source| StudyError::Structure {

@@ -71,6 +71,16 @@ pub fn summarise(
         rild_dsp::cross_correlation_delay(target, s.get(Signal::AchievedDisplacement), spec.dt_s, max_lag)
             .map_or(f64::NAN, |d| d.delay_s * 1e3)
     });
+    let (table_tracking_nrmse, table_delay_ms) = if s.has(Signal::TableAcceleration) {
+        let (achieved, target) = common(s.get(Signal::TableAcceleration), s.get(Signal::TableTarget));
+        let delay = (target.len() > 200).then(|| {
+            rild_dsp::cross_correlation_delay(target, achieved, spec.dt_s, 200.min(target.len() - 3))
+                .map_or(f64::NAN, |d| d.delay_s * 1e3)
+        });
+        (Some(nrmse(achieved, target)), delay)
+    } else {
+        (None, None)
+    };
     let (f, v) = common(force, velocity);
     let damper_energy_j =
         if f.len() < 2 { 0.0 } else { rild_dsp::dissipated_energy(f, v, spec.dt_s).unwrap_or(f64::NAN) };
@@ -96,6 +106,9 @@ pub fn summarise(
         force_tracking_nrmse_dissipative: tracking.and_then(|t| t.nrmse),
         desired_force_non_dissipative_share: tracking.and_then(|t| t.non_dissipative_share),
         frequency_tracking: None,
+        table_tracking_nrmse,
+        table_delay_ms,
+        calibrated: None,
     }
 }
 

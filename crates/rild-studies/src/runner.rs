@@ -6,11 +6,10 @@
 
 use std::path::PathBuf;
 
-use rild_rths::fixed_step::{FixedStepLoop as _, Outcome, Pacing};
-use rild_rths::latency::LatencyReport;
+use rild_rths::fixed_step::Pacing;
 
-use crate::actuator::{self, ActuatorRthsConfig, Prepared};
 use crate::config::{ControllerSpec, RecordChoice, record_folder, scenario_to_ron};
+use crate::experiment::{CaseOutcome, Experiment, Prepared};
 use crate::figures::{self, FigureSet};
 use crate::metrics::{MetricSpec, cwt_ridge, frequency_tracking, summarise};
 use crate::outputs::{create_dir, write_json, write_text};
@@ -24,13 +23,16 @@ pub trait Study {
     /// Name in `summary.json`, on the command line and of the default scenario file.
     const NAME: &'static str;
 
+    /// The experiment its scenario file describes.
+    type Config: Experiment;
+
     /// The scenario file shipped with the toolkit.
     fn default_scenario() -> PathBuf {
         rild_structures::fixtures_dir().join("scenarios").join(format!("{}.ron", Self::NAME))
     }
 
     /// Lines printed once before the records (e.g. modal frequencies the settings refer to).
-    fn describe(_config: &ActuatorRthsConfig, _prepared: &Prepared) -> Result<Vec<String>, StudyError> {
+    fn describe(_config: &Self::Config, _prepared: &Prepared) -> Result<Vec<String>, StudyError> {
         Ok(Vec::new())
     }
 
@@ -90,141 +92,159 @@ pub struct CaseSignals {
     pub offline_rad_s: Option<Vec<f64>>,
 }
 
-/// Runs study `S` for every record of `config`. Returns each record's summary; outputs are
-/// written as each record finishes, so a later failure loses nothing already computed.
+/// Runs study `S` for every variant and record of `config`. Returns each record's summary;
+/// outputs are written as each record finishes, so a later failure loses nothing already
+/// computed.
 pub fn run<S: Study>(
-    config: &ActuatorRthsConfig,
+    config: &S::Config,
     options: &RunOptions,
     observer: &dyn Observer,
 ) -> Result<Vec<RecordResult>, StudyError> {
-    actuator::validate(config)?;
-    let p = actuator::prepare(config)?;
+    config.validate()?;
+    let p = config.prepare()?;
     let description = S::describe(config, &p)?;
     if !description.is_empty() {
         observer.report(&description.join("\n"));
     }
+    let mut results = Vec::new();
+    for (folder, variant) in config.variants() {
+        let out_dir = if folder.is_empty() { options.out_dir.clone() } else { options.out_dir.join(folder) };
+        let options = RunOptions { out_dir, ..options.clone() };
+        for record in variant.records() {
+            results.push(run_record::<S>(&variant, &p, record, &options, observer)?);
+        }
+    }
+    Ok(results)
+}
+
+/// One record of one variant: reference, every case, metrics, outputs.
+fn run_record<S: Study>(
+    config: &S::Config,
+    p: &Prepared,
+    record: &RecordChoice,
+    options: &RunOptions,
+    observer: &dyn Observer,
+) -> Result<RecordResult, StudyError> {
+    let dt_s = config.dt_s();
     let spec = MetricSpec {
         link: p.link,
         floor: p.floor,
-        dt_s: config.dt_s,
-        eta_k_n_per_m: config.loss_factor * p.stiffness_n_per_m,
+        dt_s,
+        eta_k_n_per_m: config.loss_factor() * p.stiffness_n_per_m,
     };
     let keep = [p.floor, p.roof];
     let reference_spec = ReferenceSpec {
         structure: &p.structure,
         link: p.link,
-        loss_factor: config.loss_factor,
+        loss_factor: config.loss_factor(),
         keep_floors: &keep,
     };
-    let mut results = Vec::new();
-    for record in &config.records {
-        let (ag, scale) = load_scaled(record, config.dt_s, &reference_spec)?;
-        let reference = noncausal(&reference_spec, &ag, config.dt_s)?;
-        let mut rows = vec![summarise("noncausal", &reference, None, &spec, None)];
-        let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), config.dt_s)?;
-        let mut cases = Vec::new();
-        for controller in &config.controllers {
-            observer.case_started(&format!("{} · {}", record.name, controller.name()), ag.len());
-            let run = run_case(config, &p, controller, &ag, options.paced, observer);
-            observer.case_finished();
-            let (signals, stopped, latency) = run?;
-            let mut row = summarise(controller.name(), &signals, Some(&reference), &spec, stopped);
-            if let Some(l) = latency {
-                observer.report(&format!(
-                    "{} paced at {} Hz: {} steps, {} deadline misses, latency p50 {} ns, p99 {} ns, p99.9 {} ns, max {} ns",
-                    controller.name(),
-                    1.0 / config.dt_s,
-                    l.steps,
-                    l.deadline_misses,
-                    l.p50_ns,
-                    l.p99_ns,
-                    l.p999_ns,
-                    l.max_ns
-                ));
-            }
-            row.latency = latency;
-            let mut offline = None;
-            if controller.is_adaptive() {
-                let estimate = actuator::offline_estimate(
-                    config,
-                    &p,
-                    controller,
-                    reference.get(Signal::Drift(p.link)),
-                    reference.get(Signal::DriftVelocity(p.link)),
-                )?;
-                row.frequency_tracking = Some(frequency_tracking(
-                    signals.get(Signal::FrequencyEstimate),
-                    &estimate,
-                    &ridge,
-                    config.nominal_frequency_hz,
-                ));
-                offline = Some(estimate.into_iter().step_by(config.csv_decimation).collect());
-            }
-            rows.push(row);
-            cases.push(CaseSignals {
-                controller: controller.clone(),
-                signals: signals.decimated(config.csv_decimation),
-                offline_rad_s: offline,
-            });
+    let (ag, scale) = load_scaled(config, record, &reference_spec)?;
+    let reference = noncausal(&reference_spec, &ag, dt_s)?;
+    let mut rows = vec![summarise("noncausal", &reference, None, &spec, None)];
+    let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), dt_s)?;
+    let mut cases = Vec::new();
+    let decimation = config.csv_decimation();
+    for controller in config.controllers() {
+        observer.case_started(&format!("{} · {}", record.name, controller.name()), ag.len());
+        let run = config.run_case(p, controller, &ag, options.paced, observer);
+        observer.case_finished();
+        let CaseOutcome { signals, stopped, latency, calibrated } = run?;
+        let mut row = summarise(controller.name(), &signals, Some(&reference), &spec, stopped);
+        row.calibrated = calibrated;
+        if let Some(l) = latency {
+            observer.report(&format!(
+                "{} paced at {} Hz: {} steps, {} deadline misses, latency p50 {} ns, p99 {} ns, p99.9 {} ns, max {} ns",
+                controller.name(),
+                1.0 / dt_s,
+                l.steps,
+                l.deadline_misses,
+                l.p50_ns,
+                l.p99_ns,
+                l.p999_ns,
+                l.max_ns
+            ));
         }
-        let out_dir = options.out_dir.join(record_folder(&record.name, scale));
-        create_dir(&out_dir)?;
-        let summary = Summary {
-            scenario: S::NAME.to_owned(),
-            record: record.name.clone(),
-            scale,
-            dt_s: config.dt_s,
-            runs: rows,
-            settings: actuator::settings_json(config, &p),
-            note: record.note.clone(),
-        };
-        write_json(&out_dir.join("summary.json"), &summary)?;
-        // The effective scenario (file plus overrides), so `--scenario <dir>/scenario.ron`
-        // reruns exactly this.
-        write_text(&out_dir.join("scenario.ron"), &(scenario_to_ron(config)? + "\n"))?;
-        let reference = reference.decimated(config.csv_decimation);
-        let step = config.csv_decimation;
-        let ground: Vec<f64> = ag.iter().step_by(step).copied().collect();
-        timeseries::write(
-            &out_dir.join("timeseries.csv"),
-            &p,
-            config.dt_s * step as f64,
-            &ground,
-            &reference,
-            &cases,
-        )?;
-        if options.figures {
-            let set = FigureSet {
-                out_dir: &out_dir,
-                config,
-                prepared: &p,
-                record,
-                dt_s: config.dt_s * step as f64,
-                reference: &reference,
-                cases: &cases,
-                ridge: &ridge,
-                decimation: step,
-            };
-            figures::shared(&set)?;
-            S::extra_figures(&set)?;
+        row.latency = latency;
+        let mut offline = None;
+        if controller.is_adaptive() {
+            let estimate = config.offline_estimate(
+                p,
+                controller,
+                reference.get(Signal::Drift(p.link)),
+                reference.get(Signal::DriftVelocity(p.link)),
+            )?;
+            row.frequency_tracking = Some(frequency_tracking(
+                signals.get(Signal::FrequencyEstimate),
+                &estimate,
+                &ridge,
+                config.nominal_frequency_hz(),
+            ));
+            offline = Some(estimate.into_iter().step_by(decimation).collect());
         }
-        observer.report(&header(config, &p, record, scale, ag.len(), &summary)?);
-        results.push(RecordResult { summary, out_dir });
+        rows.push(row);
+        cases.push(CaseSignals {
+            controller: controller.clone(),
+            signals: signals.decimated(decimation),
+            offline_rad_s: offline,
+        });
     }
-    Ok(results)
+    let out_dir = options.out_dir.join(record_folder(&record.name, scale));
+    create_dir(&out_dir)?;
+    let summary = Summary {
+        scenario: S::NAME.to_owned(),
+        record: record.name.clone(),
+        scale,
+        dt_s,
+        runs: rows,
+        settings: config.settings_json(p),
+        note: record.note.clone(),
+    };
+    write_json(&out_dir.join("summary.json"), &summary)?;
+    // The effective scenario (file plus overrides), so `--scenario <dir>/scenario.ron`
+    // reruns exactly this.
+    write_text(&out_dir.join("scenario.ron"), &(scenario_to_ron(config)? + "\n"))?;
+    let reference = reference.decimated(decimation);
+    let ground: Vec<f64> = ag.iter().step_by(decimation).copied().collect();
+    timeseries::write(
+        &out_dir.join("timeseries.csv"),
+        p,
+        dt_s * decimation as f64,
+        &ground,
+        &reference,
+        &cases,
+    )?;
+    if options.figures {
+        let set = FigureSet {
+            out_dir: &out_dir,
+            cfb_frequency_hz: config.cfb_frequency_hz(),
+            prepared: p,
+            record,
+            dt_s: dt_s * decimation as f64,
+            reference: &reference,
+            cases: &cases,
+            ridge: &ridge,
+            decimation,
+        };
+        figures::shared(&set)?;
+        S::extra_figures(&set)?;
+    }
+    observer.report(&header(config, p, record, scale, ag.len(), &summary)?);
+    Ok(RecordResult { summary, out_dir })
 }
 
 /// The record resampled to the loop step and scaled: by its `scale`, or by the scale that
 /// makes the reference's peak interface drift `scale_to_reference_drift_m`.
-fn load_scaled(
+fn load_scaled<E: Experiment>(
+    config: &E,
     record: &RecordChoice,
-    dt_s: f64,
     reference: &ReferenceSpec<'_>,
 ) -> Result<(Vec<f64>, f64), StudyError> {
+    let dt_s = config.dt_s();
     let scale = match record.scale_to_reference_drift_m {
         None => record.scale,
         Some(target) => {
-            let unit = load_ground_motion(&record.name, 1.0, dt_s)?;
+            let unit = config.ground_motion(load_ground_motion(&record.name, 1.0, dt_s)?)?;
             let drift = noncausal(reference, &unit, dt_s)?;
             let peak = rild_dsp::peak(drift.get(Signal::Drift(reference.link))).unwrap_or(0.0);
             if !(peak > 0.0) {
@@ -237,7 +257,7 @@ fn load_scaled(
             target / peak
         }
     };
-    Ok((load_ground_motion(&record.name, scale, dt_s)?, scale))
+    Ok((config.ground_motion(load_ground_motion(&record.name, scale, dt_s)?)?, scale))
 }
 
 /// Loads a record by name or path, scales it and resamples it to the loop step.
@@ -248,8 +268,8 @@ pub fn load_ground_motion(name: &str, scale: f64, dt_s: f64) -> Result<Vec<f64>,
     Ok(record.scaled(scale).resampled(dt_s).map_err(err)?.acceleration_m_per_s2)
 }
 
-fn header(
-    config: &ActuatorRthsConfig,
+fn header<E: Experiment>(
+    config: &E,
     p: &Prepared,
     record: &RecordChoice,
     scale: f64,
@@ -260,24 +280,15 @@ fn header(
         Some(d) => format!(" (scale found: noncausal peak isolation drift {d} m)"),
         None => String::new(),
     };
-    let devices = if config.device_count > 1 {
-        format!(
-            ", {} dampers in parallel (one specimen, force ×{})",
-            config.device_count, config.device_count
-        )
-    } else {
-        String::new()
-    };
     let note = record.note.as_ref().map_or(String::new(), |n| format!("\nnote: {n}"));
     Ok(format!(
-        "record {} × {}{scaled_by} ({} s at Δt = {} s), structure {}{devices}, η = {}, compensator {}{note}\n{}",
+        "record {} × {}{scaled_by} ({} s at Δt = {} s), structure {}{}{note}\n{}",
         record.name,
         format_scale(scale),
-        samples as f64 * config.dt_s,
-        config.dt_s,
+        samples as f64 * config.dt_s(),
+        config.dt_s(),
         p.structure.name(),
-        config.loss_factor,
-        rild_rths::compensator::Compensator::describe(&config.compensator.build(config.dt_s)?),
+        config.header_details(p)?,
         table(summary)
     ))
 }
@@ -286,32 +297,4 @@ fn header(
 fn format_scale(scale: f64) -> String {
     let short = format!("{scale}");
     if short.len() <= 6 { short } else { format!("{scale:.4}") }
-}
-
-type CaseOutcome = (Signals, Option<String>, Option<LatencyReport>);
-
-/// Runs one controller; returns its signals at the loop rate, the interlock message if one
-/// tripped, and the latency statistics of a paced run.
-fn run_case(
-    config: &ActuatorRthsConfig,
-    p: &Prepared,
-    controller: &ControllerSpec,
-    ag: &[f64],
-    paced: Option<Pacing>,
-    observer: &dyn Observer,
-) -> Result<CaseOutcome, StudyError> {
-    let mut sim = actuator::build_loop(config, p, controller, ag.len())?;
-    let (outcome, latency) = if let Some(pacing) = paced {
-        let mut latencies = vec![0_u64; ag.len()];
-        let (outcome, report) = sim.run_paced(ag, &mut latencies, pacing);
-        (outcome, Some(report))
-    } else {
-        (sim.run(ag, |k| observer.case_progress(k)), None)
-    };
-    let stopped = match outcome {
-        Outcome::Completed => None,
-        Outcome::Stopped(trip) => Some(trip.to_string()),
-    };
-    let signals = actuator::signals_of(&sim.into_recorder(), p, config.device_count as f64);
-    Ok((signals, stopped, latency))
 }

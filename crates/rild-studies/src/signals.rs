@@ -26,6 +26,10 @@ pub enum Signal {
     AchievedDisplacement,
     /// The controller's tuning frequency or frequency estimate (rad/s).
     FrequencyEstimate,
+    /// Acceleration the shake table was asked to reproduce (m/s²).
+    TableTarget,
+    /// Acceleration the shake table achieved (m/s²).
+    TableAcceleration,
 }
 
 impl Signal {
@@ -41,6 +45,8 @@ impl Signal {
             Self::TargetDisplacement => ("target", "m"),
             Self::AchievedDisplacement => ("achieved", "m"),
             Self::FrequencyEstimate => ("frequency", "rad_per_s"),
+            Self::TableTarget => ("table_target_accel", "m_per_s2"),
+            Self::TableAcceleration => ("table_accel", "m_per_s2"),
         }
     }
 }

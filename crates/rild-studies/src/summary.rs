@@ -55,6 +55,29 @@ pub struct RunSummary {
     /// noncausal drift.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frequency_tracking: Option<FrequencyTracking>,
+    /// Shake-table experiments: NRMSE of the achieved table acceleration against its target
+    /// (fraction).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub table_tracking_nrmse: Option<f64>,
+    /// Shake-table experiments: delay of the table acceleration behind its target (ms), by
+    /// cross-correlation with parabolic refinement.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub table_delay_ms: Option<f64>,
+    /// A device parameter the experiment found for this run (e.g. the viscous coefficient
+    /// matching another controller's peak drift).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibrated: Option<Calibration>,
+}
+
+/// A parameter found by calibration, and what it was matched to.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Calibration {
+    /// Parameter name with its unit (`viscous_coefficient_n_s_per_m`).
+    pub parameter: String,
+    /// Its value.
+    pub value: f64,
+    /// What it matches (`peak drift of cfb, 0.123 m`).
+    pub matched: String,
 }
 
 /// An adaptive law's frequency estimate against the CWT ridge of the noncausal drift, over the
@@ -155,11 +178,29 @@ pub fn table(summary: &Summary) -> String {
             r.nrmse_force * 100.0,
             opt(r.force_tracking_nrmse, 100.0),
             opt(r.force_tracking_nrmse_dissipative, 100.0),
-            opt(r.actuator_delay_ms, 1.0),
+            opt(r.actuator_delay_ms.or(r.table_delay_ms), 1.0),
             r.loop_skew,
             opt(r.frequency_tracking.map(|f| f.mean_bias_hz), 1.0),
             r.stopped.as_deref().unwrap_or("")
         );
+    }
+    let tables: Vec<String> = summary
+        .runs
+        .iter()
+        .filter_map(|r| r.table_tracking_nrmse.map(|n| format!("{} {:.1} %", r.controller, n * 100.0)))
+        .collect();
+    if !tables.is_empty() {
+        let _ =
+            writeln!(s, "table acceleration tracking NRMSE (delay is the table's): {}", tables.join(", "));
+    }
+    for r in &summary.runs {
+        if let Some(c) = &r.calibrated {
+            let _ = writeln!(
+                s,
+                "{}: {} = {:.1} (matched to the {})",
+                r.controller, c.parameter, c.value, c.matched
+            );
+        }
     }
     s
 }

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::StudyError;
-use crate::actuator::Prepared;
+use crate::experiment::Prepared;
 use crate::outputs::write_csv;
 use crate::runner::CaseSignals;
 use crate::signals::{Signal, Signals};
@@ -43,6 +43,10 @@ pub fn write(
         ];
         if with_desired {
             kept.push(column(format!("desired_force_{prefix}_n"), Signal::DesiredForce));
+        }
+        if s.has(Signal::TableAcceleration) {
+            kept.push(column(format!("table_target_accel_{prefix}_m_per_s2"), Signal::TableTarget));
+            kept.push(column(format!("table_accel_{prefix}_m_per_s2"), Signal::TableAcceleration));
         }
         kept
     };

@@ -34,6 +34,8 @@ enum Command {
     Run(rths::RunArgs),
     /// Real-time hybrid simulations (docs/studies.md §1, §2, §8); aliases of `run <study>`.
     Rths(rths::Args),
+    /// Shake-table tests (docs/studies.md §3): `cargo xtask shake-table specimen`.
+    ShakeTable(rths::ShakeTableArgs),
     /// Response of a structure with devices to a ground motion: timeseries.csv and summary.json.
     Response(response::Args),
 }
@@ -54,6 +56,7 @@ fn main() -> ExitCode {
         Command::Modal(args) => modal::run(&args),
         Command::Run(args) => rths::run_named(&args),
         Command::Rths(args) => rths::run(&args),
+        Command::ShakeTable(args) => rths::run_shake_table(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Response(args) => response::run(&args),
     };

@@ -13,6 +13,8 @@ use rild_studies::experiment::Experiment;
 use rild_studies::inter_story::InterStory;
 use rild_studies::overrides::Override;
 use rild_studies::runner::{self, Observer, RunOptions, Study};
+use rild_studies::shake_table_inter_story::ShakeTableInterStory;
+use rild_studies::shake_table_specimen::ShakeTableSpecimen;
 
 /// Arguments of `cargo xtask rths`.
 #[derive(ClapArgs)]
@@ -27,14 +29,31 @@ enum Scenario {
     BaseIsolated(StudyArgs),
     /// 14-story inter-story isolated building, 20 MR dampers across story 10 (docs/studies.md §2).
     InterStory(StudyArgs),
+    /// 10-DOF prototype, floor 10 physical on a simulated shake table under floors 1–9
+    /// numerical (docs/studies.md §4).
+    ShakeTableInterStory(StudyArgs),
     /// The RTHS benchmark control problem (Silva et al. 2020; docs/studies.md §8).
     Benchmark(crate::rths_benchmark::Args),
+}
+
+/// Arguments of `cargo xtask shake-table`.
+#[derive(ClapArgs)]
+pub struct ShakeTableArgs {
+    #[command(subcommand)]
+    scenario: ShakeTableScenario,
+}
+
+#[derive(Subcommand)]
+enum ShakeTableScenario {
+    /// The base-isolated SDOF specimen with the small MR damper on a simulated shake table
+    /// (docs/studies.md §3).
+    Specimen(StudyArgs),
 }
 
 /// Arguments of `cargo xtask run`.
 #[derive(ClapArgs)]
 pub struct RunArgs {
-    /// The study: base-isolated or inter-story (the benchmark has its own flags: `cargo xtask
+    /// The study: base-isolated, inter-story, shake-table-specimen or shake-table-inter-story (the benchmark has its own flags: `cargo xtask
     /// rths benchmark --help`).
     study: String,
     #[command(flatten)]
@@ -105,7 +124,15 @@ pub fn run(args: &Args) -> crate::Result {
     match &args.scenario {
         Scenario::BaseIsolated(a) => study::<BaseIsolated>(a),
         Scenario::InterStory(a) => study::<InterStory>(a),
+        Scenario::ShakeTableInterStory(a) => study::<ShakeTableInterStory>(a),
         Scenario::Benchmark(a) => crate::rths_benchmark::run(a),
+    }
+}
+
+/// Runs `cargo xtask shake-table …`.
+pub fn run_shake_table(args: &ShakeTableArgs) -> crate::Result {
+    match &args.scenario {
+        ShakeTableScenario::Specimen(a) => study::<ShakeTableSpecimen>(a),
     }
 }
 
@@ -114,9 +141,11 @@ pub fn run_named(args: &RunArgs) -> crate::Result {
     match args.study.as_str() {
         BaseIsolated::NAME => study::<BaseIsolated>(&args.args),
         InterStory::NAME => study::<InterStory>(&args.args),
+        ShakeTableSpecimen::NAME => study::<ShakeTableSpecimen>(&args.args),
+        ShakeTableInterStory::NAME => study::<ShakeTableInterStory>(&args.args),
         "benchmark" => Err("the benchmark has its own flags: run `cargo xtask rths benchmark --help`".into()),
         other => {
-            Err(format!("unknown study `{other}`; choose from base-isolated, inter-story, benchmark").into())
+            Err(format!("unknown study `{other}`; choose from base-isolated, inter-story, shake-table-specimen, shake-table-inter-story, benchmark").into())
         }
     }
 }

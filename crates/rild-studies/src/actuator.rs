@@ -6,17 +6,13 @@
 //! story. A study of this kind is a scenario file plus the few lines that name it
 //! ([`crate::base_isolated`], [`crate::inter_story`]).
 
-use rild_control::{
-    AdaptiveCfbConfig, CfbConfig, CommandUnit, ConstantCommandConfig, FrequencyEstimator, Measurement,
-    OverdrivenClippedConfig,
-};
+use rild_control::{CommandUnit, ConstantCommandConfig, OverdrivenClippedConfig};
 use rild_devices::{
     LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator, ServoActuatorConfig,
 };
-use rild_dsp::Process as _;
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
 use rild_rths::fixed_step::Pacing;
-use rild_rths::hybrid::{Components, ControllerProbe, HybridSimulation, MotionSource, Sensors};
+use rild_rths::hybrid::{Components, HybridSimulation, MotionSource, Sensors};
 use rild_rths::interlock::Limits;
 use rild_rths::sensor::ConditionedSensor;
 use rild_rths::substructure::LinearSubstructure;
@@ -24,7 +20,9 @@ use rild_structures::Scheme;
 use serde::{Deserialize, Serialize};
 
 use crate::StudyError;
-use crate::config::{AdaptiveSettings, CompensatorChoice, ControllerSpec, RecordChoice, SensorSettings};
+use crate::config::{
+    AdaptiveSettings, CompensatorChoice, ControllerSettings, ControllerSpec, RecordChoice, SensorSettings,
+};
 use crate::error::positive;
 pub use crate::experiment::Prepared;
 use crate::experiment::{CaseOutcome, Experiment, drive};
@@ -108,10 +106,34 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
     if !(1..=MAX_DEVICES).contains(&config.device_count) {
         return Err(StudyError::parameter("device_count", config.device_count as f64, "must be 1 to 1000"));
     }
-    if config.records.is_empty() {
+    validate_records(&config.records)?;
+    for c in &config.controllers {
+        if let ControllerSpec::CfbAt { name, frequency_hz } = c {
+            positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
+        }
+        if let ControllerSpec::ViscousMatched { name, .. } = c {
+            return Err(StudyError::Scenario {
+                path: format!("controllers.viscous_matched({name})").into(),
+                message: "the actuator experiment's specimen is the MR damper; a matched viscous damper \
+                          is available in the shake-table experiments"
+                    .to_owned(),
+            });
+        }
+    }
+    if config.csv_decimation == 0 {
+        return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
+    }
+    config.limits.validate().map_err(|(field, value)| {
+        StudyError::parameter(format!("limits.{field}"), value, "must be positive (inf turns the limit off)")
+    })
+}
+
+/// Checks the records of a scenario: at least one, positive scales, valid windows.
+pub fn validate_records(records: &[RecordChoice]) -> Result<(), StudyError> {
+    if records.is_empty() {
         return Err(StudyError::parameter("records", 0.0, "at least one record is needed"));
     }
-    for (i, r) in config.records.iter().enumerate() {
+    for (i, r) in records.iter().enumerate() {
         if !(r.scale.is_finite() && r.scale > 0.0) {
             return Err(StudyError::parameter("records.scale", r.scale, "must be finite and positive"));
         }
@@ -128,17 +150,7 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
             ));
         }
     }
-    for c in &config.controllers {
-        if let ControllerSpec::CfbAt { name, frequency_hz } = c {
-            positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
-        }
-    }
-    if config.csv_decimation == 0 {
-        return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
-    }
-    config.limits.validate().map_err(|(field, value)| {
-        StudyError::parameter(format!("limits.{field}"), value, "must be positive (inf turns the limit off)")
-    })
+    Ok(())
 }
 
 /// Loads the structure and resolves the labels.
@@ -166,39 +178,16 @@ pub fn build_controller(
     spec: &ControllerSpec,
     k: f64,
 ) -> Result<AnyController, StudyError> {
-    let dt = config.dt_s;
-    let err = |source| StudyError::Control { component: format!("controller {}", spec.name()), source };
-    let cfb = |frequency_hz: f64| -> Result<AnyController, StudyError> {
-        let c = CfbConfig {
-            loss_factor: config.loss_factor,
-            stiffness_n_per_m: k,
-            frequency_hz,
-            clip_to_dissipative: false,
-        };
-        Ok(AnyController::Cfb(c.build(dt).map_err(err)?))
-    };
-    let adaptive = |estimator| -> Result<AnyController, StudyError> {
-        let a = &config.adaptive;
-        let c = AdaptiveCfbConfig {
-            loss_factor: config.loss_factor,
-            stiffness_n_per_m: k,
-            estimator,
-            nominal_frequency_hz: config.nominal_frequency_hz,
-            sampling_rate_hz: a.sampling_rate_hz,
-            sampling_range_s: a.sampling_range_s,
-            min_frequency_hz: a.min_frequency_hz,
-            max_frequency_hz: a.max_frequency_hz,
-            min_rms_displacement_m: a.min_rms_displacement_m,
-            clip_to_dissipative: false,
-        };
-        Ok(AnyController::Adaptive(Box::new(c.build(dt).map_err(err)?)))
-    };
-    match spec {
-        ControllerSpec::Cfb => cfb(config.cfb_frequency_hz),
-        ControllerSpec::CfbAt { frequency_hz, .. } => cfb(*frequency_hz),
-        ControllerSpec::AdaptiveVd => adaptive(FrequencyEstimator::VelocityDisplacement),
-        ControllerSpec::AdaptiveAd => adaptive(FrequencyEstimator::AccelerationDisplacement),
-        ControllerSpec::PassiveOn | ControllerSpec::PassiveOff => Ok(AnyController::Passive),
+    controller_settings(config).build(spec, k)
+}
+
+fn controller_settings(config: &ActuatorRthsConfig) -> ControllerSettings<'_> {
+    ControllerSettings {
+        dt_s: config.dt_s,
+        loss_factor: config.loss_factor,
+        cfb_frequency_hz: config.cfb_frequency_hz,
+        nominal_frequency_hz: config.nominal_frequency_hz,
+        adaptive: &config.adaptive,
     }
 }
 
@@ -290,8 +279,8 @@ pub fn build_loop(
         .with_motion_source(config.controller_motion))
 }
 
-/// The adaptive law `spec` fed the reference response offline (drift, its velocity and a
-/// central-difference acceleration): its frequency estimate (rad/s) at every sample.
+/// The adaptive law `spec` fed the reference response offline; see
+/// [`ControllerSettings::offline_estimate`].
 pub fn offline_estimate(
     config: &ActuatorRthsConfig,
     p: &Prepared,
@@ -299,16 +288,8 @@ pub fn offline_estimate(
     drift_m: &[f64],
     velocity_m_per_s: &[f64],
 ) -> Result<Vec<f64>, StudyError> {
-    let mut controller = build_controller(config, spec, p.stiffness_n_per_m / config.device_count as f64)?;
-    let (x, v) = (drift_m, velocity_m_per_s);
-    let n = x.len().min(v.len());
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        let a = if i == 0 || i + 1 >= n { 0.0 } else { (v[i + 1] - v[i - 1]) / (2.0 * config.dt_s) };
-        controller.process(Measurement::device(x[i], v[i], a, 0.0));
-        out.push(controller.probe());
-    }
-    Ok(out)
+    let k = p.stiffness_n_per_m / config.device_count as f64;
+    controller_settings(config).offline_estimate(spec, k, drift_m, velocity_m_per_s)
 }
 
 /// The settings block of `summary.json`.

@@ -3,11 +3,15 @@
 
 use std::path::Path;
 
+use rild_control::{AdaptiveCfbConfig, CfbConfig, FrequencyEstimator, Measurement};
 use rild_devices::LabSensorConfig;
+use rild_dsp::Process as _;
 use rild_rths::compensator::{
     AdaptiveModelBasedConfig, ModelBasedFeedForward, PassThrough, PolynomialExtrapolation,
 };
 use rild_rths::components::AnyCompensator;
+use rild_rths::components::AnyController;
+use rild_rths::hybrid::ControllerProbe as _;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
@@ -57,6 +61,15 @@ pub enum ControllerSpec {
     PassiveOn,
     /// Zero coil current.
     PassiveOff,
+    /// A linear viscous damper in place of the device, its coefficient found so that its peak
+    /// interface drift equals that of another controller of the same scenario (shake-table
+    /// experiments).
+    ViscousMatched {
+        /// Name in the tables (`viscous`).
+        name: String,
+        /// The controller whose peak drift it matches (`cfb`).
+        peak_drift_of: String,
+    },
 }
 
 impl ControllerSpec {
@@ -73,6 +86,7 @@ impl ControllerSpec {
             Self::AdaptiveAd => "adaptive-ad",
             Self::PassiveOn => "passive-on",
             Self::PassiveOff => "passive-off",
+            Self::ViscousMatched { name, .. } => name,
         }
     }
 
@@ -83,7 +97,7 @@ impl ControllerSpec {
 
     /// Whether the controller asks for a force (every one but the passive settings).
     pub fn has_desired_force(&self) -> bool {
-        !matches!(self, Self::PassiveOn | Self::PassiveOff)
+        !matches!(self, Self::PassiveOn | Self::PassiveOff | Self::ViscousMatched { .. })
     }
 
     /// Finds a command-line name among `configured` (the scenario's own list, which may hold
@@ -118,6 +132,86 @@ pub struct AdaptiveSettings {
     pub max_frequency_hz: f64,
     /// RMS displacement over the window below which the nominal frequency is used (m).
     pub min_rms_displacement_m: f64,
+}
+
+/// What every controller is built from: the scenario's step, `η`, tunings and adaptive
+/// settings.
+#[derive(Clone, Copy, Debug)]
+pub struct ControllerSettings<'a> {
+    /// Loop step (s).
+    pub dt_s: f64,
+    /// Loss factor `η`.
+    pub loss_factor: f64,
+    /// Fixed CFB tuning frequency (Hz).
+    pub cfb_frequency_hz: f64,
+    /// Nominal frequency of the adaptive controllers (Hz).
+    pub nominal_frequency_hz: f64,
+    /// Adaptive estimator settings.
+    pub adaptive: &'a AdaptiveSettings,
+}
+
+impl ControllerSettings<'_> {
+    /// The controller of `spec` asking for `ηk·x̃` with stiffness `k` (N/m); passive settings
+    /// and linear devices get the passive controller (no desired force).
+    pub fn build(&self, spec: &ControllerSpec, k: f64) -> Result<AnyController, StudyError> {
+        let dt = self.dt_s;
+        let err = |source| StudyError::Control { component: format!("controller {}", spec.name()), source };
+        let cfb = |frequency_hz: f64| -> Result<AnyController, StudyError> {
+            let c = CfbConfig {
+                loss_factor: self.loss_factor,
+                stiffness_n_per_m: k,
+                frequency_hz,
+                clip_to_dissipative: false,
+            };
+            Ok(AnyController::Cfb(c.build(dt).map_err(err)?))
+        };
+        let adaptive = |estimator| -> Result<AnyController, StudyError> {
+            let a = self.adaptive;
+            let c = AdaptiveCfbConfig {
+                loss_factor: self.loss_factor,
+                stiffness_n_per_m: k,
+                estimator,
+                nominal_frequency_hz: self.nominal_frequency_hz,
+                sampling_rate_hz: a.sampling_rate_hz,
+                sampling_range_s: a.sampling_range_s,
+                min_frequency_hz: a.min_frequency_hz,
+                max_frequency_hz: a.max_frequency_hz,
+                min_rms_displacement_m: a.min_rms_displacement_m,
+                clip_to_dissipative: false,
+            };
+            Ok(AnyController::Adaptive(Box::new(c.build(dt).map_err(err)?)))
+        };
+        match spec {
+            ControllerSpec::Cfb => cfb(self.cfb_frequency_hz),
+            ControllerSpec::CfbAt { frequency_hz, .. } => cfb(*frequency_hz),
+            ControllerSpec::AdaptiveVd => adaptive(FrequencyEstimator::VelocityDisplacement),
+            ControllerSpec::AdaptiveAd => adaptive(FrequencyEstimator::AccelerationDisplacement),
+            ControllerSpec::PassiveOn
+            | ControllerSpec::PassiveOff
+            | ControllerSpec::ViscousMatched { .. } => Ok(AnyController::Passive),
+        }
+    }
+
+    /// The controller of `spec` fed a response offline (drift, its velocity and a
+    /// central-difference acceleration): its frequency estimate (rad/s) at every sample.
+    pub fn offline_estimate(
+        &self,
+        spec: &ControllerSpec,
+        k: f64,
+        drift_m: &[f64],
+        velocity_m_per_s: &[f64],
+    ) -> Result<Vec<f64>, StudyError> {
+        let mut controller = self.build(spec, k)?;
+        let (x, v) = (drift_m, velocity_m_per_s);
+        let n = x.len().min(v.len());
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            let a = if i == 0 || i + 1 >= n { 0.0 } else { (v[i + 1] - v[i - 1]) / (2.0 * self.dt_s) };
+            controller.process(Measurement::device(x[i], v[i], a, 0.0));
+            out.push(controller.probe());
+        }
+        Ok(out)
+    }
 }
 
 /// The actuator command compensator.

@@ -10,12 +10,12 @@
 //! (the whole building, the substructure below the isolation story on a fixed base, and the
 //! superstructure above it on a fixed base), printed before the tables.
 
-use std::path::Path;
-
 use rild_structures::{ModelConfig, Structure, StructureFile};
 
 use crate::StudyError;
 use crate::actuator::{ActuatorRthsConfig, Prepared};
+use crate::config::ControllerSpec;
+use crate::experiment::Experiment;
 use crate::runner::Study;
 
 /// The study.
@@ -28,61 +28,68 @@ impl Study for InterStory {
     type Config = ActuatorRthsConfig;
 
     fn describe(config: &ActuatorRthsConfig, p: &Prepared) -> Result<Vec<String>, StudyError> {
-        let modal = |s: &Structure, what: &str| -> Result<String, StudyError> {
-            let m = s.modal().map_err(|source| StudyError::Structure {
-                context: format!("modal analysis of {what}"),
-                source,
-            })?;
-            let modes: Vec<String> = m
-                .frequencies_hz
-                .iter()
-                .zip(&m.damping_ratios)
-                .take(3)
-                .map(|(f, z)| format!("{f:.3} Hz ({:.1} %)", z * 100.0))
-                .collect();
-            Ok(format!("  {what}: {}", modes.join(", ")))
-        };
-        let mut lines =
-            vec!["modal frequencies (damping ratio):".to_owned(), modal(&p.structure, "whole building")?];
-        for (what, part) in parts(&config.structure, p.link)? {
-            lines.push(modal(&part, &what)?);
-        }
-        let tunings: Vec<String> = config
-            .controllers
-            .iter()
-            .filter_map(|c| match c {
-                crate::config::ControllerSpec::Cfb => Some(format!("cfb at {} Hz", config.cfb_frequency_hz)),
-                crate::config::ControllerSpec::CfbAt { name, frequency_hz } => {
-                    Some(format!("{name} at {frequency_hz} Hz"))
-                }
-                _ => None,
-            })
-            .collect();
-        lines.push(format!(
-            "fixed tunings: {}; adaptive nominal {} Hz",
-            tunings.join(", "),
-            config.nominal_frequency_hz
-        ));
-        Ok(lines)
+        describe_parts(config, &config.structure, p)
     }
+}
+
+/// The modal frequencies of the whole structure, of the substructure below the isolation
+/// story and of the superstructure above it (each on a fixed base), and the fixed and adaptive
+/// tunings that refer to them.
+pub(crate) fn describe_parts<E: Experiment>(
+    config: &E,
+    structure: &str,
+    p: &Prepared,
+) -> Result<Vec<String>, StudyError> {
+    let mut lines =
+        vec!["modal frequencies (damping ratio):".to_owned(), modal_line(&p.structure, "whole building")?];
+    for (what, part) in parts(structure, p.link)? {
+        lines.push(modal_line(&part, &what)?);
+    }
+    let tunings: Vec<String> = config
+        .controllers()
+        .iter()
+        .filter_map(|c| match c {
+            ControllerSpec::Cfb => Some(format!("cfb at {} Hz", config.cfb_frequency_hz())),
+            ControllerSpec::CfbAt { name, frequency_hz } => Some(format!("{name} at {frequency_hz} Hz")),
+            _ => None,
+        })
+        .collect();
+    lines.push(format!(
+        "fixed tunings: {}; adaptive nominal {} Hz",
+        tunings.join(", "),
+        config.nominal_frequency_hz()
+    ));
+    Ok(lines)
+}
+
+/// The first three modes of `s`: frequency (Hz) and damping ratio (%).
+fn modal_line(s: &Structure, what: &str) -> Result<String, StudyError> {
+    let m = s
+        .modal()
+        .map_err(|source| StudyError::Structure { context: format!("modal analysis of {what}"), source })?;
+    let modes: Vec<String> = m
+        .frequencies_hz
+        .iter()
+        .zip(&m.damping_ratios)
+        .take(3)
+        .map(|(f, z)| format!("{f:.3} Hz ({:.1} %)", z * 100.0))
+        .collect();
+    Ok(format!("  {what}: {}", modes.join(", ")))
 }
 
 /// The substructure below the isolation story and the superstructure above it, each on a
 /// fixed base, when the fixture is a story table (empty otherwise).
 fn parts(structure: &str, link: usize) -> Result<Vec<(String, Structure)>, StudyError> {
-    let path = if Path::new(structure).is_file() {
-        Path::new(structure).to_owned()
-    } else {
-        rild_structures::fixtures_dir().join("structures").join(format!("{structure}.ron"))
-    };
     let err = |source| StudyError::Structure { context: format!("structure {structure}"), source };
-    let file = StructureFile::read(&path).map_err(err)?;
+    let file = StructureFile::read(&Structure::resolve(structure).map_err(err)?).map_err(err)?;
     let ModelConfig::ShearBuilding(building) = &file.model else { return Ok(Vec::new()) };
     let n = building.stories.len();
     let mut out = Vec::new();
-    for (what, range) in
-        [("substructure alone (fixed base)", 0..link), ("superstructure alone (fixed base)", link + 1..n)]
-    {
+    for (what, range) in [
+        ("substructure alone (fixed base)", 0..link),
+        ("isolated superstructure (rigid base under the isolation story)", link..n),
+        ("superstructure alone (fixed base)", link + 1..n),
+    ] {
         if range.is_empty() {
             continue;
         }

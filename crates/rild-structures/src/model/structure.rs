@@ -53,8 +53,13 @@ impl Structure {
     /// assert_eq!(s.dof_count(), 6);
     /// ```
     pub fn load(name_or_path: &str) -> Result<Self, StructureError> {
-        let path = resolve_fixture(name_or_path)?;
-        StructureFile::read(&path)?.build(&path)
+        Self::resolve(name_or_path).and_then(|path| StructureFile::read(&path)?.build(&path))
+    }
+
+    /// The file [`Structure::load`] reads for `name_or_path`: a path as given, or a fixture by
+    /// name (an unknown name is an error listing the fixtures).
+    pub fn resolve(name_or_path: &str) -> Result<std::path::PathBuf, StructureError> {
+        resolve_fixture(name_or_path)
     }
 
     /// Validates and assembles a config built in code (errors say `<memory>`).

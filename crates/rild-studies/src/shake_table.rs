@@ -1,0 +1,706 @@
+//! The shake-table experiment of the shake-table studies (docs/studies.md §3–4): a physical
+//! specimen (the stories from the isolation story up, with the small voltage-driven MR damper
+//! across the isolation story) rides on a simulated servo-hydraulic table. When the isolation
+//! story is the first story the table reproduces the (pre-filtered) record; otherwise the
+//! stories below are a numerical substructure integrated under the record and the specimen's
+//! measured base shear, and the table is asked for the absolute acceleration of its top floor
+//! (dynamic substructuring). The table controller double-integrates its target and compensates
+//! the table's own dynamics (inverse model plus displacement feedback), and the reference is
+//! ideal noncausal RILD across the isolation story of the whole structure, under the same
+//! filtered record.
+
+use rild_control::{CommandUnit, MrVoltageInverseConfig};
+use rild_devices::{DoubleIntegratorTrackerConfig, ShakeTableConfig, SmallMrDamperConfig};
+use rild_dsp::{Butterworth, Process as _};
+use rild_rths::channel::Channel;
+use rild_rths::components::{AnyCompensator, AnyDevice, AnyElement, AnyTrackingLaw};
+use rild_rths::controlled::ControlledStructure;
+use rild_rths::element::{ControlledDevice, LinearElement, PassiveDevice};
+use rild_rths::fixed_step::{FixedStepLoop, Pacing};
+use rild_rths::interlock::Limits;
+use rild_rths::recorder::Recorder;
+use rild_rths::shake_table::{ShakeTableLoop, TableLimits, TableTarget};
+use rild_rths::table::{CompensatedTracker, ControlledTable, PerfectTable, TableSystem};
+use rild_structures::{ElementKind, ModelConfig, Structure, StructureFile};
+use serde::{Deserialize, Serialize};
+
+use crate::StudyError;
+use crate::config::{AdaptiveSettings, CompensatorChoice, ControllerSettings, ControllerSpec, RecordChoice};
+use crate::error::positive;
+use crate::experiment::{CaseOutcome, Experiment, Prepared, drive};
+use crate::runner::Observer;
+use crate::signals::{Signal, Signals};
+use crate::summary::Calibration;
+
+/// The causal high-pass the records pass through before they drive the table (its stroke).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Prefilter {
+    /// Butterworth order (1–8).
+    pub order: usize,
+    /// Cut-off frequency (Hz).
+    pub cutoff_hz: f64,
+}
+
+/// The table the specimen rides on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TableChoice {
+    /// A table that reproduces its target exactly (to separate the table's effect).
+    Perfect,
+    /// The servo-hydraulic table of rild-devices under its controller: double integration of
+    /// the target, then the compensator on the displacement (inverse table model plus feedback).
+    Servo {
+        /// The table plant.
+        plant: ShakeTableConfig,
+        /// The drift-free double integrator turning the target acceleration into displacement.
+        tracker: DoubleIntegratorTrackerConfig,
+        /// The compensation of the table's dynamics and delay.
+        compensator: CompensatorChoice,
+    },
+}
+
+/// The interlocks of a shake-table test on the structures (magnitudes).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StructureLimits {
+    /// Drift across any specimen element, its stroke (m).
+    pub specimen_stroke_m: f64,
+    /// Displacement of any DOF of either structure, beyond which the loop has diverged (m).
+    pub divergence_m: f64,
+}
+
+impl StructureLimits {
+    fn interlocks(self) -> Limits {
+        Limits { specimen_stroke_m: self.specimen_stroke_m, divergence_m: self.divergence_m, ..Limits::OFF }
+    }
+}
+
+/// The scenario file of a shake-table study. Units are in the field names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShakeTableRthsConfig {
+    /// Structure fixture name or path: the whole structure (numerical part and specimen).
+    pub structure: String,
+    /// Label of the isolation story: the damper's story, the specimen's first story.
+    pub isolation_story: String,
+    /// Label of the roof DOF.
+    pub roof_floor: String,
+    /// Loop step (s).
+    pub dt_s: f64,
+    /// Integration scheme of specimen and substructure: `zoh`, `cr`, `rk4` or `newmark`.
+    pub integrator: String,
+    /// Loss factors `η` run in turn (each in its own output folder `eta-<η>`).
+    pub loss_factors: Vec<f64>,
+    /// Records run in turn.
+    pub records: Vec<RecordChoice>,
+    /// Controllers compared with the noncausal reference.
+    pub controllers: Vec<ControllerSpec>,
+    /// Fixed CFB tuning frequency (Hz).
+    pub cfb_frequency_hz: f64,
+    /// Nominal frequency of the adaptive controllers (Hz).
+    pub nominal_frequency_hz: f64,
+    /// Adaptive estimator settings.
+    pub adaptive: AdaptiveSettings,
+    /// Pre-filter of the records (`None`: the record as it is).
+    pub prefilter: Option<Prefilter>,
+    /// Voltage of passive-on (V).
+    pub passive_on_voltage_v: f64,
+    /// The small voltage-driven MR damper.
+    pub damper: SmallMrDamperConfig,
+    /// Its feed-forward force-tracking law (inverse of the force–voltage curve).
+    pub tracking: MrVoltageInverseConfig,
+    /// The table and its controller.
+    pub table: TableChoice,
+    /// Table stroke, velocity and acceleration limits.
+    pub table_limits: TableLimits,
+    /// Interlocks on the structures.
+    pub limits: StructureLimits,
+    /// Every how many loop samples a row goes into `timeseries.csv` and the figures.
+    pub csv_decimation: usize,
+}
+
+/// Longest loop step accepted (s).
+const MAX_DT_S: f64 = 0.005;
+/// Most bisection steps of the viscous calibration (each halves the bracket of `log c`).
+const CALIBRATION_STEPS: usize = 40;
+/// The calibration stops when the peak drift is within this fraction of its target (0.01 %,
+/// far below the differences between the controllers it is compared with).
+const CALIBRATION_TOLERANCE: f64 = 1e-4;
+
+/// The specimen, and the numerical substructure below it with its interface label, split
+/// from the whole structure at the isolation link.
+struct Parts {
+    specimen: Structure,
+    substructure: Option<(Structure, String)>,
+}
+
+fn split(config: &ShakeTableRthsConfig, p: &Prepared) -> Result<Parts, StudyError> {
+    if p.link == 0 {
+        return Ok(Parts { specimen: p.structure.clone(), substructure: None });
+    }
+    let err = |source| StudyError::Structure { context: format!("structure {}", config.structure), source };
+    let file = StructureFile::read(&Structure::resolve(&config.structure).map_err(err)?).map_err(err)?;
+    let ModelConfig::ShearBuilding(building) = &file.model else {
+        return Err(StudyError::Scenario {
+            path: "structure".into(),
+            message: format!(
+                "{}: dynamic substructuring splits a story table; this model is not one",
+                config.structure
+            ),
+        });
+    };
+    let n = building.stories.len();
+    let part = |what: &str, range: std::ops::Range<usize>| {
+        Structure::from_file(&StructureFile {
+            name: format!("{} {what}", file.name),
+            description: format!("{what} of {}", file.name),
+            model: ModelConfig::ShearBuilding(building.rows(range)),
+        })
+        .map_err(err)
+    };
+    let interface = p.structure.dof_labels()[p.link - 1].clone();
+    Ok(Parts {
+        specimen: part("specimen", p.link..n)?,
+        substructure: Some((part("substructure", 0..p.link)?, interface)),
+    })
+}
+
+/// A device or element across the specimen's isolation story.
+fn element(
+    config: &ShakeTableRthsConfig,
+    p: &Prepared,
+    spec: &ControllerSpec,
+    viscous_n_s_per_m: Option<f64>,
+) -> Result<AnyElement, StudyError> {
+    let dt = config.dt_s;
+    let device_err = |source| StudyError::Device { component: "damper", source };
+    let damper = || config.damper.build(dt).map(AnyDevice::SmallMr).map_err(device_err);
+    let passive = |volts: f64| -> Result<AnyElement, StudyError> {
+        Ok(AnyElement::Passive(PassiveDevice::new(damper()?, volts)?))
+    };
+    match spec {
+        ControllerSpec::PassiveOn => passive(config.passive_on_voltage_v),
+        ControllerSpec::PassiveOff => passive(0.0),
+        ControllerSpec::ViscousMatched { .. } => {
+            let c = viscous_n_s_per_m.unwrap_or(0.0);
+            Ok(AnyElement::Linear(LinearElement::new(ElementKind::Viscous { damping_n_s_per_m: c })?))
+        }
+        _ => {
+            let controller = settings(config).build(spec, p.stiffness_n_per_m)?;
+            let law = config
+                .tracking
+                .build(dt)
+                .map_err(|source| StudyError::Control { component: "tracking law".into(), source })?;
+            Ok(AnyElement::Controlled(Box::new(ControlledDevice::new(
+                damper()?,
+                controller,
+                AnyTrackingLaw::MrVoltageInverse(law),
+            )?)))
+        }
+    }
+}
+
+fn settings(config: &ShakeTableRthsConfig) -> ControllerSettings<'_> {
+    ControllerSettings {
+        dt_s: config.dt_s,
+        loss_factor: config.loss_factor(),
+        cfb_frequency_hz: config.cfb_frequency_hz,
+        nominal_frequency_hz: config.nominal_frequency_hz,
+        adaptive: &config.adaptive,
+    }
+}
+
+/// The table of the scenario.
+pub enum AnyTable {
+    /// Reproduces its target exactly.
+    Perfect(PerfectTable),
+    /// The servo-hydraulic table under its controller.
+    Servo(Box<ControlledTable<CompensatedTracker<AnyCompensator>, rild_devices::ShakeTable>>),
+}
+
+impl rild_dsp::Process<rild_rths::table::TableInput, rild_devices::PlantOutput> for AnyTable {
+    #[inline]
+    fn process(&mut self, input: rild_rths::table::TableInput) -> rild_devices::PlantOutput {
+        match self {
+            Self::Perfect(t) => t.process(input),
+            Self::Servo(t) => t.process(input),
+        }
+    }
+}
+
+impl TableSystem for AnyTable {
+    fn command_m(&self) -> f64 {
+        match self {
+            Self::Perfect(t) => t.command_m(),
+            Self::Servo(t) => t.command_m(),
+        }
+    }
+
+    fn status(&self) -> rild_devices::Status {
+        match self {
+            Self::Perfect(t) => t.status(),
+            Self::Servo(t) => t.status(),
+        }
+    }
+}
+
+fn table(config: &ShakeTableRthsConfig) -> Result<AnyTable, StudyError> {
+    let dt = config.dt_s;
+    match &config.table {
+        TableChoice::Perfect => Ok(AnyTable::Perfect(PerfectTable::new(dt)?)),
+        TableChoice::Servo { plant, tracker, compensator } => {
+            let device = |component| move |source| StudyError::Device { component, source };
+            let tracker = tracker.build(dt).map_err(device("table.tracker"))?;
+            let plant = plant.build(dt).map_err(device("table.plant"))?;
+            let controller = CompensatedTracker::new(tracker, compensator.build(dt)?);
+            Ok(AnyTable::Servo(Box::new(ControlledTable::new(controller, plant))))
+        }
+    }
+}
+
+/// The loop type of a shake-table study.
+pub type TableLoop = ShakeTableLoop<AnyTable, AnyElement>;
+
+/// Builds the loop of one controller for `steps` samples (`viscous_n_s_per_m` is the
+/// coefficient of a matched viscous damper).
+pub fn build_loop(
+    config: &ShakeTableRthsConfig,
+    p: &Prepared,
+    spec: &ControllerSpec,
+    viscous_n_s_per_m: Option<f64>,
+    steps: usize,
+) -> Result<TableLoop, StudyError> {
+    let dt = config.dt_s;
+    let scheme = crate::actuator::scheme(&config.integrator)?;
+    let parts = split(config, p)?;
+    let specimen = ControlledStructure::new(
+        &parts.specimen,
+        scheme,
+        dt,
+        vec![(0, element(config, p, spec, viscous_n_s_per_m)?)],
+    )?;
+    let target = match &parts.substructure {
+        None => TableTarget::Ground,
+        Some((s, interface)) => TableTarget::Substructure(ControlledStructure::with_interface(
+            s,
+            scheme,
+            dt,
+            Vec::new(),
+            interface,
+        )?),
+    };
+    Ok(ShakeTableLoop::new(
+        table(config)?,
+        specimen,
+        target,
+        config.limits.interlocks(),
+        config.table_limits,
+        steps,
+    )?)
+}
+
+/// The signals a study keeps from one run: the specimen's drift across the isolation story
+/// (relative to the table), its velocity, the absolute accelerations of the floor above and of
+/// the roof, the damper's and the desired force, the controller's frequency, the table's
+/// target and achieved acceleration, and every floor's peaks (substructure floors relative to
+/// the ground, specimen floors relative to the table plus the interface floor, so that the
+/// isolation story's drift is the specimen's).
+pub fn signals_of(r: &Recorder, p: &Prepared) -> Signals {
+    let column = |c: Channel| r.column(c).unwrap_or_default();
+    let s = &p.structure;
+    let below = p.link;
+    let interface = below.checked_sub(1).map(|d| column(Channel::Displacement(d)));
+    let displacement = |d: usize| -> Vec<f64> {
+        let x = column(Channel::Displacement(d));
+        match (&interface, d >= below) {
+            (Some(base), true) => x.iter().zip(base).map(|(x, b)| x + b).collect(),
+            _ => x,
+        }
+    };
+    let mut floors = Vec::with_capacity(s.links().len());
+    for (i, link) in s.links().iter().enumerate() {
+        let gathered: Vec<(usize, Vec<f64>)> =
+            [Some(link.upper), link.lower].into_iter().flatten().map(|d| (d, displacement(d))).collect();
+        let accel = column(Channel::AbsoluteAcceleration(link.upper));
+        let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
+        for (d, x) in &gathered {
+            dofs[*d] = x;
+        }
+        let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
+        accels[link.upper] = &accel;
+        floors.push(s.link_peaks(i, &dofs, &accels));
+    }
+    // The specimen's first element is the device; the substructure has none.
+    let device = 0;
+    let mut out = Signals::with_floors(floors);
+    out.insert(Signal::Drift(p.link), column(Channel::Displacement(p.floor)));
+    out.insert(Signal::DriftVelocity(p.link), column(Channel::Velocity(p.floor)));
+    out.insert(Signal::AbsoluteAcceleration(p.floor), column(Channel::AbsoluteAcceleration(p.floor)));
+    out.insert(Signal::AbsoluteAcceleration(p.roof), column(Channel::AbsoluteAcceleration(p.roof)));
+    out.insert(Signal::DeviceForce, column(Channel::ElementForce(device)));
+    if let Some(f) = r.column(Channel::ElementDesiredForce(device)) {
+        out.insert(Signal::DesiredForce, f);
+    }
+    if let Some(w) = r.column(Channel::ElementFrequency(device)) {
+        out.insert(Signal::FrequencyEstimate, w);
+    }
+    out.insert(Signal::TableTarget, column(Channel::TableTargetAcceleration));
+    out.insert(Signal::TableAcceleration, column(Channel::TableAcceleration));
+    out
+}
+
+impl ShakeTableRthsConfig {
+    fn run_once(
+        &self,
+        p: &Prepared,
+        spec: &ControllerSpec,
+        viscous_n_s_per_m: Option<f64>,
+        ground: &[f64],
+        paced: Option<Pacing>,
+        observer: &dyn Observer,
+    ) -> Result<(Signals, Option<String>, Option<rild_rths::latency::LatencyReport>), StudyError> {
+        let mut sim = build_loop(self, p, spec, viscous_n_s_per_m, ground.len())?;
+        let (stopped, latency) = drive(&mut sim, ground, paced, observer);
+        Ok((signals_of(sim.recorder(), p), stopped, latency))
+    }
+
+    /// The viscous coefficient whose peak drift is `target_m`, by bisection on `log c` over
+    /// runs of the same loop (the peak drift falls monotonically with `c` in the range the
+    /// bracket spans); errors when the bracket does not contain the target.
+    fn calibrate_viscous(
+        &self,
+        p: &Prepared,
+        spec: &ControllerSpec,
+        ground: &[f64],
+        target_m: f64,
+    ) -> Result<f64, StudyError> {
+        let quiet = crate::runner::Quiet;
+        let peak = |c: f64| -> Result<f64, StudyError> {
+            let (s, stopped, _) = self.run_once(p, spec, Some(c), ground, None, &quiet)?;
+            if let Some(trip) = stopped {
+                return Err(StudyError::Scenario {
+                    path: format!("controllers.{}", spec.name()).into(),
+                    message: format!("calibration run with c = {c:.1} N·s/m stopped: {trip}"),
+                });
+            }
+            Ok(rild_dsp::peak(s.get(Signal::Drift(p.link))).unwrap_or(0.0))
+        };
+        // From a hundredth to ten times the critical coefficient of the isolation mode (far
+        // beyond, the damper locks the isolation and the table carries the specimen's inertia).
+        let critical = 2.0 * (p.stiffness_n_per_m * p.structure.mass()[(p.floor, p.floor)]).sqrt();
+        let (mut lo, mut hi) = ((critical * 1e-2).ln(), (critical * 1e1).ln());
+        let (p_lo, p_hi) = (peak(lo.exp())?, peak(hi.exp())?);
+        if !(p_hi <= target_m && target_m <= p_lo) {
+            return Err(StudyError::parameter(
+                format!("controllers.{}: peak drift to match", spec.name()),
+                target_m,
+                "no viscous coefficient between 0.01 and 10 times critical gives it",
+            ));
+        }
+        for _ in 0..CALIBRATION_STEPS {
+            let mid = 0.5 * (lo + hi);
+            let drift = peak(mid.exp())?;
+            if (drift - target_m).abs() <= CALIBRATION_TOLERANCE * target_m {
+                return Ok(mid.exp());
+            }
+            if drift > target_m {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok((0.5 * (lo + hi)).exp())
+    }
+}
+
+impl Experiment for ShakeTableRthsConfig {
+    fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    fn loss_factor(&self) -> f64 {
+        self.loss_factors.first().copied().unwrap_or(f64::NAN)
+    }
+
+    fn records(&self) -> &[RecordChoice] {
+        &self.records
+    }
+
+    fn controllers(&self) -> &[ControllerSpec] {
+        &self.controllers
+    }
+
+    fn cfb_frequency_hz(&self) -> f64 {
+        self.cfb_frequency_hz
+    }
+
+    fn nominal_frequency_hz(&self) -> f64 {
+        self.nominal_frequency_hz
+    }
+
+    fn csv_decimation(&self) -> usize {
+        self.csv_decimation
+    }
+
+    fn set_records(&mut self, records: Vec<RecordChoice>) {
+        self.records = records;
+    }
+
+    fn set_controllers(&mut self, controllers: Vec<ControllerSpec>) {
+        self.controllers = controllers;
+    }
+
+    fn set_loss_factor(&mut self, loss_factor: f64) {
+        self.loss_factors = vec![loss_factor];
+    }
+
+    fn set_dt_s(&mut self, dt_s: f64) {
+        self.dt_s = dt_s;
+    }
+
+    fn set_compensator(&mut self, compensator: CompensatorChoice) {
+        if let TableChoice::Servo { compensator: c, .. } = &mut self.table {
+            *c = compensator;
+        }
+    }
+
+    fn validate(&self) -> Result<(), StudyError> {
+        positive("dt_s", self.dt_s)?;
+        if self.dt_s > MAX_DT_S {
+            return Err(StudyError::parameter(
+                "dt_s",
+                self.dt_s,
+                "must be at most 0.005 s: the table's valve and the damper's 3 ms lag need 200 Hz or faster",
+            ));
+        }
+        if self.loss_factors.is_empty() {
+            return Err(StudyError::parameter("loss_factors", 0.0, "at least one loss factor is needed"));
+        }
+        for (i, eta) in self.loss_factors.iter().enumerate() {
+            positive(&format!("loss_factors[{i}]"), *eta)?;
+        }
+        positive("cfb_frequency_hz", self.cfb_frequency_hz)?;
+        positive("nominal_frequency_hz", self.nominal_frequency_hz)?;
+        if !(self.passive_on_voltage_v.is_finite()
+            && self.passive_on_voltage_v > 0.0
+            && self.passive_on_voltage_v <= self.damper.max_voltage_v)
+        {
+            return Err(StudyError::parameter(
+                "passive_on_voltage_v",
+                self.passive_on_voltage_v,
+                "must be positive and at most damper.max_voltage_v",
+            ));
+        }
+        if let Some(f) = self.prefilter {
+            positive("prefilter.cutoff_hz", f.cutoff_hz)?;
+            if !(1..=8).contains(&f.order) {
+                return Err(StudyError::parameter("prefilter.order", f.order as f64, "must be 1 to 8"));
+            }
+        }
+        crate::actuator::validate_records(&self.records)?;
+        for c in &self.controllers {
+            match c {
+                ControllerSpec::CfbAt { name, frequency_hz } => {
+                    positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
+                }
+                ControllerSpec::ViscousMatched { name, peak_drift_of } => {
+                    let earlier =
+                        self.controllers.iter().take_while(|o| *o != c).any(|o| o.name() == peak_drift_of);
+                    if !earlier {
+                        return Err(StudyError::Scenario {
+                            path: format!("controllers.viscous_matched({name}).peak_drift_of").into(),
+                            message: format!(
+                                "`{peak_drift_of}` must be one of the controllers listed before it"
+                            ),
+                        });
+                    }
+                }
+                _ => {}
+            }
+        }
+        if self.csv_decimation == 0 {
+            return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
+        }
+        let limits = |field: &str, value: f64| {
+            StudyError::parameter(field.to_owned(), value, "must be positive (inf turns the limit off)")
+        };
+        self.limits
+            .interlocks()
+            .validate()
+            .map_err(|(field, value)| limits(&format!("limits.{field}"), value))?;
+        let t = &self.table_limits;
+        for (field, value) in [
+            ("table_limits.stroke_m", t.stroke_m),
+            ("table_limits.velocity_m_per_s", t.velocity_m_per_s),
+            ("table_limits.acceleration_m_per_s2", t.acceleration_m_per_s2),
+        ] {
+            if !(value > 0.0) {
+                return Err(limits(field, value));
+            }
+        }
+        let command = self
+            .tracking
+            .build::<f64>(self.dt_s)
+            .map_err(|source| StudyError::Control { component: "tracking".into(), source })?;
+        if rild_control::TrackingLaw::<f64>::command_unit(&command) != CommandUnit::Volts {
+            return Err(StudyError::parameter("tracking", f64::NAN, "must command volts"));
+        }
+        Ok(())
+    }
+
+    fn prepare(&self) -> Result<Prepared, StudyError> {
+        let p = Prepared::load(&self.structure, &self.isolation_story, &self.roof_floor)?;
+        if p.link > 0 && p.structure.links()[p.link].lower != Some(p.link - 1) {
+            return Err(StudyError::Scenario {
+                path: "isolation_story".into(),
+                message: format!(
+                    "story {:?} must join floor {} and the floor above it (a shear building)",
+                    self.isolation_story,
+                    p.link - 1
+                ),
+            });
+        }
+        Ok(p)
+    }
+
+    fn variants(&self) -> Vec<(String, Self)> {
+        if self.loss_factors.len() == 1 {
+            return vec![(String::new(), self.clone())];
+        }
+        self.loss_factors
+            .iter()
+            .map(|eta| (format!("eta-{eta}"), Self { loss_factors: vec![*eta], ..self.clone() }))
+            .collect()
+    }
+
+    fn ground_motion(&self, scaled: Vec<f64>) -> Result<Vec<f64>, StudyError> {
+        let Some(f) = self.prefilter else { return Ok(scaled) };
+        let design = Butterworth::<f64>::highpass(f.order, f.cutoff_hz, self.dt_s)
+            .map_err(|e| StudyError::parameter("prefilter.cutoff_hz", f.cutoff_hz, &e.to_string()))?;
+        let mut filter = design
+            .cascade::<4>()
+            .map_err(|e| StudyError::parameter("prefilter.order", f.order as f64, &e.to_string()))?;
+        Ok(scaled.into_iter().map(|a| filter.process(a)).collect())
+    }
+
+    fn run_case(
+        &self,
+        p: &Prepared,
+        controller: &ControllerSpec,
+        ground: &[f64],
+        paced: Option<Pacing>,
+        observer: &dyn Observer,
+    ) -> Result<CaseOutcome, StudyError> {
+        let mut calibrated = None;
+        let mut viscous = None;
+        if let ControllerSpec::ViscousMatched { peak_drift_of, .. } = controller {
+            let other = ControllerSpec::parse(peak_drift_of, &self.controllers)?;
+            let (s, _, _) = self.run_once(p, &other, None, ground, None, &crate::runner::Quiet)?;
+            let target = rild_dsp::peak(s.get(Signal::Drift(p.link))).unwrap_or(0.0);
+            let c = self.calibrate_viscous(p, controller, ground, target)?;
+            calibrated = Some(Calibration {
+                parameter: "viscous_coefficient_n_s_per_m".into(),
+                value: c,
+                matched: format!("peak drift of {peak_drift_of}, {target:.4} m"),
+            });
+            viscous = Some(c);
+        }
+        let (signals, stopped, latency) = self.run_once(p, controller, viscous, ground, paced, observer)?;
+        Ok(CaseOutcome { signals, stopped, latency, calibrated })
+    }
+
+    fn offline_estimate(
+        &self,
+        p: &Prepared,
+        controller: &ControllerSpec,
+        drift_m: &[f64],
+        velocity_m_per_s: &[f64],
+    ) -> Result<Vec<f64>, StudyError> {
+        settings(self).offline_estimate(controller, p.stiffness_n_per_m, drift_m, velocity_m_per_s)
+    }
+
+    fn settings_json(&self, p: &Prepared) -> serde_json::Value {
+        serde_json::json!({
+            "structure": p.structure.name(),
+            "structure_description": p.structure.description(),
+            "isolation_story": self.isolation_story,
+            "isolation_stiffness_n_per_m": p.stiffness_n_per_m,
+            "dynamic_substructuring": p.link > 0,
+            "integrator": self.integrator,
+            "loss_factor": self.loss_factor(),
+            "cfb_frequency_hz": self.cfb_frequency_hz,
+            "nominal_frequency_hz": self.nominal_frequency_hz,
+            "adaptive": self.adaptive,
+            "prefilter": self.prefilter,
+            "passive_on_voltage_v": self.passive_on_voltage_v,
+            "damper": self.damper,
+            "tracking": { "law": "feed-forward inverse of the force-voltage curve", "settings": self.tracking },
+            "table": self.table,
+            "table_limits": self.table_limits,
+            "limits": self.limits,
+            "reference": "noncausal frequency-domain solution with ideal RILD across the isolation story, same filtered record",
+        })
+    }
+
+    fn header_details(&self, p: &Prepared) -> Result<String, StudyError> {
+        let table = match &self.table {
+            TableChoice::Perfect => "perfect table".to_owned(),
+            TableChoice::Servo { compensator, .. } => format!(
+                "servo-hydraulic table, controller double integrator + {}",
+                rild_rths::compensator::Compensator::describe(&compensator.build(self.dt_s)?)
+            ),
+        };
+        let substructure = if p.link > 0 {
+            format!(", floors below story {} numerical (dynamic substructuring)", self.isolation_story)
+        } else {
+            String::new()
+        };
+        let prefilter = self.prefilter.map_or(String::new(), |f| {
+            format!(", record high-passed ({}-pole Butterworth, {} Hz)", f.order, f.cutoff_hz)
+        });
+        Ok(format!("{substructure}, η = {}, {table}{prefilter}", self.loss_factor()))
+    }
+}
+
+/// `table-tracking.svg`: the table's target and achieved acceleration under the first
+/// controller, over the whole record and over the 4 s around the target's peak, and the
+/// tracking error. The figure of both shake-table studies.
+pub fn table_tracking_figure(f: &crate::figures::FigureSet<'_>) -> Result<(), StudyError> {
+    use crate::plot::{Chart, Series, render};
+    let Some(case) = f.cases.first() else { return Ok(()) };
+    let (target, achieved) =
+        (case.signals.get(Signal::TableTarget), case.signals.get(Signal::TableAcceleration));
+    let n = target.len().min(achieved.len());
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * f.dt_s).collect();
+    let error: Vec<f64> = target.iter().zip(achieved).map(|(t, a)| a - t).collect();
+    let peak = target
+        .iter()
+        .enumerate()
+        .fold((0, 0.0_f64), |(i, m), (j, v)| if v.abs() > m { (j, v.abs()) } else { (i, m) })
+        .0;
+    let centre = time.get(peak).copied().unwrap_or(0.0);
+    let name = case.controller.name();
+    let panel = |title: &str, range: Option<(f64, f64)>| Chart {
+        title: format!("{title} ({name})"),
+        x_label: "time (s)".into(),
+        y_label: "acceleration (m/s²)".into(),
+        series: vec![
+            Series { label: "target".into(), x: &time, y: &target[..n], dashed: true },
+            Series { label: "achieved".into(), x: &time, y: &achieved[..n], dashed: false },
+        ],
+        x_range: range,
+    };
+    let charts = vec![
+        panel("table acceleration: target and achieved", None),
+        panel("table acceleration around the target's peak", Some(((centre - 2.0).max(0.0), centre + 2.0))),
+        Chart {
+            title: format!("table acceleration error, achieved − target ({name})"),
+            x_label: "time (s)".into(),
+            y_label: "acceleration (m/s²)".into(),
+            series: vec![Series { label: "error".into(), x: &time, y: &error, dashed: false }],
+            x_range: None,
+        },
+    ];
+    f.write("table-tracking.svg", &render(&charts))
+}

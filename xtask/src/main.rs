@@ -13,6 +13,7 @@ mod modal;
 mod response;
 mod rths;
 mod rths_benchmark;
+mod study;
 
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -36,6 +37,8 @@ enum Command {
     Rths(rths::Args),
     /// Shake-table tests (docs/studies.md §3): `cargo xtask shake-table specimen`.
     ShakeTable(rths::ShakeTableArgs),
+    /// Numerical and background studies: `cargo xtask study prototype-calibration`.
+    Study(study::Args),
     /// Response of a structure with devices to a ground motion: timeseries.csv and summary.json.
     Response(response::Args),
 }
@@ -57,6 +60,7 @@ fn main() -> ExitCode {
         Command::Run(args) => rths::run_named(&args),
         Command::Rths(args) => rths::run(&args),
         Command::ShakeTable(args) => rths::run_shake_table(&args),
+        Command::Study(args) => study::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Response(args) => response::run(&args),
     };

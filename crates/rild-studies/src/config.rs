@@ -81,12 +81,11 @@ impl ControllerSpec {
     pub fn name(&self) -> &str {
         match self {
             Self::Cfb => "cfb",
-            Self::CfbAt { name, .. } => name,
+            Self::CfbAt { name, .. } | Self::ViscousMatched { name, .. } => name,
             Self::AdaptiveVd => "adaptive-vd",
             Self::AdaptiveAd => "adaptive-ad",
             Self::PassiveOn => "passive-on",
             Self::PassiveOff => "passive-off",
-            Self::ViscousMatched { name, .. } => name,
         }
     }
 

@@ -12,6 +12,7 @@ pub mod metrics;
 pub mod outputs;
 pub mod overrides;
 pub mod plot;
+pub mod prototype_calibration;
 pub mod reference;
 pub mod runner;
 pub mod shake_table;

@@ -45,6 +45,10 @@ pub struct Prefilter {
 /// The table the specimen rides on.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "a scenario setting read once per run; boxing would only complicate the RON"
+)]
 pub enum TableChoice {
     /// A table that reproduces its target exactly (to separate the table's effect).
     Perfect,
@@ -577,10 +581,10 @@ impl Experiment for ShakeTableRthsConfig {
     fn ground_motion(&self, scaled: Vec<f64>) -> Result<Vec<f64>, StudyError> {
         let Some(f) = self.prefilter else { return Ok(scaled) };
         let design = Butterworth::<f64>::highpass(f.order, f.cutoff_hz, self.dt_s)
-            .map_err(|e| StudyError::parameter("prefilter.cutoff_hz", f.cutoff_hz, &e.to_string()))?;
+            .map_err(|e| StudyError::parameter("prefilter.cutoff_hz", f.cutoff_hz, e.to_string()))?;
         let mut filter = design
             .cascade::<4>()
-            .map_err(|e| StudyError::parameter("prefilter.order", f.order as f64, &e.to_string()))?;
+            .map_err(|e| StudyError::parameter("prefilter.order", f.order as f64, e.to_string()))?;
         Ok(scaled.into_iter().map(|a| filter.process(a)).collect())
     }
 

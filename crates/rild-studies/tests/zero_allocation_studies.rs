@@ -1,9 +1,11 @@
-//! The loops the building studies really build allocate nothing after construction: for
+//! The loops the structural studies really build allocate nothing after construction: for
 //! `base-isolated` and `inter-story`, every controller of the scenario file, built by
 //! `actuator::build_loop` exactly as the runner builds it (the ZOH substructure stepping
 //! `process_with_acceleration`, conditioned laboratory sensors with noise on, the adaptive
 //! controllers and the adaptive or model-based compensator, the 200 kN damper on the servo
-//! actuator). A counting global allocator wraps the system one; each run must leave the
+//! actuator); for `shake-table-specimen` and `shake-table-inter-story`, every controller built
+//! by `shake_table::build_loop` (the small MR damper and its voltage inverse, the servo table
+//! under its compensated tracker, the numerical substructure of the prototype). A counting global allocator wraps the system one; each run must leave the
 //! allocation, reallocation and deallocation counts unchanged.
 
 mod counting;
@@ -12,8 +14,12 @@ use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
 use rild_studies::actuator::{self, ActuatorRthsConfig};
 use rild_studies::base_isolated::BaseIsolated;
 use rild_studies::config::read_scenario;
+use rild_studies::experiment::Experiment as _;
 use rild_studies::inter_story::InterStory;
 use rild_studies::runner::{Study, load_ground_motion};
+use rild_studies::shake_table::{self, ShakeTableRthsConfig};
+use rild_studies::shake_table_inter_story::ShakeTableInterStory;
+use rild_studies::shake_table_specimen::ShakeTableSpecimen;
 
 fn main() {
     counting::run_test(
@@ -40,7 +46,25 @@ fn check<S: Study>(record: &str, scale: f64, seconds: f64) {
     }
 }
 
+fn check_table<S: Study>(record: &str, scale: f64, seconds: f64) {
+    let config: ShakeTableRthsConfig = read_scenario(&S::default_scenario()).unwrap();
+    let prepared = config.prepare().unwrap();
+    let ag = load_ground_motion(record, scale, config.dt_s).unwrap();
+    let mut ag = config.ground_motion(ag).unwrap();
+    ag.truncate((seconds / config.dt_s) as usize);
+    for controller in &config.controllers {
+        let mut sim =
+            shake_table::build_loop(&config, &prepared, controller, Some(2000.0), ag.len()).unwrap();
+        let name = format!("{} {}", S::NAME, controller.name());
+        let outcome = counting::assert_allocation_free(&name, || sim.run(&ag, |_| {}));
+        assert_eq!(outcome, Outcome::Completed, "{name}");
+        assert_eq!(sim.recorder().len(), ag.len(), "{name}");
+    }
+}
+
 fn every_study_loop_allocates_nothing_after_construction() {
     check::<BaseIsolated>("kobe-jma-ns", 0.3, 12.0);
     check::<InterStory>("hachinohe-ns", 0.2, 12.0);
+    check_table::<ShakeTableSpecimen>("kobe-jma-ns", 0.3, 12.0);
+    check_table::<ShakeTableInterStory>("kobe-jma-ns", 0.2, 12.0);
 }

@@ -8,6 +8,7 @@ pub mod cwt;
 pub mod delay;
 pub mod filtfilt;
 pub mod hilbert;
+pub mod mean_period;
 pub mod spectrum;
 pub mod welch;
 
@@ -19,6 +20,7 @@ pub use delay::{
 };
 pub use filtfilt::{filter_sections, filtfilt, filtfilt_with_padding};
 pub use hilbert::{HilbertPlan, analytic_signal, hilbert, preceded_displacement};
+pub use mean_period::mean_period_s;
 pub use spectrum::{ResponseSpectrum, SdofResponse, response_spectrum, sdof_response};
 pub use welch::{Psd, welch_psd};
 

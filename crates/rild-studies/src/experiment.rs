@@ -2,7 +2,7 @@
 //! structural study has (step, loss factor, records, controllers), and how one controller's case
 //! is built, run and read back. Two experiments implement it: the actuator RTHS of the building
 //! studies ([`crate::actuator::ActuatorRthsConfig`]) and the shake-table tests, with or without
-//! a numerical substructure ([`crate::table::TableRthsConfig`]). Both compare a structure with
+//! a numerical substructure ([`crate::shake_table::ShakeTableRthsConfig`]). Both compare a structure with
 //! a device across one link against ideal noncausal RILD across the same link, so the
 //! reference, the metrics, the summary and the figures are the runner's, written once.
 

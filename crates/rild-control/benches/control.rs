@@ -97,6 +97,8 @@ fn controllers<T: Real>(c: &mut Criterion, ty: &str) {
     step(c, &format!("adaptive_vd/{ty}"), vd, &input);
     let ad = adaptive(FrequencyEstimator::AccelerationDisplacement).build::<T, 1001>(DT).unwrap();
     step(c, &format!("adaptive_ad/{ty}"), ad, &input);
+    let res = adaptive(FrequencyEstimator::Resonator).build::<T, 1001>(DT).unwrap();
+    step(c, &format!("adaptive_res/{ty}"), res, &input);
     let car = QuarterCarConfig::STUDY;
     let mcfb = McfbConfig {
         quarter_car: car,

@@ -35,7 +35,27 @@ pub enum FrequencyEstimator {
     /// A-D: `ω̂ = √|b|`, `b` the least-squares slope of relative acceleration against
     /// displacement, `b = Σ(xⱼ − x̄)(aⱼ − ā) / Σ(xⱼ − x̄)²`.
     AccelerationDisplacement,
+    /// Tracking resonator (this project's, not the source's): the down-sampled displacement
+    /// goes through a second-order state-variable low-pass tuned at the current estimate
+    /// (damping ratio [`RESONATOR_DAMPING_RATIO`], trapezoidal integrators), and A-D runs on
+    /// the filter's own output `ℓ` and its exact discrete second derivative `ℓ̈` (the filter's
+    /// high-pass node). Reads the displacement only.
+    ///
+    /// Why: V-D and A-D both return the displacement-weighted RMS frequency
+    /// `√(∫ω²S_x / ∫S_x)`, which broadband content above the dominant peak pulls up (the
+    /// velocity spectrum weights it by `ω²`). Behind the low-pass the weight is
+    /// `ω²|L(ω)|² ∝ ω⁻²` above the tuning, so the estimate settles where the low-passed
+    /// spectrum has its centre of mass, next to the peak. For a pure sinusoid the pair obeys
+    /// `ℓ̈ = −tan²(ωT_s/2)·ℓ` sample by sample in steady state (the bilinear map of `s²`), so
+    /// `ω̂ = (2/T_s)·atan √(−b)` is exact at any window length and phase, unlike V-D.
+    Resonator,
 }
+
+/// Damping ratio of the [`FrequencyEstimator::Resonator`] low-pass. Chosen among 0.3, 0.5
+/// and 0.8 by the mean deviation from the CWT ridge on the base-isolated study's two records
+/// (docs/studies.md): 0.3 (a +4.9 dB resonance at the tuning, group delay `1.7/ω` there) was
+/// closest on both.
+pub const RESONATOR_DAMPING_RATIO: f64 = 0.3;
 
 /// The V-D bound on `|ω̂/ω − 1|` for a pure sinusoid of frequency `omega_rad_s` sampled every
 /// `sample_period_s` over `window_samples` samples (see [`FrequencyEstimator`]); infinite
@@ -144,6 +164,10 @@ impl AdaptiveCfbConfig {
             FrequencyEstimator::AccelerationDisplacement => {
                 Window::AccelerationDisplacement(MovingSlope::new(window)?)
             }
+            FrequencyEstimator::Resonator => Window::Resonator(
+                MovingSlope::new(window)?,
+                Resonator::new(T::from_f64(tau * f_n), T::from_f64(1.0 / f_s)),
+            ),
         };
         Ok(AdaptiveCfb {
             gain: T::from_f64(eta * k),
@@ -181,6 +205,63 @@ pub enum EstimateStatus {
 enum Window<T, const CAP: usize> {
     VelocityDisplacement { x: MovingRms<T, CAP>, v: MovingRms<T, CAP> },
     AccelerationDisplacement(MovingSlope<T, CAP>),
+    Resonator(MovingSlope<T, CAP>, Resonator<T>),
+}
+
+/// The state-variable low-pass of [`FrequencyEstimator::Resonator`] (Zavalishin's
+/// topology-preserving form: trapezoidal integrators, stable under retuning), run at the
+/// estimator's sampling period `T_s`.
+#[derive(Clone, Copy, Debug)]
+struct Resonator<T> {
+    /// Integrator gain `g = tan(ω_c T_s/2)`.
+    g: T,
+    two_r: T,
+    period_s: T,
+    /// Highest tuning (rad/s), 0.9 of the down-sampled Nyquist, so `g` stays finite.
+    max_omega: T,
+    s1: T,
+    s2: T,
+}
+
+impl<T: Real> Resonator<T> {
+    fn new(omega: T, period_s: T) -> Self {
+        let max_omega = T::from_f64(0.9) * T::PI() / period_s;
+        let mut r = Self {
+            g: T::zero(),
+            two_r: T::from_f64(2.0 * RESONATOR_DAMPING_RATIO),
+            period_s,
+            max_omega,
+            s1: T::zero(),
+            s2: T::zero(),
+        };
+        r.retune(omega);
+        r
+    }
+
+    fn retune(&mut self, omega: T) {
+        let w = omega.min(self.max_omega);
+        self.g = (w * self.period_s * T::from_f64(0.5)).tan();
+    }
+
+    /// One sample: the low-passed displacement `ℓ` and `g²·hp`, its discrete second
+    /// derivative times `(T_s/2)²` (so `−tan²(ωT_s/2)·ℓ` for a sinusoid, whatever the tuning).
+    #[inline]
+    fn process(&mut self, x: T) -> (T, T) {
+        let g = self.g;
+        let hp = (x - (self.two_r + g) * self.s1 - self.s2) / (T::one() + self.two_r * g + g * g);
+        let v1 = g * hp;
+        let bp = v1 + self.s1;
+        self.s1 = bp + v1;
+        let v2 = g * bp;
+        let lp = v2 + self.s2;
+        self.s2 = lp + v2;
+        (lp, g * g * hp)
+    }
+
+    fn reset(&mut self) {
+        self.s1 = T::zero();
+        self.s2 = T::zero();
+    }
 }
 
 /// Adaptive CFB controller, built by [`AdaptiveCfbConfig::build`]; `CAP` is the window
@@ -222,7 +303,7 @@ impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
     pub fn window_samples(&self) -> usize {
         match &self.window {
             Window::VelocityDisplacement { x, .. } => x.len(),
-            Window::AccelerationDisplacement(s) => s.len(),
+            Window::AccelerationDisplacement(s) | Window::Resonator(s, _) => s.len(),
         }
     }
 
@@ -263,6 +344,30 @@ impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
                 }
                 Ok(s.slope().abs().sqrt())
             }
+            Window::Resonator(s, r) => {
+                let (l, a) = r.process(x);
+                if !(l * l + a * a).is_finite() {
+                    // An input whose square overflows: the filter would remember it for
+                    // minutes (it decays as e^(−ζωt)), so the estimator starts afresh.
+                    s.reset();
+                    r.reset();
+                    return Err(EstimateStatus::Invalid);
+                }
+                s.process((l, a));
+                let variance = s.centered_sum_xx() / T::from_usize(s.len());
+                if !s.is_full() {
+                    return Err(EstimateStatus::WarmUp);
+                }
+                if variance.is_nan() || variance <= self.min_mean_square {
+                    return Err(EstimateStatus::LowEnergy);
+                }
+                let b = s.slope();
+                // A sinusoid gives b = −tan²(ωT_s/2) < 0; b ≥ 0 is no oscillation at all.
+                if !(b < T::zero()) {
+                    return Err(EstimateStatus::Invalid);
+                }
+                Ok(T::from_f64(2.0) / r.period_s * (-b).sqrt().atan())
+            }
         }
     }
 }
@@ -273,6 +378,7 @@ impl<T: Real, const CAP: usize> Process<Measurement<T>, T> for AdaptiveCfb<T, CA
         let y = match self.window {
             Window::VelocityDisplacement { .. } => m.velocity_m_per_s,
             Window::AccelerationDisplacement(_) => m.acceleration_m_per_s2,
+            Window::Resonator(..) => T::zero(),
         };
         if let Some((xd, yd)) = self.downsampler.process((x, y)) {
             let (estimate, status) = match self.raw_estimate(xd, yd) {
@@ -286,6 +392,9 @@ impl<T: Real, const CAP: usize> Process<Measurement<T>, T> for AdaptiveCfb<T, CA
             if estimate != self.estimate {
                 self.estimate = estimate;
                 self.filter.retune(estimate);
+                if let Window::Resonator(_, r) = &mut self.window {
+                    r.retune(estimate);
+                }
             }
         }
         self.preceded = self.filter.process(x);
@@ -300,6 +409,7 @@ impl<T: Real, const CAP: usize> Controller<T> for AdaptiveCfb<T, CAP> {
             Window::AccelerationDisplacement(_) => {
                 Needs::DISPLACEMENT | Needs::ACCELERATION | Needs::clip(self.clip)
             }
+            Window::Resonator(..) => Needs::DISPLACEMENT | Needs::clip(self.clip),
         }
     }
 
@@ -310,6 +420,11 @@ impl<T: Real, const CAP: usize> Controller<T> for AdaptiveCfb<T, CAP> {
                 v.reset();
             }
             Window::AccelerationDisplacement(s) => s.reset(),
+            Window::Resonator(s, r) => {
+                s.reset();
+                r.reset();
+                r.retune(self.nominal);
+            }
         }
         self.downsampler.reset();
         self.filter.reset();

@@ -26,7 +26,9 @@ mod measurement;
 mod quarter_car;
 mod tracking;
 
-pub use adaptive::{AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, vd_error_bound};
+pub use adaptive::{
+    AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, RESONATOR_DAMPING_RATIO, vd_error_bound,
+};
 pub use cfb::{Cfb, CfbConfig};
 pub use error::ControlError;
 pub use kalman::{KalmanDesign, QuarterCarKalman, QuarterCarKalmanConfig};

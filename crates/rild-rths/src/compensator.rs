@@ -432,6 +432,145 @@ impl Compensator for AdaptiveModelBased {
     }
 }
 
+/// Error-driven adaptive feed-forward, the redesign of [`AdaptiveModelBased`]: the fixed
+/// model-based inverse `u₀ = Σ cᵢ y⁽ⁱ⁾ + K_p(y − x_m)` ([`ModelBasedFeedForward`], from the
+/// nominal plant) plus a bounded correction `δ·ψ` with `ψ = [c₀y, c₁ẏ, c₂ÿ]` (each nominal
+/// term) whose relative weights `δ` follow the normalised least-mean-squares gradient of the
+/// tracking error `e = y − x_m`:
+/// `δ ← Π(δ + μ·D(e)·ψ / (P + ψ_min²))`, `P` a running mean of `|ψ|²`, `D` a dead zone,
+/// `Π` the projection onto `|δᵢ| ≤ δᵢ,max`; `ψ_min` keeps small motion, where the error is
+/// mostly noise, from taking full normalised steps.
+///
+/// Why it stays stable where the old one did not: it never differentiates the measured
+/// signal (the regressor is built from the substructure's exact target states, the measured
+/// displacement enters only through `e`, to which quantisation and noise add zero-mean
+/// terms), the nominal inverse makes the path from the correction to `x_m` about unity over
+/// the fitted band (so the plain gradient is the right descent direction, the filtered-x LMS
+/// condition), and the projection bounds the command at every instant to the nominal one
+/// plus `Σ δᵢ,max|ψᵢ|`, whatever the data.
+#[derive(Clone, Copy, Debug)]
+pub struct AdaptiveFeedForward {
+    nominal: ModelBasedFeedForward,
+    weights: [f64; 3],
+    max_weights: [f64; 3],
+    step_size: f64,
+    power_smoothing: f64,
+    power: f64,
+    min_power: f64,
+    dead_zone_m: f64,
+}
+
+/// Settings of [`AdaptiveFeedForward`].
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptiveFeedForwardConfig {
+    /// Nominal inverse-model coefficients `[c₀, c₁ (s), c₂ (s²), c₃ (s³)]`.
+    pub coefficients: [f64; 4],
+    /// Proportional gain on `y − x_m` (dimensionless).
+    pub feedback_gain: f64,
+    /// NLMS step `μ` per sample (dimensionless, in (0, 1]); the weights settle in about
+    /// `3/μ` samples.
+    pub step_size: f64,
+    /// Time constant of the running mean of `|ψ|²` that normalises the step (s, > 0).
+    pub power_time_constant_s: f64,
+    /// Tracking errors within `±dead_zone_m` (m, ≥ 0) do not adapt: about the noise level.
+    pub dead_zone_m: f64,
+    /// Regressor size `ψ_min` (m, ≥ 0) below which the step shrinks as `|ψ|²/ψ_min²`.
+    pub min_excitation_m: f64,
+    /// Largest relative correction `|δᵢ|` of each of `c₀, c₁, c₂` (≥ 0).
+    pub max_correction: [f64; 3],
+}
+
+impl AdaptiveFeedForwardConfig {
+    /// Validates and builds at step `dt_s`.
+    ///
+    /// ```
+    /// use rild_rths::compensator::AdaptiveFeedForwardConfig;
+    /// let c = AdaptiveFeedForwardConfig {
+    ///     coefficients: [1.0, 0.02, 1e-4, 0.0],
+    ///     feedback_gain: 0.2,
+    ///     step_size: 2e-4,
+    ///     power_time_constant_s: 1.0,
+    ///     dead_zone_m: 2e-5,
+    ///     min_excitation_m: 1e-3,
+    ///     max_correction: [0.05, 0.3, 0.5],
+    /// };
+    /// assert_eq!(c.build(1.0 / 4096.0).unwrap().weights(), [0.0; 3]);
+    /// ```
+    pub fn build(&self, dt_s: f64) -> Result<AdaptiveFeedForward, RthsError> {
+        let nominal = ModelBasedFeedForward::from_coefficients(self.coefficients, self.feedback_gain, dt_s)?;
+        let bad = |parameter, value, reason| Err(RthsError::Parameter { parameter, value, reason });
+        if !(self.step_size > 0.0 && self.step_size <= 1.0) {
+            return bad("compensator.step_size", self.step_size, "must lie in (0, 1]");
+        }
+        if !(self.power_time_constant_s.is_finite() && self.power_time_constant_s > 0.0) {
+            return bad("compensator.power_time_constant_s", self.power_time_constant_s, "must be finite and positive");
+        }
+        if !(self.dead_zone_m.is_finite() && self.dead_zone_m >= 0.0) {
+            return bad("compensator.dead_zone_m", self.dead_zone_m, "must be finite and non-negative");
+        }
+        if !(self.min_excitation_m.is_finite() && self.min_excitation_m >= 0.0) {
+            return bad("compensator.min_excitation_m", self.min_excitation_m, "must be finite and non-negative");
+        }
+        if let Some(m) = self.max_correction.iter().copied().find(|m| !(m.is_finite() && *m >= 0.0)) {
+            return bad("compensator.max_correction", m, "must be finite and non-negative");
+        }
+        Ok(AdaptiveFeedForward {
+            nominal,
+            weights: [0.0; 3],
+            max_weights: self.max_correction,
+            step_size: self.step_size,
+            power_smoothing: 1.0 - (-dt_s / self.power_time_constant_s).exp(),
+            power: 0.0,
+            min_power: self.min_excitation_m * self.min_excitation_m,
+            dead_zone_m: self.dead_zone_m,
+        })
+    }
+}
+
+impl AdaptiveFeedForward {
+    /// Current relative corrections `δ` of `c₀, c₁, c₂`.
+    pub fn weights(&self) -> [f64; 3] {
+        self.weights
+    }
+}
+
+impl Process<CompensatorInput, f64> for AdaptiveFeedForward {
+    fn process(&mut self, x: CompensatorInput) -> f64 {
+        let [c0, c1, c2, _] = self.nominal.coefficients();
+        let psi = [c0 * x.target_m, c1 * x.target_velocity_m_per_s, c2 * x.target_acceleration_m_per_s2];
+        let u = self.nominal.process(x) + (0..3).map(|i| self.weights[i] * psi[i]).sum::<f64>();
+        let power: f64 = psi.iter().map(|p| p * p).sum();
+        if power.is_finite() {
+            self.power += self.power_smoothing * (power - self.power);
+        }
+        let e = x.target_m - x.measured_m;
+        let excess = e.abs() - self.dead_zone_m;
+        let normaliser = self.power + self.min_power;
+        if excess > 0.0 && normaliser > 0.0 && e.is_finite() {
+            let g = self.step_size * excess.copysign(e) / normaliser;
+            for i in 0..3 {
+                let w = self.weights[i] + g * psi[i];
+                if w.is_finite() {
+                    self.weights[i] = w.clamp(-self.max_weights[i], self.max_weights[i]);
+                }
+            }
+        }
+        u
+    }
+}
+
+impl Compensator for AdaptiveFeedForward {
+    fn describe(&self) -> String {
+        let [c0, c1, c2, c3] = self.nominal.coefficients();
+        let [d0, d1, d2] = self.weights;
+        format!(
+            "adaptive-ff(c=[{c0:.4}, {c1:.3e}, {c2:.3e}, {c3:.3e}], δ=[{d0:+.3}, {d1:+.3}, {d2:+.3}], μ={:.1e})",
+            self.step_size
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -552,5 +691,97 @@ mod tests {
         let a1 = adaptive.coefficients()[1];
         assert!((a1 - 0.012).abs() < 0.001, "a1 = {a1}");
         assert!(late[0] < 0.2 * late[1], "adaptive {} vs fixed {}", late[0], late[1]);
+    }
+
+    /// A first-order lag plant `ẋ_m = (u − x_m)/τ` (exact ZOH), stepped at `dt`.
+    struct Lag {
+        state: f64,
+        decay: f64,
+    }
+
+    impl Lag {
+        fn step(&mut self, u: f64) -> f64 {
+            self.state = u + (self.state - u) * self.decay;
+            self.state
+        }
+    }
+
+    #[test]
+    fn adaptive_feed_forward_learns_a_plant_slower_than_its_model() {
+        // Nominal model: lag τ₀ = 10 ms, inverse u = y + τ₀ẏ. True plant: τ = 13 ms, so the
+        // exact correction of c₁ is δ₁ = 0.3 and of c₀ none. On a two-tone target the weights
+        // converge there (to within the bias of the one-step regressor alignment, a few
+        // percent of δ₁) and the late tracking error falls below a third of the fixed inverse's.
+        let (dt, tau0, tau) = (0.0005, 0.010, 0.013);
+        let config = AdaptiveFeedForwardConfig {
+            coefficients: [1.0, tau0, 0.0, 0.0],
+            feedback_gain: 0.0,
+            step_size: 2e-3,
+            power_time_constant_s: 0.5,
+            dead_zone_m: 0.0,
+            min_excitation_m: 0.0,
+            max_correction: [0.2, 0.6, 0.0],
+        };
+        let mut adaptive = config.build(dt).unwrap();
+        let mut fixed = ModelBasedFeedForward::from_coefficients(config.coefficients, 0.0, dt).unwrap();
+        let mut plants = [Lag { state: 0.0, decay: (-dt / tau).exp() }, Lag { state: 0.0, decay: (-dt / tau).exp() }];
+        let mut measured = [0.0; 2];
+        let mut late = [0.0_f64; 2];
+        let (w1, w2) = (2.0 * std::f64::consts::PI, 17.0);
+        for k in 0..60_000 {
+            let t = f64::from(k) * dt;
+            let y = 0.01 * (w1 * t).sin() + 0.003 * (w2 * t).sin();
+            let v = 0.01 * w1 * (w1 * t).cos() + 0.003 * w2 * (w2 * t).cos();
+            for i in 0..2 {
+                let input = CompensatorInput {
+                    target_m: y,
+                    target_velocity_m_per_s: v,
+                    target_acceleration_m_per_s2: 0.0,
+                    measured_m: measured[i],
+                };
+                let u = if i == 0 { adaptive.process(input) } else { fixed.process(input) };
+                measured[i] = plants[i].step(u);
+                if k >= 50_000 {
+                    late[i] = late[i].max((measured[i] - y).abs());
+                }
+            }
+        }
+        let [d0, d1, _] = adaptive.weights();
+        assert!((d1 - 0.3).abs() < 0.03, "δ₁ = {d1}");
+        assert!(d0.abs() < 0.02, "δ₀ = {d0}");
+        assert!(late[0] < late[1] / 3.0, "adaptive {} vs fixed {}", late[0], late[1]);
+    }
+
+    #[test]
+    fn adaptive_feed_forward_stays_within_its_projection_on_garbage() {
+        // Measured displacement unrelated to the command (a sensor gone wild): the weights
+        // hit their bounds and stay there; the command stays within the nominal one plus them.
+        let config = AdaptiveFeedForwardConfig {
+            coefficients: [1.0, 0.01, 1e-5, 0.0],
+            feedback_gain: 0.0,
+            step_size: 1.0,
+            power_time_constant_s: 0.01,
+            dead_zone_m: 0.0,
+            min_excitation_m: 0.0,
+            max_correction: [0.05, 0.3, 0.5],
+        };
+        let mut c = config.build(0.001).unwrap();
+        let mut nominal = ModelBasedFeedForward::from_coefficients(config.coefficients, 0.0, 0.001).unwrap();
+        for k in 0..20_000 {
+            let mut input = input(f64::from(k) * 0.001, 7.0);
+            input.measured_m = if k % 3 == 0 { 1e3 } else { -1e-3 * f64::from(k % 17) };
+            let u = c.process(input);
+            let u0 = nominal.process(input);
+            let bound = 0.05 * input.target_m.abs()
+                + 0.3 * 0.01 * input.target_velocity_m_per_s.abs()
+                + 0.5 * 1e-5 * input.target_acceleration_m_per_s2.abs();
+            assert!((u - u0).abs() <= bound * (1.0 + 1e-12), "step {k}: {u} vs {u0} ± {bound}");
+        }
+        for (w, m) in c.weights().iter().zip([0.05, 0.3, 0.5]) {
+            assert!(w.abs() <= m);
+        }
+        let mut bad = config;
+        bad.step_size = 0.0;
+        assert!(bad.build(0.001).unwrap_err().to_string().contains("step_size"));
     }
 }

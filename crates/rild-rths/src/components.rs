@@ -22,7 +22,7 @@ use crate::element::{
 use crate::hybrid::Specimen;
 
 use crate::compensator::{
-    AdaptiveModelBased, Compensator, CompensatorInput, ModelBasedFeedForward, PassThrough,
+    AdaptiveFeedForward, AdaptiveModelBased, Compensator, CompensatorInput, ModelBasedFeedForward, PassThrough,
     PolynomialExtrapolation,
 };
 use crate::hybrid::ControllerProbe;
@@ -123,6 +123,8 @@ pub enum AnyCompensator {
     ModelBased(ModelBasedFeedForward),
     /// Adaptive model-based.
     Adaptive(AdaptiveModelBased),
+    /// Error-driven adaptive feed-forward.
+    AdaptiveFeedForward(AdaptiveFeedForward),
 }
 
 impl Process<CompensatorInput, f64> for AnyCompensator {
@@ -133,6 +135,7 @@ impl Process<CompensatorInput, f64> for AnyCompensator {
             Self::Polynomial(c) => c.process(x),
             Self::ModelBased(c) => c.process(x),
             Self::Adaptive(c) => c.process(x),
+            Self::AdaptiveFeedForward(c) => c.process(x),
         }
     }
 }
@@ -144,6 +147,7 @@ impl Compensator for AnyCompensator {
             Self::Polynomial(c) => c.describe(),
             Self::ModelBased(c) => c.describe(),
             Self::Adaptive(c) => c.describe(),
+            Self::AdaptiveFeedForward(c) => c.describe(),
         }
     }
 }

@@ -7,7 +7,7 @@ mod counting;
 
 use rild_control::{CfbConfig, OverdrivenClippedConfig};
 use rild_devices::{LargeMrDamperConfig, PerfectSensor, ServoActuatorConfig};
-use rild_rths::compensator::PolynomialExtrapolation;
+use rild_rths::compensator::{AdaptiveFeedForwardConfig, PolynomialExtrapolation};
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
 use rild_rths::hybrid::{Components, HybridSimulation, Outcome, Sensors};
 use rild_rths::interlock::Limits;
@@ -24,6 +24,20 @@ fn main() {
 
 fn a_full_run_allocates_nothing_after_construction() {
     let dt = 0.0005;
+    let adaptive = AdaptiveFeedForwardConfig {
+        coefficients: [1.0, 0.012, 7.2e-5, 0.0],
+        feedback_gain: 0.2,
+        step_size: 2e-4,
+        power_time_constant_s: 1.0,
+        dead_zone_m: 2e-5,
+        min_excitation_m: 1e-3,
+        max_correction: [0.02, 0.3, 0.5],
+    };
+    run_with(AnyCompensator::Polynomial(PolynomialExtrapolation::new(3, 10.0, dt).unwrap()), dt);
+    run_with(AnyCompensator::AdaptiveFeedForward(adaptive.build(dt).unwrap()), dt);
+}
+
+fn run_with(compensator: AnyCompensator, dt: f64) {
     let steps = 40_000;
     let k = 3.287e6;
     let m = k / (2.0 * std::f64::consts::PI * 0.25_f64).powi(2);
@@ -54,7 +68,7 @@ fn a_full_run_allocates_nothing_after_construction() {
         substructure: Sdof::new(m, 0.02 * 2.0 * (k * m).sqrt(), k, dt),
         controller,
         tracking_law: law,
-        compensator: AnyCompensator::Polynomial(PolynomialExtrapolation::new(3, 10.0, dt).unwrap()),
+        compensator,
         plant: actuator.build(dt).unwrap(),
         specimen,
         sensors: Sensors {

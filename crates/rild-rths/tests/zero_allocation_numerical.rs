@@ -29,7 +29,7 @@ fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
     let steps = 40_000;
     let s = Structure::load("base-isolated-5story").unwrap();
     let k0 = s.links()[0].stiffness_n_per_m;
-    let adaptive = AdaptiveCfbConfig {
+    let adaptive_config = AdaptiveCfbConfig {
         loss_factor: 0.6,
         stiffness_n_per_m: k0,
         estimator: FrequencyEstimator::AccelerationDisplacement,
@@ -40,9 +40,12 @@ fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
         max_frequency_hz: 5.0,
         min_rms_displacement_m: 1e-4,
         clip_to_dissipative: true,
-    }
-    .build::<f64, ADAPTIVE_WINDOW_CAPACITY>(dt)
-    .unwrap();
+    };
+    let adaptive = adaptive_config.build::<f64, ADAPTIVE_WINDOW_CAPACITY>(dt).unwrap();
+    // A second damper under the tracking-resonator estimator (its filter and window too).
+    let resonator = AdaptiveCfbConfig { estimator: FrequencyEstimator::Resonator, ..adaptive_config }
+        .build::<f64, ADAPTIVE_WINDOW_CAPACITY>(dt)
+        .unwrap();
     let damper = LargeMrDamperConfig::default();
     let law = OverdrivenClippedConfig {
         coil_resistance_ohm: damper.coil_resistance_ohm,
@@ -53,12 +56,14 @@ fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
     }
     .build(dt)
     .unwrap();
-    let mr = ControlledDevice::new(
-        AnyDevice::LargeMr(Box::new(damper.build(dt).unwrap())),
-        AnyController::Adaptive(Box::new(adaptive)),
-        AnyTrackingLaw::Overdriven(law),
-    )
-    .unwrap();
+    let mr = |controller| {
+        ControlledDevice::new(
+            AnyDevice::LargeMr(Box::new(damper.build(dt).unwrap())),
+            AnyController::Adaptive(Box::new(controller)),
+            AnyTrackingLaw::Overdriven(law),
+        )
+        .unwrap()
+    };
     let spec = |text: &str| AnyElement::from_element(&s, &Element::parse(&s, text).unwrap(), dt).unwrap();
     let maxwell = AnyElement::from_element(
         &s,
@@ -70,7 +75,8 @@ fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
     )
     .unwrap();
     let elements = vec![
-        (0, AnyElement::Controlled(Box::new(mr))),
+        (0, AnyElement::Controlled(Box::new(mr(adaptive)))),
+        (0, AnyElement::Controlled(Box::new(mr(resonator)))),
         (0, spec("cfb:story=0:eta=0.3:freq_hz=0.25")),
         (1, spec("viscous:story=1:c=2e6")),
         (2, maxwell),
@@ -87,7 +93,7 @@ fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
     assert_eq!(recorder.len(), steps);
     let peak = |c| recorder.column(c).unwrap().iter().fold(0.0_f64, |m: f64, f| m.max(f.abs()));
     // Every element did something physical.
-    for e in 0..4 {
+    for e in 0..5 {
         assert!(peak(Channel::ElementForce(e)) > 1e3, "element {e}: {}", peak(Channel::ElementForce(e)));
     }
 }

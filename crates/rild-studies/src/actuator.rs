@@ -223,6 +223,7 @@ pub fn build_controller(
         ControllerSpec::CfbAt { frequency_hz, .. } => cfb(*frequency_hz),
         ControllerSpec::AdaptiveVd => adaptive(FrequencyEstimator::VelocityDisplacement),
         ControllerSpec::AdaptiveAd => adaptive(FrequencyEstimator::AccelerationDisplacement),
+        ControllerSpec::AdaptiveResonator => adaptive(FrequencyEstimator::Resonator),
         ControllerSpec::PassiveOn | ControllerSpec::PassiveOff => Ok(AnyController::Passive),
     }
 }

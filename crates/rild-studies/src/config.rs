@@ -53,6 +53,9 @@ pub enum ControllerSpec {
     AdaptiveVd,
     /// Adaptive CFB, acceleration–displacement estimator.
     AdaptiveAd,
+    /// Adaptive CFB, tracking-resonator estimator (`rild_control::FrequencyEstimator::Resonator`,
+    /// this project's, not the source's).
+    AdaptiveResonator,
     /// Constant coil current `passive_on_current_a`.
     PassiveOn,
     /// Zero coil current.
@@ -61,8 +64,14 @@ pub enum ControllerSpec {
 
 impl ControllerSpec {
     /// The built-in controllers, in the order they are reported.
-    pub const BUILT_IN: [Self; 5] =
-        [Self::Cfb, Self::AdaptiveVd, Self::AdaptiveAd, Self::PassiveOn, Self::PassiveOff];
+    pub const BUILT_IN: [Self; 6] = [
+        Self::Cfb,
+        Self::AdaptiveVd,
+        Self::AdaptiveAd,
+        Self::AdaptiveResonator,
+        Self::PassiveOn,
+        Self::PassiveOff,
+    ];
 
     /// Name as in `summary.json` and on the command line.
     pub fn name(&self) -> &str {
@@ -71,14 +80,15 @@ impl ControllerSpec {
             Self::CfbAt { name, .. } => name,
             Self::AdaptiveVd => "adaptive-vd",
             Self::AdaptiveAd => "adaptive-ad",
+            Self::AdaptiveResonator => "adaptive-res",
             Self::PassiveOn => "passive-on",
             Self::PassiveOff => "passive-off",
         }
     }
 
-    /// Whether the controller estimates the response frequency (adaptive V-D or A-D).
+    /// Whether the controller estimates the response frequency (an adaptive CFB).
     pub fn is_adaptive(&self) -> bool {
-        matches!(self, Self::AdaptiveVd | Self::AdaptiveAd)
+        matches!(self, Self::AdaptiveVd | Self::AdaptiveAd | Self::AdaptiveResonator)
     }
 
     /// Whether the controller asks for a force (every one but the passive settings).

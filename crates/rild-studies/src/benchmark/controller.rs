@@ -6,7 +6,7 @@ use rild_dsp::{Complex, ContinuousFirstOrder, FirstOrder, Pi, PiCoefficients, Pr
 
 use rild_rths::RthsError;
 use rild_rths::compensator::{
-    AdaptiveModelBased, AdaptiveModelBasedConfig, Compensator, CompensatorInput, ModelBasedFeedForward,
+    AdaptiveFeedForward, AdaptiveFeedForwardConfig, AdaptiveModelBased, AdaptiveModelBasedConfig, Compensator, CompensatorInput, ModelBasedFeedForward,
     PolynomialExtrapolation,
 };
 
@@ -276,6 +276,8 @@ pub enum ControllerKind {
     ModelBased,
     /// [`AdaptiveModelBased`] started from the 3-term inverse of the nominal plant.
     Adaptive,
+    /// [`AdaptiveFeedForward`]: `model-based` plus the bounded error-driven correction.
+    AdaptiveFeedForward,
     /// Third-order [`PolynomialExtrapolation`] over the nominal plant's delay at 3.4 Hz.
     Polynomial,
 }
@@ -292,11 +294,23 @@ pub const FF_PI_KP: f64 = 0.2;
 pub const FF_PI_KI_PER_S: f64 = 20.0;
 /// Proportional feedback of [`ControllerKind::ModelBased`].
 pub const MODEL_BASED_KP: f64 = 0.2;
+/// Adaptation of [`ControllerKind::AdaptiveFeedForward`]: NLMS step per sample (weights
+/// settle in about 3/μ samples, 3.7 s at 4096 Hz), the running power's time constant (s), the
+/// dead zone (m, about the 0.018 mm rms displacement noise), the excitation below which steps
+/// shrink (m: the strong motion moves the specimen by millimetres) and the relative bounds
+/// of the corrections of `c₀` (the static gain varies ±0.7 % over the uncertainty), `c₁`, `c₂`.
+pub const ADAPTIVE_FF: (f64, f64, f64, f64, [f64; 3]) = (2e-4, 1.0, 2e-5, 1e-3, [0.02, 0.3, 0.5]);
 
 impl ControllerKind {
     /// Every controller, the sample first.
-    pub const ALL: [Self; 5] =
-        [Self::Sample, Self::FeedForwardPi, Self::ModelBased, Self::Adaptive, Self::Polynomial];
+    pub const ALL: [Self; 6] = [
+        Self::Sample,
+        Self::FeedForwardPi,
+        Self::ModelBased,
+        Self::Adaptive,
+        Self::AdaptiveFeedForward,
+        Self::Polynomial,
+    ];
 
     /// Command-line and JSON name.
     pub fn name(self) -> &'static str {
@@ -305,6 +319,7 @@ impl ControllerKind {
             Self::FeedForwardPi => "ff-pi",
             Self::ModelBased => "model-based",
             Self::Adaptive => "adaptive",
+            Self::AdaptiveFeedForward => "adaptive-ff",
             Self::Polynomial => "poly3",
         }
     }
@@ -349,6 +364,20 @@ impl ControllerKind {
                 };
                 BenchmarkController::Adaptive(config.build(dt_s)?)
             }
+            Self::AdaptiveFeedForward => {
+                let (step_size, power_time_constant_s, dead_zone_m, min_excitation_m, max_correction) =
+                    ADAPTIVE_FF;
+                let config = AdaptiveFeedForwardConfig {
+                    coefficients: fit_inverse(&nominal, dt_s, FIT_BAND_HZ, 4)?,
+                    feedback_gain: MODEL_BASED_KP,
+                    step_size,
+                    power_time_constant_s,
+                    dead_zone_m,
+                    min_excitation_m,
+                    max_correction,
+                };
+                BenchmarkController::AdaptiveFeedForward(config.build(dt_s)?)
+            }
             Self::Polynomial => {
                 let f = POLYNOMIAL_DELAY_FREQUENCY_HZ;
                 let g = plant_response(&nominal, dt_s, f)?;
@@ -371,6 +400,8 @@ pub enum BenchmarkController {
     ModelBased(ModelBasedFeedForward),
     /// See [`ControllerKind::Adaptive`].
     Adaptive(AdaptiveModelBased),
+    /// See [`ControllerKind::AdaptiveFeedForward`].
+    AdaptiveFeedForward(AdaptiveFeedForward),
     /// See [`ControllerKind::Polynomial`].
     Polynomial(PolynomialExtrapolation),
 }
@@ -383,6 +414,7 @@ impl Process<CompensatorInput, f64> for BenchmarkController {
             Self::FeedForwardPi(c) => c.process(x),
             Self::ModelBased(c) => c.process(x),
             Self::Adaptive(c) => c.process(x),
+            Self::AdaptiveFeedForward(c) => c.process(x),
             Self::Polynomial(c) => c.process(x),
         }
     }
@@ -395,6 +427,7 @@ impl Compensator for BenchmarkController {
             Self::FeedForwardPi(c) => c.describe(),
             Self::ModelBased(c) => c.describe(),
             Self::Adaptive(c) => c.describe(),
+            Self::AdaptiveFeedForward(c) => c.describe(),
             Self::Polynomial(c) => c.describe(),
         }
     }

@@ -27,7 +27,8 @@ mod quarter_car;
 mod tracking;
 
 pub use adaptive::{
-    AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, RESONATOR_DAMPING_RATIO, vd_error_bound,
+    AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, RESONATOR_DAMPING_RATIO,
+    vd_error_bound,
 };
 pub use cfb::{Cfb, CfbConfig};
 pub use error::ControlError;

@@ -504,13 +504,21 @@ impl AdaptiveFeedForwardConfig {
             return bad("compensator.step_size", self.step_size, "must lie in (0, 1]");
         }
         if !(self.power_time_constant_s.is_finite() && self.power_time_constant_s > 0.0) {
-            return bad("compensator.power_time_constant_s", self.power_time_constant_s, "must be finite and positive");
+            return bad(
+                "compensator.power_time_constant_s",
+                self.power_time_constant_s,
+                "must be finite and positive",
+            );
         }
         if !(self.dead_zone_m.is_finite() && self.dead_zone_m >= 0.0) {
             return bad("compensator.dead_zone_m", self.dead_zone_m, "must be finite and non-negative");
         }
         if !(self.min_excitation_m.is_finite() && self.min_excitation_m >= 0.0) {
-            return bad("compensator.min_excitation_m", self.min_excitation_m, "must be finite and non-negative");
+            return bad(
+                "compensator.min_excitation_m",
+                self.min_excitation_m,
+                "must be finite and non-negative",
+            );
         }
         if let Some(m) = self.max_correction.iter().copied().find(|m| !(m.is_finite() && *m >= 0.0)) {
             return bad("compensator.max_correction", m, "must be finite and non-negative");
@@ -724,7 +732,8 @@ mod tests {
         };
         let mut adaptive = config.build(dt).unwrap();
         let mut fixed = ModelBasedFeedForward::from_coefficients(config.coefficients, 0.0, dt).unwrap();
-        let mut plants = [Lag { state: 0.0, decay: (-dt / tau).exp() }, Lag { state: 0.0, decay: (-dt / tau).exp() }];
+        let mut plants =
+            [Lag { state: 0.0, decay: (-dt / tau).exp() }, Lag { state: 0.0, decay: (-dt / tau).exp() }];
         let mut measured = [0.0; 2];
         let mut late = [0.0_f64; 2];
         let (w1, w2) = (2.0 * std::f64::consts::PI, 17.0);

@@ -22,8 +22,8 @@ use crate::element::{
 use crate::hybrid::Specimen;
 
 use crate::compensator::{
-    AdaptiveFeedForward, AdaptiveModelBased, Compensator, CompensatorInput, ModelBasedFeedForward, PassThrough,
-    PolynomialExtrapolation,
+    AdaptiveFeedForward, AdaptiveModelBased, Compensator, CompensatorInput, ModelBasedFeedForward,
+    PassThrough, PolynomialExtrapolation,
 };
 use crate::hybrid::ControllerProbe;
 

@@ -5,6 +5,7 @@ pub mod base_isolated;
 pub mod benchmark;
 pub mod config;
 mod error;
+pub mod estimator_sensitivity;
 pub mod figures;
 pub mod inter_story;
 pub mod metrics;

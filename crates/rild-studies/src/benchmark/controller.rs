@@ -6,8 +6,8 @@ use rild_dsp::{Complex, ContinuousFirstOrder, FirstOrder, Pi, PiCoefficients, Pr
 
 use rild_rths::RthsError;
 use rild_rths::compensator::{
-    AdaptiveFeedForward, AdaptiveFeedForwardConfig, AdaptiveModelBased, AdaptiveModelBasedConfig, Compensator, CompensatorInput, ModelBasedFeedForward,
-    PolynomialExtrapolation,
+    AdaptiveFeedForward, AdaptiveFeedForwardConfig, AdaptiveModelBased, AdaptiveModelBasedConfig,
+    Compensator, CompensatorInput, ModelBasedFeedForward, PolynomialExtrapolation,
 };
 
 /// Proportional gain of the sample controller, `G_C(s) = 2 + 95/s`.

@@ -215,6 +215,8 @@ enum Window<T, const CAP: usize> {
 struct Resonator<T> {
     /// Integrator gain `g = tan(ω_c T_s/2)`.
     g: T,
+    /// `1/(1 + 2ζg + g²)`, formed at retuning so a sample needs no division.
+    h: T,
     two_r: T,
     period_s: T,
     /// Highest tuning (rad/s), 0.9 of the down-sampled Nyquist, so `g` stays finite.
@@ -228,6 +230,7 @@ impl<T: Real> Resonator<T> {
         let max_omega = T::from_f64(0.9) * T::PI() / period_s;
         let mut r = Self {
             g: T::zero(),
+            h: T::one(),
             two_r: T::from_f64(2.0 * RESONATOR_DAMPING_RATIO),
             period_s,
             max_omega,
@@ -240,7 +243,9 @@ impl<T: Real> Resonator<T> {
 
     fn retune(&mut self, omega: T) {
         let w = omega.min(self.max_omega);
-        self.g = (w * self.period_s * T::from_f64(0.5)).tan();
+        let g = (w * self.period_s * T::from_f64(0.5)).tan();
+        self.g = g;
+        self.h = (T::one() + self.two_r * g + g * g).recip();
     }
 
     /// One sample: the low-passed displacement `ℓ` and `g²·hp`, its discrete second
@@ -248,7 +253,7 @@ impl<T: Real> Resonator<T> {
     #[inline]
     fn process(&mut self, x: T) -> (T, T) {
         let g = self.g;
-        let hp = (x - (self.two_r + g) * self.s1 - self.s2) / (T::one() + self.two_r * g + g * g);
+        let hp = (x - (self.two_r + g) * self.s1 - self.s2) * self.h;
         let v1 = g * hp;
         let bp = v1 + self.s1;
         self.s1 = bp + v1;

@@ -4,6 +4,7 @@
 //! and acceleration from the integrator) at each (sampling rate, sampling range) setting of
 //! the grid, and its estimate is judged against the CWT ridge of the same drift.
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use rild_control::{AdaptiveCfbConfig, FrequencyEstimator, Measurement};
@@ -266,15 +267,17 @@ pub fn table(summary: &Summary) -> String {
     );
     out.push_str("rate_hz  range_s  estimator   active   bias_hz  |dev|_hz\n");
     for c in &summary.cells {
-        out.push_str(&format!(
-            "{:>7}  {:>7.3}  {:<9}  {:>6.3}  {:>+8.4}  {:>8.4}\n",
+        // Writing to a String cannot fail.
+        let _ = writeln!(
+            out,
+            "{:>7}  {:>7.3}  {:<9}  {:>6.3}  {:>+8.4}  {:>8.4}",
             c.sampling_rate_hz,
             c.sampling_range_s,
             c.estimator,
             c.active_share,
             c.mean_bias_hz,
             c.mean_abs_deviation_hz
-        ));
+        );
     }
     out
 }

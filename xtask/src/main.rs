@@ -31,16 +31,17 @@ enum Command {
     Modal(modal::Args),
     /// ns per step and real-time factor of the base-isolated hybrid-simulation loop.
     Bench(bench::Args),
-    /// Run a study by name: `cargo xtask run base-isolated | inter-story [flags]`.
+    /// Run an RTHS study by name: `cargo xtask run base-isolated | inter-story |
+    /// shake-table-specimen | shake-table-inter-story [flags]`.
     Run(rths::RunArgs),
     /// Real-time hybrid simulations (docs/studies.md §1, §2, §8); aliases of `run <study>`.
     Rths(rths::Args),
     /// Shake-table tests (docs/studies.md §3): `cargo xtask shake-table specimen`.
     ShakeTable(rths::ShakeTableArgs),
-    /// Numerical and background studies: `cargo xtask study prototype-calibration`.
-    Study(study::Args),
     /// Response of a structure with devices to a ground motion: timeseries.csv and summary.json.
     Response(response::Args),
+    /// Studies of the study layer beside the RTHS runs (docs/studies.md).
+    Study(study::Args),
 }
 
 /// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
@@ -60,9 +61,9 @@ fn main() -> ExitCode {
         Command::Run(args) => rths::run_named(&args),
         Command::Rths(args) => rths::run(&args),
         Command::ShakeTable(args) => rths::run_shake_table(&args),
-        Command::Study(args) => study::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Response(args) => response::run(&args),
+        Command::Study(args) => study::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -188,8 +188,13 @@ fn validate(c: &PrototypeCalibrationConfig) -> Result<(), StudyError> {
     Ok(())
 }
 
-/// Runs the study and writes `summary.json`, `modes.txt` and `peaks.svg` into `out_dir`.
-pub fn run(c: &PrototypeCalibrationConfig, out_dir: &Path) -> Result<CalibrationSummary, StudyError> {
+/// Runs the study and writes `summary.json`, `tables.txt` and (with `figures`) `peaks.svg` into
+/// `out_dir`.
+pub fn run(
+    c: &PrototypeCalibrationConfig,
+    out_dir: &Path,
+    figures: bool,
+) -> Result<CalibrationSummary, StudyError> {
     validate(c)?;
     let p = crate::experiment::Prepared::load(&c.structure, &c.isolation_story, &c.isolation_story)?;
     let below = p.structure.dof_index(&c.floor_below).map_err(|source| StudyError::Structure {
@@ -258,7 +263,9 @@ pub fn run(c: &PrototypeCalibrationConfig, out_dir: &Path) -> Result<Calibration
     create_dir(out_dir)?;
     write_json(&out_dir.join("summary.json"), &summary)?;
     write_text(&out_dir.join("tables.txt"), &report(&summary))?;
-    write_text(&out_dir.join("peaks.svg"), &figure(&summary))?;
+    if figures {
+        write_text(&out_dir.join("peaks.svg"), &figure(&summary))?;
+    }
     Ok(summary)
 }
 

@@ -19,7 +19,7 @@ fn scales_and_viscous_coefficient_hit_their_targets() {
         .map(|n| common::record_prefix(&dir, n, 15.0).display().to_string())
         .collect();
     config.long_period_record = config.records[0].clone();
-    let s = prototype_calibration::run(&config, &dir.join("out")).unwrap();
+    let s = prototype_calibration::run(&config, &dir.join("out"), true).unwrap();
     for r in &s.records {
         assert!((r.rild.peak_drift_m - 0.3).abs() < 1e-9, "{}: {}", r.record, r.rild.peak_drift_m);
     }
@@ -38,7 +38,7 @@ fn scales_and_viscous_coefficient_hit_their_targets() {
     }
     // A long-period record that is not among the records is refused by name.
     config.long_period_record = "not-a-record".into();
-    let err = prototype_calibration::run(&config, &dir.join("out2")).unwrap_err().to_string();
+    let err = prototype_calibration::run(&config, &dir.join("out2"), false).unwrap_err().to_string();
     assert!(err.contains("long_period_record"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -19,6 +19,7 @@ mod adaptive;
 mod cfb;
 mod error;
 mod kalman;
+mod lag_aware;
 mod laws;
 mod linalg;
 mod mcfb;
@@ -30,6 +31,7 @@ pub use adaptive::{AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEsti
 pub use cfb::{Cfb, CfbConfig};
 pub use error::ControlError;
 pub use kalman::{KalmanDesign, QuarterCarKalman, QuarterCarKalmanConfig};
+pub use lag_aware::{DesiredForceCommand, LagAwareTracking, LagAwareTrackingConfig, MrDamperModel};
 pub use laws::{
     Groundhook, GroundhookConfig, Hybrid, HybridConfig, Mhf, MhfConfig, Skyhook, SkyhookConfig, Uncontrolled,
     Viscous, ViscousConfig,

@@ -45,6 +45,8 @@ pub enum CommandUnit {
     Volts,
     /// Amperes: a coil-current set-point for a current-regulated driver.
     Amperes,
+    /// Newtons: the force itself, for an ideal force-limited device.
+    Newtons,
 }
 
 /// A force-tracking law: [`TrackingInput`] in, device command (in [`TrackingLaw::command_unit`])

@@ -169,6 +169,11 @@ pub enum CoilDrive {
     /// applies the holding voltage `R·i_ref`, so the current approaches the set-point with the
     /// coil time constant `L/R` (no over-drive). Plain clipped-optimal and passive laws use this.
     CurrentRegulated,
+    /// The command is a force (N) that the damper produces without any lag, clipped to what
+    /// it can produce at its velocity: between its zero-current and rated-current steady
+    /// forces, which carry the velocity's (dissipative) sign. Not a device: the semi-active
+    /// bound, the best any tracking law can do with this damper. Clipping raises no flag.
+    LagFreeForce,
 }
 
 /// Representative 200 kN MR damper (devices.md §2). **Representative, not identified**: no
@@ -385,6 +390,7 @@ impl Process<DeviceInput, f64> for LargeMrDamper {
             self.status.stroke_exceeded = true;
         }
         let v = match self.drive {
+            CoilDrive::LagFreeForce => return self.lag_free_force(x),
             CoilDrive::Voltage => {
                 let v = x.command.clamp(-self.v_max, self.v_max);
                 self.status.command_out_of_range |= v != x.command;
@@ -406,11 +412,32 @@ impl Process<DeviceInput, f64> for LargeMrDamper {
     }
 }
 
+impl LargeMrDamper {
+    /// [`CoilDrive::LagFreeForce`]: the commanded force clipped to the steady band at this
+    /// velocity; the coil and field currents are set to the current that gives it.
+    fn lag_free_force(&mut self, x: DeviceInput) -> f64 {
+        let v = x.velocity_m_per_s;
+        let off = self.steady_force_n(v, 0.0);
+        let on = self.steady_force_n(v, self.i_max);
+        let (low, high) = if off <= on { (off, on) } else { (on, off) };
+        self.force = x.command.max(low).min(high);
+        let span = (on - off).abs();
+        let h = if span > 0.0 { ((self.force.abs() - off.abs()) / span).clamp(0.0, 1.0) } else { 0.0 };
+        // Invert h = r(i)/r(i_max), r(i) = i/(i + i_s).
+        let r = h / self.inv_h_max;
+        let i = self.i_s * r / (1.0 - r);
+        self.current = [i, i];
+        self.voltage = self.r * i;
+        self.force
+    }
+}
+
 impl Device for LargeMrDamper {
     fn command_unit(&self) -> CommandUnit {
         match self.drive {
             CoilDrive::Voltage => CommandUnit::Volt,
             CoilDrive::CurrentRegulated => CommandUnit::Ampere,
+            CoilDrive::LagFreeForce => CommandUnit::Newton,
         }
     }
     fn status(&self) -> Status {

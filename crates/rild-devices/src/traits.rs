@@ -38,6 +38,8 @@ pub enum CommandUnit {
     Volt,
     /// Amperes (coil current set-point).
     Ampere,
+    /// Newtons (a force set-point for an ideal force-limited device).
+    Newton,
 }
 
 /// Range flags, latched from the first offending sample until [`Status::default`] is restored

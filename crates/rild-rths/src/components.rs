@@ -4,8 +4,8 @@
 //! combinatorial set of generic instantiations.
 
 use rild_control::{
-    AdaptiveCfb, Cfb, CfbConfig, ConstantCommand, Controller, Measurement, MrVoltageInverse, Needs,
-    OverdrivenClipped, TrackingInput, TrackingLaw,
+    AdaptiveCfb, Cfb, CfbConfig, ConstantCommand, Controller, DesiredForceCommand, LagAwareTracking,
+    Measurement, MrVoltageInverse, Needs, OverdrivenClipped, TrackingInput, TrackingLaw,
 };
 use rild_devices::{
     BoucWenMrDamper, CommandUnit as DeviceUnit, Coulomb, Device, DeviceInput, LargeMrDamper, Maxwell,
@@ -89,6 +89,10 @@ pub enum AnyTrackingLaw {
     Constant(ConstantCommand<f64>),
     /// Feed-forward inverse of the small MR damper's force law (volts).
     MrVoltageInverse(MrVoltageInverse<f64>),
+    /// Lag-aware model-based tracking of the current-driven damper (coil-driver voltage).
+    LagAware(LagAwareTracking<f64>),
+    /// The desired force as the command (newtons), for the semi-active bound.
+    DesiredForce(DesiredForceCommand),
 }
 
 impl Process<TrackingInput<f64>, f64> for AnyTrackingLaw {
@@ -98,6 +102,8 @@ impl Process<TrackingInput<f64>, f64> for AnyTrackingLaw {
             Self::Overdriven(l) => l.process(x),
             Self::Constant(l) => l.process(x),
             Self::MrVoltageInverse(l) => l.process(x),
+            Self::LagAware(l) => l.process(x),
+            Self::DesiredForce(l) => l.process(x),
         }
     }
 }
@@ -108,6 +114,8 @@ impl TrackingLaw<f64> for AnyTrackingLaw {
             Self::Overdriven(l) => l.command_unit(),
             Self::Constant(l) => l.command_unit(),
             Self::MrVoltageInverse(l) => l.command_unit(),
+            Self::LagAware(l) => l.command_unit(),
+            Self::DesiredForce(l) => TrackingLaw::<f64>::command_unit(l),
         }
     }
 }

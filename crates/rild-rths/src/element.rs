@@ -249,7 +249,10 @@ impl<D: Specimen, C: Controller<f64>, L: TrackingLaw<f64>> ControlledDevice<D, C
         let (law_unit, device_unit) = (law.command_unit(), device.command_unit());
         let agree = matches!(
             (law_unit, device_unit),
-            (_, Dev::None) | (Law::Volts, Dev::Volt) | (Law::Amperes, Dev::Ampere)
+            (_, Dev::None)
+                | (Law::Volts, Dev::Volt)
+                | (Law::Amperes, Dev::Ampere)
+                | (Law::Newtons, Dev::Newton)
         );
         if agree {
             Ok(Self { device, controller, law, measured_force_n: 0.0 })

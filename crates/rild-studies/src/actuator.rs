@@ -7,11 +7,12 @@
 //! ([`crate::base_isolated`], [`crate::inter_story`]).
 
 use rild_control::{
-    AdaptiveCfbConfig, CfbConfig, CommandUnit, ConstantCommandConfig, FrequencyEstimator, Measurement,
-    OverdrivenClippedConfig,
+    AdaptiveCfbConfig, CfbConfig, CommandUnit, ConstantCommandConfig, DesiredForceCommand,
+    FrequencyEstimator, Measurement, MrDamperModel, OverdrivenClippedConfig,
 };
 use rild_devices::{
-    LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator, ServoActuatorConfig,
+    CoilDrive, LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator,
+    ServoActuatorConfig,
 };
 use rild_dsp::Process as _;
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
@@ -23,7 +24,10 @@ use rild_structures::{Scheme, Structure};
 use serde::{Deserialize, Serialize};
 
 use crate::StudyError;
-use crate::config::{AdaptiveSettings, CompensatorChoice, ControllerSpec, RecordChoice, SensorSettings};
+use crate::config::{
+    AdaptiveSettings, CompensatorChoice, ControllerSpec, RecordChoice, SensorSettings, TrackingLawChoice,
+    TrackingSettings,
+};
 use crate::error::positive;
 use crate::signals::{Signal, Signals};
 
@@ -64,6 +68,9 @@ pub struct ActuatorRthsConfig {
     pub passive_on_current_a: f64,
     /// Deadband of the over-driven / back-driven clipped law (N).
     pub tracking_deadband_n: f64,
+    /// The force-tracking law (default: the over-driven / back-driven clipped law).
+    #[serde(default)]
+    pub tracking: TrackingSettings,
     /// The 200 kN MR damper.
     pub damper: LargeMrDamperConfig,
     /// The actuator driving it.
@@ -128,6 +135,21 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
         if let ControllerSpec::CfbAt { name, frequency_hz } = c {
             positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
         }
+        if let ControllerSpec::SemiActiveBound { name, of } = c
+            && (!of.has_desired_force() || matches!(**of, ControllerSpec::SemiActiveBound { .. }))
+        {
+            return Err(StudyError::Scenario {
+                path: format!("controllers.semi_active_bound({name}).of").into(),
+                message: format!("`{}` asks for no force of its own to bound", of.name()),
+            });
+        }
+    }
+    if config.tracking.law == TrackingLawChoice::LagAware {
+        config
+            .tracking
+            .lag_aware(damper_model(&config.damper))
+            .build::<f64>(config.dt_s)
+            .map_err(|source| StudyError::Control { component: "tracking (lag_aware)".into(), source })?;
     }
     if config.csv_decimation == 0 {
         return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
@@ -218,12 +240,31 @@ pub fn build_controller(
         };
         Ok(AnyController::Adaptive(Box::new(c.build(dt).map_err(err)?)))
     };
-    match spec {
+    match spec.controller() {
         ControllerSpec::Cfb => cfb(config.cfb_frequency_hz),
         ControllerSpec::CfbAt { frequency_hz, .. } => cfb(*frequency_hz),
         ControllerSpec::AdaptiveVd => adaptive(FrequencyEstimator::VelocityDisplacement),
         ControllerSpec::AdaptiveAd => adaptive(FrequencyEstimator::AccelerationDisplacement),
-        ControllerSpec::PassiveOn | ControllerSpec::PassiveOff => Ok(AnyController::Passive),
+        ControllerSpec::PassiveOn | ControllerSpec::PassiveOff | ControllerSpec::SemiActiveBound { .. } => {
+            Ok(AnyController::Passive)
+        }
+    }
+}
+
+/// The force model the lag-aware law inverts: the scenario's own damper.
+pub fn damper_model(d: &LargeMrDamperConfig) -> MrDamperModel {
+    MrDamperModel {
+        coil_resistance_ohm: d.coil_resistance_ohm,
+        coil_inductance_h: d.coil_inductance_h,
+        max_voltage_v: d.driver_max_voltage_v,
+        max_current_a: d.max_current_a,
+        field_time_constant_s: d.field_time_constant_s,
+        saturation_current_a: d.saturation_current_a,
+        yield_force_off_n: d.yield_force_off_n,
+        yield_force_on_n: d.yield_force_on_n,
+        viscous_damping_off_n_s_per_m: d.viscous_damping_off_n_s_per_m,
+        viscous_damping_on_n_s_per_m: d.viscous_damping_on_n_s_per_m,
+        yield_velocity_m_per_s: d.yield_velocity_m_per_s,
     }
 }
 
@@ -244,6 +285,10 @@ fn build_law(
     match spec {
         ControllerSpec::PassiveOn => constant(config.passive_on_current_a),
         ControllerSpec::PassiveOff => constant(0.0),
+        ControllerSpec::SemiActiveBound { .. } => Ok(AnyTrackingLaw::DesiredForce(DesiredForceCommand)),
+        _ if config.tracking.law == TrackingLawChoice::LagAware => Ok(AnyTrackingLaw::LagAware(
+            config.tracking.lag_aware(damper_model(&config.damper)).build(dt).map_err(err)?,
+        )),
         _ => Ok(AnyTrackingLaw::Overdriven(
             OverdrivenClippedConfig {
                 coil_resistance_ohm: config.damper.coil_resistance_ohm,
@@ -278,7 +323,11 @@ pub fn build_loop(
 ) -> Result<ActuatorLoop, StudyError> {
     let dt = config.dt_s;
     let device = |component| move |source| StudyError::Device { component, source };
-    let specimen = config.damper.build(dt).map_err(device("damper"))?;
+    let mut damper = config.damper;
+    if matches!(spec, ControllerSpec::SemiActiveBound { .. }) {
+        damper.drive = CoilDrive::LagFreeForce;
+    }
+    let specimen = damper.build(dt).map_err(device("damper"))?;
     let mut actuator = config.actuator;
     if actuator.interface_damping_n_s_per_m == 0.0 {
         // The damper's pre-yield branch is far stiffer than the explicit one-sample coupling
@@ -351,7 +400,16 @@ pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
         "adaptive": config.adaptive,
         "controller_motion": config.controller_motion,
         "passive_on_current_a": config.passive_on_current_a,
-        "tracking": { "law": "over-driven/back-driven clipped-optimal", "deadband_n": config.tracking_deadband_n },
+        "tracking": match config.tracking.law {
+            TrackingLawChoice::Overdriven => serde_json::json!({
+                "law": "over-driven/back-driven clipped-optimal",
+                "deadband_n": config.tracking_deadband_n,
+            }),
+            TrackingLawChoice::LagAware => serde_json::json!({
+                "law": "lag-aware model-based",
+                "settings": config.tracking,
+            }),
+        },
         "damper": config.damper,
         "actuator": config.actuator,
         "compensator": config.compensator,

@@ -57,6 +57,15 @@ pub enum ControllerSpec {
     PassiveOn,
     /// Zero coil current.
     PassiveOff,
+    /// The semi-active bound of controller `of`: its desired force applied without any lag,
+    /// clipped to what the damper can produce at its velocity (between its zero- and
+    /// rated-current forces, dissipative sign). The best any tracking law can do.
+    SemiActiveBound {
+        /// Name in the tables and on the command line (`semi-active-bound-cfb`).
+        name: String,
+        /// The controller whose desired force is applied.
+        of: Box<ControllerSpec>,
+    },
 }
 
 impl ControllerSpec {
@@ -68,7 +77,7 @@ impl ControllerSpec {
     pub fn name(&self) -> &str {
         match self {
             Self::Cfb => "cfb",
-            Self::CfbAt { name, .. } => name,
+            Self::CfbAt { name, .. } | Self::SemiActiveBound { name, .. } => name,
             Self::AdaptiveVd => "adaptive-vd",
             Self::AdaptiveAd => "adaptive-ad",
             Self::PassiveOn => "passive-on",
@@ -78,12 +87,26 @@ impl ControllerSpec {
 
     /// Whether the controller estimates the response frequency (adaptive V-D or A-D).
     pub fn is_adaptive(&self) -> bool {
-        matches!(self, Self::AdaptiveVd | Self::AdaptiveAd)
+        match self {
+            Self::SemiActiveBound { of, .. } => of.is_adaptive(),
+            other => matches!(other, Self::AdaptiveVd | Self::AdaptiveAd),
+        }
     }
 
     /// Whether the controller asks for a force (every one but the passive settings).
     pub fn has_desired_force(&self) -> bool {
-        !matches!(self, Self::PassiveOn | Self::PassiveOff)
+        match self {
+            Self::SemiActiveBound { of, .. } => of.has_desired_force(),
+            other => !matches!(other, Self::PassiveOn | Self::PassiveOff),
+        }
+    }
+
+    /// The controller that computes the desired force (itself, or the one a bound applies).
+    pub fn controller(&self) -> &Self {
+        match self {
+            Self::SemiActiveBound { of, .. } => of.controller(),
+            other => other,
+        }
     }
 
     /// Finds a command-line name among `configured` (the scenario's own list, which may hold
@@ -101,6 +124,73 @@ impl ControllerSpec {
                 message: format!("unknown controller `{name}`; choose from {}", names.join(", ")),
             }
         })
+    }
+}
+
+/// The force-tracking law of the runs that ask for a force.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrackingLawChoice {
+    /// The source study's over-driven / back-driven clipped-optimal law
+    /// (`rild_control::OverdrivenClipped`, deadband `tracking_deadband_n`).
+    #[default]
+    Overdriven,
+    /// The lag-aware model-based law (`rild_control::LagAwareTracking`), inverting the
+    /// scenario's own damper model.
+    LagAware,
+}
+
+/// Which tracking law the controlled runs use, and the lag-aware law's design times
+/// (`rild_control::LagAwareTrackingConfig`; the damper model is the scenario's `damper`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrackingSettings {
+    /// The law.
+    pub law: TrackingLawChoice,
+    /// Extrapolation of the desired force (s).
+    pub force_horizon_s: f64,
+    /// Extrapolation of the measured velocity (s): the force horizon plus the velocity
+    /// conditioning's lag.
+    pub velocity_horizon_s: f64,
+    /// Low-pass of the extrapolation slopes (s).
+    pub slope_filter_s: f64,
+    /// Closed-loop time constant of the field current (s, ≤ the damper's field lag).
+    pub field_response_time_s: f64,
+    /// Coil-current loop response time (s, 0 = dead-beat).
+    pub current_response_time_s: f64,
+    /// Integral correction on the force error (1/s, 0 = off).
+    pub force_correction_per_s: f64,
+}
+
+impl Default for TrackingSettings {
+    fn default() -> Self {
+        // 30.5 ms more on the velocity for the lag of the building studies' 5 Hz anti-aliasing filter.
+        let d =
+            rild_control::LagAwareTrackingConfig::for_model(rild_control::MrDamperModel::default(), 0.0305);
+        Self {
+            law: TrackingLawChoice::default(),
+            force_horizon_s: d.force_horizon_s,
+            velocity_horizon_s: d.velocity_horizon_s,
+            slope_filter_s: d.slope_filter_s,
+            field_response_time_s: d.field_response_time_s,
+            current_response_time_s: d.current_response_time_s,
+            force_correction_per_s: d.force_correction_per_s,
+        }
+    }
+}
+
+impl TrackingSettings {
+    /// The lag-aware law's configuration for `model`.
+    pub fn lag_aware(&self, model: rild_control::MrDamperModel) -> rild_control::LagAwareTrackingConfig {
+        rild_control::LagAwareTrackingConfig {
+            model,
+            force_horizon_s: self.force_horizon_s,
+            velocity_horizon_s: self.velocity_horizon_s,
+            slope_filter_s: self.slope_filter_s,
+            field_response_time_s: self.field_response_time_s,
+            current_response_time_s: self.current_response_time_s,
+            force_correction_per_s: self.force_correction_per_s,
+        }
     }
 }
 

@@ -10,8 +10,8 @@ use std::time::Instant;
 use criterion::{Criterion, criterion_group, criterion_main};
 use rild_control::{
     AdaptiveCfbConfig, CfbConfig, ClippedOptimalConfig, CommandUnit, ConstantCommandConfig,
-    FrequencyEstimator, McfbConfig, Measurement, MrVoltageInverseConfig, OverdrivenClippedConfig,
-    QuarterCarConfig, QuarterCarKalmanConfig, TrackingInput,
+    FrequencyEstimator, LagAwareTrackingConfig, McfbConfig, Measurement, MrDamperModel,
+    MrVoltageInverseConfig, OverdrivenClippedConfig, QuarterCarConfig, QuarterCarKalmanConfig, TrackingInput,
 };
 use rild_dsp::{Process, Real};
 
@@ -135,6 +135,24 @@ fn tracking<T: Real>(c: &mut Criterion, ty: &str) {
         deadband_n: 20.0,
     };
     step(c, &format!("overdriven_clipped/{ty}"), over.build::<T>(DT).unwrap(), &input);
+    // The building studies' tuning, force correction on so its branch is timed too.
+    let lag_aware = LagAwareTrackingConfig {
+        force_correction_per_s: 10.0,
+        ..LagAwareTrackingConfig::for_model(MrDamperModel::default(), 0.0305)
+    };
+    // Forces of the 200 kN damper's range (the input above is a small damper's), so the
+    // inversion runs inside its band rather than clipping.
+    let large: Vec<TrackingInput<T>> = input
+        .iter()
+        .map(|x| TrackingInput {
+            desired_force_n: x.desired_force_n * T::from_f64(500.0),
+            measured_force_n: x.measured_force_n * T::from_f64(500.0),
+            ..*x
+        })
+        .collect();
+    step(c, &format!("lag_aware/{ty}"), lag_aware.build::<T>(DT).unwrap(), &large);
+    let plain = LagAwareTrackingConfig { force_correction_per_s: 0.0, ..lag_aware };
+    step(c, &format!("lag_aware_no_correction/{ty}"), plain.build::<T>(DT).unwrap(), &large);
     let constant = ConstantCommandConfig { command: 0.7, unit: CommandUnit::Amperes };
     step(c, &format!("constant_command/{ty}"), constant.build::<T>(DT).unwrap(), &input);
 }

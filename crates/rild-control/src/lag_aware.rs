@@ -80,16 +80,19 @@ pub struct LagAwareTrackingConfig {
     pub velocity_horizon_s: f64,
     /// Time constant of the low-pass on the slopes used for the extrapolation (s, > 0).
     pub slope_filter_s: f64,
-    /// Closed-loop time constant of the estimated field current (s, > 0, ≤ `τ_f`): `τ_f`
+    /// Closed-loop time constant of the estimated field current (s, `Δt` to `τ_f`): `τ_f`
     /// commands the field target as the coil current (no field lead); shorter asks the coil
     /// for proportionally more to pull the field along faster.
     pub field_response_time_s: f64,
-    /// Response time of the coil-current loop (s, ≥ 0, ≤ `L/R`): 0 is dead-beat (reach the
+    /// Response time of the coil-current loop (s, 0 to the smaller of `L/R` and
+    /// `field_response_time_s`): 0 is dead-beat (reach the
     /// current target in one sample unless the driver saturates), `L/R` the plain holding
     /// voltage `R·i*`.
     pub current_response_time_s: f64,
-    /// Integral gain on the force error normalised by the damper's force span at the
-    /// present velocity (1/s, ≥ 0; 0 turns the correction off).
+    /// Integral gain on the force error normalised by the damper's force span at 1 m/s,
+    /// `Δα + Δc·1 m/s` (1/s, ≥ 0; 0 turns the correction off). At most
+    /// `1/(4·(field_response_time_s + current_response_time_s + 2Δt))`, so the correction
+    /// cannot itself cycle through the lags it acts through.
     pub force_correction_per_s: f64,
 }
 
@@ -160,34 +163,55 @@ impl LagAwareTrackingConfig {
         let slope_filter = ConfigError::positive("slope_filter_s", self.slope_filter_s)?;
         let field_response =
             ConfigError::in_range("field_response_time_s", self.field_response_time_s, 0.0, tau_f)?;
-        ConfigError::positive("field_response_time_s", field_response)?;
-        let current_response =
-            ConfigError::in_range("current_response_time_s", self.current_response_time_s, 0.0, l / r)?;
-        let correction =
-            ConfigError::in_range("force_correction_per_s", self.force_correction_per_s, 0.0, f64::MAX)?;
+        // At least a sample, so the field estimate approaches its target without overshoot.
+        ConfigError::in_range("field_response_time_s", field_response, dt, tau_f)?;
+        // The coil must settle faster than the field is asked to, or the field lead's feedback
+        // on the estimate cycles through the coil's own lag.
+        let current_response = ConfigError::in_range(
+            "current_response_time_s",
+            self.current_response_time_s,
+            0.0,
+            field_response.min(l / r),
+        )?;
+        // The integral acts through the field and coil responses; a gain times their sum of at
+        // most 1/4 keeps its loop's phase margin above 75°.
+        let correction_limit = 0.25 / (field_response + current_response + 2.0 * dt);
+        let correction = ConfigError::in_range(
+            "force_correction_per_s",
+            self.force_correction_per_s,
+            0.0,
+            correction_limit,
+        )?;
         let exp = num_traits::Float::exp;
         let rho = exp(-r * dt / l);
         let sigma = if current_response > 0.0 { exp(-dt / current_response) } else { 0.0 };
         let f = T::from_f64;
         Ok(LagAwareTracking {
-            resistance: f(r),
-            current_gain: f(r * (rho - sigma) / (1.0 - rho)),
-            v_max: f(v_max),
-            i_max: f(i_max),
-            i_s: f(i_s),
-            r_max: f(i_max / (i_max + i_s)),
-            field_lag: f(1.0 - exp(-dt / tau_f)),
-            field_lead: f(tau_f / field_response),
-            a_off: f(a_off),
-            a_span: f(a_on - a_off),
-            c_off: f(c_off),
-            c_span: f(c_on - c_off),
-            inv_v_y: f(1.0 / v_y),
-            force_horizon: f(force_horizon),
-            velocity_horizon: f(velocity_horizon),
-            slope_smoothing: f(1.0 - exp(-dt / slope_filter)),
-            inv_dt: f(1.0 / dt),
-            correction_gain: f(correction * dt),
+            p: Params {
+                current_gain: f(r * (rho - sigma) / (1.0 - rho)),
+                hold_plus_gain: f(r + r * (rho - sigma) / (1.0 - rho)),
+                v_max: f(v_max),
+                i_max: f(i_max),
+                i_s: f(i_s),
+                r_max: f(i_max / (i_max + i_s)),
+                field_lag: f(1.0 - exp(-dt / tau_f)),
+                field_lead: f(tau_f / field_response),
+                field_lead_minus_one: f(tau_f / field_response - 1.0),
+                a_off: f(a_off),
+                a_span: f(a_on - a_off),
+                c_off: f(c_off),
+                c_span: f(c_on - c_off),
+                inv_v_y: f(1.0 / v_y),
+                force_horizon: f(force_horizon),
+                velocity_horizon: f(velocity_horizon),
+                slope_smoothing: f(1.0 - exp(-dt / slope_filter)),
+                inv_dt: f(1.0 / dt),
+                correction_gain: f(correction * dt / (a_on - a_off + c_on - c_off)),
+                correction_per_sample: f(correction * dt),
+                correction_bound: f(0.25),
+                settled_a: f(0.01 * i_max),
+                half: f(0.5),
+            },
             state: State::default(),
         })
     }
@@ -203,6 +227,7 @@ struct State<T> {
     coil_current_a: T,
     field_current_a: T,
     field_correction: T,
+    field_target_a: T,
     current_target_a: T,
 }
 
@@ -211,14 +236,22 @@ struct State<T> {
 /// coil current.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LagAwareTracking<T> {
-    resistance: T,
+    p: Params<T>,
+    state: State<T>,
+}
+
+/// The built constants, apart from the state so `process` can borrow both.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Params<T> {
     current_gain: T,
+    hold_plus_gain: T,
     v_max: T,
     i_max: T,
     i_s: T,
     r_max: T,
     field_lag: T,
     field_lead: T,
+    field_lead_minus_one: T,
     a_off: T,
     a_span: T,
     c_off: T,
@@ -229,7 +262,10 @@ pub struct LagAwareTracking<T> {
     slope_smoothing: T,
     inv_dt: T,
     correction_gain: T,
-    state: State<T>,
+    correction_per_sample: T,
+    correction_bound: T,
+    settled_a: T,
+    half: T,
 }
 
 impl<T: Real> LagAwareTracking<T> {
@@ -247,20 +283,24 @@ impl<T: Real> LagAwareTracking<T> {
     pub fn reset(&mut self) {
         self.state = State::default();
     }
+}
 
-    /// Zero- and full-field force magnitudes (N) at speed `speed` (m/s, ≥ 0).
+impl<T: Real> Params<T> {
+    /// The zero-field force magnitude and the band's span at speed `speed` (m/s, ≥ 0), both
+    /// times `q > 0`, returned as `(q·F_off, q·span, q)`: `tanh = p/q` enters without a
+    /// division.
     #[inline]
-    fn band(&self, speed: T) -> (T, T) {
-        let yield_shape = (speed * self.inv_v_y).tanh();
-        let low = self.c_off * speed + self.a_off * yield_shape;
-        (low, low + self.c_span * speed + self.a_span * yield_shape)
+    fn scaled_band(&self, speed: T) -> (T, T, T) {
+        let (p, q) = tanh_fraction(speed * self.inv_v_y);
+        let sq = speed * q;
+        (self.c_off * sq + self.a_off * p, self.c_span * sq + self.a_span * p, q)
     }
 
     /// The voltage that moves the coil from `i` towards `target` (A), saturated.
     #[inline]
     fn drive(&self, target: T, i: T) -> T {
-        let v = self.resistance * target + self.current_gain * (target - i);
-        v.max(-self.v_max).min(self.v_max)
+        let v = self.hold_plus_gain * target - self.current_gain * i;
+        clamp(v, -self.v_max, self.v_max)
     }
 }
 
@@ -269,68 +309,96 @@ impl<T: Real> Process<TrackingInput<T>, T> for LagAwareTracking<T> {
     fn process(&mut self, x: TrackingInput<T>) -> T {
         let (fd, fm, v, i) = (x.desired_force_n, x.measured_force_n, x.velocity_m_per_s, x.coil_current_a);
         let zero = T::zero();
-        if !(fd.is_finite() && fm.is_finite() && v.is_finite() && i.is_finite()) {
+        let (p, s) = (&self.p, &mut self.state);
+        // One test for all four: a NaN or infinity in any makes the sum non-finite (finite
+        // values large enough to overflow the sum are far outside any damper's range too).
+        if !(fd + fm + v + i).is_finite() {
             // Nothing to invert: de-energise, keep the state for when the input recovers.
-            self.state.current_target_a = zero;
-            return self.drive(zero, if i.is_finite() { i } else { zero });
+            s.current_target_a = zero;
+            return p.drive(zero, if i.is_finite() { i } else { zero });
         }
-        let mut s = self.state;
         if s.started {
-            let k = self.slope_smoothing;
-            s.force_slope_n_per_s += k * ((fd - s.desired_n) * self.inv_dt - s.force_slope_n_per_s);
+            let k = p.slope_smoothing;
+            s.force_slope_n_per_s += k * ((fd - s.desired_n) * p.inv_dt - s.force_slope_n_per_s);
             s.velocity_slope_m_per_s2 +=
-                k * ((v - s.velocity_m_per_s) * self.inv_dt - s.velocity_slope_m_per_s2);
+                k * ((v - s.velocity_m_per_s) * p.inv_dt - s.velocity_slope_m_per_s2);
             // Field lag over the last sample, driven by the mean of the coil current's ends.
-            let half = T::from_f64(0.5);
-            s.field_current_a += self.field_lag * (half * (s.coil_current_a + i) - s.field_current_a);
+            s.field_current_a += p.field_lag * (p.half * (s.coil_current_a + i) - s.field_current_a);
         } else {
             s.started = true;
-            s.field_current_a = i.max(zero);
+            s.field_current_a = if i > zero { i } else { zero };
         }
         s.desired_n = fd;
         s.velocity_m_per_s = v;
         s.coil_current_a = i;
-        let fd_ahead = fd + self.force_horizon * s.force_slope_n_per_s;
-        let v_ahead = v + self.velocity_horizon * s.velocity_slope_m_per_s2;
+        let fd_ahead = fd + p.force_horizon * s.force_slope_n_per_s;
+        let v_ahead = v + p.velocity_horizon * s.velocity_slope_m_per_s2;
         let wanted = if fd_ahead * v_ahead > zero { fd_ahead.abs() } else { zero };
-        let (low, high) = self.band(v_ahead.abs());
-        let span = high - low;
-        // NaN (0/0 at rest) falls to 0 through max; a vanishing span rounds to the nearest end.
-        let field_feedforward = ((wanted - low) / span).max(zero).min(T::one());
-        let feasible = field_feedforward > zero && field_feedforward < T::one();
-        if self.correction_gain > zero {
-            if feasible && fd * fm > zero {
-                let (now_low, now_high) = self.band(v.abs());
-                let now_span = now_high - now_low;
-                if now_span > zero {
-                    s.field_correction += self.correction_gain * (fd.abs() - fm.abs()) / now_span;
-                }
+        // The force band at the predicted speed, scaled by the tanh approximant's
+        // denominator so that one division gives the field: h = (wanted − low)/span.
+        let (off, span, q) = p.scaled_band(v_ahead.abs());
+        let mut d = clamp(wanted * q - off, zero, span);
+        if p.correction_gain > zero {
+            // Anti-windup: integrate only where the model says the force should already be
+            // there (the field estimate on its last target), so lag transients are not
+            // mistaken for model error.
+            let settled = (s.field_current_a - s.field_target_a).abs() < p.settled_a;
+            if d > zero && d < span && settled && fd * fm > zero {
+                s.field_correction += p.correction_gain * (fd.abs() - fm.abs());
             } else {
                 // Off the feasible band the error says nothing about the model: let it fade.
-                s.field_correction -= self.correction_gain * s.field_correction;
+                s.field_correction -= p.correction_per_sample * s.field_correction;
             }
-            let bound = T::from_f64(0.25);
-            s.field_correction = s.field_correction.max(-bound).min(bound);
+            s.field_correction = clamp(s.field_correction, -p.correction_bound, p.correction_bound);
+            if wanted > zero {
+                d = clamp(d + s.field_correction * span, zero, span);
+            }
         }
-        let field = if wanted > zero {
-            (field_feedforward + s.field_correction).max(zero).min(T::one())
-        } else {
-            zero
-        };
-        // Invert h = r(i_f)/r(i_max): r = h·r_max, i_f = i_s r/(1 − r), with r ≤ r_max < 1.
-        let r = field * self.r_max;
-        let field_target = self.i_s * r / (T::one() - r);
-        let lead = s.field_current_a + self.field_lead * (field_target - s.field_current_a);
-        let target = lead.max(zero).min(self.i_max);
+        // Invert h = r(i_f)/r(i_max): r = h·r_max, i_f = i_s r/(1 − r) = i_s r_max d/(span − r_max d),
+        // with r ≤ r_max < 1; a zero span (at rest) leaves d = 0 and no field.
+        let rd = p.r_max * d;
+        let field_target = if d > zero { p.i_s * rd / (span - rd) } else { zero };
+        s.field_target_a = field_target;
+        let lead = p.field_lead * field_target - p.field_lead_minus_one * s.field_current_a;
+        let target = clamp(lead, zero, p.i_max);
         s.current_target_a = target;
-        self.state = s;
-        self.drive(target, i)
+        p.drive(target, i)
     }
 }
 
 impl<T: Real> TrackingLaw<T> for LagAwareTracking<T> {
     fn command_unit(&self) -> CommandUnit {
         CommandUnit::Volts
+    }
+}
+
+/// `tanh(x)` for `x ≥ 0` as a fraction `p/q` (`q ≥ 1`): its [7/6] continued-fraction
+/// approximant, capped at 1 (`p ≤ q`). Within 1e-4 of `tanh` everywhere (worst where the cap
+/// starts, near 4.97); libm's `tanh` and the divisions dominated the step.
+#[inline]
+fn tanh_fraction<T: Real>(x: T) -> (T, T) {
+    let c = |v: f64| T::from_f64(v);
+    // Where the approximant reaches 1 (4.9718), it is capped: skip the polynomials (they would
+    // also overflow for huge x).
+    if x >= c(4.9718) {
+        return (T::one(), T::one());
+    }
+    let x2 = x * x;
+    let p = x * (c(135_135.0) + x2 * (c(17_325.0) + x2 * (c(378.0) + x2)));
+    let q = c(135_135.0) + x2 * (c(62_370.0) + x2 * (c(3_150.0) + x2 * c(28.0)));
+    (if p < q { p } else { q }, q)
+}
+
+/// `x` limited to `[low, high]` by plain comparisons (the inputs are finite here, so the
+/// NaN handling of `Float::max`/`min` would only cost instructions).
+#[inline]
+fn clamp<T: Real>(x: T, low: T, high: T) -> T {
+    if x < low {
+        low
+    } else if x > high {
+        high
+    } else {
+        x
     }
 }
 

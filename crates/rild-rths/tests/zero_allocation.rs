@@ -5,7 +5,7 @@
 use rild_rths::fixed_step::FixedStepLoop as _;
 mod counting;
 
-use rild_control::{CfbConfig, OverdrivenClippedConfig};
+use rild_control::{CfbConfig, LagAwareTrackingConfig, MrDamperModel, OverdrivenClippedConfig};
 use rild_devices::{LargeMrDamperConfig, PerfectSensor, ServoActuatorConfig};
 use rild_rths::compensator::PolynomialExtrapolation;
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
@@ -24,16 +24,8 @@ fn main() {
 
 fn a_full_run_allocates_nothing_after_construction() {
     let dt = 0.0005;
-    let steps = 40_000;
-    let k = 3.287e6;
-    let m = k / (2.0 * std::f64::consts::PI * 0.25_f64).powi(2);
-    let controller = AnyController::Cfb(
-        CfbConfig { loss_factor: 0.6, stiffness_n_per_m: k, frequency_hz: 0.25, clip_to_dissipative: false }
-            .build(dt)
-            .unwrap(),
-    );
     let damper = LargeMrDamperConfig::default();
-    let law = AnyTrackingLaw::Overdriven(
+    let overdriven = AnyTrackingLaw::Overdriven(
         OverdrivenClippedConfig {
             coil_resistance_ohm: damper.coil_resistance_ohm,
             coil_inductance_h: damper.coil_inductance_h,
@@ -44,7 +36,25 @@ fn a_full_run_allocates_nothing_after_construction() {
         .build(dt)
         .unwrap(),
     );
-    let specimen = damper.build(dt).unwrap();
+    // MrDamperModel::default() is LargeMrDamperConfig::default()'s damper.
+    let lag_aware = AnyTrackingLaw::LagAware(
+        LagAwareTrackingConfig::for_model(MrDamperModel::default(), 0.0).build(dt).unwrap(),
+    );
+    for law in [overdriven, lag_aware] {
+        full_run(law, dt);
+    }
+}
+
+fn full_run(law: AnyTrackingLaw, dt: f64) {
+    let steps = 40_000;
+    let k = 3.287e6;
+    let m = k / (2.0 * std::f64::consts::PI * 0.25_f64).powi(2);
+    let controller = AnyController::Cfb(
+        CfbConfig { loss_factor: 0.6, stiffness_n_per_m: k, frequency_hz: 0.25, clip_to_dissipative: false }
+            .build(dt)
+            .unwrap(),
+    );
+    let specimen = LargeMrDamperConfig::default().build(dt).unwrap();
     let actuator = ServoActuatorConfig {
         // The stiff pre-yield branch of the damper needs the linearly implicit coupling.
         interface_damping_n_s_per_m: specimen.max_tangent_damping_n_s_per_m(),

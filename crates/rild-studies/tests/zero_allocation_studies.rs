@@ -3,7 +3,7 @@
 //! `actuator::build_loop` exactly as the runner builds it (the ZOH substructure stepping
 //! `process_with_acceleration`, conditioned laboratory sensors with noise on, the adaptive
 //! controllers and the adaptive or model-based compensator, the 200 kN damper on the servo
-//! actuator). A counting global allocator wraps the system one; each run must leave the
+//! actuator), under each tracking law (lag-aware and over-driven), plus the semi-active bounds. A counting global allocator wraps the system one; each run must leave the
 //! allocation, reallocation and deallocation counts unchanged.
 
 mod counting;
@@ -11,7 +11,7 @@ mod counting;
 use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
 use rild_studies::actuator::{self, ActuatorRthsConfig};
 use rild_studies::base_isolated::BaseIsolated;
-use rild_studies::config::read_scenario;
+use rild_studies::config::{TrackingLawChoice, read_scenario};
 use rild_studies::inter_story::InterStory;
 use rild_studies::runner::{Study, load_ground_motion};
 
@@ -30,13 +30,16 @@ fn check<S: Study>(record: &str, scale: f64, seconds: f64) {
     let prepared = actuator::prepare(&config).unwrap();
     let mut ag = load_ground_motion(record, scale, config.dt_s).unwrap();
     ag.truncate((seconds / config.dt_s) as usize);
-    for controller in &config.controllers {
-        let mut sim = actuator::build_loop(&config, &prepared, controller, ag.len()).unwrap();
-        let name = format!("{} {}", S::NAME, controller.name());
-        let outcome = counting::assert_allocation_free(&name, || sim.run(&ag, |_| {}));
-        // The run did the work: every sample, and the adaptive laws past their window.
-        assert_eq!(outcome, Outcome::Completed, "{name}");
-        assert_eq!(sim.recorder().len(), ag.len(), "{name}");
+    for law in [TrackingLawChoice::LagAware, TrackingLawChoice::Overdriven] {
+        config.tracking.law = law;
+        for controller in &config.controllers {
+            let mut sim = actuator::build_loop(&config, &prepared, controller, ag.len()).unwrap();
+            let name = format!("{} {} ({law:?})", S::NAME, controller.name());
+            let outcome = counting::assert_allocation_free(&name, || sim.run(&ag, |_| {}));
+            // The run did the work: every sample, and the adaptive laws past their window.
+            assert_eq!(outcome, Outcome::Completed, "{name}");
+            assert_eq!(sim.recorder().len(), ag.len(), "{name}");
+        }
     }
 }
 

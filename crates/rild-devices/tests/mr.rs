@@ -212,3 +212,35 @@ fn step_halving_mr_dampers_is_rounding_only() {
     println!("MR step halving (relative): large {d:.2e}");
     assert!(d < 1e-10, "large MR: {d}");
 }
+
+/// The semi-active bound's drive: the commanded force is produced at once when the damper can
+/// produce it at this velocity, and clipped to the nearer end of its steady band (zero- and
+/// rated-current forces, both with the velocity's sign) otherwise; clipping raises no flag, and
+/// the reported current is the one that gives the force (the band is the settled
+/// current-regulated damper's, compared to 1e-9 relative: the same formula).
+#[test]
+fn lag_free_force_is_the_desired_force_clipped_to_the_band() {
+    let mut d = large(CoilDrive::LagFreeForce);
+    assert_eq!(d.command_unit(), rild_devices::CommandUnit::Newton);
+    for v in [0.1, -0.25, 0.005] {
+        let (off, on) = (d.steady_force_n(v, 0.0), d.steady_force_n(v, 2.5));
+        let (low, high) = (off.min(on), off.max(on));
+        let inside = 0.5 * (off + on);
+        for (command, expect) in
+            [(inside, inside), (3.0 * high.abs() * v.signum(), on), (0.0, off), (-on, off)]
+        {
+            let f = d.process(input(0.0, v, command));
+            assert_eq!(f, expect.clamp(low, high), "v = {v}, command {command}");
+            assert_eq!(f, expect, "v = {v}, command {command}");
+            let back = d.steady_force_n(v, d.field_current_a());
+            assert!(
+                (back - f).abs() <= 1e-9 * f.abs().max(1.0),
+                "current {} gives {back}, not {f}",
+                d.field_current_a()
+            );
+        }
+    }
+    assert_eq!(d.status(), rild_devices::Status::default());
+    let f = d.process(input(0.0, 0.1, f64::NAN));
+    assert!(f.is_finite() && d.status().non_finite_input);
+}

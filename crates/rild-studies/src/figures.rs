@@ -103,6 +103,7 @@ pub fn shared(f: &FigureSet<'_>) -> Result<(), StudyError> {
     }
     loops(f)?;
     tracking(f)?;
+    crate::tracking_quality::write(f)?;
     frequency(f)?;
     scalogram(f)
 }

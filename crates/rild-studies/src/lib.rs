@@ -16,5 +16,6 @@ pub mod runner;
 pub mod signals;
 pub mod summary;
 pub mod timeseries;
+pub mod tracking_quality;
 
 pub use error::{StudyError, positive};

@@ -151,3 +151,86 @@ fn errors_name_the_field_and_keep_their_source() {
     assert!(err.to_string().contains("no-such-record"), "{err}");
     assert!(std::error::Error::source(&err).is_some());
 }
+
+/// The semi-active bound applies the controller's desired force without lag, clipped to the
+/// damper's steady band at the specimen's velocity: the recorded force is exactly that clip
+/// (the device evaluates the same formula on the same velocity sample).
+#[test]
+fn semi_active_bound_is_the_clipped_desired_force() {
+    use rild_rths::channel::Channel;
+    let c = config();
+    let bound = c
+        .controllers
+        .iter()
+        .find(|s| s.name() == "semi-active-bound-cfb")
+        .expect("the shipped scenario runs the CFB bound")
+        .clone();
+    assert_eq!(bound.controller(), &ControllerName::Cfb);
+    let ag = kobe(0.3, 6.0, c.dt_s);
+    let (outcome, r) = run(&c, &bound, &ag);
+    assert_eq!(outcome, Outcome::Completed);
+    let damper = c.damper.build(c.dt_s).unwrap();
+    let (f, fd, v) = (
+        r.column(Channel::SpecimenForce).unwrap(),
+        r.column(Channel::DesiredForce).unwrap(),
+        r.column(Channel::InterfaceVelocity).unwrap(),
+    );
+    let mut clipped = 0;
+    for k in 0..f.len() {
+        let (off, on) = (damper.steady_force_n(v[k], 0.0), damper.steady_force_n(v[k], 2.5));
+        let expect = fd[k].clamp(off.min(on), off.max(on));
+        assert_eq!(f[k], expect, "sample {k}");
+        clipped += usize::from(expect != fd[k]);
+    }
+    // Both regimes occur: the bound is not the desired force itself.
+    assert!(clipped > 100 && clipped < f.len() - 100, "{clipped} of {} samples clipped", f.len());
+}
+
+/// Over the first 12 s of 30 % Kobe, the lag-aware law's dissipative tracking NRMSE is well
+/// below the over-driven law's (measured 0.142 against 0.220 when written, before the strong
+/// motion; the margin allows for retuning, not for losing the improvement).
+#[test]
+fn lag_aware_tracks_better_than_the_overdriven_law() {
+    use rild_rths::channel::Channel;
+    use rild_studies::config::TrackingLawChoice;
+    let mut c = config();
+    let ag = kobe(0.3, 12.0, c.dt_s);
+    let mut nrmse = |law| {
+        c.tracking.law = law;
+        let (outcome, r) = run(&c, &ControllerName::Cfb, &ag);
+        assert_eq!(outcome, Outcome::Completed);
+        let (f, fd, v) = (
+            r.column(Channel::SpecimenForce).unwrap(),
+            r.column(Channel::DesiredForce).unwrap(),
+            r.column(Channel::InterfaceVelocity).unwrap(),
+        );
+        rild_dsp::dissipative_tracking(&fd, &f, &v).unwrap().nrmse.unwrap()
+    };
+    let lag_aware = nrmse(TrackingLawChoice::LagAware);
+    let overdriven = nrmse(TrackingLawChoice::Overdriven);
+    assert!(lag_aware < 0.8 * overdriven, "lag-aware {lag_aware}, over-driven {overdriven}");
+}
+
+/// `--set tracking.law=…` selects the law; an unknown law, a bound of a controller without a
+/// desired force and a bad lag-aware setting are refused naming the field.
+#[test]
+fn tracking_settings_are_selected_and_checked() {
+    use rild_studies::config::TrackingLawChoice;
+    use rild_studies::overrides::{Override, apply};
+    let c = config();
+    assert_eq!(c.tracking.law, TrackingLawChoice::LagAware);
+    let set = |text: &str| apply(&c, &[Override::parse(text).unwrap()]);
+    assert_eq!(set("tracking.law=overdriven").unwrap().tracking.law, TrackingLawChoice::Overdriven);
+    let e = set("tracking.law=relay").unwrap_err().to_string();
+    assert!(e.contains("tracking.law") && e.contains("lag_aware"), "{e}");
+    let bad = set("tracking.field_response_time_s=0.5").unwrap();
+    let e = actuator::validate(&bad).unwrap_err().to_string();
+    assert!(e.contains("tracking") && e.contains("field_response_time_s") && e.contains("0.5"), "{e}");
+    let mut bound_of_passive = c.clone();
+    bound_of_passive.controllers.push(ControllerName::SemiActiveBound {
+        name: "bound-of-passive".into(),
+        of: Box::new(ControllerName::PassiveOn),
+    });
+    let e = actuator::validate(&bound_of_passive).unwrap_err().to_string();
+    assert!(e.contains("bound-of-passive") && e.contains("passive-on"), "{e}");
+}

@@ -82,6 +82,10 @@ impl ControllerProbe for AnyController {
 
 /// A tracking law chosen at run time.
 #[derive(Clone, Copy, Debug)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "a loop owns one law for its lifetime and never moves it per step; boxing the lag-aware law would cost a pointer chase per step and the Copy"
+)]
 pub enum AnyTrackingLaw {
     /// Over-driven / back-driven clipped-optimal (coil-driver voltage).
     Overdriven(OverdrivenClipped<f64>),

@@ -41,11 +41,11 @@ fn a_full_run_allocates_nothing_after_construction() {
         LagAwareTrackingConfig::for_model(MrDamperModel::default(), 0.0).build(dt).unwrap(),
     );
     for law in [overdriven, lag_aware] {
-        full_run(law, dt);
+        full_run(&law, dt);
     }
 }
 
-fn full_run(law: AnyTrackingLaw, dt: f64) {
+fn full_run(law: &AnyTrackingLaw, dt: f64) {
     let steps = 40_000;
     let k = 3.287e6;
     let m = k / (2.0 * std::f64::consts::PI * 0.25_f64).powi(2);
@@ -63,7 +63,7 @@ fn full_run(law: AnyTrackingLaw, dt: f64) {
     let components = Components {
         substructure: Sdof::new(m, 0.02 * 2.0 * (k * m).sqrt(), k, dt),
         controller,
-        tracking_law: law,
+        tracking_law: *law,
         compensator: AnyCompensator::Polynomial(PolynomialExtrapolation::new(3, 10.0, dt).unwrap()),
         plant: actuator.build(dt).unwrap(),
         specimen,

@@ -144,7 +144,7 @@ mod tests {
         let dt = 0.005;
         for (hz, low) in [(7.0, 3.0 - 1e-6), (7.0625, 0.84 * 3.0)] {
             let x: Vec<f64> =
-                (0..8000).map(|k| 3.0 * (std::f64::consts::TAU * hz * k as f64 * dt).sin()).collect();
+                (0..8000).map(|k| 3.0 * (std::f64::consts::TAU * hz * f64::from(k) * dt).sin()).collect();
             let (f, a) = amplitude_spectrum(&x, dt, 1600).unwrap();
             let (i, peak) =
                 a.iter().enumerate().fold((0, 0.0), |(i, m), (j, v)| if *v > m { (j, *v) } else { (i, m) });

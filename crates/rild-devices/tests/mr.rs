@@ -226,9 +226,7 @@ fn lag_free_force_is_the_desired_force_clipped_to_the_band() {
         let (off, on) = (d.steady_force_n(v, 0.0), d.steady_force_n(v, 2.5));
         let (low, high) = (off.min(on), off.max(on));
         let inside = 0.5 * (off + on);
-        for (command, expect) in
-            [(inside, inside), (3.0 * high.abs() * v.signum(), on), (0.0, off), (-on, off)]
-        {
+        for (command, expect) in [(inside, inside), (3.0 * on, on), (0.0, off), (-on, off)] {
             let f = d.process(input(0.0, v, command));
             assert_eq!(f, expect.clamp(low, high), "v = {v}, command {command}");
             assert_eq!(f, expect, "v = {v}, command {command}");

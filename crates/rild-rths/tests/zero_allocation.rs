@@ -5,7 +5,7 @@
 use rild_rths::fixed_step::FixedStepLoop as _;
 mod counting;
 
-use rild_control::{CfbConfig, OverdrivenClippedConfig};
+use rild_control::{CfbConfig, LagAwareTrackingConfig, MrDamperModel, OverdrivenClippedConfig};
 use rild_devices::{LargeMrDamperConfig, PerfectSensor, ServoActuatorConfig};
 use rild_rths::compensator::{AdaptiveFeedForwardConfig, PolynomialExtrapolation};
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
@@ -24,30 +24,8 @@ fn main() {
 
 fn a_full_run_allocates_nothing_after_construction() {
     let dt = 0.0005;
-    let adaptive = AdaptiveFeedForwardConfig {
-        coefficients: [1.0, 0.012, 7.2e-5, 0.0],
-        feedback_gain: 0.2,
-        step_size: 2e-4,
-        power_time_constant_s: 1.0,
-        dead_zone_m: 2e-5,
-        min_excitation_m: 1e-3,
-        max_correction: [0.02, 0.3, 0.5],
-    };
-    run_with(AnyCompensator::Polynomial(PolynomialExtrapolation::new(3, 10.0, dt).unwrap()), dt);
-    run_with(AnyCompensator::AdaptiveFeedForward(adaptive.build(dt).unwrap()), dt);
-}
-
-fn run_with(compensator: AnyCompensator, dt: f64) {
-    let steps = 40_000;
-    let k = 3.287e6;
-    let m = k / (2.0 * std::f64::consts::PI * 0.25_f64).powi(2);
-    let controller = AnyController::Cfb(
-        CfbConfig { loss_factor: 0.6, stiffness_n_per_m: k, frequency_hz: 0.25, clip_to_dissipative: false }
-            .build(dt)
-            .unwrap(),
-    );
     let damper = LargeMrDamperConfig::default();
-    let law = AnyTrackingLaw::Overdriven(
+    let overdriven = AnyTrackingLaw::Overdriven(
         OverdrivenClippedConfig {
             coil_resistance_ohm: damper.coil_resistance_ohm,
             coil_inductance_h: damper.coil_inductance_h,
@@ -58,7 +36,35 @@ fn run_with(compensator: AnyCompensator, dt: f64) {
         .build(dt)
         .unwrap(),
     );
-    let specimen = damper.build(dt).unwrap();
+    // MrDamperModel::default() is LargeMrDamperConfig::default()'s damper.
+    let lag_aware = AnyTrackingLaw::LagAware(
+        LagAwareTrackingConfig::for_model(MrDamperModel::default(), 0.0).build(dt).unwrap(),
+    );
+    let polynomial = || AnyCompensator::Polynomial(PolynomialExtrapolation::new(3, 10.0, dt).unwrap());
+    let adaptive = AdaptiveFeedForwardConfig {
+        coefficients: [1.0, 0.012, 7.2e-5, 0.0],
+        feedback_gain: 0.2,
+        step_size: 2e-4,
+        power_time_constant_s: 1.0,
+        dead_zone_m: 2e-5,
+        min_excitation_m: 1e-3,
+        max_correction: [0.02, 0.3, 0.5],
+    };
+    full_run(&overdriven, polynomial(), dt);
+    full_run(&lag_aware, polynomial(), dt);
+    full_run(&overdriven, AnyCompensator::AdaptiveFeedForward(adaptive.build(dt).unwrap()), dt);
+}
+
+fn full_run(law: &AnyTrackingLaw, compensator: AnyCompensator, dt: f64) {
+    let steps = 40_000;
+    let k = 3.287e6;
+    let m = k / (2.0 * std::f64::consts::PI * 0.25_f64).powi(2);
+    let controller = AnyController::Cfb(
+        CfbConfig { loss_factor: 0.6, stiffness_n_per_m: k, frequency_hz: 0.25, clip_to_dissipative: false }
+            .build(dt)
+            .unwrap(),
+    );
+    let specimen = LargeMrDamperConfig::default().build(dt).unwrap();
     let actuator = ServoActuatorConfig {
         // The stiff pre-yield branch of the damper needs the linearly implicit coupling.
         interface_damping_n_s_per_m: specimen.max_tangent_damping_n_s_per_m(),
@@ -67,7 +73,7 @@ fn run_with(compensator: AnyCompensator, dt: f64) {
     let components = Components {
         substructure: Sdof::new(m, 0.02 * 2.0 * (k * m).sqrt(), k, dt),
         controller,
-        tracking_law: law,
+        tracking_law: *law,
         compensator,
         plant: actuator.build(dt).unwrap(),
         specimen,

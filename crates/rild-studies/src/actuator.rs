@@ -6,9 +6,12 @@
 //! story. A study of this kind is a scenario file plus the few lines that name it
 //! ([`crate::base_isolated`], [`crate::inter_story`]).
 
-use rild_control::{CommandUnit, ConstantCommandConfig, OverdrivenClippedConfig};
+use rild_control::{
+    CommandUnit, ConstantCommandConfig, DesiredForceCommand, MrDamperModel, OverdrivenClippedConfig,
+};
 use rild_devices::{
-    LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator, ServoActuatorConfig,
+    CoilDrive, LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator,
+    ServoActuatorConfig,
 };
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
 use rild_rths::fixed_step::Pacing;
@@ -22,6 +25,7 @@ use serde::{Deserialize, Serialize};
 use crate::StudyError;
 use crate::config::{
     AdaptiveSettings, CompensatorChoice, ControllerSettings, ControllerSpec, RecordChoice, SensorSettings,
+    TrackingLawChoice, TrackingSettings,
 };
 use crate::error::positive;
 pub use crate::experiment::Prepared;
@@ -66,6 +70,9 @@ pub struct ActuatorRthsConfig {
     pub passive_on_current_a: f64,
     /// Deadband of the over-driven / back-driven clipped law (N).
     pub tracking_deadband_n: f64,
+    /// The force-tracking law (default: the over-driven / back-driven clipped law).
+    #[serde(default)]
+    pub tracking: TrackingSettings,
     /// The 200 kN MR damper.
     pub damper: LargeMrDamperConfig,
     /// The actuator driving it.
@@ -111,6 +118,14 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
         if let ControllerSpec::CfbAt { name, frequency_hz } = c {
             positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
         }
+        if let ControllerSpec::SemiActiveBound { name, of } = c
+            && (!of.has_desired_force() || matches!(**of, ControllerSpec::SemiActiveBound { .. }))
+        {
+            return Err(StudyError::Scenario {
+                path: format!("controllers.semi_active_bound({name}).of").into(),
+                message: format!("`{}` asks for no force of its own to bound", of.name()),
+            });
+        }
         if let ControllerSpec::ViscousMatched { name, .. } = c {
             return Err(StudyError::Scenario {
                 path: format!("controllers.viscous_matched({name})").into(),
@@ -119,6 +134,13 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
                     .to_owned(),
             });
         }
+    }
+    if config.tracking.law == TrackingLawChoice::LagAware {
+        config
+            .tracking
+            .lag_aware(damper_model(&config.damper))
+            .build::<f64>(config.dt_s)
+            .map_err(|source| StudyError::Control { component: "tracking (lag_aware)".into(), source })?;
     }
     if config.csv_decimation == 0 {
         return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
@@ -191,6 +213,23 @@ fn controller_settings(config: &ActuatorRthsConfig) -> ControllerSettings<'_> {
     }
 }
 
+/// The force model the lag-aware law inverts: the scenario's own damper.
+pub fn damper_model(d: &LargeMrDamperConfig) -> MrDamperModel {
+    MrDamperModel {
+        coil_resistance_ohm: d.coil_resistance_ohm,
+        coil_inductance_h: d.coil_inductance_h,
+        max_voltage_v: d.driver_max_voltage_v,
+        max_current_a: d.max_current_a,
+        field_time_constant_s: d.field_time_constant_s,
+        saturation_current_a: d.saturation_current_a,
+        yield_force_off_n: d.yield_force_off_n,
+        yield_force_on_n: d.yield_force_on_n,
+        viscous_damping_off_n_s_per_m: d.viscous_damping_off_n_s_per_m,
+        viscous_damping_on_n_s_per_m: d.viscous_damping_on_n_s_per_m,
+        yield_velocity_m_per_s: d.yield_velocity_m_per_s,
+    }
+}
+
 fn build_law(
     config: &ActuatorRthsConfig,
     spec: &ControllerSpec,
@@ -208,6 +247,10 @@ fn build_law(
     match spec {
         ControllerSpec::PassiveOn => constant(config.passive_on_current_a),
         ControllerSpec::PassiveOff => constant(0.0),
+        ControllerSpec::SemiActiveBound { .. } => Ok(AnyTrackingLaw::DesiredForce(DesiredForceCommand)),
+        _ if config.tracking.law == TrackingLawChoice::LagAware => Ok(AnyTrackingLaw::LagAware(
+            config.tracking.lag_aware(damper_model(&config.damper)).build(dt).map_err(err)?,
+        )),
         _ => Ok(AnyTrackingLaw::Overdriven(
             OverdrivenClippedConfig {
                 coil_resistance_ohm: config.damper.coil_resistance_ohm,
@@ -242,7 +285,11 @@ pub fn build_loop(
 ) -> Result<ActuatorLoop, StudyError> {
     let dt = config.dt_s;
     let device = |component| move |source| StudyError::Device { component, source };
-    let specimen = config.damper.build(dt).map_err(device("damper"))?;
+    let mut damper = config.damper;
+    if matches!(spec, ControllerSpec::SemiActiveBound { .. }) {
+        damper.drive = CoilDrive::LagFreeForce;
+    }
+    let specimen = damper.build(dt).map_err(device("damper"))?;
     let mut actuator = config.actuator;
     if actuator.interface_damping_n_s_per_m == 0.0 {
         // The damper's pre-yield branch is far stiffer than the explicit one-sample coupling
@@ -307,7 +354,16 @@ pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
         "adaptive": config.adaptive,
         "controller_motion": config.controller_motion,
         "passive_on_current_a": config.passive_on_current_a,
-        "tracking": { "law": "over-driven/back-driven clipped-optimal", "deadband_n": config.tracking_deadband_n },
+        "tracking": match config.tracking.law {
+            TrackingLawChoice::Overdriven => serde_json::json!({
+                "law": "over-driven/back-driven clipped-optimal",
+                "deadband_n": config.tracking_deadband_n,
+            }),
+            TrackingLawChoice::LagAware => serde_json::json!({
+                "law": "lag-aware model-based",
+                "settings": config.tracking,
+            }),
+        },
         "damper": config.damper,
         "actuator": config.actuator,
         "compensator": config.compensator,
@@ -441,6 +497,10 @@ impl Experiment for ActuatorRthsConfig {
         velocity_m_per_s: &[f64],
     ) -> Result<Vec<f64>, StudyError> {
         offline_estimate(self, p, controller, drift_m, velocity_m_per_s)
+    }
+
+    fn figures(&self, figures: &crate::figures::FigureSet<'_>) -> Result<(), StudyError> {
+        crate::tracking_quality::write(figures, self)
     }
 
     fn settings_json(&self, p: &Prepared) -> serde_json::Value {

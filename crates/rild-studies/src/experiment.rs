@@ -130,6 +130,12 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
         velocity_m_per_s: &[f64],
     ) -> Result<Vec<f64>, StudyError>;
 
+    /// The figures of this kind of experiment beyond the shared set (e.g. the table's tracking,
+    /// the MR damper's force-error spectrum).
+    fn figures(&self, _figures: &crate::figures::FigureSet<'_>) -> Result<(), StudyError> {
+        Ok(())
+    }
+
     /// The settings block of `summary.json`.
     fn settings_json(&self, p: &Prepared) -> serde_json::Value;
 

@@ -22,5 +22,6 @@ pub mod shake_table_specimen;
 pub mod signals;
 pub mod summary;
 pub mod timeseries;
+pub mod tracking_quality;
 
 pub use error::{StudyError, positive};

@@ -227,6 +227,7 @@ fn run_record<S: Study>(
             decimation,
         };
         figures::shared(&set)?;
+        config.figures(&set)?;
         S::extra_figures(&set)?;
     }
     observer.report(&header(config, p, record, scale, ag.len(), &summary)?);

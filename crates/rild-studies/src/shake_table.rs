@@ -508,6 +508,14 @@ impl Experiment for ShakeTableRthsConfig {
                 ControllerSpec::CfbAt { name, frequency_hz } => {
                     positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
                 }
+                ControllerSpec::SemiActiveBound { name, .. } => {
+                    return Err(StudyError::Scenario {
+                        path: format!("controllers.semi_active_bound({name})").into(),
+                        message: "the semi-active bound models the 200 kN damper of the actuator studies; \
+                                  it is not available on the shake table"
+                            .to_owned(),
+                    });
+                }
                 ControllerSpec::ViscousMatched { name, peak_drift_of } => {
                     let earlier =
                         self.controllers.iter().take_while(|o| *o != c).any(|o| o.name() == peak_drift_of);
@@ -622,6 +630,10 @@ impl Experiment for ShakeTableRthsConfig {
         velocity_m_per_s: &[f64],
     ) -> Result<Vec<f64>, StudyError> {
         settings(self).offline_estimate(controller, p.stiffness_n_per_m, drift_m, velocity_m_per_s)
+    }
+
+    fn figures(&self, figures: &crate::figures::FigureSet<'_>) -> Result<(), StudyError> {
+        table_tracking_figure(figures)
     }
 
     fn settings_json(&self, p: &Prepared) -> serde_json::Value {

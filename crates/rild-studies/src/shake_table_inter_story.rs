@@ -9,7 +9,6 @@
 
 use crate::StudyError;
 use crate::experiment::Prepared;
-use crate::figures::FigureSet;
 use crate::runner::Study;
 use crate::shake_table::ShakeTableRthsConfig;
 
@@ -24,9 +23,5 @@ impl Study for ShakeTableInterStory {
 
     fn describe(config: &ShakeTableRthsConfig, p: &Prepared) -> Result<Vec<String>, StudyError> {
         crate::inter_story::describe_parts(config, &config.structure, p)
-    }
-
-    fn extra_figures(figures: &FigureSet<'_>) -> Result<(), StudyError> {
-        crate::shake_table::table_tracking_figure(figures)
     }
 }

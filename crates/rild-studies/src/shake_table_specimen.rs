@@ -9,7 +9,6 @@
 
 use crate::StudyError;
 use crate::experiment::Prepared;
-use crate::figures::FigureSet;
 use crate::runner::Study;
 use crate::shake_table::ShakeTableRthsConfig;
 
@@ -36,9 +35,5 @@ impl Study for ShakeTableSpecimen {
             config.cfb_frequency_hz,
             config.loss_factors
         )])
-    }
-
-    fn extra_figures(figures: &FigureSet<'_>) -> Result<(), StudyError> {
-        crate::shake_table::table_tracking_figure(figures)
     }
 }

@@ -13,6 +13,7 @@ mod modal;
 mod response;
 mod rths;
 mod rths_benchmark;
+mod study;
 
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -36,6 +37,8 @@ enum Command {
     Rths(rths::Args),
     /// Response of a structure with devices to a ground motion: timeseries.csv and summary.json.
     Response(response::Args),
+    /// Background and beyond-the-source studies on an SDOF (docs/studies.md §6, §7, §10).
+    Study(study::Args),
 }
 
 /// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
         Command::Rths(args) => rths::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Response(args) => response::run(&args),
+        Command::Study(args) => study::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

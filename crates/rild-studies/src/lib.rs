@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod actuator;
+pub mod background;
 pub mod base_isolated;
 pub mod benchmark;
 pub mod config;

@@ -1,0 +1,247 @@
+//! The background studies of the source's chapters 4, 5 and 10 (docs/studies.md §6–§7): an
+//! SDOF with damping elements, solved in the frequency domain (linear elements, the noncausal
+//! reference) or stepped in time through rild-rths' numerical loop (causal and nonlinear
+//! elements). Each study is a scenario file plus a module here; this module holds what they
+//! share: the study trait, the SDOF, the time-domain run with any element, the report.
+
+pub mod causal_models;
+// damping
+pub mod elements;
+pub mod passive;
+
+use std::path::{Path, PathBuf};
+
+use rild_dsp::Process;
+use rild_rths::channel::Channel;
+use rild_rths::controlled::ControlledStructure;
+use rild_rths::element::{ElementOutput, LinkElement, LinkMotion, Reports};
+use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
+use rild_rths::interlock::Limits;
+use rild_rths::numerical::NumericalLoop;
+use rild_structures::{Element, ElementKind, FrequencyDomainModel, GroundMotion, Output, Padding, Scheme, Structure};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::StudyError;
+use crate::config::RecordChoice;
+use crate::outputs::{create_dir, write_json, write_text};
+
+/// One background study: its scenario type and what running it produces.
+pub trait BackgroundStudy: Serialize + DeserializeOwned + Clone {
+    /// Name of the scenario file (`fixtures/scenarios/<NAME>.ron`) and of the output folder.
+    const NAME: &'static str;
+
+    /// Runs the study, writing its files under `out_dir`.
+    ///
+    /// # Errors
+    ///
+    /// A [`StudyError`] naming the field, record or file at fault.
+    fn run(&self, out_dir: &Path) -> Result<Report, StudyError>;
+
+    /// The default scenario file.
+    fn default_scenario() -> PathBuf {
+        rild_structures::fixtures_dir().join("scenarios").join(format!("{}.ron", Self::NAME))
+    }
+}
+
+/// What a study run reports: the text a reader checks, and `summary.json`'s content.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// Printed tables and findings.
+    pub text: String,
+    /// The contents of `summary.json`.
+    pub summary: serde_json::Value,
+}
+
+/// Runs `S` from `config` into `out_dir`, writing `summary.json` and `scenario.ron` beside the
+/// study's own files.
+///
+/// # Errors
+///
+/// The study's error, or a failed write.
+pub fn run<S: BackgroundStudy>(config: &S, out_dir: &Path) -> Result<Report, StudyError> {
+    create_dir(out_dir)?;
+    let report = config.run(out_dir)?;
+    write_json(&out_dir.join("summary.json"), &report.summary)?;
+    write_text(&out_dir.join("scenario.ron"), &(crate::config::scenario_to_ron(config)? + "\n"))?;
+    Ok(report)
+}
+
+/// The SDOF every background study uses: mass, stiffness and natural frequency of a
+/// one-DOF structure fixture.
+pub struct Sdof {
+    /// The structure (one DOF, one link to the ground).
+    pub structure: Structure,
+    /// Mass (kg).
+    pub mass_kg: f64,
+    /// Stiffness `k` (N/m), the `k` of `ηk`.
+    pub stiffness_n_per_m: f64,
+    /// `ω_n = √(k/m)` (rad/s).
+    pub natural_frequency_rad_s: f64,
+}
+
+impl Sdof {
+    /// Loads the fixture `name` and checks that it is an SDOF.
+    ///
+    /// # Errors
+    ///
+    /// The fixture cannot be loaded, or has more than one DOF.
+    pub fn load(name: &str) -> Result<Self, StudyError> {
+        let structure = Structure::load(name)
+            .map_err(|source| StudyError::Structure { context: format!("structure {name:?}"), source })?;
+        if structure.dof_count() != 1 {
+            return Err(StudyError::parameter(
+                "structure",
+                structure.dof_count() as f64,
+                format!("`{name}` has this many DOFs; the background studies need an SDOF"),
+            ));
+        }
+        let mass_kg = structure.mass()[(0, 0)];
+        let stiffness_n_per_m = structure.links()[0].stiffness_n_per_m;
+        Ok(Self { natural_frequency_rad_s: (stiffness_n_per_m / mass_kg).sqrt(), structure, mass_kg, stiffness_n_per_m })
+    }
+
+    /// Weight `m·g` (N).
+    pub fn weight_n(&self) -> f64 {
+        self.mass_kg * rild_structures::G0_M_PER_S2
+    }
+}
+
+/// Drift, velocity, absolute acceleration and element forces of one SDOF response.
+#[derive(Clone, Debug, Default)]
+pub struct SdofRun {
+    /// Drift `x` (m).
+    pub drift_m: Vec<f64>,
+    /// Absolute acceleration (m/s²).
+    pub abs_accel_m_per_s2: Vec<f64>,
+    /// One force history per element (N), resisting convention.
+    pub forces_n: Vec<Vec<f64>>,
+}
+
+impl SdofRun {
+    /// Sum of the element forces (N).
+    pub fn total_force_n(&self) -> Vec<f64> {
+        let n = self.drift_m.len();
+        (0..n).map(|i| self.forces_n.iter().map(|f| f[i]).sum()).collect()
+    }
+}
+
+/// Frequency-domain response of `sdof` with `kinds` across its link (noncausal where an
+/// element is; exact continuous-time otherwise).
+///
+/// # Errors
+///
+/// An element's parameters are refused, or the solver fails.
+pub fn frequency_response(sdof: &Sdof, kinds: &[ElementKind], ag: &[f64], dt_s: f64) -> Result<SdofRun, StudyError> {
+    let analysis = |source| StudyError::Analysis { context: "frequency-domain response", source };
+    let label = sdof.structure.links()[0].label.clone();
+    let elements = kinds
+        .iter()
+        .map(|&kind| Element::new(&sdof.structure, &label, kind))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(analysis)?;
+    let model = FrequencyDomainModel::new_direct(&sdof.structure, &elements).map_err(analysis)?;
+    let mut outputs = vec![Output::Displacement(0), Output::AbsoluteAcceleration(0)];
+    outputs.extend((0..elements.len()).map(Output::ElementForce));
+    let mut columns = model.response(ag, dt_s, &outputs, &Padding::default()).map_err(analysis)?.into_iter();
+    let drift_m = columns.next().unwrap_or_default();
+    let abs_accel_m_per_s2 = columns.next().unwrap_or_default();
+    Ok(SdofRun { drift_m, abs_accel_m_per_s2, forces_n: columns.collect() })
+}
+
+/// Any element as a boxed [`LinkElement`], so one study can put different models side by side.
+pub struct AnyLink(pub Box<dyn LinkElement + Send>);
+
+impl Process<LinkMotion, ElementOutput> for AnyLink {
+    #[inline]
+    fn process(&mut self, m: LinkMotion) -> ElementOutput {
+        self.0.process(m)
+    }
+}
+
+impl LinkElement for AnyLink {
+    fn reports(&self) -> Reports {
+        self.0.reports()
+    }
+    fn status(&self) -> rild_devices::Status {
+        self.0.status()
+    }
+    fn linear(&self) -> Option<ElementKind> {
+        self.0.linear()
+    }
+    fn reset(&mut self) {
+        self.0.reset();
+    }
+}
+
+/// Time-domain response of `sdof` with `elements` across its link, stepped by the numerical
+/// loop (exact ZOH integration of the structure, each element's force held over the step).
+///
+/// # Errors
+///
+/// The loop refuses the structure, or the response diverges.
+pub fn time_response(sdof: &Sdof, elements: Vec<AnyLink>, ag: &[f64], dt_s: f64) -> Result<SdofRun, StudyError> {
+    let count = elements.len();
+    let placed = elements.into_iter().map(|e| (0, e)).collect();
+    let structure = ControlledStructure::new(&sdof.structure, Scheme::Zoh, dt_s, placed)?;
+    let limits = Limits { divergence_m: 100.0, ..Limits::OFF };
+    let mut sim = NumericalLoop::new(structure, limits, ag.len());
+    if let Outcome::Stopped(trip) = sim.run(ag, |_| {}) {
+        return Err(StudyError::parameter("time response", trip.time_s, format!("stopped: {trip}")));
+    }
+    let column = |c: Channel| sim.recorder().column(c).unwrap_or_default();
+    Ok(SdofRun {
+        drift_m: column(Channel::Displacement(0)),
+        abs_accel_m_per_s2: column(Channel::AbsoluteAcceleration(0)),
+        forces_n: (0..count).map(|i| column(Channel::ElementForce(i))).collect(),
+    })
+}
+
+/// Loads `choice`'s record, scaled, resampled to `dt_s` when given (linear interpolation).
+///
+/// # Errors
+///
+/// The record cannot be read, the scale is not finite, or the step is refused.
+pub fn load_record(choice: &RecordChoice, field: &str, dt_s: Option<f64>) -> Result<GroundMotion, StudyError> {
+    if !choice.scale.is_finite() {
+        return Err(StudyError::parameter(format!("{field}.scale"), choice.scale, "must be finite"));
+    }
+    let err = |source| StudyError::Record { record: choice.name.clone(), source };
+    let mut record = GroundMotion::load(&choice.name).map_err(err)?.scaled(choice.scale);
+    if let Some(dt) = dt_s {
+        crate::positive("dt_s", dt)?;
+        record = record.resampled(dt).map_err(err)?;
+    }
+    Ok(record)
+}
+
+/// `max |y|`.
+pub fn peak(y: &[f64]) -> f64 {
+    y.iter().fold(0.0_f64, |a, &b| a.max(b.abs()))
+}
+
+/// `max |a − b| / max |b|` (0 when `b` is zero).
+pub fn relative_max_difference(a: &[f64], b: &[f64]) -> f64 {
+    let d = a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+    let scale = peak(b);
+    if scale > 0.0 { d / scale } else { d }
+}
+
+/// NRMSE `rms(a − b)/rms(b)`.
+pub fn nrmse(a: &[f64], b: &[f64]) -> f64 {
+    rild_dsp::nrmse(a, b).unwrap_or(f64::NAN)
+}
+
+/// Sample times `i·dt` for `n` samples (s).
+pub fn times(n: usize, dt_s: f64) -> Vec<f64> {
+    (0..n).map(|i| i as f64 * dt_s).collect()
+}
+
+/// Writes an SVG figure.
+///
+/// # Errors
+///
+/// The write fails.
+pub fn write_figure(out_dir: &Path, name: &str, charts: &[crate::plot::Chart<'_>]) -> Result<(), StudyError> {
+    write_text(&out_dir.join(format!("{name}.svg")), &crate::plot::render(charts))
+}

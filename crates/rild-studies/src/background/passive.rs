@@ -1,0 +1,495 @@
+//! `study passive` (docs/studies.md §6; the source's chapter 10): the passive realisation of
+//! CFB. An SDOF with `η`, `ω_f = ω_n` under full records: noncausal RILD (frequency domain),
+//! the CFB controller as an ideal actuator, Maxwell + ideal negative stiffness (theory.md §9:
+//! `k_N = −ηk`, `k_M = 2ηk`, `c_M = 2ηk/ω_f`), and Maxwell + the curved-template NSD. The
+//! three causal cases run in the same numerical loop (exact ZOH structure, element forces
+//! held over the step); the Maxwell element uses the bilinear discretisation pre-warped at its
+//! corner, so that with the ideal NSD it is algebraically the CFB all-pass and the difference
+//! is rounding. A fourth causal case uses the Maxwell element's exact piecewise-linear
+//! discretisation, to show how large a discretisation difference is beside that rounding.
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use rild_devices::{MaxwellConfig, MaxwellDiscretisation, NegativeStiffnessConfig, TemplateNsdConfig};
+use rild_structures::ElementKind;
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use super::elements::{cfb, passive};
+use super::{BackgroundStudy, Report, Sdof, SdofRun, frequency_response, load_record, nrmse, peak, relative_max_difference, time_response, times, write_figure};
+use crate::StudyError;
+use crate::config::{RecordChoice, record_folder};
+use crate::outputs::{create_dir, write_csv};
+use crate::plot::{Chart, Series};
+
+/// The scenario of `study passive` (`fixtures/scenarios/passive.ron`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PassiveConfig {
+    /// SDOF structure fixture (models.md B: 5 t, 0.25 Hz, no inherent damping).
+    pub structure: String,
+    /// Loss factor `η`.
+    pub loss_factor: f64,
+    /// CFB tuning `ω_f/(2π)` (Hz); `None` means the SDOF's natural frequency.
+    #[serde(default)]
+    pub filter_frequency_hz: Option<f64>,
+    /// Integration step (s): each record is resampled to it by linear interpolation.
+    pub dt_s: f64,
+    /// Records and scales.
+    pub records: Vec<RecordChoice>,
+    /// The curved-template negative-stiffness device (theory.md §9).
+    pub template: TemplateNsdConfig,
+    /// Relative departure of the template's tangent stiffness from `−ηk` reported as the
+    /// drift where it "turns nonlinear" (0.1 = 10%).
+    pub departure_fraction: f64,
+}
+
+/// theory.md §9 parameters of the passive network.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PassiveParameters {
+    /// `k_M = 2ηk` (N/m).
+    pub maxwell_stiffness_n_per_m: f64,
+    /// `c_M = 2ηk/ω_f` (N·s/m).
+    pub maxwell_damping_n_s_per_m: f64,
+    /// `k_N = −ηk` (N/m).
+    pub negative_stiffness_n_per_m: f64,
+    /// `ω_f` (rad/s).
+    pub filter_frequency_rad_s: f64,
+}
+
+impl PassiveParameters {
+    /// From `η`, the SDOF's `k` and `ω_f`.
+    ///
+    /// ```
+    /// let p = rild_studies::background::passive::PassiveParameters::new(0.4, 12_337.0, 1.5708);
+    /// assert_eq!(p.negative_stiffness_n_per_m, -0.4 * 12_337.0);
+    /// assert!((p.maxwell_damping_n_s_per_m - 2.0 * 0.4 * 12_337.0 / 1.5708).abs() < 1e-9);
+    /// ```
+    pub fn new(loss_factor: f64, stiffness_n_per_m: f64, filter_frequency_rad_s: f64) -> Self {
+        let eta_k = loss_factor * stiffness_n_per_m;
+        Self {
+            maxwell_stiffness_n_per_m: 2.0 * eta_k,
+            maxwell_damping_n_s_per_m: 2.0 * eta_k / filter_frequency_rad_s,
+            negative_stiffness_n_per_m: -eta_k,
+            filter_frequency_rad_s,
+        }
+    }
+
+    fn maxwell(&self, discretisation: MaxwellDiscretisation) -> MaxwellConfig {
+        MaxwellConfig {
+            stiffness_n_per_m: self.maxwell_stiffness_n_per_m,
+            damping_n_s_per_m: self.maxwell_damping_n_s_per_m,
+            discretisation,
+        }
+    }
+}
+
+/// The smallest `|x|` (m) at which the template's tangent stiffness differs from `target`
+/// (N/m, negative) by `fraction·|target|`, or `None` within `limit_m`. Found by a scan at
+/// 0.1 mm and bisection to 1 nm; the tangent stiffness is even and monotone in `|x|` over
+/// the template's first half-wave, which the scan does not assume.
+///
+/// # Errors
+///
+/// The template refuses its parameters.
+pub fn template_departure_m(
+    template: &TemplateNsdConfig,
+    target_n_per_m: f64,
+    fraction: f64,
+    limit_m: f64,
+) -> Result<Option<f64>, StudyError> {
+    let nsd = template.build(1.0).map_err(|source| StudyError::Device { component: "template", source })?;
+    let off = |x: f64| (nsd.tangent_stiffness_n_per_m(x) - target_n_per_m).abs() - fraction * target_n_per_m.abs();
+    let step = 1e-4;
+    let mut x = 0.0;
+    while x < limit_m {
+        let next = (x + step).min(limit_m);
+        if off(next) >= 0.0 {
+            let (mut lo, mut hi) = (x, next);
+            while hi - lo > 1e-9 {
+                let mid = 0.5 * (lo + hi);
+                if off(mid) >= 0.0 { hi = mid } else { lo = mid }
+            }
+            return Ok(Some(hi));
+        }
+        x = next;
+    }
+    Ok(None)
+}
+
+const CASES: [&str; 5] = ["noncausal", "cfb", "maxwell_ideal_nsd", "maxwell_template_nsd", "maxwell_exact_ideal_nsd"];
+const LABELS: [&str; 5] = [
+    "noncausal RILD",
+    "CFB (controller)",
+    "Maxwell + ideal NSD (covers CFB)",
+    "Maxwell + template NSD",
+    "Maxwell (exact disc.) + ideal NSD",
+];
+
+impl BackgroundStudy for PassiveConfig {
+    const NAME: &'static str = "passive";
+
+    fn run(&self, out_dir: &Path) -> Result<Report, StudyError> {
+        crate::positive("loss_factor", self.loss_factor)?;
+        crate::positive("dt_s", self.dt_s)?;
+        crate::positive("departure_fraction", self.departure_fraction)?;
+        let sdof = Sdof::load(&self.structure)?;
+        let k = sdof.stiffness_n_per_m;
+        let eta_k = self.loss_factor * k;
+        let wf = match self.filter_frequency_hz {
+            Some(f) => {
+                crate::positive("filter_frequency_hz", f)?;
+                2.0 * PI * f
+            }
+            None => sdof.natural_frequency_rad_s,
+        };
+        let params = PassiveParameters::new(self.loss_factor, k, wf);
+        let nsd = self.template.build(self.dt_s).map_err(|source| StudyError::Device { component: "template", source })?;
+        let template_slope = nsd.tangent_stiffness_n_per_m(0.0);
+        let departure =
+            template_departure_m(&self.template, -eta_k, self.departure_fraction, self.template.stroke_m)?;
+        let mut text = format!(
+            "study passive: {} (m = {:.0} kg, k = {:.1} N/m, f_n = {:.4} Hz), η = {}, ω_f = {:.4} rad/s ({:.4} Hz), dt = {} s\n\
+             theory.md §9 network: k_M = 2ηk = {:.1} N/m, c_M = 2ηk/ω_f = {:.1} N·s/m, k_N = −ηk = {:.1} N/m\n\
+             template NSD: slope at origin {:.1} N/m ({:+.2}% from −ηk); tangent stiffness departs from −ηk by {:.0}% at |x| = {}\n",
+            self.structure,
+            sdof.mass_kg,
+            k,
+            sdof.natural_frequency_rad_s / (2.0 * PI),
+            self.loss_factor,
+            wf,
+            wf / (2.0 * PI),
+            self.dt_s,
+            params.maxwell_stiffness_n_per_m,
+            params.maxwell_damping_n_s_per_m,
+            params.negative_stiffness_n_per_m,
+            template_slope,
+            100.0 * (template_slope / -eta_k - 1.0),
+            100.0 * self.departure_fraction,
+            departure.map_or_else(|| "never within the stroke".to_owned(), |x| format!("{x:.4} m")),
+        );
+        template_figure(out_dir, &self.template, -eta_k, departure)?;
+        let mut records = Vec::new();
+        text.push_str(&format!(
+            "\n{:<34} {:<24} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
+            "record", "case", "peak x m", "peak a m/s²", "peak F N", "nrmse x %", "nrmse a %"
+        ));
+        for (i, choice) in self.records.iter().enumerate() {
+            let record = load_record(choice, &format!("records[{i}]"), Some(self.dt_s))?;
+            let ag = &record.acceleration_m_per_s2;
+            let runs = self.cases(&sdof, &params, ag)?;
+            let reference = &runs[0];
+            let folder = out_dir.join(record_folder(&choice.name, choice.scale));
+            create_dir(&folder)?;
+            let mut rows = Vec::new();
+            for (name, run) in CASES.iter().zip(&runs) {
+                let total = run.total_force_n();
+                let row = json!({
+                    "case": name,
+                    "peak_drift_m": peak(&run.drift_m),
+                    "peak_abs_accel_m_per_s2": peak(&run.abs_accel_m_per_s2),
+                    "peak_force_n": peak(&total),
+                    "nrmse_drift": nrmse(&run.drift_m, &reference.drift_m),
+                    "nrmse_abs_accel": nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
+                    "nrmse_force": nrmse(&total, &reference.total_force_n()),
+                });
+                text.push_str(&format!(
+                    "{:<34} {:<24} {:>10.4} {:>10.4} {:>10.1} {:>10.3} {:>10.3}\n",
+                    format!("{} ×{}", choice.name, choice.scale),
+                    name,
+                    row["peak_drift_m"].as_f64().unwrap_or(f64::NAN),
+                    row["peak_abs_accel_m_per_s2"].as_f64().unwrap_or(f64::NAN),
+                    row["peak_force_n"].as_f64().unwrap_or(f64::NAN),
+                    100.0 * row["nrmse_drift"].as_f64().unwrap_or(f64::NAN),
+                    100.0 * row["nrmse_abs_accel"].as_f64().unwrap_or(f64::NAN),
+                ));
+                rows.push(row);
+            }
+            let (cfb_run, ideal, template, exact) = (&runs[1], &runs[2], &runs[3], &runs[4]);
+            let coincide_drift = relative_max_difference(&ideal.drift_m, &cfb_run.drift_m);
+            let coincide_force = relative_max_difference(&ideal.total_force_n(), &cfb_run.total_force_n());
+            let exact_drift = relative_max_difference(&exact.drift_m, &cfb_run.drift_m);
+            let template_peak = peak(&template.drift_m);
+            let tangent_at_peak = nsd.tangent_stiffness_n_per_m(template_peak);
+            let template_vs_ideal = nrmse(&template.drift_m, &ideal.drift_m);
+            let first_departure_s = departure.and_then(|x| template.drift_m.iter().position(|d| d.abs() >= x)).map(|i| i as f64 * self.dt_s);
+            text.push_str(&format!(
+                "  CFB vs Maxwell + ideal NSD (same discretisation): max |Δx|/peak = {coincide_drift:.2e}, max |ΔF|/peak = {coincide_force:.2e}; \
+                 with the exact Maxwell discretisation instead: {exact_drift:.2e}\n  \
+                 template vs ideal NSD: drift NRMSE {:.2}%, peak drift {:.4} m vs {:.4} m; tangent stiffness at that peak {:.1} N/m ({:+.1}% from −ηk); {}\n",
+                100.0 * template_vs_ideal,
+                template_peak,
+                peak(&ideal.drift_m),
+                tangent_at_peak,
+                100.0 * (tangent_at_peak / -eta_k - 1.0),
+                first_departure_s.map_or_else(
+                    || "the drift stays inside the linear range".to_owned(),
+                    |t| format!("the drift first passes the departure drift at t = {t:.2} s"),
+                ),
+            ));
+            if let Some(note) = &choice.note {
+                text.push_str(&format!("  note: {note}\n"));
+            }
+            self.record_outputs(&folder, choice, &runs)?;
+            records.push(json!({
+                "record": choice.name,
+                "scale": choice.scale,
+                "dt_s": self.dt_s,
+                "runs": rows,
+                "cfb_vs_maxwell_ideal_nsd_max_relative_drift_difference": coincide_drift,
+                "cfb_vs_maxwell_ideal_nsd_max_relative_force_difference": coincide_force,
+                "cfb_vs_maxwell_exact_discretisation_max_relative_drift_difference": exact_drift,
+                "template_vs_ideal_nsd_nrmse_drift": template_vs_ideal,
+                "template_peak_drift_m": template_peak,
+                "template_tangent_stiffness_at_peak_n_per_m": tangent_at_peak,
+                "template_first_passes_departure_drift_s": first_departure_s,
+            }));
+        }
+        let summary = json!({
+            "scenario": Self::NAME,
+            "structure": self.structure,
+            "mass_kg": sdof.mass_kg,
+            "stiffness_n_per_m": k,
+            "loss_factor": self.loss_factor,
+            "network": params,
+            "template_slope_at_origin_n_per_m": template_slope,
+            "departure_fraction": self.departure_fraction,
+            "template_departure_drift_m": departure,
+            "records": records,
+        });
+        Ok(Report { text, summary })
+    }
+}
+
+impl PassiveConfig {
+    /// The five cases of [`CASES`] under `ag`.
+    fn cases(&self, sdof: &Sdof, p: &PassiveParameters, ag: &[f64]) -> Result<Vec<SdofRun>, StudyError> {
+        let dt = self.dt_s;
+        let k = sdof.stiffness_n_per_m;
+        let device = |source| StudyError::Device { component: "passive network", source };
+        let maxwell = |d| p.maxwell(d).build(dt).map_err(device);
+        let ideal_nsd = || {
+            NegativeStiffnessConfig { stiffness_n_per_m: p.negative_stiffness_n_per_m }.build(dt).map_err(device)
+        };
+        let bilinear = MaxwellDiscretisation::PrewarpedBilinear;
+        let noncausal = frequency_response(sdof, &[ElementKind::Rild { loss_factor: self.loss_factor }], ag, dt)?;
+        let cfb_run = time_response(
+            sdof,
+            vec![cfb(self.loss_factor, k, p.filter_frequency_rad_s / (2.0 * PI), dt)?],
+            ag,
+            dt,
+        )?;
+        let ideal = time_response(sdof, vec![passive(maxwell(bilinear)?)?, passive(ideal_nsd()?)?], ag, dt)?;
+        let template_nsd = self.template.build(dt).map_err(device)?;
+        let template = time_response(sdof, vec![passive(maxwell(bilinear)?)?, passive(template_nsd)?], ag, dt)?;
+        let exact = time_response(
+            sdof,
+            vec![passive(maxwell(MaxwellDiscretisation::ExactPiecewiseLinear)?)?, passive(ideal_nsd()?)?],
+            ag,
+            dt,
+        )?;
+        Ok(vec![noncausal, cfb_run, ideal, template, exact])
+    }
+
+    fn record_outputs(&self, folder: &Path, choice: &RecordChoice, runs: &[SdofRun]) -> Result<(), StudyError> {
+        let (record, scale) = (&choice.name, choice.scale);
+        let n = runs[0].drift_m.len();
+        let t = times(n, self.dt_s);
+        let totals: Vec<Vec<f64>> = runs.iter().map(SdofRun::total_force_n).collect();
+        let mut names = vec!["time_s".to_owned()];
+        let mut columns: Vec<&[f64]> = vec![&t];
+        for (name, (run, total)) in CASES.iter().zip(runs.iter().zip(&totals)) {
+            names.push(format!("drift_{name}_m"));
+            columns.push(&run.drift_m);
+            names.push(format!("abs_accel_{name}_m_per_s2"));
+            columns.push(&run.abs_accel_m_per_s2);
+            names.push(format!("force_{name}_n"));
+            columns.push(total);
+        }
+        for (name, run) in [("maxwell_ideal_nsd", &runs[2]), ("maxwell_template_nsd", &runs[3])] {
+            names.push(format!("maxwell_force_{name}_n"));
+            columns.push(&run.forces_n[0]);
+            names.push(format!("nsd_force_{name}_n"));
+            columns.push(&run.forces_n[1]);
+        }
+        write_csv(&folder.join("timeseries.csv"), &names, &columns)?;
+        let title = |what: &str| format!("{what}: {record} ×{scale}");
+        write_figure(
+            folder,
+            "responses",
+            &[
+                Chart {
+                    title: title("Drift"),
+                    x_label: "time (s)".into(),
+                    y_label: "drift x (m)".into(),
+                    series: four(&t, [&runs[0].drift_m, &runs[1].drift_m, &runs[2].drift_m, &runs[3].drift_m]),
+                    x_range: choice.window_s,
+                },
+                Chart {
+                    title: title("Absolute acceleration"),
+                    x_label: "time (s)".into(),
+                    y_label: "absolute acceleration (m/s²)".into(),
+                    series: four(&t, [&runs[0].abs_accel_m_per_s2, &runs[1].abs_accel_m_per_s2, &runs[2].abs_accel_m_per_s2, &runs[3].abs_accel_m_per_s2]),
+                    x_range: choice.window_s,
+                },
+                Chart {
+                    title: title("Total damping-network force"),
+                    x_label: "time (s)".into(),
+                    y_label: "force (N)".into(),
+                    series: four(&t, [&totals[0], &totals[1], &totals[2], &totals[3]]),
+                    x_range: choice.window_s,
+                },
+            ],
+        )?;
+        let loops: Vec<Series<'_>> = (0..4)
+            .map(|i| Series { label: LABELS[i].into(), x: &runs[i].drift_m, y: &totals[i], dashed: i == 0 })
+            .collect();
+        write_figure(
+            folder,
+            "hysteresis",
+            &[Chart {
+                title: title("Total force–drift loops"),
+                x_label: "drift x (m)".into(),
+                y_label: "total damping force (N)".into(),
+                series: loops,
+                x_range: None,
+            }],
+        )?;
+        let element_loops = |which: usize| -> Vec<Series<'_>> {
+            [(2, "with ideal NSD"), (3, "with template NSD")]
+                .into_iter()
+                .map(|(i, label)| Series {
+                    label: label.into(),
+                    x: &runs[i].drift_m,
+                    y: &runs[i].forces_n[which],
+                    dashed: false,
+                })
+                .collect()
+        };
+        write_figure(
+            folder,
+            "element_hysteresis",
+            &[
+                Chart {
+                    title: title("Maxwell element force–drift"),
+                    x_label: "drift x (m)".into(),
+                    y_label: "Maxwell force (N)".into(),
+                    series: element_loops(0),
+                    x_range: None,
+                },
+                Chart {
+                    title: title("Negative-stiffness force–drift"),
+                    x_label: "drift x (m)".into(),
+                    y_label: "NSD force (N)".into(),
+                    series: element_loops(1),
+                    x_range: None,
+                },
+            ],
+        )
+    }
+}
+
+/// The four shown cases as series over `x`, the noncausal reference dashed.
+fn four<'a>(x: &'a [f64], ys: [&'a [f64]; 4]) -> Vec<Series<'a>> {
+    ys.into_iter().enumerate().map(|(i, y)| Series { label: LABELS[i].into(), x, y, dashed: i == 0 }).collect()
+}
+
+/// The template's force and tangent stiffness against the ideal NSD, with the departure drift.
+fn template_figure(out_dir: &Path, template: &TemplateNsdConfig, ideal_n_per_m: f64, departure: Option<f64>) -> Result<(), StudyError> {
+    let nsd = template.build(1.0).map_err(|source| StudyError::Device { component: "template", source })?;
+    let x: Vec<f64> = (0..=400).map(|i| template.stroke_m * (f64::from(i) / 200.0 - 1.0)).collect();
+    let force: Vec<f64> = x.iter().map(|&x| nsd.elastic_force_n(x)).collect();
+    let ideal_force: Vec<f64> = x.iter().map(|&x| ideal_n_per_m * x).collect();
+    let tangent: Vec<f64> = x.iter().map(|&x| nsd.tangent_stiffness_n_per_m(x)).collect();
+    let ideal_tangent = vec![ideal_n_per_m; x.len()];
+    let (mark_x, mark_y): (Vec<f64>, Vec<f64>) = match departure {
+        Some(d) => {
+            let lo = tangent.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = tangent.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (vec![d, d, f64::NAN, -d, -d], vec![lo, hi, f64::NAN, hi, lo])
+        }
+        None => (Vec::new(), Vec::new()),
+    };
+    let mark_label = departure.map_or_else(String::new, |d| format!("±{d:.3} m: 10% departure"));
+    let mut tangent_series = vec![
+        Series { label: "template NSD".into(), x: &x, y: &tangent, dashed: false },
+        Series { label: "ideal NSD −ηk".into(), x: &x, y: &ideal_tangent, dashed: true },
+    ];
+    if departure.is_some() {
+        tangent_series.push(Series { label: mark_label, x: &mark_x, y: &mark_y, dashed: true });
+    }
+    write_figure(
+        out_dir,
+        "template_nsd",
+        &[
+            Chart {
+                title: "Curved-template NSD: force (μ = 0)".into(),
+                x_label: "displacement x (m)".into(),
+                y_label: "force (N)".into(),
+                series: vec![
+                    Series { label: "template NSD".into(), x: &x, y: &force, dashed: false },
+                    Series { label: "ideal NSD −ηk·x".into(), x: &x, y: &ideal_force, dashed: true },
+                ],
+                x_range: None,
+            },
+            Chart {
+                title: "Curved-template NSD: tangent stiffness".into(),
+                x_label: "displacement x (m)".into(),
+                y_label: "tangent stiffness (N/m)".into(),
+                series: tangent_series,
+                x_range: None,
+            },
+        ],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sdof() -> Sdof {
+        Sdof::load("damping-comparison-sdof").unwrap()
+    }
+
+    #[test]
+    fn template_departure_matches_the_closed_form_tangent() {
+        // Tangent k_s(f'² + c f''): at the returned drift the deviation is the fraction, to the
+        // bisection tolerance; just inside it is smaller.
+        let t = TemplateNsdConfig::default();
+        let target = -0.4 * sdof().stiffness_n_per_m;
+        let x = template_departure_m(&t, target, 0.1, t.stroke_m).unwrap().unwrap();
+        let nsd = t.build(1.0).unwrap();
+        let dev = |x: f64| (nsd.tangent_stiffness_n_per_m(x) - target).abs() / target.abs();
+        assert!((dev(x) - 0.1).abs() < 1e-5, "{}", dev(x));
+        assert!(dev(0.99 * x) < 0.1);
+        assert!(x > 0.05 && x < 1.0, "{x}");
+    }
+
+    #[test]
+    fn cfb_and_maxwell_with_ideal_nsd_coincide_to_rounding() {
+        // theory.md §9: same discretisation (pre-warped bilinear) and the same one-step
+        // coupling, so the two differ only by rounding: 1e-10 of the peak on a short pulse.
+        let s = sdof();
+        let dt = 0.005;
+        let ag: Vec<f64> = (0..2000).map(|i| if i < 200 { (f64::from(i) * 0.05).sin() } else { 0.0 }).collect();
+        let config = PassiveConfig {
+            structure: "damping-comparison-sdof".into(),
+            loss_factor: 0.4,
+            filter_frequency_hz: None,
+            dt_s: dt,
+            records: Vec::new(),
+            template: TemplateNsdConfig::default(),
+            departure_fraction: 0.1,
+        };
+        let p = PassiveParameters::new(0.4, s.stiffness_n_per_m, s.natural_frequency_rad_s);
+        let runs = config.cases(&s, &p, &ag).unwrap();
+        let d = relative_max_difference(&runs[2].drift_m, &runs[1].drift_m);
+        assert!(d < 1e-10, "{d}");
+        // The exact Maxwell discretisation differs at the discretisation level, far above rounding.
+        let e = relative_max_difference(&runs[4].drift_m, &runs[1].drift_m);
+        assert!(e > 1e3 * d.max(1e-16), "{e} vs {d}");
+        // And the causal CFB follows the noncausal ideal loosely at ω_f = ω_n.
+        assert!(nrmse(&runs[1].drift_m, &runs[0].drift_m) < 0.5);
+    }
+}

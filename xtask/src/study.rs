@@ -23,6 +23,9 @@ enum Study {
     /// Noncausal RILD, Biot, Makris and CFB: moduli, transfer functions, loops, preceded
     /// displacement (docs/studies.md §7).
     CausalModels(StudyArgs),
+    /// Viscous, Coulomb, MHF and RILD damping: loops, energy, SDOF comparison, transfer
+    /// functions, pseudo-velocity spectrum (docs/studies.md §7).
+    DampingTypes(StudyArgs),
 }
 
 /// Flags every study shares.
@@ -51,6 +54,7 @@ pub fn run(args: &Args) -> crate::Result {
     match &args.study {
         Study::Passive(a) => study::<background::passive::PassiveConfig>(a),
         Study::CausalModels(a) => study::<background::causal_models::CausalModelsConfig>(a),
+        Study::DampingTypes(a) => study::<background::damping_types::DampingTypesConfig>(a),
     }
 }
 

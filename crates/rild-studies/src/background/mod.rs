@@ -5,7 +5,7 @@
 //! share: the study trait, the SDOF, the time-domain run with any element, the report.
 
 pub mod causal_models;
-// damping
+pub mod damping_types;
 pub mod elements;
 pub mod passive;
 

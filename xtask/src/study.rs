@@ -26,6 +26,9 @@ enum Study {
     /// Viscous, Coulomb, MHF and RILD damping: loops, energy, SDOF comparison, transfer
     /// functions, pseudo-velocity spectrum (docs/studies.md §7).
     DampingTypes(StudyArgs),
+    /// Beyond the source: bilinear and friction-pendulum isolators with CFB and the adaptive
+    /// law against viscous damping of equal peak drift (docs/studies.md §10).
+    NonlinearIsolation(StudyArgs),
 }
 
 /// Flags every study shares.
@@ -55,6 +58,7 @@ pub fn run(args: &Args) -> crate::Result {
         Study::Passive(a) => study::<background::passive::PassiveConfig>(a),
         Study::CausalModels(a) => study::<background::causal_models::CausalModelsConfig>(a),
         Study::DampingTypes(a) => study::<background::damping_types::DampingTypesConfig>(a),
+        Study::NonlinearIsolation(a) => study::<background::nonlinear_isolation::NonlinearIsolationConfig>(a),
     }
 }
 

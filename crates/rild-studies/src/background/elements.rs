@@ -113,6 +113,60 @@ impl LinkElement for Mhf {
     }
 }
 
+/// The hysteretic part of a bilinear (lead-rubber-like) isolator: an elastic–perfectly-plastic
+/// spring of elastic stiffness `Q/u_y` and yield force `Q` (the characteristic strength),
+/// in parallel with the structure's own post-yield stiffness. Exact return mapping for the
+/// displacement increment of each step: `F ← clamp(F + (Q/u_y)·Δx, −Q, Q)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Elastoplastic {
+    stiffness_n_per_m: f64,
+    yield_force_n: f64,
+    previous_m: f64,
+    force_n: f64,
+}
+
+impl Elastoplastic {
+    /// Yield force `Q` (N, > 0) and yield displacement `u_y` (m, > 0).
+    ///
+    /// # Errors
+    ///
+    /// A parameter out of range, named.
+    ///
+    /// ```
+    /// use rild_studies::background::elements::Elastoplastic;
+    /// let mut e = Elastoplastic::new(1000.0, 0.01).unwrap();
+    /// assert_eq!(e.force(0.005), 500.0);
+    /// assert_eq!(e.force(0.05), 1000.0); // yielded
+    /// assert_eq!(e.force(0.04), 0.0);    // elastic unloading by 0.01 m
+    /// ```
+    pub fn new(yield_force_n: f64, yield_displacement_m: f64) -> Result<Self, StudyError> {
+        crate::positive("yield_force_n", yield_force_n)?;
+        crate::positive("yield_displacement_m", yield_displacement_m)?;
+        Ok(Self { stiffness_n_per_m: yield_force_n / yield_displacement_m, yield_force_n, previous_m: 0.0, force_n: 0.0 })
+    }
+
+    /// Force (N) at displacement `x` (m).
+    pub fn force(&mut self, x: f64) -> f64 {
+        let trial = self.force_n + self.stiffness_n_per_m * (x - self.previous_m);
+        self.force_n = trial.clamp(-self.yield_force_n, self.yield_force_n);
+        self.previous_m = x;
+        self.force_n
+    }
+}
+
+impl Process<LinkMotion, ElementOutput> for Elastoplastic {
+    fn process(&mut self, m: LinkMotion) -> ElementOutput {
+        ElementOutput::force(self.force(m.drift_m))
+    }
+}
+
+impl LinkElement for Elastoplastic {
+    fn reset(&mut self) {
+        self.previous_m = 0.0;
+        self.force_n = 0.0;
+    }
+}
+
 /// Energy dissipated over a force–displacement history, `∮ F dx`, by the trapezoidal rule (J).
 pub fn loop_energy_j(displacement_m: &[f64], force_n: &[f64]) -> f64 {
     displacement_m

@@ -29,6 +29,9 @@ enum Study {
     /// Beyond the source: bilinear and friction-pendulum isolators with CFB and the adaptive
     /// law against viscous damping of equal peak drift (docs/studies.md §10).
     NonlinearIsolation(StudyArgs),
+    /// Beyond the source: a fitted spring–dashpot–inerter network approximating ideal RILD,
+    /// against CFB and Maxwell + NSD (docs/studies.md §10).
+    InerterRild(StudyArgs),
 }
 
 /// Flags every study shares.
@@ -58,6 +61,7 @@ pub fn run(args: &Args) -> crate::Result {
         Study::Passive(a) => study::<background::passive::PassiveConfig>(a),
         Study::CausalModels(a) => study::<background::causal_models::CausalModelsConfig>(a),
         Study::DampingTypes(a) => study::<background::damping_types::DampingTypesConfig>(a),
+        Study::InerterRild(a) => study::<background::inerter::InerterConfig>(a),
         Study::NonlinearIsolation(a) => study::<background::nonlinear_isolation::NonlinearIsolationConfig>(a),
     }
 }

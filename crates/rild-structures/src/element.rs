@@ -56,6 +56,12 @@ pub enum ElementKind {
         /// Dashpot `c_M` (N·s/m).
         damping_n_s_per_m: f64,
     },
+    /// Inerter (force `b·ẍ` of the drift), `K_add = −bω²`. Frequency-domain here (rild-devices
+    /// has the time-domain element).
+    Inerter {
+        /// Inertance `b` (kg).
+        inertance_kg: f64,
+    },
 }
 
 /// An element placed across link `link` (index into [`Structure::links`]).
@@ -114,6 +120,7 @@ impl ElementKind {
                 let s = Complex::new(0.0, w);
                 s * stiffness_n_per_m / (s + stiffness_n_per_m / damping_n_s_per_m)
             }
+            Self::Inerter { inertance_kg } => Complex::new(-inertance_kg * w * w, 0.0),
         }
     }
 
@@ -132,6 +139,7 @@ impl ElementKind {
             Self::Cfb { .. } => "cfb",
             Self::Spring { .. } => "spring",
             Self::Maxwell { .. } => "maxwell",
+            Self::Inerter { .. } => "inerter",
         }
     }
 
@@ -178,6 +186,7 @@ impl ElementKind {
                 check("stiffness_n_per_m", stiffness_n_per_m, true)?;
                 check("damping_n_s_per_m", damping_n_s_per_m, true)
             }
+            Self::Inerter { inertance_kg } => check("inertance_kg", inertance_kg, false),
         }
     }
 }
@@ -328,6 +337,23 @@ mod tests {
             // Both are O(ηk); rounding of a few operations: 1e-13 relative.
             assert!((passive - active).norm() < 1e-13 * eta * k, "ω = {w}: {passive} vs {active}");
         }
+    }
+
+    #[test]
+    fn an_inerter_across_the_ground_link_adds_inertia_but_no_forcing() {
+        // m ẍ + b ẍ + k x = −m ẍ_g: H_d(ω) = −m/(k − (m + b)ω²), the frequency-domain solver
+        // to 1e-12 relative.
+        let s = Structure::load("damping-comparison-sdof").unwrap();
+        let (m, k, b) = (s.mass()[(0, 0)], s.stiffness()[(0, 0)], 1234.0);
+        let e = Element::new(&s, &s.links()[0].label, ElementKind::Inerter { inertance_kg: b }).unwrap();
+        let model = crate::FrequencyDomainModel::new(&s, &[e]).unwrap();
+        let omegas = [0.3, 1.0, 2.7];
+        let h = model.transfer(crate::Output::Displacement(0), &omegas).unwrap();
+        for (w, h) in omegas.iter().zip(h) {
+            let exact = -m / (k - (m + b) * w * w);
+            assert!((h.re - exact).abs() < 1e-12 * exact.abs() && h.im.abs() < 1e-12 * exact.abs(), "{h} vs {exact}");
+        }
+        assert!(Element::new(&s, &s.links()[0].label, ElementKind::Inerter { inertance_kg: -1.0 }).is_err());
     }
 
     #[test]

@@ -7,6 +7,7 @@
 pub mod causal_models;
 pub mod damping_types;
 pub mod elements;
+pub mod inerter;
 pub mod nonlinear_isolation;
 pub mod passive;
 

@@ -351,7 +351,10 @@ mod tests {
         let h = model.transfer(crate::Output::Displacement(0), &omegas).unwrap();
         for (w, h) in omegas.iter().zip(h) {
             let exact = -m / (k - (m + b) * w * w);
-            assert!((h.re - exact).abs() < 1e-12 * exact.abs() && h.im.abs() < 1e-12 * exact.abs(), "{h} vs {exact}");
+            assert!(
+                (h.re - exact).abs() < 1e-12 * exact.abs() && h.im.abs() < 1e-12 * exact.abs(),
+                "{h} vs {exact}"
+            );
         }
         assert!(Element::new(&s, &s.links()[0].label, ElementKind::Inerter { inertance_kg: -1.0 }).is_err());
     }

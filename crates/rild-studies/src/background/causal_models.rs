@@ -9,6 +9,7 @@
 //! the exact Hilbert-based `x̃ = −H{x}` of the same displacement.
 
 use std::f64::consts::PI;
+use std::fmt::Write as _;
 use std::path::Path;
 
 use rild_dsp::Process;
@@ -17,7 +18,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::elements::{cfb, cfb_controller, loop_energy_j};
-use super::{BackgroundStudy, Report, Sdof, frequency_response, load_record, nrmse, peak, time_response, times, write_figure};
+use super::{
+    BackgroundStudy, Report, Sdof, frequency_response, load_record, nrmse, peak, time_response, times,
+    write_figure,
+};
 use crate::StudyError;
 use crate::config::RecordChoice;
 use crate::outputs::write_csv;
@@ -34,10 +38,10 @@ pub struct CausalModelsConfig {
     /// `ε` of "Biot 2" (rad/s; 1.6 in the source).
     pub biot2_epsilon_rad_s: f64,
     /// Makris' `ε` (rad/s); `None` means `ω_n`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub makris_epsilon_rad_s: Option<f64>,
     /// CFB tuning (Hz); `None` means the natural frequency.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cfb_frequency_hz: Option<f64>,
     /// Frequency band of the transfer-function figures (Hz), lowest above 0 (Makris' storage
     /// modulus is unbounded at DC).
@@ -107,6 +111,9 @@ pub fn phase_and_amplitude(t: &[f64], f: &[f64], omega: f64) -> (f64, f64) {
     (b.atan2(a), a.hypot(b))
 }
 
+/// One sampled cycle: time (s), displacement (m), force (N).
+pub type Cycle = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// The force of the discrete CFB controller on a prescribed sine `u₀ sin ωt`: the last whole
 /// cycle's `(t, x, F)`.
 ///
@@ -120,7 +127,7 @@ pub fn cfb_sine_cycle(
     u0: f64,
     sine_hz: f64,
     cycles: usize,
-) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), StudyError> {
+) -> Result<Cycle, StudyError> {
     let per_cycle = 2000;
     let dt = 1.0 / (sine_hz * per_cycle as f64);
     let mut controller = cfb_controller(loss_factor, k, cfb_hz, dt)?;
@@ -130,7 +137,8 @@ pub fn cfb_sine_cycle(
     for i in 0..total {
         let time = i as f64 * dt;
         let xi = u0 * (w * time).sin();
-        let fi = controller.process(rild_control::Measurement::device(xi, u0 * w * (w * time).cos(), 0.0, 0.0));
+        let fi =
+            controller.process(rild_control::Measurement::device(xi, u0 * w * (w * time).cos(), 0.0, 0.0));
         if i >= total - per_cycle {
             t.push(time);
             x.push(xi);
@@ -147,15 +155,24 @@ impl BackgroundStudy for CausalModelsConfig {
     fn run(&self, out_dir: &Path) -> Result<Report, StudyError> {
         let sdof = Sdof::load(&self.structure)?;
         let kinds = self.kinds(&sdof)?;
-        let (k, m, wn, eta) = (sdof.stiffness_n_per_m, sdof.mass_kg, sdof.natural_frequency_rad_s, self.loss_factor);
+        let (k, m, wn, eta) =
+            (sdof.stiffness_n_per_m, sdof.mass_kg, sdof.natural_frequency_rad_s, self.loss_factor);
         crate::positive("dt_s", self.dt_s)?;
         let (f_lo, f_hi) = self.frequency_band_hz;
         crate::positive("frequency_band_hz.0", f_lo)?;
         if !(f_hi > f_lo && f_hi.is_finite()) {
-            return Err(StudyError::parameter("frequency_band_hz.1", f_hi, "must be finite and above the lower bound"));
+            return Err(StudyError::parameter(
+                "frequency_band_hz.1",
+                f_hi,
+                "must be finite and above the lower bound",
+            ));
         }
         if self.frequency_points < 2 {
-            return Err(StudyError::parameter("frequency_points", self.frequency_points as f64, "must be at least 2"));
+            return Err(StudyError::parameter(
+                "frequency_points",
+                self.frequency_points as f64,
+                "must be at least 2",
+            ));
         }
         let freqs: Vec<f64> = (0..self.frequency_points)
             .map(|i| f_lo + (f_hi - f_lo) * i as f64 / (self.frequency_points - 1) as f64)
@@ -182,24 +199,29 @@ impl BackgroundStudy for CausalModelsConfig {
         // Moduli and element force transfer functions.
         let dynamic: Vec<Vec<rild_dsp::Complex<f64>>> =
             kinds.iter().map(|kind| omegas.iter().map(|&w| kind.dynamic_stiffness(w, k)).collect()).collect();
-        let storage: Vec<Vec<f64>> = dynamic.iter().map(|d| d.iter().map(|z| 1.0 + z.re / k).collect()).collect();
+        let storage: Vec<Vec<f64>> =
+            dynamic.iter().map(|d| d.iter().map(|z| 1.0 + z.re / k).collect()).collect();
         let loss: Vec<Vec<f64>> = dynamic.iter().map(|d| d.iter().map(|z| z.im / k).collect()).collect();
-        let magnitude: Vec<Vec<f64>> = dynamic.iter().map(|d| d.iter().map(|z| z.norm() / (eta * k)).collect()).collect();
-        let phase: Vec<Vec<f64>> = dynamic.iter().map(|d| d.iter().map(|z| z.arg().to_degrees()).collect()).collect();
-        text.push_str(&format!(
-            "{:<10} {:>14} {:>14} {:>14} {:>14}\n",
+        let magnitude: Vec<Vec<f64>> =
+            dynamic.iter().map(|d| d.iter().map(|z| z.norm() / (eta * k)).collect()).collect();
+        let phase: Vec<Vec<f64>> =
+            dynamic.iter().map(|d| d.iter().map(|z| z.arg().to_degrees()).collect()).collect();
+        let _ = writeln!(
+            text,
+            "{:<10} {:>14} {:>14} {:>14} {:>14}",
             "model", "storage/k ω_n", "loss/k ω_n", "|K_add|/ηk ω_n", "phase ω_n °"
-        ));
+        );
         let mut at_wn = Vec::new();
         for (name, kind) in MODELS.iter().zip(&kinds) {
             let z = kind.dynamic_stiffness(wn, k);
-            text.push_str(&format!(
-                "{name:<10} {:>14.4} {:>14.4} {:>14.4} {:>14.2}\n",
+            let _ = writeln!(
+                text,
+                "{name:<10} {:>14.4} {:>14.4} {:>14.4} {:>14.2}",
                 1.0 + z.re / k,
                 z.im / k,
                 z.norm() / (eta * k),
                 z.arg().to_degrees()
-            ));
+            );
             at_wn.push(json!({"model": name, "storage_over_k": 1.0 + z.re / k, "loss_over_k": z.im / k,
                 "force_magnitude_over_eta_k": z.norm() / (eta * k), "force_phase_deg": z.arg().to_degrees()}));
         }
@@ -207,7 +229,11 @@ impl BackgroundStudy for CausalModelsConfig {
             out_dir,
             "moduli",
             &[
-                chart("Storage modulus (with the structure's k)", "storage modulus / k", model_series(&freqs, &storage)),
+                chart(
+                    "Storage modulus (with the structure's k)",
+                    "storage modulus / k",
+                    model_series(&freqs, &storage),
+                ),
                 chart("Loss modulus", "loss modulus / k", model_series(&freqs, &loss)),
             ],
         )?;
@@ -215,8 +241,16 @@ impl BackgroundStudy for CausalModelsConfig {
             out_dir,
             "force_transfer",
             &[
-                chart("Damping-force transfer function: magnitude", "|K_add| / ηk", model_series(&freqs, &magnitude)),
-                chart("Damping-force transfer function: phase", "phase of K_add (°)", model_series(&freqs, &phase)),
+                chart(
+                    "Damping-force transfer function: magnitude",
+                    "|K_add| / ηk",
+                    model_series(&freqs, &magnitude),
+                ),
+                chart(
+                    "Damping-force transfer function: phase",
+                    "phase of K_add (°)",
+                    model_series(&freqs, &phase),
+                ),
             ],
         )?;
 
@@ -226,21 +260,42 @@ impl BackgroundStudy for CausalModelsConfig {
         let mut tf_a = Vec::new();
         let mut tf_f = Vec::new();
         for kind in &kinds {
-            let element = rild_structures::Element::new(&sdof.structure, &sdof.structure.links()[0].label, *kind).map_err(analysis)?;
-            let model = rild_structures::FrequencyDomainModel::new_direct(&sdof.structure, &[element]).map_err(analysis)?;
+            let element =
+                rild_structures::Element::new(&sdof.structure, &sdof.structure.links()[0].label, *kind)
+                    .map_err(analysis)?;
+            let model = rild_structures::FrequencyDomainModel::new_direct(&sdof.structure, &[element])
+                .map_err(analysis)?;
             let h = |o| model.transfer(o, &omegas).map_err(analysis);
-            tf_d.push(h(rild_structures::Output::Displacement(0))?.iter().map(|z| z.norm()).collect::<Vec<f64>>());
-            tf_a.push(h(rild_structures::Output::AbsoluteAcceleration(0))?.iter().map(|z| z.norm()).collect::<Vec<f64>>());
-            tf_f.push(h(rild_structures::Output::ElementForce(0))?.iter().map(|z| z.norm() / m).collect::<Vec<f64>>());
+            tf_d.push(
+                h(rild_structures::Output::Displacement(0))?.iter().map(|z| z.norm()).collect::<Vec<f64>>(),
+            );
+            tf_a.push(
+                h(rild_structures::Output::AbsoluteAcceleration(0))?
+                    .iter()
+                    .map(|z| z.norm())
+                    .collect::<Vec<f64>>(),
+            );
+            tf_f.push(
+                h(rild_structures::Output::ElementForce(0))?
+                    .iter()
+                    .map(|z| z.norm() / m)
+                    .collect::<Vec<f64>>(),
+            );
         }
-        text.push_str(&format!("\n{:<10} {:>16} {:>12} {:>14} {:>14}\n", "model", "max |H_d| s²", "at f Hz", "max |H_a|", "max |H_f|/m"));
+        let _ = writeln!(
+            text,
+            "\n{:<10} {:>16} {:>12} {:>14} {:>14}",
+            "model", "max |H_d| s²", "at f Hz", "max |H_a|", "max |H_f|/m"
+        );
         let mut sdof_peaks = Vec::new();
         for i in 0..5 {
-            let (j, hd) = tf_d[i].iter().enumerate().fold((0, 0.0), |b, (j, &v)| if v > b.1 { (j, v) } else { b });
+            let (j, hd) =
+                tf_d[i].iter().enumerate().fold((0, 0.0), |b, (j, &v)| if v > b.1 { (j, v) } else { b });
             let ha = peak(&tf_a[i]);
             let hf = peak(&tf_f[i]);
-            text.push_str(&format!("{:<10} {hd:>16.5} {:>12.4} {ha:>14.4} {hf:>14.4}\n", MODELS[i], freqs[j]));
-            sdof_peaks.push(json!({"model": MODELS[i], "peak_displacement_transfer_s2": hd, "at_hz": freqs[j],
+            let _ = writeln!(text, "{:<10} {hd:>16.5} {:>12.4} {ha:>14.4} {hf:>14.4}", MODELS[i], freqs[j]);
+            sdof_peaks
+                .push(json!({"model": MODELS[i], "peak_displacement_transfer_s2": hd, "at_hz": freqs[j],
                 "peak_abs_accel_transfer": ha, "peak_force_transfer_over_mass": hf}));
         }
         write_figure(
@@ -248,7 +303,11 @@ impl BackgroundStudy for CausalModelsConfig {
             "sdof_transfer",
             &[
                 chart("SDOF displacement transfer function", "|x / ẍ_g| (s²)", model_series(&freqs, &tf_d)),
-                chart("SDOF absolute-acceleration transfer function", "|ẍ_abs / ẍ_g|", model_series(&freqs, &tf_a)),
+                chart(
+                    "SDOF absolute-acceleration transfer function",
+                    "|ẍ_abs / ẍ_g|",
+                    model_series(&freqs, &tf_a),
+                ),
                 chart("SDOF damping-force transfer function", "|F / (m ẍ_g)|", model_series(&freqs, &tf_f)),
             ],
         )?;
@@ -256,13 +315,24 @@ impl BackgroundStudy for CausalModelsConfig {
         // Time histories and loops under the record.
         let record = load_record(&self.record, "record", Some(self.dt_s))?;
         let ag = &record.acceleration_m_per_s2;
-        let runs =
-            kinds.iter().map(|kind| frequency_response(&sdof, &[*kind], ag, self.dt_s)).collect::<Result<Vec<_>, _>>()?;
+        let runs = kinds
+            .iter()
+            .map(|kind| frequency_response(&sdof, &[*kind], ag, self.dt_s))
+            .collect::<Result<Vec<_>, _>>()?;
         let t = times(ag.len(), self.dt_s);
-        text.push_str(&format!(
-            "\n{} ×{}: {:<10} {:>10} {:>12} {:>10} {:>10} {:>10} {:>12}\n",
-            self.record.name, self.record.scale, "model", "peak x m", "peak a m/s²", "peak F N", "nrmse x %", "nrmse a %", "energy J"
-        ));
+        let _ = writeln!(
+            text,
+            "\n{} ×{}: {:<10} {:>10} {:>12} {:>10} {:>10} {:>10} {:>12}",
+            self.record.name,
+            self.record.scale,
+            "model",
+            "peak x m",
+            "peak a m/s²",
+            "peak F N",
+            "nrmse x %",
+            "nrmse a %",
+            "energy J"
+        );
         let mut record_rows = Vec::new();
         for (i, run) in runs.iter().enumerate() {
             let f = &run.forces_n[0];
@@ -276,8 +346,9 @@ impl BackgroundStudy for CausalModelsConfig {
                 "nrmse_abs_accel": nrmse(&run.abs_accel_m_per_s2, &runs[0].abs_accel_m_per_s2),
                 "dissipated_energy_j": energy,
             });
-            text.push_str(&format!(
-                "{:>w$}{:<10} {:>10.4} {:>12.4} {:>10.1} {:>10.2} {:>10.2} {:>12.1}\n",
+            let _ = writeln!(
+                text,
+                "{:>w$}{:<10} {:>10.4} {:>12.4} {:>10.1} {:>10.2} {:>10.2} {:>12.1}",
                 "",
                 MODELS[i],
                 peak(&run.drift_m),
@@ -287,7 +358,7 @@ impl BackgroundStudy for CausalModelsConfig {
                 100.0 * nrmse(&run.abs_accel_m_per_s2, &runs[0].abs_accel_m_per_s2),
                 energy,
                 w = self.record.name.len() + 4 + self.record.scale.to_string().len(),
-            ));
+            );
             record_rows.push(row);
         }
         let drifts: Vec<Vec<f64>> = runs.iter().map(|r| r.drift_m.clone()).collect();
@@ -298,37 +369,80 @@ impl BackgroundStudy for CausalModelsConfig {
             out_dir,
             "record_histories",
             &[
-                Chart { title: title("Drift"), x_label: "time (s)".into(), y_label: "drift x (m)".into(), series: model_series(&t, &drifts), x_range: self.record.window_s },
-                Chart { title: title("Absolute acceleration"), x_label: "time (s)".into(), y_label: "absolute acceleration (m/s²)".into(), series: model_series(&t, &accels), x_range: self.record.window_s },
-                Chart { title: title("Damping force"), x_label: "time (s)".into(), y_label: "damping force (N)".into(), series: model_series(&t, &forces), x_range: self.record.window_s },
+                Chart {
+                    title: title("Drift"),
+                    x_label: "time (s)".into(),
+                    y_label: "drift x (m)".into(),
+                    series: model_series(&t, &drifts),
+                    x_range: self.record.window_s,
+                },
+                Chart {
+                    title: title("Absolute acceleration"),
+                    x_label: "time (s)".into(),
+                    y_label: "absolute acceleration (m/s²)".into(),
+                    series: model_series(&t, &accels),
+                    x_range: self.record.window_s,
+                },
+                Chart {
+                    title: title("Damping force"),
+                    x_label: "time (s)".into(),
+                    y_label: "damping force (N)".into(),
+                    series: model_series(&t, &forces),
+                    x_range: self.record.window_s,
+                },
             ],
         )?;
         let loops: Vec<Series<'_>> = runs
             .iter()
             .enumerate()
-            .map(|(i, r)| Series { label: MODEL_LABELS[i].into(), x: &r.drift_m, y: &r.forces_n[0], dashed: i == 0 })
+            .map(|(i, r)| Series {
+                label: MODEL_LABELS[i].into(),
+                x: &r.drift_m,
+                y: &r.forces_n[0],
+                dashed: i == 0,
+            })
             .collect();
         write_figure(
             out_dir,
             "record_loops",
-            &[Chart { title: title("Damping force–drift loops"), x_label: "drift x (m)".into(), y_label: "damping force (N)".into(), series: loops, x_range: None }],
+            &[Chart {
+                title: title("Damping force–drift loops"),
+                x_label: "drift x (m)".into(),
+                y_label: "damping force (N)".into(),
+                series: loops,
+                x_range: None,
+            }],
         )?;
         let mut names = vec!["time_s".to_owned()];
         let mut columns: Vec<&[f64]> = vec![&t];
         for (name, run) in MODELS.iter().zip(&runs) {
-            names.extend([format!("drift_{name}_m"), format!("abs_accel_{name}_m_per_s2"), format!("force_{name}_n")]);
-            columns.extend([run.drift_m.as_slice(), run.abs_accel_m_per_s2.as_slice(), run.forces_n[0].as_slice()]);
+            names.extend([
+                format!("drift_{name}_m"),
+                format!("abs_accel_{name}_m_per_s2"),
+                format!("force_{name}_n"),
+            ]);
+            columns.extend([
+                run.drift_m.as_slice(),
+                run.abs_accel_m_per_s2.as_slice(),
+                run.forces_n[0].as_slice(),
+            ]);
         }
         write_csv(&out_dir.join("timeseries.csv"), &names, &columns)?;
 
         // CFB loops under sines.
         crate::positive("sine_amplitude_m", self.sine_amplitude_m)?;
         let u0 = self.sine_amplitude_m;
-        text.push_str(&format!(
-            "\nCFB under u₀ sin ωt, u₀ = {u0} m (ω_f = {:.4} Hz): phase lead of F over x; ideal 90°\n{:>8} {:>16} {:>16} {:>14} {:>16} {:>16}\n",
+        let _ = writeln!(
+            text,
+            "\nCFB under u₀ sin ωt, u₀ = {u0} m (ω_f = {:.4} Hz): phase lead of F over x; ideal 90°\n{:>8} {:>16} {:>16} {:>14} {:>16} {:>16}",
             wf / (2.0 * PI),
-            "f Hz", "lead meas. °", "lead closed °", "error °", "E_cfb/E_ideal", "closed form"
-        ));
+            "f Hz",
+            "lead meas. °",
+            "lead closed °",
+            "error °",
+            "E_cfb/E_ideal",
+            "closed form"
+        );
         let mut sine_rows = Vec::new();
         let mut cycles_data = Vec::new();
         for (i, &fs) in self.sine_frequencies_hz.iter().enumerate() {
@@ -346,12 +460,13 @@ impl BackgroundStudy for CausalModelsConfig {
             i_closed.push(ideal[0]);
             let ratio = loop_energy_j(&x_closed, &f_closed) / loop_energy_j(&x_closed, &i_closed);
             let closed_ratio = 2.0 * wf * w / (w * w + wf * wf);
-            text.push_str(&format!(
-                "{fs:>8.3} {:>16.3} {:>16.3} {:>14.3} {ratio:>16.4} {closed_ratio:>16.4}\n",
+            let _ = writeln!(
+                text,
+                "{fs:>8.3} {:>16.3} {:>16.3} {:>14.3} {ratio:>16.4} {closed_ratio:>16.4}",
                 lead.to_degrees(),
                 closed.to_degrees(),
                 (lead - PI / 2.0).to_degrees(),
-            ));
+            );
             sine_rows.push(json!({"frequency_hz": fs, "phase_lead_deg": lead.to_degrees(), "closed_form_lead_deg": closed.to_degrees(),
                 "phase_error_deg": (lead - PI / 2.0).to_degrees(), "amplitude_over_eta_k_u0": amp / (eta * k * u0),
                 "energy_ratio_to_ideal": ratio, "closed_form_energy_ratio": closed_ratio}));
@@ -376,24 +491,31 @@ impl BackgroundStudy for CausalModelsConfig {
         let pre = &self.preceded;
         crate::positive("preceded.loss_factor", pre.loss_factor)?;
         if !(pre.free_vibration_s.is_finite() && pre.free_vibration_s >= 0.0) {
-            return Err(StudyError::parameter("preceded.free_vibration_s", pre.free_vibration_s, "must be finite and non-negative"));
+            return Err(StudyError::parameter(
+                "preceded.free_vibration_s",
+                pre.free_vibration_s,
+                "must be finite and non-negative",
+            ));
         }
         let record = load_record(&pre.record, "preceded.record", Some(self.dt_s))?;
         let mut ag = record.acceleration_m_per_s2.clone();
         ag.resize(ag.len() + (pre.free_vibration_s / self.dt_s).round() as usize, 0.0);
         let ag = &ag;
-        let run = time_response(&sdof, vec![cfb(pre.loss_factor, k, wf / (2.0 * PI), self.dt_s)?], ag, self.dt_s)?;
+        let run =
+            time_response(&sdof, vec![cfb(pre.loss_factor, k, wf / (2.0 * PI), self.dt_s)?], ag, self.dt_s)?;
         let gain = pre.loss_factor * k;
         let cfb_preceded: Vec<f64> = run.forces_n[0].iter().map(|f| f / gain).collect();
         let padded = rild_structures::fft_friendly_length(4 * ag.len());
         let exact = rild_dsp::preceded_displacement(&run.drift_m, padded)
             .map_err(|source| StudyError::Signal { context: "Hilbert transform", source })?;
         let pre_nrmse = nrmse(&cfb_preceded, &exact);
-        let delay = rild_dsp::cross_correlation_delay(&exact, &cfb_preceded, self.dt_s, (4.0 / self.dt_s) as usize)
-            .map_err(|source| StudyError::Signal { context: "delay estimate", source })?;
-        text.push_str(&format!(
+        let delay =
+            rild_dsp::cross_correlation_delay(&exact, &cfb_preceded, self.dt_s, (4.0 / self.dt_s) as usize)
+                .map_err(|source| StudyError::Signal { context: "delay estimate", source })?;
+        let _ = writeln!(
+            text,
             "\npreceded displacement, CFB (η = {}, ω_f = {:.4} Hz) under {} ×{}: NRMSE of the all-pass x̃ against −H{{x}} = {:.2}%, \
-             peaks {:.4} m vs {:.4} m, cross-correlation lag {:+.3} s (correlation {:.4})\n",
+             peaks {:.4} m vs {:.4} m, cross-correlation lag {:+.3} s (correlation {:.4})",
             pre.loss_factor,
             wf / (2.0 * PI),
             pre.record.name,
@@ -403,13 +525,16 @@ impl BackgroundStudy for CausalModelsConfig {
             peak(&exact),
             delay.delay_s,
             delay.correlation,
-        ));
+        );
         let tp = times(ag.len(), self.dt_s);
         write_figure(
             out_dir,
             "preceded_displacement",
             &[Chart {
-                title: format!("Preceded displacement, CFB SDOF (η = {}): {} ×{}", pre.loss_factor, pre.record.name, pre.record.scale),
+                title: format!(
+                    "Preceded displacement, CFB SDOF (η = {}): {} ×{}",
+                    pre.loss_factor, pre.record.name, pre.record.scale
+                ),
                 x_label: "time (s)".into(),
                 y_label: "displacement (m)".into(),
                 series: vec![
@@ -444,11 +569,20 @@ impl BackgroundStudy for CausalModelsConfig {
 
 /// One series per model over `x`, the noncausal ideal dashed.
 fn model_series<'a>(x: &'a [f64], ys: &'a [Vec<f64>]) -> Vec<Series<'a>> {
-    ys.iter().enumerate().map(|(i, y)| Series { label: MODEL_LABELS[i].into(), x, y, dashed: i == 0 }).collect()
+    ys.iter()
+        .enumerate()
+        .map(|(i, y)| Series { label: MODEL_LABELS[i].into(), x, y, dashed: i == 0 })
+        .collect()
 }
 
 fn chart<'a>(title: &str, y_label: &str, series: Vec<Series<'a>>) -> Chart<'a> {
-    Chart { title: title.into(), x_label: "frequency (Hz)".into(), y_label: y_label.into(), series, x_range: None }
+    Chart {
+        title: title.into(),
+        x_label: "frequency (Hz)".into(),
+        y_label: y_label.into(),
+        series,
+        x_range: None,
+    }
 }
 
 #[cfg(test)]
@@ -479,7 +613,8 @@ mod tests {
         // zero-padded) drift must give it back, to 1e-3 of its RMS.
         let sdof = Sdof::load("damping-comparison-sdof").unwrap();
         let dt = 0.01;
-        let mut ag: Vec<f64> = (0..1000).map(|i| (0.9 * f64::from(i) * dt).sin() * (-0.2 * f64::from(i) * dt).exp()).collect();
+        let mut ag: Vec<f64> =
+            (0..1000).map(|i| (0.9 * f64::from(i) * dt).sin() * (-0.2 * f64::from(i) * dt).exp()).collect();
         ag.resize(4096, 0.0);
         let eta_k = 0.6 * sdof.stiffness_n_per_m;
         let run = frequency_response(&sdof, &[ElementKind::Rild { loss_factor: 0.6 }], &ag, dt).unwrap();

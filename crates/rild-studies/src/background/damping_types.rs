@@ -8,6 +8,7 @@
 //! records; the pseudo-velocity response spectrum of the long-period record.
 
 use std::f64::consts::PI;
+use std::fmt::Write as _;
 use std::path::Path;
 
 use rild_devices::{CoulombConfig, DeviceInput};
@@ -17,7 +18,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::elements::{Mhf, loop_energy_j};
-use super::{AnyLink, BackgroundStudy, Report, Sdof, SdofRun, frequency_response, load_record, peak, time_response, times, write_figure};
+use super::{
+    AnyLink, BackgroundStudy, Report, Sdof, SdofRun, frequency_response, load_record, peak, time_response,
+    times, write_figure,
+};
 use crate::StudyError;
 use crate::config::{RecordChoice, record_folder};
 use crate::outputs::{create_dir, write_csv};
@@ -140,7 +144,8 @@ fn element_cycle(cal: &ElementCalibration, sine: SineInput) -> Result<(Vec<f64>,
         c
     };
     let viscous = closed(v.iter().map(|v| cal.viscous_n_s_per_m * v).collect());
-    let friction = closed(x.iter().zip(&v).map(|(&x, &v)| coulomb.process(DeviceInput::motion(x, v))).collect());
+    let friction =
+        closed(x.iter().zip(&v).map(|(&x, &v)| coulomb.process(DeviceInput::motion(x, v))).collect());
     let rild = closed(preceded.iter().map(|p| cal.rild_eta_k_n_per_m * p).collect());
     Ok((closed(x), [viscous, friction, rild]))
 }
@@ -161,7 +166,11 @@ impl BackgroundStudy for DampingTypesConfig {
         crate::positive("dt_s", self.dt_s)?;
         let (f_lo, f_hi) = self.frequency_band_hz;
         if !(f_lo >= 0.0 && f_hi > f_lo && f_hi.is_finite()) || self.frequency_points < 2 {
-            return Err(StudyError::parameter("frequency_band_hz.1", f_hi, "need 0 ≤ low < high, finite, and frequency_points ≥ 2"));
+            return Err(StudyError::parameter(
+                "frequency_band_hz.1",
+                f_hi,
+                "need 0 ≤ low < high, finite, and frequency_points ≥ 2",
+            ));
         }
         let freqs: Vec<f64> = (0..self.frequency_points)
             .map(|i| f_lo + (f_hi - f_lo) * i as f64 / (self.frequency_points - 1) as f64)
@@ -182,7 +191,15 @@ impl BackgroundStudy for DampingTypesConfig {
         let signed: Vec<f64> = freqs.iter().rev().map(|f| -f).chain(freqs.iter().copied()).collect();
         let visc_mag: Vec<f64> = freqs.iter().map(|f| cal.viscous_n_s_per_m * 2.0 * PI * f).collect();
         let rild_mag = vec![cal.rild_eta_k_n_per_m; freqs.len()];
-        let phase = |f: f64| if f > 0.0 { 90.0 } else if f < 0.0 { -90.0 } else { 0.0 };
+        let phase = |f: f64| {
+            if f > 0.0 {
+                90.0
+            } else if f < 0.0 {
+                -90.0
+            } else {
+                0.0
+            }
+        };
         let visc_phase: Vec<f64> = signed.iter().map(|&f| phase(f)).collect();
         let rild_phase = visc_phase.clone();
         write_figure(
@@ -190,7 +207,10 @@ impl BackgroundStudy for DampingTypesConfig {
             "element_transfer",
             &[
                 Chart {
-                    title: format!("Element force per displacement: c = {} N·s/m, ηk = {} N/m", cal.viscous_n_s_per_m, cal.rild_eta_k_n_per_m),
+                    title: format!(
+                        "Element force per displacement: c = {} N·s/m, ηk = {} N/m",
+                        cal.viscous_n_s_per_m, cal.rild_eta_k_n_per_m
+                    ),
                     x_label: "frequency (Hz)".into(),
                     y_label: "|F/x| (N/m)".into(),
                     series: vec![
@@ -200,12 +220,17 @@ impl BackgroundStudy for DampingTypesConfig {
                     x_range: None,
                 },
                 Chart {
-                    title: "Element force per displacement: phase (both +90° for ω > 0, −90° for ω < 0)".into(),
+                    title: "Element force per displacement: phase (both +90° for ω > 0, −90° for ω < 0)"
+                        .into(),
                     x_label: "frequency (Hz)".into(),
                     y_label: "phase of F/x (°)".into(),
                     series: vec![
-                        Series { label: "viscous i·c·ω".into(), x: &signed, y: &visc_phase, dashed: false },
-                        Series { label: "RILD i·ηk·sgn ω".into(), x: &signed, y: &rild_phase, dashed: true },
+                        Series {
+                            label: "viscous i·c·ω".into(), x: &signed, y: &visc_phase, dashed: false
+                        },
+                        Series {
+                            label: "RILD i·ηk·sgn ω".into(), x: &signed, y: &rild_phase, dashed: true
+                        },
                     ],
                     x_range: None,
                 },
@@ -213,37 +238,66 @@ impl BackgroundStudy for DampingTypesConfig {
         )?;
 
         // Hysteresis under sines.
-        text.push_str(&format!(
-            "{:>8} {:>8} {:<9} {:>14} {:>14} {:>10}\n",
+        let _ = writeln!(
+            text,
+            "{:>8} {:>8} {:<9} {:>14} {:>14} {:>10}",
             "u₀ m", "f Hz", "element", "E/cycle J", "closed form J", "peak F N"
-        ));
+        );
         let mut sine_rows = Vec::new();
         let mut cycles = Vec::new();
         for sine in &self.sines {
             let (x, forces) = element_cycle(cal, *sine)?;
             let (u0, w) = (sine.amplitude_m, 2.0 * PI * sine.frequency_hz);
-            let closed = [PI * cal.viscous_n_s_per_m * w * u0 * u0, 4.0 * cal.coulomb_force_n * u0, PI * cal.rild_eta_k_n_per_m * u0 * u0];
+            let closed = [
+                PI * cal.viscous_n_s_per_m * w * u0 * u0,
+                4.0 * cal.coulomb_force_n * u0,
+                PI * cal.rild_eta_k_n_per_m * u0 * u0,
+            ];
             for (j, f) in forces.iter().enumerate() {
                 let e = loop_energy_j(&x, f);
-                text.push_str(&format!(
-                    "{u0:>8.3} {:>8.3} {:<9} {e:>14.2} {:>14.2} {:>10.1}\n",
-                    sine.frequency_hz, ELEMENTS[j], closed[j], peak(f)
-                ));
-                sine_rows.push(json!({"amplitude_m": u0, "frequency_hz": sine.frequency_hz, "element": ELEMENTS[j],
-                    "energy_per_cycle_j": e, "closed_form_j": closed[j], "peak_force_n": peak(f)}));
+                let _ = writeln!(
+                    text,
+                    "{u0:>8.3} {:>8.3} {:<9} {e:>14.2} {:>14.2} {:>10.1}",
+                    sine.frequency_hz,
+                    ELEMENTS[j],
+                    closed[j],
+                    peak(f)
+                );
+                sine_rows.push(
+                    json!({"amplitude_m": u0, "frequency_hz": sine.frequency_hz, "element": ELEMENTS[j],
+                    "energy_per_cycle_j": e, "closed_form_j": closed[j], "peak_force_n": peak(f)}),
+                );
             }
             cycles.push((*sine, x, forces));
         }
         let loop_charts: Vec<Chart<'_>> = cycles
             .iter()
             .map(|(sine, x, forces)| Chart {
-                title: format!("Element loops under {} m at {} Hz (equal-energy calibration)", sine.amplitude_m, sine.frequency_hz),
+                title: format!(
+                    "Element loops under {} m at {} Hz (equal-energy calibration)",
+                    sine.amplitude_m, sine.frequency_hz
+                ),
                 x_label: "displacement x (m)".into(),
                 y_label: "force (N)".into(),
                 series: vec![
-                    Series { label: format!("viscous c = {}", cal.viscous_n_s_per_m), x, y: &forces[0], dashed: false },
-                    Series { label: format!("Coulomb μN = {}", cal.coulomb_force_n), x, y: &forces[1], dashed: false },
-                    Series { label: format!("RILD ηk = {}", cal.rild_eta_k_n_per_m), x, y: &forces[2], dashed: true },
+                    Series {
+                        label: format!("viscous c = {}", cal.viscous_n_s_per_m),
+                        x,
+                        y: &forces[0],
+                        dashed: false,
+                    },
+                    Series {
+                        label: format!("Coulomb μN = {}", cal.coulomb_force_n),
+                        x,
+                        y: &forces[1],
+                        dashed: false,
+                    },
+                    Series {
+                        label: format!("RILD ηk = {}", cal.rild_eta_k_n_per_m),
+                        x,
+                        y: &forces[2],
+                        dashed: true,
+                    },
                 ],
                 x_range: None,
             })
@@ -255,10 +309,16 @@ impl BackgroundStudy for DampingTypesConfig {
         crate::positive("energy_sweep.amplitude_m", sweep.amplitude_m)?;
         crate::positive("energy_sweep.band_hz.0", sweep.band_hz.0)?;
         if !(sweep.band_hz.1 > sweep.band_hz.0) || sweep.points < 2 {
-            return Err(StudyError::parameter("energy_sweep.band_hz.1", sweep.band_hz.1, "need low < high and points ≥ 2"));
+            return Err(StudyError::parameter(
+                "energy_sweep.band_hz.1",
+                sweep.band_hz.1,
+                "need low < high and points ≥ 2",
+            ));
         }
         let sweep_f: Vec<f64> = (0..sweep.points)
-            .map(|i| sweep.band_hz.0 + (sweep.band_hz.1 - sweep.band_hz.0) * i as f64 / (sweep.points - 1) as f64)
+            .map(|i| {
+                sweep.band_hz.0 + (sweep.band_hz.1 - sweep.band_hz.0) * i as f64 / (sweep.points - 1) as f64
+            })
             .collect();
         let mut energy: [Vec<f64>; 3] = Default::default();
         let mut energy_closed: [Vec<f64>; 3] = Default::default();
@@ -266,7 +326,11 @@ impl BackgroundStudy for DampingTypesConfig {
         let mut worst: f64 = 0.0;
         for &f in &sweep_f {
             let (x, forces) = element_cycle(cal, SineInput { amplitude_m: u0, frequency_hz: f })?;
-            let closed = [PI * cal.viscous_n_s_per_m * 2.0 * PI * f * u0 * u0, 4.0 * cal.coulomb_force_n * u0, PI * cal.rild_eta_k_n_per_m * u0 * u0];
+            let closed = [
+                PI * cal.viscous_n_s_per_m * 2.0 * PI * f * u0 * u0,
+                4.0 * cal.coulomb_force_n * u0,
+                PI * cal.rild_eta_k_n_per_m * u0 * u0,
+            ];
             for j in 0..3 {
                 let e = loop_energy_j(&x, &forces[j]);
                 worst = worst.max((e / closed[j] - 1.0).abs());
@@ -274,17 +338,28 @@ impl BackgroundStudy for DampingTypesConfig {
                 energy_closed[j].push(closed[j]);
             }
         }
-        text.push_str(&format!(
-            "energy per cycle at u₀ = {u0} m over {}–{} Hz: largest relative difference of the loops from the closed forms {worst:.2e}\n",
+        let _ = writeln!(
+            text,
+            "energy per cycle at u₀ = {u0} m over {}–{} Hz: largest relative difference of the loops from the closed forms {worst:.2e}",
             sweep.band_hz.0, sweep.band_hz.1
-        ));
+        );
         let labels = ["viscous", "Coulomb", "RILD"];
         let mut energy_series = Vec::new();
         for j in 0..3 {
-            energy_series.push(Series { label: format!("{} (loops)", labels[j]), x: &sweep_f, y: &energy[j], dashed: false });
+            energy_series.push(Series {
+                label: format!("{} (loops)", labels[j]),
+                x: &sweep_f,
+                y: &energy[j],
+                dashed: false,
+            });
         }
         for j in 0..3 {
-            energy_series.push(Series { label: format!("{} closed form", labels[j]), x: &sweep_f, y: &energy_closed[j], dashed: true });
+            energy_series.push(Series {
+                label: format!("{} closed form", labels[j]),
+                x: &sweep_f,
+                y: &energy_closed[j],
+                dashed: true,
+            });
         }
         write_figure(
             out_dir,
@@ -310,20 +385,32 @@ impl BackgroundStudy for DampingTypesConfig {
         let rild = frequency_response(&sdof, &[rild_kind], ag, self.dt_s)?;
         let target = peak(&rild.drift_m);
         let (gain, mhf) = self.tune_mhf(&sdof, ag, target)?;
-        text.push_str(&format!(
+        let _ = writeln!(
+            text,
             "\nSDOF under {} ×{}: viscous ζ = {} (c = {c:.1} N·s/m), RILD η = {}, MHF g = {gain:.1} N/m (bisection for RILD's peak drift; v_ε = {} m/s)\n\
-             {:<10} {:>10} {:>12} {:>10} {:>12}\n",
-            self.mhf_record.name, self.mhf_record.scale, self.viscous_damping_ratio, self.loss_factor,
-            self.mhf_regularisation_velocity_m_per_s, "damping", "peak x m", "peak a m/s²", "peak F N", "energy J"
-        ));
+             {:<10} {:>10} {:>12} {:>10} {:>12}",
+            self.mhf_record.name,
+            self.mhf_record.scale,
+            self.viscous_damping_ratio,
+            self.loss_factor,
+            self.mhf_regularisation_velocity_m_per_s,
+            "damping",
+            "peak x m",
+            "peak a m/s²",
+            "peak F N",
+            "energy J"
+        );
         let mut sdof_rows = Vec::new();
         for (name, run) in [("viscous", &visc), ("mhf", &mhf), ("rild", &rild)] {
             let f = &run.forces_n[0];
             let e = loop_energy_j(&run.drift_m, f);
-            text.push_str(&format!(
-                "{name:<10} {:>10.4} {:>12.4} {:>10.1} {e:>12.1}\n",
-                peak(&run.drift_m), peak(&run.abs_accel_m_per_s2), peak(f)
-            ));
+            let _ = writeln!(
+                text,
+                "{name:<10} {:>10.4} {:>12.4} {:>10.1} {e:>12.1}",
+                peak(&run.drift_m),
+                peak(&run.abs_accel_m_per_s2),
+                peak(f)
+            );
             sdof_rows.push(json!({"damping": name, "peak_drift_m": peak(&run.drift_m),
                 "peak_abs_accel_m_per_s2": peak(&run.abs_accel_m_per_s2), "peak_force_n": peak(f), "dissipated_energy_j": e}));
         }
@@ -341,15 +428,33 @@ impl BackgroundStudy for DampingTypesConfig {
                 Ok(model.transfer(o, &omegas).map_err(analysis)?.iter().map(|z| z.norm()).collect())
             };
             let force: Vec<f64> = h(Output::ElementForce(0))?.iter().map(|f| f / m).collect();
-            tf.push([h(Output::Displacement(0))?, h(Output::Velocity(0))?, h(Output::AbsoluteAcceleration(0))?, force]);
+            tf.push([
+                h(Output::Displacement(0))?,
+                h(Output::Velocity(0))?,
+                h(Output::AbsoluteAcceleration(0))?,
+                force,
+            ]);
         }
         let tf_chart = |i: usize, title: &str, unit: &str| Chart {
-            title: format!("{title}: viscous ζ = {} against RILD η = {}", self.viscous_damping_ratio, self.loss_factor),
+            title: format!(
+                "{title}: viscous ζ = {} against RILD η = {}",
+                self.viscous_damping_ratio, self.loss_factor
+            ),
             x_label: "frequency (Hz)".into(),
             y_label: unit.into(),
             series: vec![
-                Series { label: format!("viscous ζ = {}", self.viscous_damping_ratio), x: &freqs, y: &tf[0][i], dashed: false },
-                Series { label: format!("RILD η = {}", self.loss_factor), x: &freqs, y: &tf[1][i], dashed: true },
+                Series {
+                    label: format!("viscous ζ = {}", self.viscous_damping_ratio),
+                    x: &freqs,
+                    y: &tf[0][i],
+                    dashed: false,
+                },
+                Series {
+                    label: format!("RILD η = {}", self.loss_factor),
+                    x: &freqs,
+                    y: &tf[1][i],
+                    dashed: true,
+                },
             ],
             x_range: None,
         };
@@ -368,33 +473,51 @@ impl BackgroundStudy for DampingTypesConfig {
             v[j]
         };
         let mut tf_rows = Vec::new();
-        text.push_str(&format!("\ntransfer functions {:<10} {:>14} {:>14} {:>14} {:>14}\n", "", "|H_d| at f_n", "|H_a| at f_n", "|H_a| at 1 Hz", "|H_F| at 1 Hz"));
+        let _ = writeln!(
+            text,
+            "\ntransfer functions {:<10} {:>14} {:>14} {:>14} {:>14}",
+            "", "|H_d| at f_n", "|H_a| at f_n", "|H_a| at 1 Hz", "|H_F| at 1 Hz"
+        );
         for (i, name) in ["viscous", "rild"].iter().enumerate() {
             let fnat = wn / (2.0 * PI);
             let row = [at(&tf[i][0], fnat), at(&tf[i][2], fnat), at(&tf[i][2], f_hi), at(&tf[i][3], f_hi)];
-            text.push_str(&format!("{:<29} {:>14.4} {:>14.4} {:>14.4} {:>14.4}\n", name, row[0], row[1], row[2], row[3]));
+            let _ = writeln!(
+                text,
+                "{:<29} {:>14.4} {:>14.4} {:>14.4} {:>14.4}",
+                name, row[0], row[1], row[2], row[3]
+            );
             tf_rows.push(json!({"damping": name, "displacement_at_fn_s2": row[0], "abs_accel_at_fn": row[1],
                 "abs_accel_at_band_top": row[2], "force_coefficient_at_band_top": row[3]}));
         }
 
         // RILD against viscous: time histories.
         let mut record_rows = Vec::new();
-        text.push_str(&format!("\n{:<44} {:<8} {:>10} {:>12} {:>10}\n", "record", "damping", "peak x m", "peak a m/s²", "peak F/W"));
+        let _ = writeln!(
+            text,
+            "\n{:<44} {:<8} {:>10} {:>12} {:>10}",
+            "record", "damping", "peak x m", "peak a m/s²", "peak F/W"
+        );
         for (i, choice) in self.records.iter().enumerate() {
             let record = load_record(choice, &format!("records[{i}]"), Some(self.dt_s))?;
             let ag = &record.acceleration_m_per_s2;
-            let runs = [frequency_response(&sdof, &[viscous_kind], ag, self.dt_s)?, frequency_response(&sdof, &[rild_kind], ag, self.dt_s)?];
+            let runs = [
+                frequency_response(&sdof, &[viscous_kind], ag, self.dt_s)?,
+                frequency_response(&sdof, &[rild_kind], ag, self.dt_s)?,
+            ];
             for (name, run) in ["viscous", "rild"].iter().zip(&runs) {
                 let fw = peak(&run.forces_n[0]) / sdof.weight_n();
-                text.push_str(&format!(
-                    "{:<44} {name:<8} {:>10.4} {:>12.4} {fw:>10.4}\n",
-                    format!("{} ×{}", choice.name, choice.scale), peak(&run.drift_m), peak(&run.abs_accel_m_per_s2)
-                ));
+                let _ = writeln!(
+                    text,
+                    "{:<44} {name:<8} {:>10.4} {:>12.4} {fw:>10.4}",
+                    format!("{} ×{}", choice.name, choice.scale),
+                    peak(&run.drift_m),
+                    peak(&run.abs_accel_m_per_s2)
+                );
                 record_rows.push(json!({"record": choice.name, "scale": choice.scale, "damping": name,
                     "peak_drift_m": peak(&run.drift_m), "peak_abs_accel_m_per_s2": peak(&run.abs_accel_m_per_s2), "peak_force_coefficient": fw}));
             }
             if let Some(note) = &choice.note {
-                text.push_str(&format!("  note: {note}\n"));
+                let _ = writeln!(text, "  note: {note}");
             }
             self.record_figures(out_dir, choice, &sdof, &runs)?;
         }
@@ -403,23 +526,52 @@ impl BackgroundStudy for DampingTypesConfig {
         let sp = &self.spectrum;
         crate::positive("spectrum.period_band_s.0", sp.period_band_s.0)?;
         if !(sp.period_band_s.1 > sp.period_band_s.0) || sp.points < 2 {
-            return Err(StudyError::parameter("spectrum.period_band_s.1", sp.period_band_s.1, "need low < high and points ≥ 2"));
+            return Err(StudyError::parameter(
+                "spectrum.period_band_s.1",
+                sp.period_band_s.1,
+                "need low < high and points ≥ 2",
+            ));
         }
         let record = load_record(&sp.record, "spectrum.record", None)?;
         let periods: Vec<f64> = (0..sp.points)
-            .map(|i| sp.period_band_s.0 + (sp.period_band_s.1 - sp.period_band_s.0) * i as f64 / (sp.points - 1) as f64)
+            .map(|i| {
+                sp.period_band_s.0
+                    + (sp.period_band_s.1 - sp.period_band_s.0) * i as f64 / (sp.points - 1) as f64
+            })
             .collect();
-        let spectrum = rild_dsp::response_spectrum(&record.acceleration_m_per_s2, record.dt_s, &periods, sp.damping_ratio)
-            .map_err(|source| StudyError::Signal { context: "response spectrum", source })?;
-        let (jp, psv) = spectrum.pseudo_velocity_m_per_s.iter().enumerate().fold((0, 0.0), |b, (j, &v)| if v > b.1 { (j, v) } else { b });
-        text.push_str(&format!(
-            "\npseudo-velocity spectrum (ζ = {}) of {} ×{}: peak {:.1} cm/s at {:.2} s; the source's Sakishima record: {:.1} cm/s at {:.1} s\n  note: {}\n",
-            sp.damping_ratio, sp.record.name, sp.record.scale, 100.0 * psv, periods[jp],
-            100.0 * sp.source_peak_m_per_s, sp.source_peak_period_s, sp.note
-        ));
+        let spectrum = rild_dsp::response_spectrum(
+            &record.acceleration_m_per_s2,
+            record.dt_s,
+            &periods,
+            sp.damping_ratio,
+        )
+        .map_err(|source| StudyError::Signal { context: "response spectrum", source })?;
+        let (jp, psv) = spectrum
+            .pseudo_velocity_m_per_s
+            .iter()
+            .enumerate()
+            .fold((0, 0.0), |b, (j, &v)| if v > b.1 { (j, v) } else { b });
+        let _ = writeln!(
+            text,
+            "\npseudo-velocity spectrum (ζ = {}) of {} ×{}: peak {:.1} cm/s at {:.2} s; the source's Sakishima record: {:.1} cm/s at {:.1} s\n  note: {}",
+            sp.damping_ratio,
+            sp.record.name,
+            sp.record.scale,
+            100.0 * psv,
+            periods[jp],
+            100.0 * sp.source_peak_m_per_s,
+            sp.source_peak_period_s,
+            sp.note
+        );
         let psv_cm: Vec<f64> = spectrum.pseudo_velocity_m_per_s.iter().map(|v| 100.0 * v).collect();
         let source_y = [100.0 * sp.source_peak_m_per_s];
-        let cross_x = [sp.source_peak_period_s - 0.15, sp.source_peak_period_s + 0.15, f64::NAN, sp.source_peak_period_s, sp.source_peak_period_s];
+        let cross_x = [
+            sp.source_peak_period_s - 0.15,
+            sp.source_peak_period_s + 0.15,
+            f64::NAN,
+            sp.source_peak_period_s,
+            sp.source_peak_period_s,
+        ];
         let cross_y = [source_y[0], source_y[0], f64::NAN, source_y[0] - 3.0, source_y[0] + 3.0];
         write_figure(
             out_dir,
@@ -429,8 +581,22 @@ impl BackgroundStudy for DampingTypesConfig {
                 x_label: "period (s)".into(),
                 y_label: "pseudo-velocity (cm/s)".into(),
                 series: vec![
-                    Series { label: format!("{} ×{} (SUBSTITUTE, not Sakishima)", sp.record.name, sp.record.scale), x: &periods, y: &psv_cm, dashed: false },
-                    Series { label: format!("source Sakishima peak {:.1} cm/s at {} s", 100.0 * sp.source_peak_m_per_s, sp.source_peak_period_s), x: &cross_x, y: &cross_y, dashed: false },
+                    Series {
+                        label: format!("{} ×{} (SUBSTITUTE, not Sakishima)", sp.record.name, sp.record.scale),
+                        x: &periods,
+                        y: &psv_cm,
+                        dashed: false,
+                    },
+                    Series {
+                        label: format!(
+                            "source Sakishima peak {:.1} cm/s at {} s",
+                            100.0 * sp.source_peak_m_per_s,
+                            sp.source_peak_period_s
+                        ),
+                        x: &cross_x,
+                        y: &cross_y,
+                        dashed: false,
+                    },
                 ],
                 x_range: None,
             }],
@@ -502,41 +668,103 @@ impl DampingTypesConfig {
     fn sdof_figures(&self, out_dir: &Path, runs: &[(&str, &SdofRun); 3]) -> Result<(), StudyError> {
         let t = times(runs[0].1.drift_m.len(), self.dt_s);
         let title = |what: &str| format!("{what}: {} ×{}", self.mhf_record.name, self.mhf_record.scale);
-        let drift: Vec<Series<'_>> = runs.iter().enumerate().map(|(i, (name, r))| Series { label: (*name).into(), x: &t, y: &r.drift_m, dashed: i == 2 }).collect();
-        let accel: Vec<Series<'_>> = runs.iter().enumerate().map(|(i, (name, r))| Series { label: (*name).into(), x: &t, y: &r.abs_accel_m_per_s2, dashed: i == 2 }).collect();
-        let force: Vec<Series<'_>> = runs.iter().enumerate().map(|(i, (name, r))| Series { label: (*name).into(), x: &t, y: &r.forces_n[0], dashed: i == 2 }).collect();
-        let loops: Vec<Series<'_>> = runs.iter().enumerate().map(|(i, (name, r))| Series { label: (*name).into(), x: &r.drift_m, y: &r.forces_n[0], dashed: i == 2 }).collect();
+        let drift: Vec<Series<'_>> = runs
+            .iter()
+            .enumerate()
+            .map(|(i, (name, r))| Series { label: (*name).into(), x: &t, y: &r.drift_m, dashed: i == 2 })
+            .collect();
+        let accel: Vec<Series<'_>> = runs
+            .iter()
+            .enumerate()
+            .map(|(i, (name, r))| Series {
+                label: (*name).into(),
+                x: &t,
+                y: &r.abs_accel_m_per_s2,
+                dashed: i == 2,
+            })
+            .collect();
+        let force: Vec<Series<'_>> = runs
+            .iter()
+            .enumerate()
+            .map(|(i, (name, r))| Series { label: (*name).into(), x: &t, y: &r.forces_n[0], dashed: i == 2 })
+            .collect();
+        let loops: Vec<Series<'_>> = runs
+            .iter()
+            .enumerate()
+            .map(|(i, (name, r))| Series {
+                label: (*name).into(),
+                x: &r.drift_m,
+                y: &r.forces_n[0],
+                dashed: i == 2,
+            })
+            .collect();
         let w = self.mhf_record.window_s;
         write_figure(
             out_dir,
             "sdof_histories",
             &[
-                Chart { title: title("Drift"), x_label: "time (s)".into(), y_label: "drift x (m)".into(), series: drift, x_range: w },
-                Chart { title: title("Absolute acceleration"), x_label: "time (s)".into(), y_label: "absolute acceleration (m/s²)".into(), series: accel, x_range: w },
-                Chart { title: title("Damping force"), x_label: "time (s)".into(), y_label: "damping force (N)".into(), series: force, x_range: w },
+                Chart {
+                    title: title("Drift"),
+                    x_label: "time (s)".into(),
+                    y_label: "drift x (m)".into(),
+                    series: drift,
+                    x_range: w,
+                },
+                Chart {
+                    title: title("Absolute acceleration"),
+                    x_label: "time (s)".into(),
+                    y_label: "absolute acceleration (m/s²)".into(),
+                    series: accel,
+                    x_range: w,
+                },
+                Chart {
+                    title: title("Damping force"),
+                    x_label: "time (s)".into(),
+                    y_label: "damping force (N)".into(),
+                    series: force,
+                    x_range: w,
+                },
             ],
         )?;
         write_figure(
             out_dir,
             "sdof_loops",
-            &[Chart { title: title("Damping force–drift loops"), x_label: "drift x (m)".into(), y_label: "damping force (N)".into(), series: loops, x_range: None }],
+            &[Chart {
+                title: title("Damping force–drift loops"),
+                x_label: "drift x (m)".into(),
+                y_label: "damping force (N)".into(),
+                series: loops,
+                x_range: None,
+            }],
         )?;
         let mut names = vec!["time_s".to_owned()];
         let mut columns: Vec<&[f64]> = vec![&t];
         for (name, r) in runs {
             let name = name.to_lowercase();
-            names.extend([format!("drift_{name}_m"), format!("abs_accel_{name}_m_per_s2"), format!("force_{name}_n")]);
+            names.extend([
+                format!("drift_{name}_m"),
+                format!("abs_accel_{name}_m_per_s2"),
+                format!("force_{name}_n"),
+            ]);
             columns.extend([r.drift_m.as_slice(), r.abs_accel_m_per_s2.as_slice(), r.forces_n[0].as_slice()]);
         }
         write_csv(&out_dir.join("sdof_timeseries.csv"), &names, &columns)
     }
 
-    fn record_figures(&self, out_dir: &Path, choice: &RecordChoice, sdof: &Sdof, runs: &[SdofRun; 2]) -> Result<(), StudyError> {
+    fn record_figures(
+        &self,
+        out_dir: &Path,
+        choice: &RecordChoice,
+        sdof: &Sdof,
+        runs: &[SdofRun; 2],
+    ) -> Result<(), StudyError> {
         let folder = out_dir.join(record_folder(&choice.name, choice.scale));
         create_dir(&folder)?;
         let t = times(runs[0].drift_m.len(), self.dt_s);
-        let coeff: Vec<Vec<f64>> = runs.iter().map(|r| r.forces_n[0].iter().map(|f| f / sdof.weight_n()).collect()).collect();
-        let labels = [format!("viscous ζ = {}", self.viscous_damping_ratio), format!("RILD η = {}", self.loss_factor)];
+        let coeff: Vec<Vec<f64>> =
+            runs.iter().map(|r| r.forces_n[0].iter().map(|f| f / sdof.weight_n()).collect()).collect();
+        let labels =
+            [format!("viscous ζ = {}", self.viscous_damping_ratio), format!("RILD η = {}", self.loss_factor)];
         let title = |what: &str| format!("{what}: {} ×{}", choice.name, choice.scale);
         let d = vec![
             Series { label: labels[0].clone(), x: &t, y: &runs[0].drift_m, dashed: false },
@@ -554,9 +782,27 @@ impl DampingTypesConfig {
             &folder,
             "histories",
             &[
-                Chart { title: title("Drift"), x_label: "time (s)".into(), y_label: "drift x (m)".into(), series: d, x_range: choice.window_s },
-                Chart { title: title("Absolute acceleration"), x_label: "time (s)".into(), y_label: "absolute acceleration (m/s²)".into(), series: a, x_range: choice.window_s },
-                Chart { title: title("Damping-force coefficient"), x_label: "time (s)".into(), y_label: "damping force / weight".into(), series: f, x_range: choice.window_s },
+                Chart {
+                    title: title("Drift"),
+                    x_label: "time (s)".into(),
+                    y_label: "drift x (m)".into(),
+                    series: d,
+                    x_range: choice.window_s,
+                },
+                Chart {
+                    title: title("Absolute acceleration"),
+                    x_label: "time (s)".into(),
+                    y_label: "absolute acceleration (m/s²)".into(),
+                    series: a,
+                    x_range: choice.window_s,
+                },
+                Chart {
+                    title: title("Damping-force coefficient"),
+                    x_label: "time (s)".into(),
+                    y_label: "damping force / weight".into(),
+                    series: f,
+                    x_range: choice.window_s,
+                },
             ],
         )?;
         write_csv(
@@ -570,7 +816,15 @@ impl DampingTypesConfig {
                 "force_coefficient_viscous".into(),
                 "force_coefficient_rild".into(),
             ],
-            &[&t, &runs[0].drift_m, &runs[1].drift_m, &runs[0].abs_accel_m_per_s2, &runs[1].abs_accel_m_per_s2, &coeff[0], &coeff[1]],
+            &[
+                &t,
+                &runs[0].drift_m,
+                &runs[1].drift_m,
+                &runs[0].abs_accel_m_per_s2,
+                &runs[1].abs_accel_m_per_s2,
+                &coeff[0],
+                &coeff[1],
+            ],
         )
     }
 }
@@ -593,10 +847,17 @@ mod tests {
         // theory.md §2: πcωu₀², 4μNu₀ (regularised: O(v_ε/(u₀ω)) low), πηku₀². Trapezoidal
         // loops of 4000 points: 1e-5 for the smooth ones, 2e-3 for Coulomb at v_ε = 0.1 mm/s.
         let cal = calibration();
-        for sine in [SineInput { amplitude_m: 0.25, frequency_hz: 0.25 }, SineInput { amplitude_m: 0.5, frequency_hz: 0.5 }] {
+        for sine in [
+            SineInput { amplitude_m: 0.25, frequency_hz: 0.25 },
+            SineInput { amplitude_m: 0.5, frequency_hz: 0.5 },
+        ] {
             let (x, f) = element_cycle(&cal, sine).unwrap();
             let (u0, w) = (sine.amplitude_m, 2.0 * PI * sine.frequency_hz);
-            let closed = [PI * cal.viscous_n_s_per_m * w * u0 * u0, 4.0 * cal.coulomb_force_n * u0, PI * cal.rild_eta_k_n_per_m * u0 * u0];
+            let closed = [
+                PI * cal.viscous_n_s_per_m * w * u0 * u0,
+                4.0 * cal.coulomb_force_n * u0,
+                PI * cal.rild_eta_k_n_per_m * u0 * u0,
+            ];
             let tolerance = [1e-5, 2e-3, 1e-5];
             for j in 0..3 {
                 let e = loop_energy_j(&x, &f[j]);

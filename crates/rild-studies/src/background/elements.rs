@@ -25,8 +25,18 @@ pub fn passive<D: Device + Send + 'static>(device: D) -> Result<AnyLink, StudyEr
 /// # Errors
 ///
 /// The controller refuses its parameters.
-pub fn cfb(loss_factor: f64, stiffness_n_per_m: f64, frequency_hz: f64, dt_s: f64) -> Result<AnyLink, StudyError> {
-    Ok(AnyLink(Box::new(IdealActuator::new(cfb_controller(loss_factor, stiffness_n_per_m, frequency_hz, dt_s)?))))
+pub fn cfb(
+    loss_factor: f64,
+    stiffness_n_per_m: f64,
+    frequency_hz: f64,
+    dt_s: f64,
+) -> Result<AnyLink, StudyError> {
+    Ok(AnyLink(Box::new(IdealActuator::new(cfb_controller(
+        loss_factor,
+        stiffness_n_per_m,
+        frequency_hz,
+        dt_s,
+    )?))))
 }
 
 /// The CFB controller itself (for prescribed-motion loops).
@@ -72,7 +82,11 @@ impl Mhf {
     /// ```
     pub fn new(gain_n_per_m: f64, regularisation_velocity_m_per_s: f64) -> Result<Self, StudyError> {
         if !(gain_n_per_m.is_finite() && gain_n_per_m >= 0.0) {
-            return Err(StudyError::parameter("mhf gain_n_per_m", gain_n_per_m, "must be finite and non-negative"));
+            return Err(StudyError::parameter(
+                "mhf gain_n_per_m",
+                gain_n_per_m,
+                "must be finite and non-negative",
+            ));
         }
         crate::positive("mhf regularisation_velocity_m_per_s", regularisation_velocity_m_per_s)?;
         Ok(Self {
@@ -142,7 +156,12 @@ impl Elastoplastic {
     pub fn new(yield_force_n: f64, yield_displacement_m: f64) -> Result<Self, StudyError> {
         crate::positive("yield_force_n", yield_force_n)?;
         crate::positive("yield_displacement_m", yield_displacement_m)?;
-        Ok(Self { stiffness_n_per_m: yield_force_n / yield_displacement_m, yield_force_n, previous_m: 0.0, force_n: 0.0 })
+        Ok(Self {
+            stiffness_n_per_m: yield_force_n / yield_displacement_m,
+            yield_force_n,
+            previous_m: 0.0,
+            force_n: 0.0,
+        })
     }
 
     /// Force (N) at displacement `x` (m).
@@ -169,11 +188,7 @@ impl LinkElement for Elastoplastic {
 
 /// Energy dissipated over a force–displacement history, `∮ F dx`, by the trapezoidal rule (J).
 pub fn loop_energy_j(displacement_m: &[f64], force_n: &[f64]) -> f64 {
-    displacement_m
-        .windows(2)
-        .zip(force_n.windows(2))
-        .map(|(x, f)| 0.5 * (f[0] + f[1]) * (x[1] - x[0]))
-        .sum()
+    displacement_m.windows(2).zip(force_n.windows(2)).map(|(x, f)| 0.5 * (f[0] + f[1]) * (x[1] - x[0])).sum()
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@
 //! Maxwell + ideal NSD, theory.md §9) and, on the SDOF, under three records.
 
 use std::f64::consts::PI;
+use std::fmt::Write as _;
 use std::path::Path;
 
 use rild_dsp::Complex;
@@ -96,10 +97,13 @@ pub fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: &[f64], step: f64, iterations:
             (x, fx)
         })
         .collect();
-    let point = |a: &[f64], b: &[f64], t: f64| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a + t * (b - a)).collect() };
+    let point = |a: &[f64], b: &[f64], t: f64| -> Vec<f64> {
+        a.iter().zip(b).map(|(a, b)| a + t * (b - a)).collect()
+    };
     for _ in 0..iterations {
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let centroid: Vec<f64> = (0..n).map(|j| simplex[..n].iter().map(|p| p.0[j]).sum::<f64>() / n as f64).collect();
+        let centroid: Vec<f64> =
+            (0..n).map(|j| simplex[..n].iter().map(|p| p.0[j]).sum::<f64>() / n as f64).collect();
         let worst = simplex[n].clone();
         let reflected = point(&centroid, &worst.0, -1.0);
         let fr = f(&reflected);
@@ -211,7 +215,11 @@ pub fn fit_network(
         return Err(StudyError::parameter("band_hz.1", band_hz.1, "must be finite and above the lower edge"));
     }
     if branches == 0 || points < 2 {
-        return Err(StudyError::parameter("branches", branches as f64, "need at least one branch and two fit points"));
+        return Err(StudyError::parameter(
+            "branches",
+            branches as f64,
+            "need at least one branch and two fit points",
+        ));
     }
     let omegas = log_spaced(2.0 * PI * band_hz.0, 2.0 * PI * band_hz.1, points);
     let cost = |p: &[f64]| -> f64 {
@@ -241,14 +249,20 @@ impl BackgroundStudy for InerterConfig {
         crate::positive("dt_s", self.dt_s)?;
         let (k, wn) = (sdof.stiffness_n_per_m, sdof.natural_frequency_rad_s);
         let eta_k = self.loss_factor * k;
-        let (net, rms) = fit_network(eta_k, self.band_hz, self.branches, self.fit_points, self.iterations, false)?;
-        let (nsd_net, nsd_rms) = fit_network(eta_k, self.band_hz, self.branches, self.fit_points, self.iterations, true)?;
+        let (net, rms) =
+            fit_network(eta_k, self.band_hz, self.branches, self.fit_points, self.iterations, false)?;
+        let (nsd_net, nsd_rms) =
+            fit_network(eta_k, self.band_hz, self.branches, self.fit_points, self.iterations, true)?;
         let cfb = ElementKind::Cfb { loss_factor: self.loss_factor, filter_frequency_rad_s: wn };
         let band = log_spaced(2.0 * PI * self.band_hz.0, 2.0 * PI * self.band_hz.1, 2001);
         let worst = |h: &dyn Fn(f64) -> Complex<f64>| -> (f64, f64, f64) {
             band.iter().fold((0.0_f64, 0.0_f64, 0.0_f64), |acc, &w| {
                 let z = h(w);
-                (acc.0.max((z.arg() - PI / 2.0).abs().to_degrees()), acc.1.max((z.norm() / eta_k - 1.0).abs()), acc.2.max((z.re / eta_k).abs()))
+                (
+                    acc.0.max((z.arg() - PI / 2.0).abs().to_degrees()),
+                    acc.1.max((z.norm() / eta_k - 1.0).abs()),
+                    acc.2.max((z.re / eta_k).abs()),
+                )
             })
         };
         let (net_phase, net_mag, net_storage) = worst(&|w| net.dynamic_stiffness(w));
@@ -257,29 +271,43 @@ impl BackgroundStudy for InerterConfig {
         let mut text = format!(
             "study inerter-rild: {} (m = {:.0} kg, k = {k:.1} N/m, f_n = {:.4} Hz), target ideal RILD iηk with η = {} (ηk = {eta_k:.1} N/m)\n\
              band {}–{} Hz, up to {} Maxwell branches + 1 inerter, relaxation times by Nelder–Mead, k_j and b by NNLS\n",
-            self.structure, sdof.mass_kg, wn / (2.0 * PI), self.loss_factor, self.band_hz.0, self.band_hz.1, self.branches
+            self.structure,
+            sdof.mass_kg,
+            wn / (2.0 * PI),
+            self.loss_factor,
+            self.band_hz.0,
+            self.band_hz.1,
+            self.branches
         );
-        for (title, n, r) in [("springs, dashpots, inerter (passive)", &net, rms), ("the same plus a parallel spring of free sign (NSD)", &nsd_net, nsd_rms)] {
-            text.push_str(&format!("{title}: fit RMS |K_add − iηk|/ηk = {r:.4}\n"));
+        for (title, n, r) in [
+            ("springs, dashpots, inerter (passive)", &net, rms),
+            ("the same plus a parallel spring of free sign (NSD)", &nsd_net, nsd_rms),
+        ] {
+            let _ = writeln!(text, "{title}: fit RMS |K_add − iηk|/ηk = {r:.4}");
             for (j, (kj, cj)) in n.branches.iter().enumerate().filter(|(_, (k, _))| *k > 0.0) {
-                text.push_str(&format!("  branch {j}: k = {kj:.1} N/m, c = {cj:.1} N·s/m (relaxation {:.4} Hz)\n", kj / cj / (2.0 * PI)));
+                let _ = writeln!(
+                    text,
+                    "  branch {j}: k = {kj:.1} N/m, c = {cj:.1} N·s/m (relaxation {:.4} Hz)",
+                    kj / cj / (2.0 * PI)
+                );
             }
-            text.push_str(&format!(
-                "  inerter b = {:.1} kg ({:.3} × the structure's mass), spring k₀ = {:.1} N/m\n",
+            let _ = writeln!(
+                text,
+                "  inerter b = {:.1} kg ({:.3} × the structure's mass), spring k₀ = {:.1} N/m",
                 n.inertance_kg,
                 n.inertance_kg / sdof.mass_kg,
                 n.spring_n_per_m
-            ));
+            );
         }
-        text.push_str(&format!(
+        let _ = writeln!(
+            text,
             "\n\
              over {}–{} Hz          worst phase error °   worst |K|/ηk − 1   worst |storage|/ηk\n\
              inerter network        {net_phase:>19.2} {net_mag:>18.4} {net_storage:>20.4}\n\
              inerter network + NSD  {nsd_phase:>19.2} {nsd_mag:>18.4} {nsd_storage:>20.4}\n\
-             CFB = Maxwell + NSD    {cfb_phase:>19.2} {cfb_mag:>18.4} {cfb_storage:>20.4}\n",
-            self.band_hz.0,
-            self.band_hz.1
-        ));
+             CFB = Maxwell + NSD    {cfb_phase:>19.2} {cfb_mag:>18.4} {cfb_storage:>20.4}",
+            self.band_hz.0, self.band_hz.1
+        );
 
         let (plo, phi) = self.plot_band_hz;
         crate::positive("plot_band_hz.0", plo)?;
@@ -316,32 +344,44 @@ impl BackgroundStudy for InerterConfig {
             ],
         )?;
 
-        text.push_str(&format!(
-            "\n{:<34} {:<10} {:>10} {:>12} {:>10} {:>10} {:>10}\n",
+        let _ = writeln!(
+            text,
+            "\n{:<34} {:<10} {:>10} {:>12} {:>10} {:>10} {:>10}",
             "record", "case", "peak x m", "peak a m/s²", "peak F N", "nrmse x %", "nrmse a %"
-        ));
+        );
         let mut rows = Vec::new();
         for (i, choice) in self.records.iter().enumerate() {
             let record = load_record(choice, &format!("records[{i}]"), Some(self.dt_s))?;
             let ag = &record.acceleration_m_per_s2;
-            let reference = frequency_response(&sdof, &[ElementKind::Rild { loss_factor: self.loss_factor }], ag, self.dt_s)?;
+            let reference = frequency_response(
+                &sdof,
+                &[ElementKind::Rild { loss_factor: self.loss_factor }],
+                ag,
+                self.dt_s,
+            )?;
             let cfb_run = frequency_response(&sdof, &[cfb], ag, self.dt_s)?;
             let net_run = frequency_response(&sdof, &net.elements(), ag, self.dt_s)?;
             let nsd_run = frequency_response(&sdof, &nsd_net.elements(), ag, self.dt_s)?;
-            for (name, run) in [("noncausal", &reference), ("cfb", &cfb_run), ("inerter", &net_run), ("inerter_nsd", &nsd_run)] {
+            for (name, run) in [
+                ("noncausal", &reference),
+                ("cfb", &cfb_run),
+                ("inerter", &net_run),
+                ("inerter_nsd", &nsd_run),
+            ] {
                 let force = run.total_force_n();
                 let row = json!({"record": choice.name, "scale": choice.scale, "case": name,
                     "peak_drift_m": peak(&run.drift_m), "peak_abs_accel_m_per_s2": peak(&run.abs_accel_m_per_s2), "peak_force_n": peak(&force),
                     "nrmse_drift": nrmse(&run.drift_m, &reference.drift_m), "nrmse_abs_accel": nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2)});
-                text.push_str(&format!(
-                    "{:<34} {name:<10} {:>10.4} {:>12.4} {:>10.1} {:>10.2} {:>10.2}\n",
+                let _ = writeln!(
+                    text,
+                    "{:<34} {name:<10} {:>10.4} {:>12.4} {:>10.1} {:>10.2} {:>10.2}",
                     format!("{} ×{}", choice.name, choice.scale),
                     peak(&run.drift_m),
                     peak(&run.abs_accel_m_per_s2),
                     peak(&force),
                     100.0 * nrmse(&run.drift_m, &reference.drift_m),
                     100.0 * nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
-                ));
+                );
                 rows.push(row);
             }
         }

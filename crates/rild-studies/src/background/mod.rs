@@ -20,7 +20,9 @@ use rild_rths::element::{ElementOutput, LinkElement, LinkMotion, Reports};
 use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
 use rild_rths::interlock::Limits;
 use rild_rths::numerical::NumericalLoop;
-use rild_structures::{Element, ElementKind, FrequencyDomainModel, GroundMotion, Output, Padding, Scheme, Structure};
+use rild_structures::{
+    Element, ElementKind, FrequencyDomainModel, GroundMotion, Output, Padding, Scheme, Structure,
+};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -100,7 +102,12 @@ impl Sdof {
         }
         let mass_kg = structure.mass()[(0, 0)];
         let stiffness_n_per_m = structure.links()[0].stiffness_n_per_m;
-        Ok(Self { natural_frequency_rad_s: (stiffness_n_per_m / mass_kg).sqrt(), structure, mass_kg, stiffness_n_per_m })
+        Ok(Self {
+            natural_frequency_rad_s: (stiffness_n_per_m / mass_kg).sqrt(),
+            structure,
+            mass_kg,
+            stiffness_n_per_m,
+        })
     }
 
     /// Weight `m·g` (N).
@@ -134,7 +141,12 @@ impl SdofRun {
 /// # Errors
 ///
 /// An element's parameters are refused, or the solver fails.
-pub fn frequency_response(sdof: &Sdof, kinds: &[ElementKind], ag: &[f64], dt_s: f64) -> Result<SdofRun, StudyError> {
+pub fn frequency_response(
+    sdof: &Sdof,
+    kinds: &[ElementKind],
+    ag: &[f64],
+    dt_s: f64,
+) -> Result<SdofRun, StudyError> {
     let analysis = |source| StudyError::Analysis { context: "frequency-domain response", source };
     let label = sdof.structure.links()[0].label.clone();
     let elements = kinds
@@ -182,7 +194,12 @@ impl LinkElement for AnyLink {
 /// # Errors
 ///
 /// The loop refuses the structure, or the response diverges.
-pub fn time_response(sdof: &Sdof, elements: Vec<AnyLink>, ag: &[f64], dt_s: f64) -> Result<SdofRun, StudyError> {
+pub fn time_response(
+    sdof: &Sdof,
+    elements: Vec<AnyLink>,
+    ag: &[f64],
+    dt_s: f64,
+) -> Result<SdofRun, StudyError> {
     let count = elements.len();
     let placed = elements.into_iter().map(|e| (0, e)).collect();
     let structure = ControlledStructure::new(&sdof.structure, Scheme::Zoh, dt_s, placed)?;
@@ -204,7 +221,11 @@ pub fn time_response(sdof: &Sdof, elements: Vec<AnyLink>, ag: &[f64], dt_s: f64)
 /// # Errors
 ///
 /// The record cannot be read, the scale is not finite, or the step is refused.
-pub fn load_record(choice: &RecordChoice, field: &str, dt_s: Option<f64>) -> Result<GroundMotion, StudyError> {
+pub fn load_record(
+    choice: &RecordChoice,
+    field: &str,
+    dt_s: Option<f64>,
+) -> Result<GroundMotion, StudyError> {
     if !choice.scale.is_finite() {
         return Err(StudyError::parameter(format!("{field}.scale"), choice.scale, "must be finite"));
     }
@@ -246,4 +267,45 @@ pub fn times(n: usize, dt_s: f64) -> Vec<f64> {
 /// The write fails.
 pub fn write_figure(out_dir: &Path, name: &str, charts: &[crate::plot::Chart<'_>]) -> Result<(), StudyError> {
     write_text(&out_dir.join(format!("{name}.svg")), &crate::plot::render(charts))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_stepped_cfb_matches_the_frequency_domain_cfb() {
+        // Two independent methods on the same linear SDOF: the numerical loop with the discrete
+        // pre-warped all-pass (one-step coupling lag) against the continuous K_CFB solved per
+        // FFT bin. At dt = 5 ms the phase lag ωΔt/2 is 4e-3 rad at 0.25 Hz, so the drifts agree
+        // to 1% NRMSE on a pulse whose response decays inside the record.
+        let sdof = Sdof::load("damping-comparison-sdof").unwrap();
+        let dt = 0.005;
+        let ag: Vec<f64> =
+            (0..12_000).map(|i| if i < 400 { (f64::from(i) * dt * 3.0).sin() } else { 0.0 }).collect();
+        let k = sdof.stiffness_n_per_m;
+        let wn = sdof.natural_frequency_rad_s;
+        let time = time_response(
+            &sdof,
+            vec![elements::cfb(0.4, k, wn / (2.0 * std::f64::consts::PI), dt).unwrap()],
+            &ag,
+            dt,
+        )
+        .unwrap();
+        let freq = frequency_response(
+            &sdof,
+            &[ElementKind::Cfb { loss_factor: 0.4, filter_frequency_rad_s: wn }],
+            &ag,
+            dt,
+        )
+        .unwrap();
+        let e = nrmse(&time.drift_m, &freq.drift_m);
+        assert!(e < 1e-2, "{e}");
+    }
+
+    #[test]
+    fn a_multi_dof_structure_is_refused_by_name() {
+        let e = Sdof::load("base-isolated-5story").err().unwrap().to_string();
+        assert!(e.contains("base-isolated-5story") && e.contains("SDOF"), "{e}");
+    }
 }

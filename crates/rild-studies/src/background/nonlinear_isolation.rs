@@ -11,6 +11,7 @@
 //! peaks at a stated drift (scenarios.md §4's numerical study does the same).
 
 use std::f64::consts::PI;
+use std::fmt::Write as _;
 use std::path::Path;
 
 use rild_control::{AdaptiveCfbConfig, FrequencyEstimator};
@@ -22,7 +23,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::elements::{Elastoplastic, cfb, passive};
-use super::{AnyLink, BackgroundStudy, Report, Sdof, SdofRun, frequency_response, load_record, peak, time_response, times, write_figure};
+use super::{
+    AnyLink, BackgroundStudy, Report, Sdof, SdofRun, frequency_response, load_record, peak, time_response,
+    times, write_figure,
+};
 use crate::StudyError;
 use crate::config::{AdaptiveSettings, RecordChoice};
 use crate::plot::{BarPanel, Chart, Series, bar_charts};
@@ -93,7 +97,10 @@ struct Row {
 impl NonlinearIsolationConfig {
     fn isolator(&self, which: usize, sdof: &Sdof) -> Result<Option<AnyLink>, StudyError> {
         Ok(match which {
-            1 => Some(AnyLink(Box::new(Elastoplastic::new(self.bilinear.yield_force_n, self.bilinear.yield_displacement_m)?))),
+            1 => Some(AnyLink(Box::new(Elastoplastic::new(
+                self.bilinear.yield_force_n,
+                self.bilinear.yield_displacement_m,
+            )?))),
             2 => {
                 let f = self.friction_pendulum;
                 crate::positive("friction_pendulum.friction_coefficient", f.friction_coefficient)?;
@@ -109,7 +116,13 @@ impl NonlinearIsolationConfig {
         })
     }
 
-    fn run_with(&self, which: usize, sdof: &Sdof, ag: &[f64], damper: Option<AnyLink>) -> Result<SdofRun, StudyError> {
+    fn run_with(
+        &self,
+        which: usize,
+        sdof: &Sdof,
+        ag: &[f64],
+        damper: Option<AnyLink>,
+    ) -> Result<SdofRun, StudyError> {
         let mut elements: Vec<AnyLink> = self.isolator(which, sdof)?.into_iter().collect();
         elements.extend(damper);
         time_response(sdof, elements, ag, self.dt_s)
@@ -138,7 +151,13 @@ impl NonlinearIsolationConfig {
     /// Viscous coefficient (N·s/m) giving peak drift `target`: regula falsi (Illinois) on
     /// `ln c ↦ ln peak − ln target` over `c ∈ [10, 10⁷]`, to a relative drift of 1e-5 or
     /// `equal_drift_iterations` steps. The bracket's ends are checked, not assumed.
-    fn equal_drift_viscous(&self, which: usize, sdof: &Sdof, ag: &[f64], target: f64) -> Result<(f64, SdofRun), StudyError> {
+    fn equal_drift_viscous(
+        &self,
+        which: usize,
+        sdof: &Sdof,
+        ag: &[f64],
+        target: f64,
+    ) -> Result<(f64, SdofRun), StudyError> {
         let run = |ln_c: f64| -> Result<(f64, SdofRun), StudyError> {
             let dashpot = LinearElement::new(ElementKind::Viscous { damping_n_s_per_m: ln_c.exp() })?;
             let r = self.run_with(which, sdof, ag, Some(AnyLink(Box::new(dashpot))))?;
@@ -198,25 +217,55 @@ impl BackgroundStudy for NonlinearIsolationConfig {
              bilinear: Q = {} N ({:.1}% of W), u_y = {} m; friction pendulum: μ = {} (μW = {:.0} N, v_ε = {} m/s), W/R = k (R = {:.2} m)\n\
              records scaled so that the linear isolator with ideal RILD peaks at {} m\n\n\
              {:<18} {:<40} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9} {:>8}\n",
-            self.structure, sdof.mass_kg, self.loss_factor, self.dt_s,
-            self.bilinear.yield_force_n, 100.0 * self.bilinear.yield_force_n / sdof.weight_n(), self.bilinear.yield_displacement_m,
-            self.friction_pendulum.friction_coefficient, self.friction_pendulum.friction_coefficient * sdof.weight_n(),
-            self.friction_pendulum.regularisation_velocity_m_per_s, sdof.weight_n() / k, self.reference_drift_m,
-            "isolator", "record", "scale", "cfb x m", "cfb a", "visc a", "a ratio", "adapt x m", "adapt a", "visc a", "a ratio"
+            self.structure,
+            sdof.mass_kg,
+            self.loss_factor,
+            self.dt_s,
+            self.bilinear.yield_force_n,
+            100.0 * self.bilinear.yield_force_n / sdof.weight_n(),
+            self.bilinear.yield_displacement_m,
+            self.friction_pendulum.friction_coefficient,
+            self.friction_pendulum.friction_coefficient * sdof.weight_n(),
+            self.friction_pendulum.regularisation_velocity_m_per_s,
+            sdof.weight_n() / k,
+            self.reference_drift_m,
+            "isolator",
+            "record",
+            "scale",
+            "cfb x m",
+            "cfb a",
+            "visc a",
+            "a ratio",
+            "adapt x m",
+            "adapt a",
+            "visc a",
+            "a ratio"
         );
         let mut rows = Vec::new();
         let mut kept = Vec::new();
         for (i, choice) in self.records.iter().enumerate() {
-            let unit = load_record(&RecordChoice { scale: 1.0, ..choice.clone() }, &format!("records[{i}]"), Some(self.dt_s))?;
-            let reference = frequency_response(&sdof, &[ElementKind::Rild { loss_factor: self.loss_factor }], &unit.acceleration_m_per_s2, self.dt_s)?;
+            let unit = load_record(
+                &RecordChoice { scale: 1.0, ..choice.clone() },
+                &format!("records[{i}]"),
+                Some(self.dt_s),
+            )?;
+            let reference = frequency_response(
+                &sdof,
+                &[ElementKind::Rild { loss_factor: self.loss_factor }],
+                &unit.acceleration_m_per_s2,
+                self.dt_s,
+            )?;
             let scale = self.reference_drift_m / peak(&reference.drift_m);
             let ag: Vec<f64> = unit.acceleration_m_per_s2.iter().map(|a| a * scale).collect();
             for (which, isolator) in ISOLATORS.iter().enumerate() {
-                let cfb_run = self.run_with(which, &sdof, &ag, Some(cfb(self.loss_factor, k, fn_hz, self.dt_s)?))?;
+                let cfb_run =
+                    self.run_with(which, &sdof, &ag, Some(cfb(self.loss_factor, k, fn_hz, self.dt_s)?))?;
                 let adaptive_run = self.run_with(which, &sdof, &ag, Some(self.adaptive(&sdof)?))?;
                 let undamped = self.run_with(which, &sdof, &ag, None)?;
-                let (c_cfb, visc_cfb) = self.equal_drift_viscous(which, &sdof, &ag, peak(&cfb_run.drift_m))?;
-                let (c_ad, visc_ad) = self.equal_drift_viscous(which, &sdof, &ag, peak(&adaptive_run.drift_m))?;
+                let (c_cfb, visc_cfb) =
+                    self.equal_drift_viscous(which, &sdof, &ag, peak(&cfb_run.drift_m))?;
+                let (c_ad, visc_ad) =
+                    self.equal_drift_viscous(which, &sdof, &ag, peak(&adaptive_run.drift_m))?;
                 let row = Row {
                     isolator,
                     record: choice.name.clone(),
@@ -231,14 +280,22 @@ impl BackgroundStudy for NonlinearIsolationConfig {
                     viscous_at_adaptive_drift_peak_abs_accel_m_per_s2: peak(&visc_ad.abs_accel_m_per_s2),
                     undamped_peak_drift_m: peak(&undamped.drift_m),
                 };
-                text.push_str(&format!(
-                    "{:<18} {:<40} {:>7.3} {:>9.4} {:>9.4} {:>9.4} {:>8.3} {:>9.4} {:>9.4} {:>9.4} {:>8.3}\n",
-                    isolator, choice.name, scale,
-                    row.cfb_peak_drift_m, row.cfb_peak_abs_accel_m_per_s2, row.viscous_at_cfb_drift_peak_abs_accel_m_per_s2,
+                let _ = writeln!(
+                    text,
+                    "{:<18} {:<40} {:>7.3} {:>9.4} {:>9.4} {:>9.4} {:>8.3} {:>9.4} {:>9.4} {:>9.4} {:>8.3}",
+                    isolator,
+                    choice.name,
+                    scale,
+                    row.cfb_peak_drift_m,
+                    row.cfb_peak_abs_accel_m_per_s2,
+                    row.viscous_at_cfb_drift_peak_abs_accel_m_per_s2,
                     row.cfb_peak_abs_accel_m_per_s2 / row.viscous_at_cfb_drift_peak_abs_accel_m_per_s2,
-                    row.adaptive_peak_drift_m, row.adaptive_peak_abs_accel_m_per_s2, row.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2,
-                    row.adaptive_peak_abs_accel_m_per_s2 / row.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2,
-                ));
+                    row.adaptive_peak_drift_m,
+                    row.adaptive_peak_abs_accel_m_per_s2,
+                    row.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2,
+                    row.adaptive_peak_abs_accel_m_per_s2
+                        / row.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2,
+                );
                 if i == 0 {
                     kept.push((isolator, cfb_run, adaptive_run, visc_cfb));
                 }
@@ -249,15 +306,29 @@ impl BackgroundStudy for NonlinearIsolationConfig {
         let mut wins = Vec::new();
         for isolator in ISOLATORS {
             let mine: Vec<&Row> = rows.iter().filter(|r| r.isolator == isolator).collect();
-            let cfb_wins = mine.iter().filter(|r| r.cfb_peak_abs_accel_m_per_s2 < r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2).count();
-            let ad_wins = mine.iter().filter(|r| r.adaptive_peak_abs_accel_m_per_s2 < r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2).count();
-            let mean = |f: &dyn Fn(&Row) -> f64| mine.iter().map(|r| f(r)).sum::<f64>() / mine.len().max(1) as f64;
-            let cfb_mean = mean(&|r| r.cfb_peak_abs_accel_m_per_s2 / r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2);
-            let ad_mean = mean(&|r| r.adaptive_peak_abs_accel_m_per_s2 / r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2);
-            text.push_str(&format!(
-                "{isolator:<18}: CFB lower than viscous on {cfb_wins}/{} records (mean ratio {cfb_mean:.3}); adaptive on {ad_wins}/{} (mean ratio {ad_mean:.3})\n",
-                mine.len(), mine.len()
-            ));
+            let cfb_wins = mine
+                .iter()
+                .filter(|r| r.cfb_peak_abs_accel_m_per_s2 < r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2)
+                .count();
+            let ad_wins = mine
+                .iter()
+                .filter(|r| {
+                    r.adaptive_peak_abs_accel_m_per_s2 < r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2
+                })
+                .count();
+            let mean =
+                |f: &dyn Fn(&Row) -> f64| mine.iter().map(|r| f(r)).sum::<f64>() / mine.len().max(1) as f64;
+            let cfb_mean =
+                mean(&|r| r.cfb_peak_abs_accel_m_per_s2 / r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2);
+            let ad_mean = mean(&|r| {
+                r.adaptive_peak_abs_accel_m_per_s2 / r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2
+            });
+            let _ = writeln!(
+                text,
+                "{isolator:<18}: CFB lower than viscous on {cfb_wins}/{} records (mean ratio {cfb_mean:.3}); adaptive on {ad_wins}/{} (mean ratio {ad_mean:.3})",
+                mine.len(),
+                mine.len()
+            );
             wins.push(json!({"isolator": isolator, "cfb_wins": cfb_wins, "adaptive_wins": ad_wins, "records": mine.len(),
                 "cfb_mean_accel_ratio": cfb_mean, "adaptive_mean_accel_ratio": ad_mean}));
         }
@@ -279,8 +350,10 @@ impl BackgroundStudy for NonlinearIsolationConfig {
             .collect();
         crate::outputs::write_text(&out_dir.join("peak_acceleration.svg"), &bar_charts(&panels))?;
         if let Some(first) = self.records.first() {
-            let totals: Vec<[Vec<f64>; 3]> =
-                kept.iter().map(|(_, c, a, v)| [c.total_force_n(), a.total_force_n(), v.total_force_n()]).collect();
+            let totals: Vec<[Vec<f64>; 3]> = kept
+                .iter()
+                .map(|(_, c, a, v)| [c.total_force_n(), a.total_force_n(), v.total_force_n()])
+                .collect();
             let mut charts = Vec::new();
             let t = times(kept.first().map_or(0, |k| k.1.drift_m.len()), self.dt_s);
             for ((isolator, c, a, v), total) in kept.iter().zip(&totals) {
@@ -296,13 +369,21 @@ impl BackgroundStudy for NonlinearIsolationConfig {
                     x_range: first.window_s,
                 });
                 charts.push(Chart {
-                    title: format!("{isolator} isolator, {}: isolator (without k·x) + damper force", short(&first.name)),
+                    title: format!(
+                        "{isolator} isolator, {}: isolator (without k·x) + damper force",
+                        short(&first.name)
+                    ),
                     x_label: "drift x (m)".into(),
                     y_label: "force (N)".into(),
                     series: vec![
                         Series { label: "CFB".into(), x: &c.drift_m, y: &total[0], dashed: false },
                         Series { label: "adaptive V-D".into(), x: &a.drift_m, y: &total[1], dashed: false },
-                        Series { label: "viscous, CFB's drift".into(), x: &v.drift_m, y: &total[2], dashed: true },
+                        Series {
+                            label: "viscous, CFB's drift".into(),
+                            x: &v.drift_m,
+                            y: &total[2],
+                            dashed: true,
+                        },
                     ],
                     x_range: None,
                 });

@@ -9,6 +9,7 @@
 //! discretisation, to show how large a discretisation difference is beside that rounding.
 
 use std::f64::consts::PI;
+use std::fmt::Write as _;
 use std::path::Path;
 
 use rild_devices::{MaxwellConfig, MaxwellDiscretisation, NegativeStiffnessConfig, TemplateNsdConfig};
@@ -17,7 +18,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::elements::{cfb, passive};
-use super::{BackgroundStudy, Report, Sdof, SdofRun, frequency_response, load_record, nrmse, peak, relative_max_difference, time_response, times, write_figure};
+use super::{
+    BackgroundStudy, Report, Sdof, SdofRun, frequency_response, load_record, nrmse, peak,
+    relative_max_difference, time_response, times, write_figure,
+};
 use crate::StudyError;
 use crate::config::{RecordChoice, record_folder};
 use crate::outputs::{create_dir, write_csv};
@@ -32,7 +36,7 @@ pub struct PassiveConfig {
     /// Loss factor `η`.
     pub loss_factor: f64,
     /// CFB tuning `ω_f/(2π)` (Hz); `None` means the SDOF's natural frequency.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub filter_frequency_hz: Option<f64>,
     /// Integration step (s): each record is resampled to it by linear interpolation.
     pub dt_s: f64,
@@ -100,9 +104,29 @@ pub fn template_departure_m(
     limit_m: f64,
 ) -> Result<Option<f64>, StudyError> {
     let nsd = template.build(1.0).map_err(|source| StudyError::Device { component: "template", source })?;
-    let off = |x: f64| (nsd.tangent_stiffness_n_per_m(x) - target_n_per_m).abs() - fraction * target_n_per_m.abs();
+    Ok(first_departure(&|x| nsd.tangent_stiffness_n_per_m(x), target_n_per_m, fraction, limit_m))
+}
+
+/// As [`template_departure_m`] for the secant stiffness `F(x)/x`: where the force itself is
+/// `fraction` away from the ideal NSD's `−ηk·x`.
+///
+/// # Errors
+///
+/// The template refuses its parameters.
+pub fn template_force_departure_m(
+    template: &TemplateNsdConfig,
+    target_n_per_m: f64,
+    fraction: f64,
+    limit_m: f64,
+) -> Result<Option<f64>, StudyError> {
+    let nsd = template.build(1.0).map_err(|source| StudyError::Device { component: "template", source })?;
+    Ok(first_departure(&|x| nsd.elastic_force_n(x) / x, target_n_per_m, fraction, limit_m))
+}
+
+fn first_departure(stiffness: &dyn Fn(f64) -> f64, target: f64, fraction: f64, limit_m: f64) -> Option<f64> {
+    let off = |x: f64| (stiffness(x) - target).abs() - fraction * target.abs();
     let step = 1e-4;
-    let mut x = 0.0;
+    let mut x = step;
     while x < limit_m {
         let next = (x + step).min(limit_m);
         if off(next) >= 0.0 {
@@ -111,14 +135,15 @@ pub fn template_departure_m(
                 let mid = 0.5 * (lo + hi);
                 if off(mid) >= 0.0 { hi = mid } else { lo = mid }
             }
-            return Ok(Some(hi));
+            return Some(hi);
         }
         x = next;
     }
-    Ok(None)
+    None
 }
 
-const CASES: [&str; 5] = ["noncausal", "cfb", "maxwell_ideal_nsd", "maxwell_template_nsd", "maxwell_exact_ideal_nsd"];
+const CASES: [&str; 5] =
+    ["noncausal", "cfb", "maxwell_ideal_nsd", "maxwell_template_nsd", "maxwell_exact_ideal_nsd"];
 const LABELS: [&str; 5] = [
     "noncausal RILD",
     "CFB (controller)",
@@ -145,14 +170,23 @@ impl BackgroundStudy for PassiveConfig {
             None => sdof.natural_frequency_rad_s,
         };
         let params = PassiveParameters::new(self.loss_factor, k, wf);
-        let nsd = self.template.build(self.dt_s).map_err(|source| StudyError::Device { component: "template", source })?;
+        let nsd = self
+            .template
+            .build(self.dt_s)
+            .map_err(|source| StudyError::Device { component: "template", source })?;
         let template_slope = nsd.tangent_stiffness_n_per_m(0.0);
         let departure =
             template_departure_m(&self.template, -eta_k, self.departure_fraction, self.template.stroke_m)?;
+        let force_departure = template_force_departure_m(
+            &self.template,
+            -eta_k,
+            self.departure_fraction,
+            self.template.stroke_m,
+        )?;
         let mut text = format!(
             "study passive: {} (m = {:.0} kg, k = {:.1} N/m, f_n = {:.4} Hz), η = {}, ω_f = {:.4} rad/s ({:.4} Hz), dt = {} s\n\
              theory.md §9 network: k_M = 2ηk = {:.1} N/m, c_M = 2ηk/ω_f = {:.1} N·s/m, k_N = −ηk = {:.1} N/m\n\
-             template NSD: slope at origin {:.1} N/m ({:+.2}% from −ηk); tangent stiffness departs from −ηk by {:.0}% at |x| = {}\n",
+             template NSD: slope at origin {:.1} N/m ({:+.2}% from −ηk); tangent stiffness departs from −ηk by {:.0}% at |x| = {}, its force from −ηk·x at |x| = {}\n",
             self.structure,
             sdof.mass_kg,
             k,
@@ -168,13 +202,15 @@ impl BackgroundStudy for PassiveConfig {
             100.0 * (template_slope / -eta_k - 1.0),
             100.0 * self.departure_fraction,
             departure.map_or_else(|| "never within the stroke".to_owned(), |x| format!("{x:.4} m")),
+            force_departure.map_or_else(|| "never within the stroke".to_owned(), |x| format!("{x:.4} m")),
         );
         template_figure(out_dir, &self.template, -eta_k, departure)?;
         let mut records = Vec::new();
-        text.push_str(&format!(
-            "\n{:<34} {:<24} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
+        let _ = writeln!(
+            text,
+            "\n{:<34} {:<24} {:>10} {:>10} {:>10} {:>10} {:>10}",
             "record", "case", "peak x m", "peak a m/s²", "peak F N", "nrmse x %", "nrmse a %"
-        ));
+        );
         for (i, choice) in self.records.iter().enumerate() {
             let record = load_record(choice, &format!("records[{i}]"), Some(self.dt_s))?;
             let ag = &record.acceleration_m_per_s2;
@@ -194,8 +230,9 @@ impl BackgroundStudy for PassiveConfig {
                     "nrmse_abs_accel": nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
                     "nrmse_force": nrmse(&total, &reference.total_force_n()),
                 });
-                text.push_str(&format!(
-                    "{:<34} {:<24} {:>10.4} {:>10.4} {:>10.1} {:>10.3} {:>10.3}\n",
+                let _ = writeln!(
+                    text,
+                    "{:<34} {:<24} {:>10.4} {:>10.4} {:>10.1} {:>10.3} {:>10.3}",
                     format!("{} ×{}", choice.name, choice.scale),
                     name,
                     row["peak_drift_m"].as_f64().unwrap_or(f64::NAN),
@@ -203,7 +240,7 @@ impl BackgroundStudy for PassiveConfig {
                     row["peak_force_n"].as_f64().unwrap_or(f64::NAN),
                     100.0 * row["nrmse_drift"].as_f64().unwrap_or(f64::NAN),
                     100.0 * row["nrmse_abs_accel"].as_f64().unwrap_or(f64::NAN),
-                ));
+                );
                 rows.push(row);
             }
             let (cfb_run, ideal, template, exact) = (&runs[1], &runs[2], &runs[3], &runs[4]);
@@ -213,23 +250,28 @@ impl BackgroundStudy for PassiveConfig {
             let template_peak = peak(&template.drift_m);
             let tangent_at_peak = nsd.tangent_stiffness_n_per_m(template_peak);
             let template_vs_ideal = nrmse(&template.drift_m, &ideal.drift_m);
-            let first_departure_s = departure.and_then(|x| template.drift_m.iter().position(|d| d.abs() >= x)).map(|i| i as f64 * self.dt_s);
-            text.push_str(&format!(
+            let first_departure_s = departure
+                .and_then(|x| template.drift_m.iter().position(|d| d.abs() >= x))
+                .map(|i| i as f64 * self.dt_s);
+            let passes_force_departure = force_departure.is_some_and(|x| template_peak >= x);
+            let _ = writeln!(
+                text,
                 "  CFB vs Maxwell + ideal NSD (same discretisation): max |Δx|/peak = {coincide_drift:.2e}, max |ΔF|/peak = {coincide_force:.2e}; \
                  with the exact Maxwell discretisation instead: {exact_drift:.2e}\n  \
-                 template vs ideal NSD: drift NRMSE {:.2}%, peak drift {:.4} m vs {:.4} m; tangent stiffness at that peak {:.1} N/m ({:+.1}% from −ηk); {}\n",
+                 template vs ideal NSD: drift NRMSE {:.2}%, peak drift {:.4} m vs {:.4} m; tangent stiffness at that peak {:.1} N/m ({:+.1}% from −ηk), force {:+.1}% from −ηk·x; {}",
                 100.0 * template_vs_ideal,
                 template_peak,
                 peak(&ideal.drift_m),
                 tangent_at_peak,
                 100.0 * (tangent_at_peak / -eta_k - 1.0),
+                100.0 * (nsd.elastic_force_n(template_peak) / (-eta_k * template_peak) - 1.0),
                 first_departure_s.map_or_else(
                     || "the drift stays inside the linear range".to_owned(),
-                    |t| format!("the drift first passes the departure drift at t = {t:.2} s"),
+                    |t| format!("the drift first passes the tangent departure drift at t = {t:.2} s"),
                 ),
-            ));
+            );
             if let Some(note) = &choice.note {
-                text.push_str(&format!("  note: {note}\n"));
+                let _ = writeln!(text, "  note: {note}");
             }
             self.record_outputs(&folder, choice, &runs)?;
             records.push(json!({
@@ -244,6 +286,7 @@ impl BackgroundStudy for PassiveConfig {
                 "template_peak_drift_m": template_peak,
                 "template_tangent_stiffness_at_peak_n_per_m": tangent_at_peak,
                 "template_first_passes_departure_drift_s": first_departure_s,
+                "template_passes_force_departure_drift": passes_force_departure,
             }));
         }
         let summary = json!({
@@ -256,6 +299,7 @@ impl BackgroundStudy for PassiveConfig {
             "template_slope_at_origin_n_per_m": template_slope,
             "departure_fraction": self.departure_fraction,
             "template_departure_drift_m": departure,
+            "template_force_departure_drift_m": force_departure,
             "records": records,
         });
         Ok(Report { text, summary })
@@ -270,10 +314,13 @@ impl PassiveConfig {
         let device = |source| StudyError::Device { component: "passive network", source };
         let maxwell = |d| p.maxwell(d).build(dt).map_err(device);
         let ideal_nsd = || {
-            NegativeStiffnessConfig { stiffness_n_per_m: p.negative_stiffness_n_per_m }.build(dt).map_err(device)
+            NegativeStiffnessConfig { stiffness_n_per_m: p.negative_stiffness_n_per_m }
+                .build(dt)
+                .map_err(device)
         };
         let bilinear = MaxwellDiscretisation::PrewarpedBilinear;
-        let noncausal = frequency_response(sdof, &[ElementKind::Rild { loss_factor: self.loss_factor }], ag, dt)?;
+        let noncausal =
+            frequency_response(sdof, &[ElementKind::Rild { loss_factor: self.loss_factor }], ag, dt)?;
         let cfb_run = time_response(
             sdof,
             vec![cfb(self.loss_factor, k, p.filter_frequency_rad_s / (2.0 * PI), dt)?],
@@ -282,7 +329,8 @@ impl PassiveConfig {
         )?;
         let ideal = time_response(sdof, vec![passive(maxwell(bilinear)?)?, passive(ideal_nsd()?)?], ag, dt)?;
         let template_nsd = self.template.build(dt).map_err(device)?;
-        let template = time_response(sdof, vec![passive(maxwell(bilinear)?)?, passive(template_nsd)?], ag, dt)?;
+        let template =
+            time_response(sdof, vec![passive(maxwell(bilinear)?)?, passive(template_nsd)?], ag, dt)?;
         let exact = time_response(
             sdof,
             vec![passive(maxwell(MaxwellDiscretisation::ExactPiecewiseLinear)?)?, passive(ideal_nsd()?)?],
@@ -292,7 +340,12 @@ impl PassiveConfig {
         Ok(vec![noncausal, cfb_run, ideal, template, exact])
     }
 
-    fn record_outputs(&self, folder: &Path, choice: &RecordChoice, runs: &[SdofRun]) -> Result<(), StudyError> {
+    fn record_outputs(
+        &self,
+        folder: &Path,
+        choice: &RecordChoice,
+        runs: &[SdofRun],
+    ) -> Result<(), StudyError> {
         let (record, scale) = (&choice.name, choice.scale);
         let n = runs[0].drift_m.len();
         let t = times(n, self.dt_s);
@@ -323,14 +376,25 @@ impl PassiveConfig {
                     title: title("Drift"),
                     x_label: "time (s)".into(),
                     y_label: "drift x (m)".into(),
-                    series: four(&t, [&runs[0].drift_m, &runs[1].drift_m, &runs[2].drift_m, &runs[3].drift_m]),
+                    series: four(
+                        &t,
+                        [&runs[0].drift_m, &runs[1].drift_m, &runs[2].drift_m, &runs[3].drift_m],
+                    ),
                     x_range: choice.window_s,
                 },
                 Chart {
                     title: title("Absolute acceleration"),
                     x_label: "time (s)".into(),
                     y_label: "absolute acceleration (m/s²)".into(),
-                    series: four(&t, [&runs[0].abs_accel_m_per_s2, &runs[1].abs_accel_m_per_s2, &runs[2].abs_accel_m_per_s2, &runs[3].abs_accel_m_per_s2]),
+                    series: four(
+                        &t,
+                        [
+                            &runs[0].abs_accel_m_per_s2,
+                            &runs[1].abs_accel_m_per_s2,
+                            &runs[2].abs_accel_m_per_s2,
+                            &runs[3].abs_accel_m_per_s2,
+                        ],
+                    ),
                     x_range: choice.window_s,
                 },
                 Chart {
@@ -392,11 +456,19 @@ impl PassiveConfig {
 
 /// The four shown cases as series over `x`, the noncausal reference dashed.
 fn four<'a>(x: &'a [f64], ys: [&'a [f64]; 4]) -> Vec<Series<'a>> {
-    ys.into_iter().enumerate().map(|(i, y)| Series { label: LABELS[i].into(), x, y, dashed: i == 0 }).collect()
+    ys.into_iter()
+        .enumerate()
+        .map(|(i, y)| Series { label: LABELS[i].into(), x, y, dashed: i == 0 })
+        .collect()
 }
 
 /// The template's force and tangent stiffness against the ideal NSD, with the departure drift.
-fn template_figure(out_dir: &Path, template: &TemplateNsdConfig, ideal_n_per_m: f64, departure: Option<f64>) -> Result<(), StudyError> {
+fn template_figure(
+    out_dir: &Path,
+    template: &TemplateNsdConfig,
+    ideal_n_per_m: f64,
+    departure: Option<f64>,
+) -> Result<(), StudyError> {
     let nsd = template.build(1.0).map_err(|source| StudyError::Device { component: "template", source })?;
     let x: Vec<f64> = (0..=400).map(|i| template.stroke_m * (f64::from(i) / 200.0 - 1.0)).collect();
     let force: Vec<f64> = x.iter().map(|&x| nsd.elastic_force_n(x)).collect();
@@ -460,6 +532,10 @@ mod tests {
         let target = -0.4 * sdof().stiffness_n_per_m;
         let x = template_departure_m(&t, target, 0.1, t.stroke_m).unwrap().unwrap();
         let nsd = t.build(1.0).unwrap();
+        // The secant (force) departs later than the tangent: the force integrates the tangent.
+        let xf = template_force_departure_m(&t, target, 0.1, t.stroke_m).unwrap().unwrap();
+        let secant = (nsd.elastic_force_n(xf) / xf - target).abs() / target.abs();
+        assert!(xf > x && (secant - 0.1).abs() < 1e-5, "{xf} {secant}");
         let dev = |x: f64| (nsd.tangent_stiffness_n_per_m(x) - target).abs() / target.abs();
         assert!((dev(x) - 0.1).abs() < 1e-5, "{}", dev(x));
         assert!(dev(0.99 * x) < 0.1);
@@ -472,7 +548,8 @@ mod tests {
         // coupling, so the two differ only by rounding: 1e-10 of the peak on a short pulse.
         let s = sdof();
         let dt = 0.005;
-        let ag: Vec<f64> = (0..2000).map(|i| if i < 200 { (f64::from(i) * 0.05).sin() } else { 0.0 }).collect();
+        let ag: Vec<f64> =
+            (0..2000).map(|i| if i < 200 { (f64::from(i) * 0.05).sin() } else { 0.0 }).collect();
         let config = PassiveConfig {
             structure: "damping-comparison-sdof".into(),
             loss_factor: 0.4,

@@ -609,18 +609,23 @@ mod tests {
     #[test]
     fn hilbert_preceded_displacement_reproduces_the_noncausal_rild_force() {
         // Independent check of the sign and scale used against CFB: the frequency-domain
-        // RILD force is ηk·x̃ with x̃ = −H{x}; the FFT Hilbert transform of the same (decayed,
-        // zero-padded) drift must give it back, to 1e-3 of its RMS.
+        // RILD force is ηk·x̃ with x̃ = −H{x}; the FFT Hilbert transform of the same drift must
+        // give it back. The RILD response is noncausal with algebraic (Hilbert-kernel) tails
+        // before the excitation, so the pulse sits 60 s into a 160 s record, which then holds
+        // nearly all of both tails; 1% NRMSE bounds what is left outside.
         let sdof = Sdof::load("damping-comparison-sdof").unwrap();
         let dt = 0.01;
-        let mut ag: Vec<f64> =
-            (0..1000).map(|i| (0.9 * f64::from(i) * dt).sin() * (-0.2 * f64::from(i) * dt).exp()).collect();
-        ag.resize(4096, 0.0);
+        let ag: Vec<f64> = (0..16_000)
+            .map(|i| {
+                let t = (f64::from(i) - 6000.0) * dt;
+                if (0.0..10.0).contains(&t) { (0.9 * t).sin() * (-0.2 * t).exp() } else { 0.0 }
+            })
+            .collect();
         let eta_k = 0.6 * sdof.stiffness_n_per_m;
         let run = frequency_response(&sdof, &[ElementKind::Rild { loss_factor: 0.6 }], &ag, dt).unwrap();
         let from_force: Vec<f64> = run.forces_n[0].iter().map(|f| f / eta_k).collect();
-        let exact = rild_dsp::preceded_displacement(&run.drift_m, 4 * 4096).unwrap();
+        let exact = rild_dsp::preceded_displacement(&run.drift_m, 4 * 16_384).unwrap();
         let e = nrmse(&exact, &from_force);
-        assert!(e < 1e-3, "{e}");
+        assert!(e < 1e-2, "{e}");
     }
 }

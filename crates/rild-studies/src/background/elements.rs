@@ -148,10 +148,10 @@ impl Elastoplastic {
     ///
     /// ```
     /// use rild_studies::background::elements::Elastoplastic;
-    /// let mut e = Elastoplastic::new(1000.0, 0.01).unwrap();
-    /// assert_eq!(e.force(0.005), 500.0);
-    /// assert_eq!(e.force(0.05), 1000.0); // yielded
-    /// assert_eq!(e.force(0.04), 0.0);    // elastic unloading by 0.01 m
+    /// let mut e = Elastoplastic::new(1000.0, 0.5).unwrap();
+    /// assert_eq!(e.force(0.25), 500.0);
+    /// assert_eq!(e.force(2.0), 1000.0); // yielded
+    /// assert_eq!(e.force(1.5), 0.0); // elastic unloading by 0.5 m
     /// ```
     pub fn new(yield_force_n: f64, yield_displacement_m: f64) -> Result<Self, StudyError> {
         crate::positive("yield_force_n", yield_force_n)?;

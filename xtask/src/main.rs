@@ -40,7 +40,8 @@ enum Command {
     ShakeTable(rths::ShakeTableArgs),
     /// Response of a structure with devices to a ground motion: timeseries.csv and summary.json.
     Response(response::Args),
-    /// Studies of the study layer beside the RTHS runs (docs/studies.md).
+    /// Studies beside the RTHS runs: numerical, background and beyond-the-source studies
+    /// (docs/studies.md).
     Study(study::Args),
 }
 

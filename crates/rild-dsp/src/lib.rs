@@ -9,6 +9,7 @@ pub mod calculus;
 pub mod downsample;
 mod error;
 pub mod first_order;
+pub mod iso2631;
 pub mod metrics;
 pub mod moving;
 #[cfg(feature = "std")]
@@ -25,6 +26,7 @@ pub use calculus::{
 pub use downsample::Downsampler;
 pub use error::ConfigError;
 pub use first_order::{ContinuousFirstOrder, FirstOrder, FirstOrderCoefficients, Pi, PiCoefficients};
+pub use iso2631::{WkFilter, wk_response};
 pub use metrics::{
     DissipativeTracking, dissipated_energy, dissipative_tracking, least_squares_slope, nrmse, peak,
     peak_error, rms,

@@ -20,7 +20,7 @@ pub use delay::{
 pub use filtfilt::{filter_sections, filtfilt, filtfilt_with_padding};
 pub use hilbert::{HilbertPlan, analytic_signal, hilbert, preceded_displacement};
 pub use spectrum::{ResponseSpectrum, SdofResponse, response_spectrum, sdof_response};
-pub use welch::{Psd, welch_psd};
+pub use welch::{Psd, TransferEstimate, welch_h1, welch_psd};
 
 use rustfft::num_complex::Complex;
 

@@ -13,6 +13,7 @@ mod modal;
 mod response;
 mod rths;
 mod rths_benchmark;
+mod suspension;
 
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -36,6 +37,8 @@ enum Command {
     Rths(rths::Args),
     /// Response of a structure with devices to a ground motion: timeseries.csv and summary.json.
     Response(response::Args),
+    /// The vehicle-suspension study on the quarter car (docs/studies.md §5).
+    Suspension(suspension::Args),
 }
 
 /// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
         Command::Rths(args) => rths::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Response(args) => response::run(&args),
+        Command::Suspension(args) => suspension::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,6 +15,7 @@ pub mod reference;
 pub mod runner;
 pub mod signals;
 pub mod summary;
+pub mod suspension;
 pub mod timeseries;
 
 pub use error::{StudyError, positive};

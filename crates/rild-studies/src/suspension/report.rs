@@ -1,0 +1,1070 @@
+//! Running the whole study, its metrics, the findings and the files it writes.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use rild_dsp::{Process, WkFilter};
+use rild_structures::{NoiseLevel, WhiteNoiseConfig};
+use serde::Serialize;
+
+use super::drive::{Drive, stop_and_go};
+use super::frequency::{LinearLaw, Transmissibility, exact_transmissibility, noncausal_response};
+use super::laws::{AdaptiveMcfb, Law};
+use super::scenario::SuspensionScenario;
+use super::simulate::{ForceLaw, Realisation, Response, RoadRecord, Sensing, simulate};
+use super::{Controller, Kind, Vehicle, controllers, force_law, kalman_mcfb};
+use crate::StudyError;
+use crate::outputs::{create_dir, write_csv, write_json, write_text};
+
+/// Peak or RMS of the response quantities of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Quantities {
+    /// Suspension deflection `z_s − z_u` (m).
+    pub suspension_deflection_m: f64,
+    /// Sprung-mass displacement `z_s` (m).
+    pub z_s_m: f64,
+    /// Unsprung-mass displacement `z_u` (m).
+    pub z_u_m: f64,
+    /// Sprung-mass acceleration `A_s` (m/s²).
+    pub a_s_m_per_s2: f64,
+    /// Unsprung-mass acceleration `A_u` (m/s²).
+    pub a_u_m_per_s2: f64,
+}
+
+/// One row of the response tables.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Controller name.
+    pub controller: String,
+    /// `white-noise`, `road`, `road-robustness` or `stop-and-go`.
+    pub input: String,
+    /// Vehicle speed (km/h), for road inputs.
+    pub speed_kmh: Option<f64>,
+    /// Peaks (absolute values).
+    pub peak: Quantities,
+    /// RMS values.
+    pub rms: Quantities,
+    /// ISO 2631-1 `W_k`-weighted RMS of `A_s` (m/s²): comfort.
+    pub iso2631_weighted_rms_m_per_s2: f64,
+    /// RMS dynamic tire load over the static load (dimensionless): road holding.
+    pub dynamic_tire_load_ratio_rms: f64,
+    /// Peak device force (N).
+    pub peak_force_n: f64,
+    /// RMS device force (N).
+    pub rms_force_n: f64,
+    /// RMS of (force − ideal RILD force) over RMS ideal force, same input (NaN for the
+    /// passive car).
+    pub nrmse_force_vs_ideal: f64,
+    /// Correlation of force and deflection: 0 for ideal RILD (force in quadrature), > 0 for a
+    /// positively skewed (stiffening) loop, < 0 for a negatively skewed one.
+    pub force_deflection_correlation: f64,
+    /// `m_s` factor of the robustness sweep (1 elsewhere).
+    pub sprung_mass_factor: f64,
+}
+
+fn peak(x: &[f64]) -> f64 {
+    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+fn rms(x: &[f64]) -> f64 {
+    if x.is_empty() { 0.0 } else { (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt() }
+}
+
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let ab: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+    let aa: f64 = a.iter().map(|x| x * x).sum();
+    let bb: f64 = b.iter().map(|x| x * x).sum();
+    if aa > 0.0 && bb > 0.0 { ab / (aa * bb).sqrt() } else { f64::NAN }
+}
+
+/// The metrics of one run; `ideal` is the ideal-RILD run on the same input.
+pub fn summarise(
+    controller: &str,
+    input: &str,
+    speed_kmh: Option<f64>,
+    r: &Response,
+    ideal: Option<&Response>,
+) -> Result<RunSummary, StudyError> {
+    let quantities = |f: fn(&[f64]) -> f64| Quantities {
+        suspension_deflection_m: f(&r.deflection_m),
+        z_s_m: f(&r.sprung_m),
+        z_u_m: f(&r.unsprung_m),
+        a_s_m_per_s2: f(&r.sprung_accel_m_per_s2),
+        a_u_m_per_s2: f(&r.unsprung_accel_m_per_s2),
+    };
+    let mut wk = WkFilter::<f64>::new(r.dt_s)
+        .map_err(|source| StudyError::Signal { context: "ISO 2631-1 W_k filter", source })?;
+    let weighted: Vec<f64> = r.sprung_accel_m_per_s2.iter().map(|a| wk.process(*a)).collect();
+    let nrmse = match ideal {
+        Some(i) if controller != "passive" => {
+            let err: Vec<f64> = r.force_n.iter().zip(&i.force_n).map(|(a, b)| a - b).collect();
+            rms(&err) / rms(&i.force_n)
+        }
+        _ => f64::NAN,
+    };
+    Ok(RunSummary {
+        controller: controller.to_owned(),
+        input: input.to_owned(),
+        speed_kmh,
+        peak: quantities(peak),
+        rms: quantities(rms),
+        iso2631_weighted_rms_m_per_s2: rms(&weighted),
+        dynamic_tire_load_ratio_rms: rms(&r.tire_force_n) / r.static_load_n,
+        peak_force_n: peak(&r.force_n),
+        rms_force_n: rms(&r.force_n),
+        nrmse_force_vs_ideal: nrmse,
+        force_deflection_correlation: correlation(&r.force_n, &r.deflection_m),
+        sprung_mass_factor: 1.0,
+    })
+}
+
+/// The largest value of a transmissibility within a band, and where.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Peak {
+    /// Value (dimensionless for displacements, 1/s² for accelerations).
+    pub value: f64,
+    /// Frequency (Hz).
+    pub frequency_hz: f64,
+}
+
+fn peak_in(f: &[f64], y: &[f64], lo: f64, hi: f64) -> Peak {
+    f.iter()
+        .zip(y)
+        .filter(|(f, v)| **f >= lo && **f < hi && v.is_finite())
+        .fold(Peak { value: f64::NAN, frequency_hz: f64::NAN }, |p, (f, v)| {
+            if p.value.is_nan() || *v > p.value { Peak { value: *v, frequency_hz: *f } } else { p }
+        })
+}
+
+/// The transmissibility peaks of one controller: each quantity's maximum below and above the
+/// geometric mean of the two modal frequencies (near body bounce and near wheel hop).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TransmissibilityPeaks {
+    /// Controller.
+    pub controller: String,
+    /// `h1` (from the white-noise run) or `exact`.
+    pub method: String,
+    /// `[near body bounce, near wheel hop]` of `|z_s/z_r|`.
+    pub z_s: [Peak; 2],
+    /// Same for `|z_u/z_r|`.
+    pub z_u: [Peak; 2],
+    /// Same for `|A_s/z_r|`.
+    pub a_s: [Peak; 2],
+    /// Same for `|A_u/z_r|`.
+    pub a_u: [Peak; 2],
+}
+
+fn peaks(
+    controller: &str,
+    method: &str,
+    f: &[f64],
+    t: &Transmissibility,
+    split_hz: f64,
+) -> TransmissibilityPeaks {
+    let two = |y: &[f64]| [peak_in(f, y, 0.0, split_hz), peak_in(f, y, split_hz, f64::INFINITY)];
+    TransmissibilityPeaks {
+        controller: controller.to_owned(),
+        method: method.to_owned(),
+        z_s: two(&t.z_s),
+        z_u: two(&t.z_u),
+        a_s: two(&t.a_s),
+        a_u: two(&t.a_u),
+    }
+}
+
+/// The skyhook and groundhook gains by the source's criterion.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Gains {
+    /// Skyhook damping giving MCFB's peak `z_s` under white noise (N·s/m); NaN if not bracketed.
+    pub skyhook_n_s_per_m: f64,
+    /// Groundhook damping giving MCFB's peak `z_u` under white noise (N·s/m); NaN if not bracketed.
+    pub groundhook_n_s_per_m: f64,
+    /// MCFB's peak `z_s` (m), the skyhook target.
+    pub mcfb_peak_z_s_m: f64,
+    /// MCFB's peak `z_u` (m), the groundhook target.
+    pub mcfb_peak_z_u_m: f64,
+    /// Skyhook's peak `z_s` at the found gain (m).
+    pub skyhook_peak_z_s_m: f64,
+    /// Groundhook's peak `z_u` at the found gain (m).
+    pub groundhook_peak_z_u_m: f64,
+    /// The source's skyhook design (N·s/m).
+    pub source_skyhook_n_s_per_m: f64,
+    /// The source's groundhook design (N·s/m).
+    pub source_groundhook_n_s_per_m: f64,
+}
+
+/// MCFB on Kalman estimates against MCFB on the true states, one speed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct KalmanComparison {
+    /// Speed (km/h).
+    pub speed_kmh: f64,
+    /// Road velocity density the filter assumes (m²/s).
+    pub road_velocity_density_m2_per_s: f64,
+    /// MCFB on the true states.
+    pub true_states: RunSummary,
+    /// MCFB on the estimates.
+    pub kalman: RunSummary,
+    /// RMS(force_kalman − force_true)/RMS(force_true).
+    pub nrmse_force_vs_true_states: f64,
+}
+
+/// The adaptive drive's results.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AdaptiveDrive {
+    /// Distance (m).
+    pub distance_m: f64,
+    /// Duration (s).
+    pub duration_s: f64,
+    /// One row per controller.
+    pub runs: Vec<RunSummary>,
+    /// Mean estimate (Hz) while moving, per adaptive law: `[ω̂ or ω̂₁, ω̂₂]`.
+    pub mean_estimates_hz: BTreeMap<String, [f64; 2]>,
+}
+
+/// One finding of the source, judged on our numbers.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Finding {
+    /// The source's statement.
+    pub statement: String,
+    /// Whether our runs support it on every input.
+    pub holds: bool,
+    /// The numbers.
+    pub evidence: String,
+}
+
+/// The signals the figures draw (decimated where long).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FigureData {
+    /// Per speed: `(speed, [(controller, deflection window, force window)])`.
+    pub hysteresis: Vec<(f64, Vec<(String, Vec<f64>, Vec<f64>)>)>,
+    /// Kalman comparison at the robustness speed: time, A_s true-state MCFB, A_s Kalman MCFB,
+    /// deflection both.
+    pub kalman: Vec<(String, Vec<f64>)>,
+    /// The drive: time, speed, class, then per controller deflection and the estimates.
+    pub drive: Vec<(String, Vec<f64>)>,
+}
+
+/// Everything the study computed.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// `suspension`.
+    pub scenario: String,
+    /// Structure fixture.
+    pub structure: String,
+    /// Loop step (s).
+    pub dt_s: f64,
+    /// Modal frequencies `[body bounce, wheel hop]` (Hz).
+    pub modal_frequencies_hz: [f64; 2],
+    /// Skyhook and groundhook gains.
+    pub gains: Gains,
+    /// H1 transmissibilities from the white-noise runs: `frequency_hz` and one entry per controller.
+    pub transmissibility: serde_json::Value,
+    /// Exact transmissibilities of the linear laws on the same grid.
+    pub transmissibility_exact: serde_json::Value,
+    /// Peaks of every transmissibility.
+    pub transmissibility_peaks: Vec<TransmissibilityPeaks>,
+    /// Every controller × input.
+    pub runs: Vec<RunSummary>,
+    /// Sprung-mass sweep.
+    pub robustness: Vec<RunSummary>,
+    /// Kalman comparison per speed.
+    pub kalman: Vec<KalmanComparison>,
+    /// Stop-and-go drive.
+    pub adaptive: AdaptiveDrive,
+    /// The source's findings.
+    pub findings: Vec<Finding>,
+    /// Figure data (not serialised).
+    #[serde(skip)]
+    pub figures: FigureData,
+    /// Transmissibility curves by name for the figures (not serialised).
+    #[serde(skip)]
+    pub curves: Vec<(String, bool, Transmissibility)>,
+    /// The frequency grid (Hz).
+    #[serde(skip)]
+    pub frequency_hz: Vec<f64>,
+    /// Time series at the robustness speed for the CSV (name, column).
+    #[serde(skip)]
+    pub timeseries: Vec<(String, Vec<f64>)>,
+}
+
+fn road_records(s: &SuspensionScenario) -> Result<(RoadRecord, Vec<RoadRecord>), StudyError> {
+    let noise = WhiteNoiseConfig {
+        band_low_hz: s.white_noise.band_low_hz,
+        band_high_hz: s.white_noise.band_high_hz,
+        duration_s: s.white_noise.duration_s,
+        level: NoiseLevel::Rms(s.white_noise.rms_m),
+        seed: s.white_noise.seed,
+    }
+    .build(s.dt_s)
+    .map_err(|source| StudyError::Record { record: "white noise".into(), source })?;
+    let white = RoadRecord::periodic_from_displacement(s.dt_s, noise.samples);
+    let profile =
+        s.road.generate().map_err(|source| StudyError::Record { record: "ISO 8608 road".into(), source })?;
+    let roads = s
+        .speeds_kmh
+        .iter()
+        .map(|v| {
+            let input = profile.to_time(v / 3.6, s.dt_s).map_err(|source| StudyError::Record {
+                record: format!("ISO 8608 road at {v} km/h"),
+                source,
+            })?;
+            Ok(RoadRecord::new(s.dt_s, input.displacement_m, input.velocity_m_per_s, false))
+        })
+        .collect::<Result<Vec<_>, StudyError>>()?;
+    Ok((white, roads))
+}
+
+fn h1(s: &SuspensionScenario, r: &Response, grid: &[usize]) -> Result<Transmissibility, StudyError> {
+    let seg = s.transmissibility.segment_samples;
+    let est = |y: &[f64]| {
+        rild_dsp::welch_h1(&r.road_m, y, r.dt_s, seg, seg / 2)
+            .map(|e| grid.iter().map(|&k| e.transfer[k].norm()).collect::<Vec<_>>())
+            .map_err(|source| StudyError::Signal { context: "H1 transmissibility", source })
+    };
+    Ok(Transmissibility {
+        z_s: est(&r.sprung_m)?,
+        z_u: est(&r.unsprung_m)?,
+        a_s: est(&r.sprung_accel_m_per_s2)?,
+        a_u: est(&r.unsprung_accel_m_per_s2)?,
+    })
+}
+
+/// Bisection for the gain at which `metric(gain)` equals `target`, assuming it falls with the
+/// gain; NaN when `[0, max]` does not bracket it.
+fn solve_gain(
+    target: f64,
+    max: f64,
+    iterations: usize,
+    mut metric: impl FnMut(f64) -> Result<f64, StudyError>,
+) -> Result<(f64, f64), StudyError> {
+    let (mut lo, mut hi) = (0.0, max);
+    let (f_lo, f_hi) = (metric(lo)? - target, metric(hi)? - target);
+    if f_lo.signum() == f_hi.signum() {
+        return Ok((f64::NAN, f64::NAN));
+    }
+    let rising = f_hi > f_lo;
+    for _ in 0..iterations {
+        let mid = 0.5 * (lo + hi);
+        let above = metric(mid)? - target > 0.0;
+        if above == rising {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let gain = 0.5 * (lo + hi);
+    Ok((gain, metric(gain)?))
+}
+
+/// Progress callback: `(done, total, what)`.
+pub type Progress<'a> = &'a mut dyn FnMut(usize, usize, &str);
+
+/// Runs the study.
+pub fn run(s: &SuspensionScenario, progress: Progress<'_>) -> Result<Report, StudyError> {
+    s.validate()?;
+    let vehicle = Vehicle::load(&s.structure)?;
+    let car = vehicle.parameters();
+    let tire = (car.tire_stiffness_n_per_m, car.tire_damping_n_s_per_m);
+    let eta = s.loss_factor;
+    let [f1, f2] = vehicle.modal_frequencies_hz();
+    let split_hz = (f1 * f2).sqrt();
+    let (white, roads) = road_records(s)?;
+    let nominal = controllers(s, (f64::NAN, f64::NAN));
+    let total = 4
+        + (nominal.len() + 3) * (1 + roads.len())
+        + s.robustness.sprung_mass_factors.len() * 7
+        + roads.len()
+        + 6
+        + 4 * s.criterion.iterations;
+    let mut done = 0;
+    let mut tick = |what: &str| {
+        done += 1;
+        progress(done, total, what);
+    };
+    let sim = |v: &Vehicle, c: &Controller, road: &RoadRecord| {
+        let mut law = force_law(s, &vehicle, c)?;
+        simulate(&v.structure, &v.parameters(), road, &mut law)
+    };
+
+    // White noise: the ideal, MCFB, then the criterion gains.
+    let ideal_white = noncausal_response(&vehicle.structure, tire, eta, &white)?;
+    tick("white noise: noncausal ideal RILD");
+    let mcfb = Controller::new("mcfb", Kind::Mcfb, false);
+    let mcfb_white = sim(&vehicle, &mcfb, &white)?;
+    let (target_s, target_u) = (peak(&mcfb_white.sprung_m), peak(&mcfb_white.unsprung_m));
+    let max_c = s.criterion.max_damping_n_s_per_m;
+    let (sky, sky_peak) = solve_gain(target_s, max_c, s.criterion.iterations, |c| {
+        tick("criterion: skyhook gain");
+        Ok(peak(&sim(&vehicle, &Controller::new("skyhook", Kind::Skyhook(c), false), &white)?.sprung_m))
+    })?;
+    let (gnd, gnd_peak) = solve_gain(target_u, max_c, s.criterion.iterations, |c| {
+        tick("criterion: groundhook gain");
+        Ok(peak(
+            &sim(&vehicle, &Controller::new("groundhook", Kind::Groundhook(c), false), &white)?.unsprung_m,
+        ))
+    })?;
+    let gains = Gains {
+        skyhook_n_s_per_m: sky,
+        groundhook_n_s_per_m: gnd,
+        mcfb_peak_z_s_m: target_s,
+        mcfb_peak_z_u_m: target_u,
+        skyhook_peak_z_s_m: sky_peak,
+        groundhook_peak_z_u_m: gnd_peak,
+        source_skyhook_n_s_per_m: s.skyhook_damping_n_s_per_m,
+        source_groundhook_n_s_per_m: s.groundhook_damping_n_s_per_m,
+    };
+    let all = controllers(s, (sky, gnd));
+
+    // Transmissibility grid: the Welch bins inside the band.
+    let seg = s.transmissibility.segment_samples;
+    let df = 1.0 / (seg as f64 * s.dt_s);
+    let (lo, hi) = s.transmissibility.band_hz;
+    let grid: Vec<usize> = (1..=seg / 2).filter(|k| *k as f64 * df >= lo && *k as f64 * df <= hi).collect();
+    let frequency_hz: Vec<f64> = grid.iter().map(|k| *k as f64 * df).collect();
+
+    let mut runs = Vec::new();
+    let mut curves = Vec::new();
+    let mut transmissibility = serde_json::Map::new();
+    transmissibility.insert("frequency_hz".into(), serde_json::json!(frequency_hz));
+    let mut add_curve =
+        |name: &str, t: Transmissibility, curves: &mut Vec<(String, bool, Transmissibility)>| {
+            transmissibility.insert(name.to_owned(), serde_json::json!(t));
+            curves.push((name.to_owned(), false, t));
+        };
+    runs.push(summarise("noncausal", "white-noise", None, &ideal_white, Some(&ideal_white))?);
+    add_curve("noncausal", h1(s, &ideal_white, &grid)?, &mut curves);
+    for c in &all {
+        let r = if c.name == "mcfb" { mcfb_white.clone() } else { sim(&vehicle, c, &white)? };
+        tick(&format!("white noise: {}", c.name));
+        runs.push(summarise(&c.name, "white-noise", None, &r, Some(&ideal_white))?);
+        add_curve(&c.name, h1(s, &r, &grid)?, &mut curves);
+    }
+    drop(ideal_white);
+
+    // Exact transmissibilities of the linear laws.
+    let mut exact = serde_json::Map::new();
+    let linear = [
+        ("noncausal", LinearLaw::IdealRild),
+        ("passive", LinearLaw::Passive),
+        ("cfb", LinearLaw::Cfb { filter_frequency_rad_s: vehicle.modes.frequencies_rad_s[0] }),
+        ("mcfb", LinearLaw::Mcfb { first_mode_weight: 1.0, second_mode_weight: 1.0 }),
+    ];
+    for (name, law) in linear {
+        let t = exact_transmissibility(
+            &vehicle.structure,
+            &vehicle.car,
+            vehicle.tire_damping_n_s_per_m,
+            law,
+            eta,
+            &frequency_hz,
+        )?;
+        exact.insert(name.to_owned(), serde_json::json!(t));
+        curves.push((name.to_owned(), true, t));
+    }
+    tick("exact transmissibilities");
+    let transmissibility_peaks = curves
+        .iter()
+        .map(|(name, is_exact, t)| {
+            peaks(name, if *is_exact { "exact" } else { "h1" }, &frequency_hz, t, split_hz)
+        })
+        .collect();
+
+    // Roads.
+    let hysteresis_names = ["noncausal", "cfb", "mcfb", "skyhook", "groundhook"];
+    let window = (s.hysteresis_window_s / s.dt_s).round() as usize;
+    let mut figures = FigureData::default();
+    let mut timeseries = Vec::new();
+    let mut kalman = Vec::new();
+    let mut mcfb_true_by_speed = Vec::new();
+    for (road, &speed) in roads.iter().zip(&s.speeds_kmh) {
+        let ideal = noncausal_response(&vehicle.structure, tire, eta, road)?;
+        tick(&format!("road {speed} km/h: noncausal"));
+        runs.push(summarise("noncausal", "road", Some(speed), &ideal, Some(&ideal))?);
+        let start = (road.len() / 2).saturating_sub(window / 2);
+        let end = (start + window).min(road.len());
+        let mut loops = vec![(
+            "noncausal".to_owned(),
+            ideal.deflection_m[start..end].to_vec(),
+            ideal.force_n[start..end].to_vec(),
+        )];
+        let keep_series = (speed - s.robustness.speed_kmh).abs() < 1e-9;
+        let dec = s.csv_decimation;
+        let decimate = |x: &[f64]| x.iter().step_by(dec).copied().collect::<Vec<_>>();
+        if keep_series {
+            timeseries.push((
+                "time_s".to_owned(),
+                (0..road.len()).step_by(dec).map(|k| k as f64 * s.dt_s).collect(),
+            ));
+            timeseries.push(("road_m".to_owned(), decimate(&road.displacement_m)));
+            push_series(&mut timeseries, "noncausal", &ideal, &decimate);
+        }
+        for c in &all {
+            let r = sim(&vehicle, c, road)?;
+            tick(&format!("road {speed} km/h: {}", c.name));
+            runs.push(summarise(&c.name, "road", Some(speed), &r, Some(&ideal))?);
+            if hysteresis_names.contains(&c.name.as_str()) {
+                loops.push((
+                    c.name.clone(),
+                    r.deflection_m[start..end].to_vec(),
+                    r.force_n[start..end].to_vec(),
+                ));
+            }
+            if keep_series {
+                push_series(&mut timeseries, &c.name, &r, &decimate);
+            }
+            if c.name == "mcfb" {
+                mcfb_true_by_speed.push(r);
+            }
+        }
+        figures.hysteresis.push((speed, loops));
+        // Kalman: MCFB on estimates.
+        let (mut law, density) = kalman_mcfb(s, &vehicle, speed / 3.6)?;
+        let r = simulate(&vehicle.structure, &car, road, &mut law)?;
+        tick(&format!("road {speed} km/h: mcfb-kalman"));
+        let truth = mcfb_true_by_speed.last().cloned().unwrap_or_default();
+        let err: Vec<f64> = r.force_n.iter().zip(&truth.force_n).map(|(a, b)| a - b).collect();
+        if keep_series {
+            let t: Vec<f64> = (0..road.len()).map(|k| k as f64 * s.dt_s).collect();
+            figures.kalman = vec![
+                ("time_s".into(), t),
+                ("a_s true states".into(), truth.sprung_accel_m_per_s2.clone()),
+                ("a_s kalman".into(), r.sprung_accel_m_per_s2.clone()),
+                ("force true states".into(), truth.force_n.clone()),
+                ("force kalman".into(), r.force_n.clone()),
+            ];
+        }
+        kalman.push(KalmanComparison {
+            speed_kmh: speed,
+            road_velocity_density_m2_per_s: density,
+            true_states: summarise("mcfb", "road", Some(speed), &truth, Some(&ideal))?,
+            kalman: summarise("mcfb-kalman", "road", Some(speed), &r, Some(&ideal))?,
+            nrmse_force_vs_true_states: rms(&err) / rms(&truth.force_n),
+        });
+    }
+
+    // Robustness: the designs stay those of the nominal car.
+    let robust_road = {
+        let profile = s
+            .road
+            .generate()
+            .map_err(|source| StudyError::Record { record: "ISO 8608 road".into(), source })?;
+        let v = s.robustness.speed_kmh;
+        let input = profile
+            .to_time(v / 3.6, s.dt_s)
+            .map_err(|source| StudyError::Record { record: format!("ISO 8608 road at {v} km/h"), source })?;
+        RoadRecord::new(s.dt_s, input.displacement_m, input.velocity_m_per_s, false)
+    };
+    let mut robustness = Vec::new();
+    for &factor in &s.robustness.sprung_mass_factors {
+        let v = vehicle.with_sprung_mass_factor(factor)?;
+        let ideal = noncausal_response(&v.structure, tire, eta, &robust_road)?;
+        let mut row =
+            summarise("noncausal", "road-robustness", Some(s.robustness.speed_kmh), &ideal, Some(&ideal))?;
+        row.sprung_mass_factor = factor;
+        robustness.push(row);
+        tick(&format!("robustness m_s x {factor}: noncausal"));
+        for c in all.iter().filter(|c| !c.semi_active && !c.name.ends_with("criterion")) {
+            let mut law = force_law(s, &vehicle, c)?;
+            let r = simulate(&v.structure, &v.parameters(), &robust_road, &mut law)?;
+            let mut row =
+                summarise(&c.name, "road-robustness", Some(s.robustness.speed_kmh), &r, Some(&ideal))?;
+            row.sprung_mass_factor = factor;
+            robustness.push(row);
+            tick(&format!("robustness m_s x {factor}: {}", c.name));
+        }
+    }
+
+    let (adaptive, drive_figure) = adaptive_drive(s, &vehicle, &mut tick)?;
+    figures.drive = drive_figure;
+    let findings = findings(&runs);
+    Ok(Report {
+        scenario: "suspension".into(),
+        structure: s.structure.clone(),
+        dt_s: s.dt_s,
+        modal_frequencies_hz: [f1, f2],
+        gains,
+        transmissibility: serde_json::Value::Object(transmissibility),
+        transmissibility_exact: serde_json::Value::Object(exact),
+        transmissibility_peaks,
+        runs,
+        robustness,
+        kalman,
+        adaptive,
+        findings,
+        figures,
+        curves,
+        frequency_hz,
+        timeseries,
+    })
+}
+
+fn push_series(
+    out: &mut Vec<(String, Vec<f64>)>,
+    name: &str,
+    r: &Response,
+    decimate: &dyn Fn(&[f64]) -> Vec<f64>,
+) {
+    out.push((format!("{name}.z_s_m"), decimate(&r.sprung_m)));
+    out.push((format!("{name}.z_u_m"), decimate(&r.unsprung_m)));
+    out.push((format!("{name}.a_s_m_per_s2"), decimate(&r.sprung_accel_m_per_s2)));
+    out.push((format!("{name}.deflection_m"), decimate(&r.deflection_m)));
+    out.push((format!("{name}.force_n"), decimate(&r.force_n)));
+}
+
+type DriveFigure = Vec<(String, Vec<f64>)>;
+
+fn adaptive_drive(
+    s: &SuspensionScenario,
+    vehicle: &Vehicle,
+    tick: &mut dyn FnMut(&str),
+) -> Result<(AdaptiveDrive, DriveFigure), StudyError> {
+    let a = &s.adaptive;
+    let drive: Drive = stop_and_go(a, s.dt_s)?;
+    let road = &drive.road;
+    let car = vehicle.parameters();
+    let tire = (car.tire_stiffness_n_per_m, car.tire_damping_n_s_per_m);
+    let eta = s.loss_factor;
+    let ks = vehicle.car.suspension_stiffness_n_per_m;
+    let [f1, f2] = vehicle.modal_frequencies_hz();
+    let ideal = noncausal_response(&vehicle.structure, tire, eta, road)?;
+    tick("stop-and-go: noncausal");
+    let dec = s.csv_decimation.max(1) * 10;
+    let decimate = |x: &[f64]| x.iter().step_by(dec).copied().collect::<Vec<_>>();
+    let mut figure = vec![
+        ("time_s".to_owned(), (0..road.len()).step_by(dec).map(|k| k as f64 * s.dt_s).collect()),
+        ("speed_kmh".to_owned(), decimate(&drive.speed_kmh)),
+        ("class".to_owned(), decimate(&drive.class_index.iter().map(|i| *i as f64).collect::<Vec<_>>())),
+        ("road_m".to_owned(), decimate(&road.displacement_m)),
+        ("noncausal.deflection_m".to_owned(), decimate(&ideal.deflection_m)),
+    ];
+    let mut runs = vec![summarise("noncausal", "stop-and-go", None, &ideal, Some(&ideal))?];
+    let control = |what: &'static str| move |source| StudyError::Control { component: what.into(), source };
+    let adaptive_cfb = a
+        .controller(eta, ks, f1, 1.0)
+        .build::<f64, { super::laws::WINDOW_CAPACITY }>(s.dt_s)
+        .map_err(control("adaptive.cfb"))?;
+    let [[s1, u1], [s2, u2]] = vehicle.modes.mode_shapes;
+    let adaptive_mcfb = AdaptiveMcfb::new(
+        &vehicle.modes,
+        eta * ks,
+        [a.controller(1.0, 1.0, f1, s1 - u1), a.controller(1.0, 1.0, f2, s2 - u2)],
+        s.dt_s,
+    )
+    .map_err(control("adaptive.mcfb"))?;
+    let mut laws: Vec<(String, ForceLaw)> = Vec::new();
+    for name in ["passive", "cfb", "mcfb"] {
+        let kind = match name {
+            "passive" => Kind::Passive,
+            "cfb" => Kind::Cfb,
+            _ => Kind::Mcfb,
+        };
+        laws.push((name.to_owned(), force_law(s, vehicle, &Controller::new(name, kind, false))?));
+    }
+    let adaptive = |law: Law| ForceLaw {
+        controller: Some(law),
+        realisation: Realisation::Ideal,
+        sensing: Sensing::TrueStates,
+    };
+    laws.push(("adaptive-cfb".into(), adaptive(Law::AdaptiveCfb(Box::new(adaptive_cfb)))));
+    laws.push(("adaptive-mcfb".into(), adaptive(Law::AdaptiveMcfb(Box::new(adaptive_mcfb)))));
+    let mut mean_estimates_hz = BTreeMap::new();
+    for (name, mut law) in laws {
+        let r = simulate(&vehicle.structure, &car, road, &mut law)?;
+        tick(&format!("stop-and-go: {name}"));
+        runs.push(summarise(&name, "stop-and-go", None, &r, Some(&ideal))?);
+        figure.push((format!("{name}.deflection_m"), decimate(&r.deflection_m)));
+        if !r.estimates_hz.is_empty() {
+            let moving: Vec<&[f64; 2]> = r
+                .estimates_hz
+                .iter()
+                .zip(&drive.speed_kmh)
+                .filter(|(_, v)| **v > 1.0)
+                .map(|(e, _)| e)
+                .collect();
+            let mean = |j: usize| moving.iter().map(|e| e[j]).sum::<f64>() / moving.len().max(1) as f64;
+            mean_estimates_hz.insert(name.clone(), [mean(0), mean(1)]);
+            for j in 0..2 {
+                let column: Vec<f64> = r.estimates_hz.iter().map(|e| e[j]).collect();
+                if column.iter().any(|v| v.is_finite()) {
+                    figure.push((format!("{name}.estimate{}_hz", j + 1), decimate(&column)));
+                }
+            }
+        }
+    }
+    let duration_s = road.len() as f64 * s.dt_s;
+    Ok((AdaptiveDrive { distance_m: drive.distance_m, duration_s, runs, mean_estimates_hz }, figure))
+}
+
+fn find<'a>(
+    runs: &'a [RunSummary],
+    controller: &str,
+    input: &str,
+    speed: Option<f64>,
+) -> Option<&'a RunSummary> {
+    runs.iter().find(|r| r.controller == controller && r.input == input && r.speed_kmh == speed)
+}
+
+fn inputs(runs: &[RunSummary]) -> Vec<(String, Option<f64>)> {
+    let mut out: Vec<(String, Option<f64>)> = Vec::new();
+    for r in runs {
+        let key = (r.input.clone(), r.speed_kmh);
+        if !out.contains(&key) {
+            out.push(key);
+        }
+    }
+    out
+}
+
+fn label(input: &str, speed: Option<f64>) -> String {
+    speed.map_or_else(|| input.to_owned(), |v| format!("{v} km/h"))
+}
+
+/// Judges the source's findings on the runs (every input; ideal-actuator controllers).
+pub fn findings(runs: &[RunSummary]) -> Vec<Finding> {
+    let keys = inputs(runs);
+    let mut out = Vec::new();
+    let mut judge = |statement: &str, per_input: &dyn Fn(&str, Option<f64>) -> Option<(bool, String)>| {
+        let mut holds = true;
+        let mut evidence = Vec::new();
+        for (input, speed) in &keys {
+            if let Some((ok, text)) = per_input(input, *speed) {
+                holds &= ok;
+                evidence.push(format!(
+                    "{}: {text}{}",
+                    label(input, *speed),
+                    if ok { "" } else { " (does not hold)" }
+                ));
+            }
+        }
+        out.push(Finding { statement: statement.to_owned(), holds, evidence: evidence.join("; ") });
+    };
+    judge("MCFB follows ideal RILD closely while CFB's loop is positively skewed", &|input, speed| {
+        let (m, c) = (find(runs, "mcfb", input, speed)?, find(runs, "cfb", input, speed)?);
+        let ok = m.nrmse_force_vs_ideal < c.nrmse_force_vs_ideal && c.force_deflection_correlation > 0.0;
+        Some((
+            ok,
+            format!(
+                "force NRMSE vs ideal mcfb {:.3} / cfb {:.3}, corr(F, x) ideal {:.3} / mcfb {:.3} / cfb {:.3}",
+                m.nrmse_force_vs_ideal,
+                c.nrmse_force_vs_ideal,
+                find(runs, "noncausal", input, speed).map_or(f64::NAN, |n| n.force_deflection_correlation),
+                m.force_deflection_correlation,
+                c.force_deflection_correlation
+            ),
+        ))
+    });
+    let trade = |controller: &'static str, sprung_better: bool| {
+        move |input: &str, speed: Option<f64>| {
+            let (x, p) = (find(runs, controller, input, speed)?, find(runs, "passive", input, speed)?);
+            let sprung = x.iso2631_weighted_rms_m_per_s2 / p.iso2631_weighted_rms_m_per_s2;
+            let unsprung = x.dynamic_tire_load_ratio_rms / p.dynamic_tire_load_ratio_rms;
+            let ok =
+                if sprung_better { sprung < 1.0 && unsprung > 1.0 } else { sprung > 1.0 && unsprung < 1.0 };
+            Some((ok, format!("weighted A_s {sprung:.3}, tire load {unsprung:.3} of passive")))
+        }
+    };
+    judge("skyhook trades unsprung response (road holding) for sprung (comfort)", &trade("skyhook", true));
+    judge(
+        "groundhook trades sprung response (comfort) for unsprung (road holding)",
+        &trade("groundhook", false),
+    );
+    judge("MCFB improves sprung and unsprung response at once", &|input, speed| {
+        let (x, p) = (find(runs, "mcfb", input, speed)?, find(runs, "passive", input, speed)?);
+        let sprung = x.iso2631_weighted_rms_m_per_s2 / p.iso2631_weighted_rms_m_per_s2;
+        let unsprung = x.dynamic_tire_load_ratio_rms / p.dynamic_tire_load_ratio_rms;
+        Some((
+            sprung < 1.0 && unsprung < 1.0,
+            format!("weighted A_s {sprung:.3}, tire load {unsprung:.3} of passive"),
+        ))
+    });
+    judge(
+        "MCFB has the lowest suspension deflection (RMS, among the causal ideal-actuator laws at the source's gains)",
+        &|input, speed| {
+            let candidates = ["passive", "cfb", "mcfb", "skyhook", "groundhook", "hybrid"];
+            let mut best: Option<&RunSummary> = None;
+            for c in candidates {
+                let r = find(runs, c, input, speed)?;
+                if best.is_none_or(|b| r.rms.suspension_deflection_m < b.rms.suspension_deflection_m) {
+                    best = Some(r);
+                }
+            }
+            let best = best?;
+            let m = find(runs, "mcfb", input, speed)?;
+            Some((
+                best.controller == "mcfb",
+                format!(
+                    "lowest {} {:.2} mm, mcfb {:.2} mm",
+                    best.controller,
+                    1e3 * best.rms.suspension_deflection_m,
+                    1e3 * m.rms.suspension_deflection_m
+                ),
+            ))
+        },
+    );
+    out
+}
+
+impl Report {
+    /// The `--json` view: `{"transmissibility": …, "runs": […]}`.
+    pub fn json_view(&self) -> serde_json::Value {
+        serde_json::json!({ "transmissibility": self.transmissibility, "runs": self.runs })
+    }
+
+    /// The tables as text.
+    pub fn text(&self, s: &SuspensionScenario) -> String {
+        let mut t = String::new();
+        let [f1, f2] = self.modal_frequencies_hz;
+        let _ = writeln!(t, "suspension: structure {} (models.md F), dt = {} s", self.structure, self.dt_s);
+        let _ = writeln!(t, "modal frequencies: body bounce {f1:.3} Hz, wheel hop {f2:.3} Hz");
+        let _ = writeln!(
+            t,
+            "controllers: ideal RILD (noncausal) and CFB (at {f1:.3} Hz) and MCFB with eta = {}; skyhook {} and groundhook {} N·s/m (clipped); hybrid {}",
+            s.loss_factor,
+            s.skyhook_damping_n_s_per_m,
+            s.groundhook_damping_n_s_per_m,
+            super::describe_hybrid(&s.hybrid)
+        );
+        let d = &s.semi_active.damper;
+        let _ = writeln!(
+            t,
+            "semi-active (-mr): small MR damper f_MR(V) = {:?} kN (V in 0..{} V), c0 = {} N·s/m, lag {} s; desired force clipped to dissipative, voltage by the inverse of f_MR with sign check",
+            d.force_coefficients_kn, d.max_voltage_v, d.viscous_damping_n_s_per_m, d.lag_time_constant_s
+        );
+        let _ = writeln!(
+            t,
+            "inputs: white road displacement {}-{} Hz, {} s, RMS {} m, seed {}; ISO 8608 road G_d(n0) = {:.0}e-6 m^3, {} m, seed {}, at {:?} km/h",
+            s.white_noise.band_low_hz,
+            s.white_noise.band_high_hz,
+            s.white_noise.duration_s,
+            s.white_noise.rms_m,
+            s.white_noise.seed,
+            s.road.roughness.displacement_psd_at_n0_m3() * 1e6,
+            s.road.length_m,
+            s.road.seed,
+            s.speeds_kmh
+        );
+        let g = &self.gains;
+        let _ = writeln!(t, "\ngains by the source's criterion (white noise, equal peak to MCFB):");
+        let _ = writeln!(
+            t,
+            "  skyhook    {:>8.1} N·s/m (source 1650): peak z_s {:.2} mm vs MCFB {:.2} mm",
+            g.skyhook_n_s_per_m,
+            1e3 * g.skyhook_peak_z_s_m,
+            1e3 * g.mcfb_peak_z_s_m
+        );
+        let _ = writeln!(
+            t,
+            "  groundhook {:>8.1} N·s/m (source 300):  peak z_u {:.2} mm vs MCFB {:.2} mm",
+            g.groundhook_n_s_per_m,
+            1e3 * g.groundhook_peak_z_u_m,
+            1e3 * g.mcfb_peak_z_u_m
+        );
+        let _ =
+            writeln!(t, "\ntransmissibility peaks (value @ Hz), below / above {:.2} Hz:", (f1 * f2).sqrt());
+        let _ = writeln!(
+            t,
+            "  {:<21} {:<6} {:>17} {:>17} {:>17} {:>17} {:>19} {:>19}",
+            "controller",
+            "method",
+            "|z_s/z_r| low",
+            "|z_s/z_r| high",
+            "|z_u/z_r| low",
+            "|z_u/z_r| high",
+            "|A_s/z_r| 1/s^2",
+            "|A_u/z_r| 1/s^2"
+        );
+        let p = |x: &Peak| format!("{:.3} @ {:.2}", x.value, x.frequency_hz);
+        let pa = |x: &[Peak; 2]| {
+            let m = if x[0].value >= x[1].value { x[0] } else { x[1] };
+            format!("{:.1} @ {:.2}", m.value, m.frequency_hz)
+        };
+        for pk in &self.transmissibility_peaks {
+            let _ = writeln!(
+                t,
+                "  {:<21} {:<6} {:>17} {:>17} {:>17} {:>17} {:>19} {:>19}",
+                pk.controller,
+                pk.method,
+                p(&pk.z_s[0]),
+                p(&pk.z_s[1]),
+                p(&pk.z_u[0]),
+                p(&pk.z_u[1]),
+                pa(&pk.a_s),
+                pa(&pk.a_u)
+            );
+        }
+        for (input, speed) in inputs(&self.runs) {
+            let _ = writeln!(
+                t,
+                "\n{}:",
+                if input == "white-noise" {
+                    "white noise".to_owned()
+                } else {
+                    format!("road at {}", label(&input, speed))
+                }
+            );
+            table(&mut t, self.runs.iter().filter(|r| r.input == input && r.speed_kmh == speed));
+        }
+        let _ = writeln!(
+            t,
+            "\nrobustness at {} km/h (m_s scaled, designs fixed at nominal):",
+            s.robustness.speed_kmh
+        );
+        let _ = writeln!(
+            t,
+            "  {:<11} {:>7} {:>11} {:>11} {:>11} {:>11}",
+            "controller", "m_s x", "rms x (mm)", "Wk A_s", "rms A_s", "tire ratio"
+        );
+        for r in &self.robustness {
+            let _ = writeln!(
+                t,
+                "  {:<11} {:>7.2} {:>11.3} {:>11.4} {:>11.4} {:>11.4}",
+                r.controller,
+                r.sprung_mass_factor,
+                1e3 * r.rms.suspension_deflection_m,
+                r.iso2631_weighted_rms_m_per_s2,
+                r.rms.a_s_m_per_s2,
+                r.dynamic_tire_load_ratio_rms
+            );
+        }
+        let _ = writeln!(
+            t,
+            "\nMCFB on Kalman estimates (accelerometer noise {} m/s^2 RMS, seed {}) vs true states:",
+            s.kalman.accelerometer.noise_rms, s.kalman.accelerometer.seed
+        );
+        let _ = writeln!(
+            t,
+            "  {:>6} {:>10} {:>19} {:>19} {:>19} {:>19} {:>10}",
+            "km/h",
+            "q m^2/s",
+            "Wk A_s true/kalman",
+            "rms x mm true/kalm",
+            "tire true/kalman",
+            "F NRMSE ideal t/k",
+            "F vs true"
+        );
+        for k in &self.kalman {
+            let _ = writeln!(
+                t,
+                "  {:>6} {:>10.3e} {:>9.4}/{:<9.4} {:>9.3}/{:<9.3} {:>9.4}/{:<9.4} {:>9.3}/{:<9.3} {:>10.3}",
+                k.speed_kmh,
+                k.road_velocity_density_m2_per_s,
+                k.true_states.iso2631_weighted_rms_m_per_s2,
+                k.kalman.iso2631_weighted_rms_m_per_s2,
+                1e3 * k.true_states.rms.suspension_deflection_m,
+                1e3 * k.kalman.rms.suspension_deflection_m,
+                k.true_states.dynamic_tire_load_ratio_rms,
+                k.kalman.dynamic_tire_load_ratio_rms,
+                k.true_states.nrmse_force_vs_ideal,
+                k.kalman.nrmse_force_vs_ideal,
+                k.nrmse_force_vs_true_states
+            );
+        }
+        let a = &self.adaptive;
+        let _ = writeln!(
+            t,
+            "\nstop-and-go drive: {} cycles 0-{} km/h, classes {:?}, {:.0} m in {:.0} s; adaptive estimator {:?} at {} Hz over {} s, band {:?} Hz",
+            s.adaptive.cycles,
+            s.adaptive.top_speed_kmh,
+            s.adaptive.classes,
+            a.distance_m,
+            a.duration_s,
+            s.adaptive.estimator,
+            s.adaptive.sampling_rate_hz,
+            s.adaptive.sampling_range_s,
+            s.adaptive.band_hz
+        );
+        table(&mut t, a.runs.iter());
+        for (name, e) in &a.mean_estimates_hz {
+            let _ = writeln!(
+                t,
+                "  mean estimate while moving, {name}: {:.3} Hz{}",
+                e[0],
+                if e[1].is_finite() { format!(", {:.3} Hz", e[1]) } else { String::new() }
+            );
+        }
+        let _ = writeln!(t, "\nfindings:");
+        for f in &self.findings {
+            let _ = writeln!(
+                t,
+                "  [{}] {}\n      {}",
+                if f.holds { "holds" } else { "does not hold" },
+                f.statement,
+                f.evidence
+            );
+        }
+        t
+    }
+
+    /// Writes summary.json, the CSV files, scenario.ron and the figures into `dir`.
+    pub fn write(&self, s: &SuspensionScenario, dir: &Path) -> Result<Vec<std::path::PathBuf>, StudyError> {
+        create_dir(dir)?;
+        let mut written = Vec::new();
+        let mut file = |name: &str| {
+            let p = dir.join(name);
+            written.push(p.clone());
+            p
+        };
+        write_json(&file("summary.json"), self)?;
+        write_text(&file("scenario.ron"), &crate::config::scenario_to_ron(s)?)?;
+        let mut names = vec!["frequency_hz".to_owned()];
+        let mut columns: Vec<&[f64]> = vec![&self.frequency_hz];
+        for (name, is_exact, t) in &self.curves {
+            let suffix = if *is_exact { "exact" } else { "h1" };
+            for (q, v) in [("z_s", &t.z_s), ("z_u", &t.z_u), ("a_s_per_s2", &t.a_s), ("a_u_per_s2", &t.a_u)] {
+                names.push(format!("{name}.{suffix}.{q}"));
+                columns.push(v);
+            }
+        }
+        write_csv(&file("transmissibility.csv"), &names, &columns)?;
+        let (names, columns): (Vec<String>, Vec<&[f64]>) =
+            self.timeseries.iter().map(|(n, c)| (n.clone(), c.as_slice())).unzip();
+        write_csv(&file("timeseries.csv"), &names, &columns)?;
+        let (names, columns): (Vec<String>, Vec<&[f64]>) =
+            self.figures.drive.iter().map(|(n, c)| (n.clone(), c.as_slice())).unzip();
+        write_csv(&file("stop-and-go.csv"), &names, &columns)?;
+        for (name, svg) in super::figures::all(self, s) {
+            write_text(&file(&name), &svg)?;
+        }
+        Ok(written)
+    }
+}
+
+fn table<'a>(t: &mut String, rows: impl Iterator<Item = &'a RunSummary>) {
+    let _ = writeln!(
+        t,
+        "  {:<21} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7}",
+        "controller",
+        "pk x mm",
+        "rms x",
+        "pk z_u",
+        "rms z_u",
+        "pk A_s",
+        "rms A_s",
+        "pk A_u",
+        "rms A_u",
+        "Wk A_s",
+        "tire",
+        "F nrmse",
+        "corrFx"
+    );
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "  {:<21} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.2} {:>8.2} {:>8.4} {:>8.4} {:>7.3} {:>7.3}",
+            r.controller,
+            1e3 * r.peak.suspension_deflection_m,
+            1e3 * r.rms.suspension_deflection_m,
+            1e3 * r.peak.z_u_m,
+            1e3 * r.rms.z_u_m,
+            r.peak.a_s_m_per_s2,
+            r.rms.a_s_m_per_s2,
+            r.peak.a_u_m_per_s2,
+            r.rms.a_u_m_per_s2,
+            r.iso2631_weighted_rms_m_per_s2,
+            r.dynamic_tire_load_ratio_rms,
+            r.nrmse_force_vs_ideal,
+            r.force_deflection_correlation
+        );
+    }
+}

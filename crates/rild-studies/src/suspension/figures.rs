@@ -14,7 +14,7 @@ pub fn all(r: &Report, s: &SuspensionScenario) -> Vec<(String, String)> {
     vec![
         ("transmissibility.svg".into(), transmissibility(r, false)),
         ("transmissibility-exact.svg".into(), transmissibility(r, true)),
-        ("hysteresis.svg".into(), hysteresis(r)),
+        ("hysteresis.svg".into(), hysteresis(r, s.hysteresis_window_s)),
         ("robustness.svg".into(), robustness(r, s)),
         ("kalman.svg".into(), kalman(r, s)),
         ("stop-and-go.svg".into(), stop_and_go(r)),
@@ -30,7 +30,7 @@ fn transmissibility(r: &Report, validation: bool) -> String {
     let pick =
         |name: &str, exact: bool| r.curves.iter().find(|(n, e, _)| n == name && *e == exact).map(|c| &c.2);
     let names: &[&str] = if validation {
-        &["noncausal", "passive", "cfb", "mcfb"]
+        &["noncausal", "cfb", "mcfb"]
     } else {
         &["noncausal", "passive", "cfb", "mcfb", "skyhook", "groundhook", "hybrid"]
     };
@@ -40,7 +40,6 @@ fn transmissibility(r: &Report, validation: bool) -> String {
         ("sprung-mass acceleration", "|A_s / z_r| (1/s²)", |t| &t.a_s),
         ("unsprung-mass acceleration", "|A_u / z_r| (1/s²)", |t| &t.a_u),
     ];
-    let mut markers: Vec<[f64; 2]> = Vec::new();
     let mut tops = Vec::new();
     for (_, _, get) in &quantities {
         let top = r
@@ -50,10 +49,10 @@ fn transmissibility(r: &Report, validation: bool) -> String {
             .flat_map(|(_, _, t)| get(t).iter().copied())
             .filter(|v| v.is_finite())
             .fold(0.0_f64, f64::max);
-        tops.push([0.0, top * 1.05]);
+        // One bracket over both modes (a series per marker would exceed the palette).
+        tops.push([0.0, top * 1.05, top * 1.05, 0.0]);
     }
-    markers.push([f1, f1]);
-    markers.push([f2, f2]);
+    let markers = [f1, f1, f2, f2];
     let charts: Vec<Chart<'_>> = quantities
         .iter()
         .zip(&tops)
@@ -71,8 +70,7 @@ fn transmissibility(r: &Report, validation: bool) -> String {
                     list.push(series(*name, f, get(t), *name == "noncausal"));
                 }
             }
-            list.push(series(format!("f1 = {f1:.2} Hz (body)"), &markers[0], top, true));
-            list.push(series(format!("f2 = {f2:.2} Hz (wheel hop)"), &markers[1], top, true));
+            list.push(series(format!("modes {f1:.2} / {f2:.2} Hz"), &markers, top, true));
             Chart {
                 title: format!(
                     "{title} per road displacement{}",
@@ -89,13 +87,15 @@ fn transmissibility(r: &Report, validation: bool) -> String {
 }
 
 /// Force against deflection over a window at the middle of each road run.
-fn hysteresis(r: &Report) -> String {
+fn hysteresis(r: &Report, window_s: f64) -> String {
     let charts: Vec<Chart<'_>> = r
         .figures
         .hysteresis
         .iter()
         .map(|(speed, loops)| Chart {
-            title: format!("device force vs suspension deflection, ISO 8608 road at {speed} km/h"),
+            title: format!(
+                "device force vs suspension deflection, road at {speed} km/h ({window_s} s mid-run)"
+            ),
             x_label: "suspension deflection z_s − z_u (m)".into(),
             y_label: "force F (N)".into(),
             series: loops

@@ -126,19 +126,29 @@ pub struct Peak {
     pub value: f64,
     /// Frequency (Hz).
     pub frequency_hz: f64,
+    /// The maximum lies on the band's edge: no resonance peak of this quantity near that mode.
+    pub at_band_edge: bool,
 }
 
 fn peak_in(f: &[f64], y: &[f64], lo: f64, hi: f64) -> Peak {
-    f.iter()
+    let inside: Vec<(f64, f64)> = f
+        .iter()
         .zip(y)
-        .filter(|(f, v)| **f >= lo && **f < hi && v.is_finite())
-        .fold(Peak { value: f64::NAN, frequency_hz: f64::NAN }, |p, (f, v)| {
-            if p.value.is_nan() || *v > p.value { Peak { value: *v, frequency_hz: *f } } else { p }
-        })
+        .filter(|(f, v)| **f >= lo && **f <= hi && v.is_finite())
+        .map(|(f, v)| (*f, *v))
+        .collect();
+    let best = inside.iter().enumerate().fold(None::<(usize, f64, f64)>, |b, (i, (f, v))| match b {
+        Some((_, _, bv)) if bv >= *v => b,
+        _ => Some((i, *f, *v)),
+    });
+    match best {
+        Some((i, f, v)) => Peak { value: v, frequency_hz: f, at_band_edge: i == 0 || i + 1 == inside.len() },
+        None => Peak { value: f64::NAN, frequency_hz: f64::NAN, at_band_edge: false },
+    }
 }
 
-/// The transmissibility peaks of one controller: each quantity's maximum below and above the
-/// geometric mean of the two modal frequencies (near body bounce and near wheel hop).
+/// The transmissibility peaks of one controller: each quantity's maximum within an octave of
+/// each modal frequency, `[f₁/2, 2f₁]` and `[f₂/2, 2f₂]` (cut at the reported band).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TransmissibilityPeaks {
     /// Controller.
@@ -160,9 +170,10 @@ fn peaks(
     method: &str,
     f: &[f64],
     t: &Transmissibility,
-    split_hz: f64,
+    modes_hz: [f64; 2],
 ) -> TransmissibilityPeaks {
-    let two = |y: &[f64]| [peak_in(f, y, 0.0, split_hz), peak_in(f, y, split_hz, f64::INFINITY)];
+    let [f1, f2] = modes_hz;
+    let two = |y: &[f64]| [peak_in(f, y, 0.5 * f1, 2.0 * f1), peak_in(f, y, 0.5 * f2, 2.0 * f2)];
     TransmissibilityPeaks {
         controller: controller.to_owned(),
         method: method.to_owned(),
@@ -368,7 +379,6 @@ pub fn run(s: &SuspensionScenario, progress: Progress<'_>) -> Result<Report, Stu
     let tire = (car.tire_stiffness_n_per_m, car.tire_damping_n_s_per_m);
     let eta = s.loss_factor;
     let [f1, f2] = vehicle.modal_frequencies_hz();
-    let split_hz = (f1 * f2).sqrt();
     let (white, roads) = road_records(s)?;
     let nominal = controllers(s, (f64::NAN, f64::NAN));
     let total = 4
@@ -466,7 +476,7 @@ pub fn run(s: &SuspensionScenario, progress: Progress<'_>) -> Result<Report, Stu
     let transmissibility_peaks = curves
         .iter()
         .map(|(name, is_exact, t)| {
-            peaks(name, if *is_exact { "exact" } else { "h1" }, &frequency_hz, t, split_hz)
+            peaks(name, if *is_exact { "exact" } else { "h1" }, &frequency_hz, t, [f1, f2])
         })
         .collect();
 
@@ -754,34 +764,58 @@ pub fn findings(runs: &[RunSummary]) -> Vec<Finding> {
             ),
         ))
     });
-    let trade = |controller: &'static str, sprung_better: bool| {
+    // Sprung response: weighted A_s (comfort) and RMS z_s; unsprung: tire load (road holding).
+    let ratios = |x: &RunSummary, p: &RunSummary| {
+        (
+            x.iso2631_weighted_rms_m_per_s2 / p.iso2631_weighted_rms_m_per_s2,
+            x.rms.z_s_m / p.rms.z_s_m,
+            x.dynamic_tire_load_ratio_rms / p.dynamic_tire_load_ratio_rms,
+        )
+    };
+    // Sprung = ISO 2631-1 comfort, unsprung = road holding (the study's two measures), against
+    // the passive car and against MCFB (the design the source matched the gains to).
+    let trade = |controller: &'static str, reference: &'static str, sprung_better: bool| {
         move |input: &str, speed: Option<f64>| {
-            let (x, p) = (find(runs, controller, input, speed)?, find(runs, "passive", input, speed)?);
-            let sprung = x.iso2631_weighted_rms_m_per_s2 / p.iso2631_weighted_rms_m_per_s2;
-            let unsprung = x.dynamic_tire_load_ratio_rms / p.dynamic_tire_load_ratio_rms;
-            let ok =
-                if sprung_better { sprung < 1.0 && unsprung > 1.0 } else { sprung > 1.0 && unsprung < 1.0 };
-            Some((ok, format!("weighted A_s {sprung:.3}, tire load {unsprung:.3} of passive")))
+            let (x, m) = (find(runs, controller, input, speed)?, find(runs, reference, input, speed)?);
+            let (wk, zs, tire) = ratios(x, m);
+            let ok = if sprung_better { wk < 1.0 && tire > 1.0 } else { wk > 1.0 && tire < 1.0 };
+            Some((ok, format!("weighted A_s {wk:.3}, tire load {tire:.3}, RMS z_s {zs:.3} of {reference}")))
         }
     };
-    judge("skyhook trades unsprung response (road holding) for sprung (comfort)", &trade("skyhook", true));
+    for reference in ["passive", "mcfb"] {
+        judge(
+            &format!(
+                "skyhook trades road holding (tire load) for comfort (W_k-weighted A_s), against {reference}"
+            ),
+            &trade("skyhook", reference, true),
+        );
+        judge(
+            &format!(
+                "groundhook trades comfort (W_k-weighted A_s) for road holding (tire load), against {reference}"
+            ),
+            &trade("groundhook", reference, false),
+        );
+    }
     judge(
-        "groundhook trades sprung response (comfort) for unsprung (road holding)",
-        &trade("groundhook", false),
-    );
-    judge("MCFB improves sprung and unsprung response at once", &|input, speed| {
-        let (x, p) = (find(runs, "mcfb", input, speed)?, find(runs, "passive", input, speed)?);
-        let sprung = x.iso2631_weighted_rms_m_per_s2 / p.iso2631_weighted_rms_m_per_s2;
-        let unsprung = x.dynamic_tire_load_ratio_rms / p.dynamic_tire_load_ratio_rms;
-        Some((
-            sprung < 1.0 && unsprung < 1.0,
-            format!("weighted A_s {sprung:.3}, tire load {unsprung:.3} of passive"),
-        ))
-    });
-    judge(
-        "MCFB has the lowest suspension deflection (RMS, among the causal ideal-actuator laws at the source's gains)",
+        "MCFB improves sprung (RMS z_s) and unsprung (tire load) response at once, against the passive car",
         &|input, speed| {
-            let candidates = ["passive", "cfb", "mcfb", "skyhook", "groundhook", "hybrid"];
+            let (x, p) = (find(runs, "mcfb", input, speed)?, find(runs, "passive", input, speed)?);
+            let (_, zs, tire) = ratios(x, p);
+            Some((zs < 1.0 && tire < 1.0, format!("RMS z_s {zs:.3}, tire load {tire:.3} of passive")))
+        },
+    );
+    judge(
+        "MCFB improves ISO 2631-1 comfort (W_k-weighted A_s) and road holding at once, against the passive car",
+        &|input, speed| {
+            let (x, p) = (find(runs, "mcfb", input, speed)?, find(runs, "passive", input, speed)?);
+            let (wk, _, tire) = ratios(x, p);
+            Some((wk < 1.0 && tire < 1.0, format!("weighted A_s {wk:.3}, tire load {tire:.3} of passive")))
+        },
+    );
+    judge(
+        "MCFB has the lowest suspension deflection (RMS, among the source's causal laws: passive, CFB, MCFB, skyhook, groundhook)",
+        &|input, speed| {
+            let candidates = ["passive", "cfb", "mcfb", "skyhook", "groundhook"];
             let mut best: Option<&RunSummary> = None;
             for c in candidates {
                 let r = find(runs, c, input, speed)?;
@@ -791,13 +825,16 @@ pub fn findings(runs: &[RunSummary]) -> Vec<Finding> {
             }
             let best = best?;
             let m = find(runs, "mcfb", input, speed)?;
+            let hybrid =
+                find(runs, "hybrid", input, speed).map_or(f64::NAN, |h| h.rms.suspension_deflection_m);
             Some((
                 best.controller == "mcfb",
                 format!(
-                    "lowest {} {:.2} mm, mcfb {:.2} mm",
+                    "lowest {} {:.2} mm, mcfb {:.2} mm (our hybrid {:.2} mm)",
                     best.controller,
                     1e3 * best.rms.suspension_deflection_m,
-                    1e3 * m.rms.suspension_deflection_m
+                    1e3 * m.rms.suspension_deflection_m,
+                    1e3 * hybrid
                 ),
             ))
         },
@@ -860,8 +897,10 @@ impl Report {
             1e3 * g.groundhook_peak_z_u_m,
             1e3 * g.mcfb_peak_z_u_m
         );
-        let _ =
-            writeln!(t, "\ntransmissibility peaks (value @ Hz), below / above {:.2} Hz:", (f1 * f2).sqrt());
+        let _ = writeln!(
+            t,
+            "\ntransmissibility peaks (value @ Hz) within an octave of f1 (low) and f2 (high); * = maximum on the band edge (no resonance there):"
+        );
         let _ = writeln!(
             t,
             "  {:<21} {:<6} {:>17} {:>17} {:>17} {:>17} {:>19} {:>19}",
@@ -874,10 +913,12 @@ impl Report {
             "|A_s/z_r| 1/s^2",
             "|A_u/z_r| 1/s^2"
         );
-        let p = |x: &Peak| format!("{:.3} @ {:.2}", x.value, x.frequency_hz);
+        let p = |x: &Peak| {
+            format!("{:.3} @ {:.2}{}", x.value, x.frequency_hz, if x.at_band_edge { "*" } else { "" })
+        };
         let pa = |x: &[Peak; 2]| {
             let m = if x[0].value >= x[1].value { x[0] } else { x[1] };
-            format!("{:.1} @ {:.2}", m.value, m.frequency_hz)
+            format!("{:.1} @ {:.2}{}", m.value, m.frequency_hz, if m.at_band_edge { "*" } else { "" })
         };
         for pk in &self.transmissibility_peaks {
             let _ = writeln!(

@@ -1,0 +1,174 @@
+//! The suspension study's numerics against independent references: the quarter-car loop
+//! against the rild-rths numerical loop, the two-mass transfer against the frequency-domain
+//! solver, H1 of a time run against the exact transmissibility, the drive's distance against
+//! its closed form, and the scenario's validation. Short records keep these fast in debug.
+
+use rild_control::CfbConfig;
+use rild_rths::channel::Channel;
+use rild_rths::element::IdealActuator;
+use rild_rths::fixed_step::{FixedStepLoop, Outcome};
+use rild_rths::interlock::Limits;
+use rild_rths::numerical::NumericalLoop;
+use rild_structures::{NoiseLevel, Scheme, WhiteNoiseConfig};
+use rild_studies::suspension::frequency::{LinearLaw, exact_transmissibility, mcfb_gains, two_mass_transfer};
+use rild_studies::suspension::simulate::{RoadRecord, simulate};
+use rild_studies::suspension::{Controller, Kind, SuspensionScenario, Vehicle, drive, force_law, scenario};
+
+fn white(duration_s: f64, dt_s: f64) -> RoadRecord {
+    let noise = WhiteNoiseConfig {
+        band_low_hz: 0.0,
+        band_high_hz: 20.0,
+        duration_s,
+        level: NoiseLevel::Rms(0.005),
+        seed: 5,
+    }
+    .build(dt_s)
+    .unwrap();
+    RoadRecord::periodic_from_displacement(dt_s, noise.samples)
+}
+
+fn scenario() -> SuspensionScenario {
+    SuspensionScenario::load(&scenario::default_path()).unwrap()
+}
+
+/// For a law that reads only the deflection (CFB), the study's loop and `NumericalLoop` with an
+/// `IdealActuator` are the same coupling on the same ZOH integrator: they agree to rounding
+/// (1e-9 of the peak, allowing for a different summation order).
+#[test]
+fn quarter_car_loop_matches_the_numerical_loop() {
+    let s = scenario();
+    let v = Vehicle::load("quarter-car").unwrap();
+    let road = white(5.0, s.dt_s);
+    let cfb = Controller { name: "cfb".into(), kind: Kind::Cfb, semi_active: false };
+    let mut law = force_law(&s, &v, &cfb).unwrap();
+    let ours = simulate(&v.structure, &v.parameters(), &road, &mut law).unwrap();
+
+    let controller = CfbConfig {
+        loss_factor: s.loss_factor,
+        stiffness_n_per_m: v.car.suspension_stiffness_n_per_m,
+        frequency_hz: v.modal_frequencies_hz()[0],
+        clip_to_dissipative: false,
+    }
+    .build::<f64>(s.dt_s)
+    .unwrap();
+    let structure = rild_rths::controlled::ControlledStructure::new(
+        &v.structure,
+        Scheme::Zoh,
+        s.dt_s,
+        vec![(0, IdealActuator::new(controller))],
+    )
+    .unwrap();
+    let mut reference = NumericalLoop::new(structure, Limits::OFF, road.len());
+    assert_eq!(reference.run(&road.held_acceleration_m_per_s2, |_| {}), Outcome::Completed);
+    let rec = reference.recorder();
+    let qs = rec.column(Channel::Displacement(0)).unwrap();
+    let qu = rec.column(Channel::Displacement(1)).unwrap();
+    let force = rec.column(Channel::ElementForce(0)).unwrap();
+    let peak = ours.deflection_m.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let peak_force = ours.force_n.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    for k in 0..road.len() {
+        assert!((ours.deflection_m[k] - (qs[k] - qu[k])).abs() < 1e-9 * peak, "deflection at {k}");
+        assert!((ours.force_n[k] - force[k]).abs() < 1e-9 * peak_force, "force at {k}");
+    }
+}
+
+/// The two-mass transfer (Cramer's rule) equals the frequency-domain solver of rild-structures
+/// for every link law, to 1e-9 relative: two independent solutions of the same equations.
+#[test]
+fn two_mass_transfer_matches_the_frequency_domain_solver() {
+    let v = Vehicle::load("quarter-car").unwrap();
+    let f: Vec<f64> = (1..=200).map(|k| 0.1 * k as f64).collect();
+    let w1 = v.modes.frequencies_rad_s[0];
+    for law in [LinearLaw::Passive, LinearLaw::IdealRild, LinearLaw::Cfb { filter_frequency_rad_s: w1 }] {
+        let solver = exact_transmissibility(&v.structure, &v.car, 0.0, law, 0.6, &f).unwrap();
+        for (i, fi) in f.iter().enumerate() {
+            let w = std::f64::consts::TAU * fi;
+            let (zs, zu) = two_mass_transfer(&v.car, 0.0, w, mcfb_gains(&v.car, &v.modes, law, 0.6, w));
+            assert!((zs.norm() - solver.z_s[i]).abs() < 1e-9 * solver.z_s[i], "{law:?} z_s at {fi} Hz");
+            assert!((zu.norm() - solver.z_u[i]).abs() < 1e-9 * solver.z_u[i], "{law:?} z_u at {fi} Hz");
+        }
+    }
+}
+
+/// MCFB with α = β = 1 is ideal RILD at each modal frequency (theory.md §8): there its exact
+/// transmissibility equals ideal RILD's within the small modal coupling of the damped car (5 %).
+#[test]
+fn exact_mcfb_is_ideal_rild_at_the_modes() {
+    let v = Vehicle::load("quarter-car").unwrap();
+    let f = v.modal_frequencies_hz();
+    let mcfb = LinearLaw::Mcfb { first_mode_weight: 1.0, second_mode_weight: 1.0 };
+    let a = exact_transmissibility(&v.structure, &v.car, 0.0, mcfb, 0.6, &f).unwrap();
+    let b = exact_transmissibility(&v.structure, &v.car, 0.0, LinearLaw::IdealRild, 0.6, &f).unwrap();
+    for i in 0..2 {
+        assert!((a.z_s[i] / b.z_s[i] - 1.0).abs() < 0.05, "z_s at {} Hz: {} vs {}", f[i], a.z_s[i], b.z_s[i]);
+        assert!((a.z_u[i] / b.z_u[i] - 1.0).abs() < 0.05, "z_u at {} Hz: {} vs {}", f[i], a.z_u[i], b.z_u[i]);
+    }
+}
+
+/// H1 of a 98 s white-noise run of the discrete MCFB against the exact (continuous) MCFB
+/// transmissibility: within 6 % from 0.5 to 15 Hz. The gap allowed covers the H1 random error
+/// (23 averages, about 1/√(2·23) ≈ 15 % per bin for γ² → 1, much less here since the system
+/// is linear and noiseless), the one-step force lag (0.04 rad at wheel hop) and the discrete
+/// all-pass away from its pre-warping frequencies.
+#[test]
+fn h1_of_mcfb_matches_its_exact_transmissibility() {
+    let v = Vehicle::load("quarter-car").unwrap();
+    let s = scenario();
+    let road = white(98.304, s.dt_s);
+    let mcfb = Controller { name: "mcfb".into(), kind: Kind::Mcfb, semi_active: false };
+    let mut law = force_law(&s, &v, &mcfb).unwrap();
+    let r = simulate(&v.structure, &v.parameters(), &road, &mut law).unwrap();
+    let seg = 8192;
+    let zs = rild_dsp::welch_h1(&r.road_m, &r.sprung_m, s.dt_s, seg, seg / 2).unwrap();
+    let zu = rild_dsp::welch_h1(&r.road_m, &r.unsprung_m, s.dt_s, seg, seg / 2).unwrap();
+    let bins: Vec<usize> = (1..seg / 2).filter(|k| (0.5..=15.0).contains(&zs.frequency_hz[*k])).collect();
+    let f: Vec<f64> = bins.iter().map(|k| zs.frequency_hz[*k]).collect();
+    let mcfb_law = LinearLaw::Mcfb { first_mode_weight: 1.0, second_mode_weight: 1.0 };
+    let exact = exact_transmissibility(&v.structure, &v.car, 0.0, mcfb_law, s.loss_factor, &f).unwrap();
+    for (i, k) in bins.iter().enumerate() {
+        let (a, b) = (zs.transfer[*k].norm(), zu.transfer[*k].norm());
+        assert!((a / exact.z_s[i] - 1.0).abs() < 0.06, "z_s at {} Hz: {a} vs {}", f[i], exact.z_s[i]);
+        assert!((b / exact.z_u[i] - 1.0).abs() < 0.06, "z_u at {} Hz: {b} vs {}", f[i], exact.z_u[i]);
+    }
+}
+
+/// The road velocity of the white-noise record is the spectral derivative: exact for a
+/// periodic band-limited signal (1e-9 of the amplitude for a sinusoid on a bin).
+#[test]
+fn periodic_velocity_is_exact() {
+    let dt = 0.001;
+    let n = 4000;
+    let f = 5.0; // 20 periods in 4 s
+    let w = std::f64::consts::TAU * f;
+    let x: Vec<f64> = (0..n).map(|k| (w * k as f64 * dt).sin()).collect();
+    let r = RoadRecord::periodic_from_displacement(dt, x);
+    for k in 0..n {
+        assert!((r.velocity_m_per_s[k] - w * (w * k as f64 * dt).cos()).abs() < 1e-9 * w);
+    }
+}
+
+/// The stop-and-go distance is the integral of the trapezoidal speed profile.
+#[test]
+fn stop_and_go_distance_is_exact() {
+    let s = scenario();
+    let a = &s.adaptive;
+    let d = drive::stop_and_go(a, 0.01).unwrap();
+    let top = a.top_speed_kmh / 3.6;
+    let exact = a.cycles as f64 * top * (0.5 * a.accelerate_s + a.cruise_s + 0.5 * a.brake_s);
+    assert!((d.distance_m - exact).abs() < 1e-6 * exact, "{} vs {exact}", d.distance_m);
+    assert_eq!(d.class_index.last().copied(), Some(a.classes.len() - 1));
+}
+
+/// Bad values are refused naming the field; the shipped scenario is valid.
+#[test]
+fn scenario_validation_names_the_field() {
+    let s = scenario();
+    let bad = SuspensionScenario { dt_s: -1.0, ..s.clone() };
+    assert!(bad.validate().unwrap_err().to_string().contains("dt_s"));
+    let bad = SuspensionScenario { speeds_kmh: vec![100.0, f64::NAN], ..s.clone() };
+    assert!(bad.validate().unwrap_err().to_string().contains("speeds_kmh[1]"));
+    let mut bad = s;
+    bad.transmissibility.segment_samples = 4;
+    assert!(bad.validate().unwrap_err().to_string().contains("transmissibility.segment_samples"));
+    assert!(Vehicle::load("base-isolated-5story").unwrap_err().to_string().contains("QuarterCar"));
+}

@@ -77,7 +77,7 @@ fn quarter_car_loop_matches_the_numerical_loop() {
 #[test]
 fn two_mass_transfer_matches_the_frequency_domain_solver() {
     let v = Vehicle::load("quarter-car").unwrap();
-    let f: Vec<f64> = (1..=200).map(|k| 0.1 * k as f64).collect();
+    let f: Vec<f64> = (1..=200).map(|k| 0.1 * f64::from(k)).collect();
     let w1 = v.modes.frequencies_rad_s[0];
     for law in [LinearLaw::Passive, LinearLaw::IdealRild, LinearLaw::Cfb { filter_frequency_rad_s: w1 }] {
         let solver = exact_transmissibility(&v.structure, &v.car, 0.0, law, 0.6, &f).unwrap();
@@ -90,18 +90,20 @@ fn two_mass_transfer_matches_the_frequency_domain_solver() {
     }
 }
 
-/// MCFB with α = β = 1 is ideal RILD at each modal frequency (theory.md §8): there its exact
-/// transmissibility equals ideal RILD's within the small modal coupling of the damped car (5 %).
+/// MCFB with α = β = 1 is ideal RILD whenever each mode responds at its own frequency
+/// (theory.md §8): for the motion `q = φⱼ` at `ωⱼ` the MCFB force of the frequency-domain
+/// gains equals `i η k_s (φ_sj − φ_uj)` to rounding (1e-12 relative).
 #[test]
-fn exact_mcfb_is_ideal_rild_at_the_modes() {
+fn mcfb_is_ideal_rild_for_each_mode_at_its_own_frequency() {
     let v = Vehicle::load("quarter-car").unwrap();
-    let f = v.modal_frequencies_hz();
     let mcfb = LinearLaw::Mcfb { first_mode_weight: 1.0, second_mode_weight: 1.0 };
-    let a = exact_transmissibility(&v.structure, &v.car, 0.0, mcfb, 0.6, &f).unwrap();
-    let b = exact_transmissibility(&v.structure, &v.car, 0.0, LinearLaw::IdealRild, 0.6, &f).unwrap();
-    for i in 0..2 {
-        assert!((a.z_s[i] / b.z_s[i] - 1.0).abs() < 0.05, "z_s at {} Hz: {} vs {}", f[i], a.z_s[i], b.z_s[i]);
-        assert!((a.z_u[i] / b.z_u[i] - 1.0).abs() < 0.05, "z_u at {} Hz: {} vs {}", f[i], a.z_u[i], b.z_u[i]);
+    for j in 0..2 {
+        let w = v.modes.frequencies_rad_s[j];
+        let [ps, pu] = v.modes.mode_shapes[j];
+        let [fs, fu] = mcfb_gains(&v.car, &v.modes, mcfb, 0.6, w);
+        let force = fs * ps + fu * pu;
+        let ideal = num_complex::Complex::new(0.0, 0.6 * v.car.suspension_stiffness_n_per_m * (ps - pu));
+        assert!((force - ideal).norm() < 1e-12 * ideal.norm(), "mode {j}: {force} vs {ideal}");
     }
 }
 
@@ -170,5 +172,6 @@ fn scenario_validation_names_the_field() {
     let mut bad = s;
     bad.transmissibility.segment_samples = 4;
     assert!(bad.validate().unwrap_err().to_string().contains("transmissibility.segment_samples"));
-    assert!(Vehicle::load("base-isolated-5story").unwrap_err().to_string().contains("QuarterCar"));
+    let Err(e) = Vehicle::load("base-isolated-5story") else { panic!("a building is not a quarter car") };
+    assert!(e.to_string().contains("QuarterCar"), "{e}");
 }

@@ -5,6 +5,13 @@ use super::report::Report;
 use super::scenario::SuspensionScenario;
 use crate::plot::{Chart, Series, render};
 
+/// A panel's quantity: title, axis label, and the curve it reads.
+type Quantity = (&'static str, &'static str, fn(&Transmissibility) -> &Vec<f64>);
+/// A robustness metric: title, axis label, and the value it reads.
+type Metric = (&'static str, &'static str, fn(&super::RunSummary) -> f64);
+/// A labelled line.
+type Line = (String, Vec<f64>, Vec<f64>);
+
 fn series<'a>(label: impl Into<String>, x: &'a [f64], y: &'a [f64], dashed: bool) -> Series<'a> {
     Series { label: label.into(), x, y, dashed }
 }
@@ -34,7 +41,7 @@ fn transmissibility(r: &Report, validation: bool) -> String {
     } else {
         &["noncausal", "passive", "cfb", "mcfb", "skyhook", "groundhook", "hybrid"]
     };
-    let quantities: [(&str, &str, fn(&Transmissibility) -> &Vec<f64>); 4] = [
+    let quantities: [Quantity; 4] = [
         ("sprung-mass displacement", "|z_s / z_r| (-)", |t| &t.z_s),
         ("unsprung-mass displacement", "|z_u / z_r| (-)", |t| &t.z_u),
         ("sprung-mass acceleration", "|A_s / z_r| (1/s²)", |t| &t.a_s),
@@ -127,14 +134,14 @@ fn robustness(r: &Report, s: &SuspensionScenario) -> String {
     let column = |name: &str, get: fn(&super::RunSummary) -> f64| -> (Vec<f64>, Vec<f64>) {
         r.robustness.iter().filter(|x| x.controller == name).map(|x| (x.sprung_mass_factor, get(x))).unzip()
     };
-    let metrics: [(&str, &str, fn(&super::RunSummary) -> f64); 3] = [
+    let metrics: [Metric; 3] = [
         ("comfort: ISO 2631-1 W_k-weighted RMS of A_s", "weighted RMS A_s (m/s²)", |x| {
             x.iso2631_weighted_rms_m_per_s2
         }),
         ("RMS suspension deflection", "RMS z_s − z_u (mm)", |x| 1e3 * x.rms.suspension_deflection_m),
         ("road holding: RMS dynamic tire load / static load", "ratio (-)", |x| x.dynamic_tire_load_ratio_rms),
     ];
-    let data: Vec<Vec<(String, Vec<f64>, Vec<f64>)>> = metrics
+    let data: Vec<Vec<Line>> = metrics
         .iter()
         .map(|(_, _, get)| {
             names
@@ -163,7 +170,7 @@ fn robustness(r: &Report, s: &SuspensionScenario) -> String {
 /// MCFB on Kalman estimates against MCFB on true states at the robustness speed, a 3 s window.
 fn kalman(r: &Report, s: &SuspensionScenario) -> String {
     let get =
-        |name: &str| r.figures.kalman.iter().find(|(n, _)| n == name).map(|c| c.1.as_slice()).unwrap_or(&[]);
+        |name: &str| r.figures.kalman.iter().find(|(n, _)| n == name).map_or(&[][..], |c| c.1.as_slice());
     let t = get("time_s");
     let start = t.len() / 3;
     let end = (start + (3.0 / s.dt_s) as usize).min(t.len());
@@ -175,15 +182,12 @@ fn kalman(r: &Report, s: &SuspensionScenario) -> String {
     let noise = s.kalman.accelerometer.noise_rms;
     render(&[
         Chart {
-            title: format!(
-                "sprung-mass acceleration, MCFB on true states vs on Kalman estimates ({noise} m/s² accelerometer noise), {} km/h",
-                s.robustness.speed_kmh
-            ),
+            title: format!("sprung-mass acceleration, MCFB, road at {} km/h", s.robustness.speed_kmh),
             x_label: "time (s)".into(),
             y_label: "A_s (m/s²)".into(),
             series: vec![
                 series("true states", tw, w("a_s true states"), false),
-                series("Kalman", tw, w("a_s kalman"), true),
+                series(format!("Kalman, {noise} m/s² noise"), tw, w("a_s kalman"), true),
             ],
             x_range: None,
         },
@@ -193,7 +197,7 @@ fn kalman(r: &Report, s: &SuspensionScenario) -> String {
             y_label: "F (N)".into(),
             series: vec![
                 series("true states", tw, w("force true states"), false),
-                series("Kalman", tw, w("force kalman"), true),
+                series(format!("Kalman, {noise} m/s² noise"), tw, w("force kalman"), true),
             ],
             x_range: None,
         },
@@ -203,7 +207,7 @@ fn kalman(r: &Report, s: &SuspensionScenario) -> String {
 /// The stop-and-go drive: speed and class, the adaptive estimates, and the deflection.
 fn stop_and_go(r: &Report) -> String {
     let get =
-        |name: &str| r.figures.drive.iter().find(|(n, _)| n == name).map(|c| c.1.as_slice()).unwrap_or(&[]);
+        |name: &str| r.figures.drive.iter().find(|(n, _)| n == name).map_or(&[][..], |c| c.1.as_slice());
     let t = get("time_s");
     let [f1, f2] = r.modal_frequencies_hz;
     let f1_line = vec![f1; t.len()];

@@ -93,26 +93,20 @@ pub fn exact_transmissibility(
     frequency_hz: &[f64],
 ) -> Result<Transmissibility, StudyError> {
     let omegas: Vec<f64> = frequency_hz.iter().map(|f| std::f64::consts::TAU * f).collect();
-    let (zs, zu) = match link_elements(structure, law, eta)? {
-        Some(elements) => {
-            let err = |source| StudyError::Analysis { context: "suspension transmissibility", source };
-            let model = FrequencyDomainModel::new(structure, &elements).map_err(err)?;
-            (
-                model.transfer(Output::AbsoluteAcceleration(0), &omegas).map_err(err)?,
-                model.transfer(Output::AbsoluteAcceleration(1), &omegas).map_err(err)?,
-            )
-        }
-        None => {
-            let modes = car
-                .modes()
-                .map_err(|source| StudyError::Control { component: "quarter car".into(), source })?;
-            omegas
-                .iter()
-                .map(|&w| {
-                    two_mass_transfer(car, tire_damping_n_s_per_m, w, mcfb_gains(car, &modes, law, eta, w))
-                })
-                .unzip()
-        }
+    let (zs, zu) = if let Some(elements) = link_elements(structure, law, eta)? {
+        let err = |source| StudyError::Analysis { context: "suspension transmissibility", source };
+        let model = FrequencyDomainModel::new(structure, &elements).map_err(err)?;
+        (
+            model.transfer(Output::AbsoluteAcceleration(0), &omegas).map_err(err)?,
+            model.transfer(Output::AbsoluteAcceleration(1), &omegas).map_err(err)?,
+        )
+    } else {
+        let modes =
+            car.modes().map_err(|source| StudyError::Control { component: "quarter car".into(), source })?;
+        omegas
+            .iter()
+            .map(|&w| two_mass_transfer(car, tire_damping_n_s_per_m, w, mcfb_gains(car, &modes, law, eta, w)))
+            .unzip()
     };
     Ok(Transmissibility::from_complex(frequency_hz, &zs, &zu))
 }

@@ -52,7 +52,7 @@ impl Process<Measurement<f64>, f64> for Law {
 /// `ωⱼ`. The modal velocity for V-D is the backward difference of `pⱼ` at the loop rate (its
 /// gain error `(ωΔt)²/24` is 2·10⁻⁵ at 12 Hz and 1 kHz).
 pub struct AdaptiveMcfb {
-    modes: [AdaptiveCfb<f64, WINDOW_CAPACITY>; 2],
+    modes: [Box<AdaptiveCfb<f64, WINDOW_CAPACITY>>; 2],
     projection: [[f64; 2]; 2],
     signs: [f64; 2],
     previous: [f64; 2],
@@ -78,7 +78,7 @@ impl AdaptiveMcfb {
                 .build::<f64, WINDOW_CAPACITY>(dt_s)
         };
         Ok(Self {
-            modes: [build(c1, gains[0])?, build(c2, gains[1])?],
+            modes: [Box::new(build(c1, gains[0])?), Box::new(build(c2, gains[1])?)],
             projection: [[s1 * ms, u1 * mu], [s2 * ms, u2 * mu]],
             signs: gains.map(f64::signum),
             previous: [0.0; 2],
@@ -110,7 +110,7 @@ impl Controller<f64> for AdaptiveMcfb {
     }
 
     fn reset(&mut self) {
-        self.modes.iter_mut().for_each(Controller::reset);
+        self.modes.iter_mut().for_each(|m| m.reset());
         self.previous = [0.0; 2];
         self.started = false;
     }

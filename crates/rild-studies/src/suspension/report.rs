@@ -244,11 +244,16 @@ pub struct Finding {
     pub evidence: String,
 }
 
+/// One force–deflection loop: controller, deflection (m), force (N).
+pub type Loop = (String, Vec<f64>, Vec<f64>);
+/// A finding's test on one input: whether it holds there, and the numbers.
+type PerInput<'a> = &'a dyn Fn(&str, Option<f64>) -> Option<(bool, String)>;
+
 /// The signals the figures draw (decimated where long).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FigureData {
     /// Per speed: `(speed, [(controller, deflection window, force window)])`.
-    pub hysteresis: Vec<(f64, Vec<(String, Vec<f64>, Vec<f64>)>)>,
+    pub hysteresis: Vec<(f64, Vec<Loop>)>,
     /// Kalman comparison at the robustness speed: time, A_s true-state MCFB, A_s Kalman MCFB,
     /// deflection both.
     pub kalman: Vec<(String, Vec<f64>)>,
@@ -734,7 +739,7 @@ fn label(input: &str, speed: Option<f64>) -> String {
 pub fn findings(runs: &[RunSummary]) -> Vec<Finding> {
     let keys = inputs(runs);
     let mut out = Vec::new();
-    let mut judge = |statement: &str, per_input: &dyn Fn(&str, Option<f64>) -> Option<(bool, String)>| {
+    let mut judge = |statement: &str, per_input: PerInput<'_>| {
         let mut holds = true;
         let mut evidence = Vec::new();
         for (input, speed) in &keys {

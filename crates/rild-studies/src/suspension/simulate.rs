@@ -276,6 +276,9 @@ pub fn simulate(
     .map_err(|source| StudyError::Analysis { context: "quarter-car integrator", source })?;
     let static_load = (car.sprung_mass_kg + car.unsprung_mass_kg) * GRAVITY_M_PER_S2;
     let mut out = Response::with_capacity(road.len(), dt, static_load);
+    if law.controller.as_ref().is_some_and(Law::is_adaptive) {
+        out.estimates_hz.reserve_exact(road.len());
+    }
     let mut held_relative = [0.0; 2];
     let mut absolute_now = [0.0; 2];
     let mut absolute_before = [0.0; 2];

@@ -14,6 +14,7 @@ mod response;
 mod rths;
 mod rths_benchmark;
 mod study;
+mod suspension;
 
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -43,6 +44,8 @@ enum Command {
     /// Studies beside the RTHS runs: numerical, background and beyond-the-source studies
     /// (docs/studies.md).
     Study(study::Args),
+    /// The vehicle-suspension study on the quarter car (docs/studies.md §5).
+    Suspension(suspension::Args),
 }
 
 /// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(&args),
         Command::Response(args) => response::run(&args),
         Command::Study(args) => study::run(&args),
+        Command::Suspension(args) => suspension::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -22,6 +22,7 @@ pub mod shake_table_inter_story;
 pub mod shake_table_specimen;
 pub mod signals;
 pub mod summary;
+pub mod suspension;
 pub mod timeseries;
 pub mod tracking_quality;
 

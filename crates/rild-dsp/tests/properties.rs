@@ -233,8 +233,12 @@ proptest! {
             let sxx: f64 = window.iter().map(|p| (p.0 - mx).powi(2)).sum();
             let syy: f64 = window.iter().map(|p| (p.1 - my).powi(2)).sum();
             let sxy: f64 = window.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+            // The slope's sums are re-centred at every refresh on a shift that is the mean of an
+            // earlier window, so its rounding reaches back up to 4·length samples (the module's
+            // documented memory after a burst), not 2·length like the plain sums.
+            let memory = &data[(i + 1).saturating_sub(4 * length)..=i];
             let spread = |f: fn(&(f64, f64)) -> f64| {
-                let (lo, hi) = recent.iter().map(f).fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(v), h.max(v)));
+                let (lo, hi) = memory.iter().map(f).fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(v), h.max(v)));
                 hi - lo
             };
             let (rx, ry) = (spread(|p| p.0), spread(|p| p.1));

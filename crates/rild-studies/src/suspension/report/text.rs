@@ -1,0 +1,277 @@
+//! The printed tables and the files the study writes.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::super::scenario::SuspensionScenario;
+use super::{Peak, Report, RunSummary, inputs, label};
+use crate::StudyError;
+use crate::outputs::{create_dir, write_csv, write_json, write_text};
+
+impl Report {
+    /// The `--json` view: `{"transmissibility": …, "runs": […]}`.
+    pub fn json_view(&self) -> serde_json::Value {
+        serde_json::json!({ "transmissibility": self.transmissibility, "runs": self.runs })
+    }
+
+    /// The tables as text.
+    pub fn text(&self, s: &SuspensionScenario) -> String {
+        let mut t = String::new();
+        let [f1, f2] = self.modal_frequencies_hz;
+        let _ = writeln!(t, "suspension: structure {} (models.md F), dt = {} s", self.structure, self.dt_s);
+        let _ = writeln!(t, "modal frequencies: body bounce {f1:.3} Hz, wheel hop {f2:.3} Hz");
+        let _ = writeln!(
+            t,
+            "controllers: ideal RILD (noncausal) and CFB (at {f1:.3} Hz) and MCFB with eta = {}; skyhook {} and groundhook {} N·s/m (clipped); hybrid {}",
+            s.loss_factor,
+            s.skyhook_damping_n_s_per_m,
+            s.groundhook_damping_n_s_per_m,
+            super::super::describe_hybrid(&s.hybrid)
+        );
+        let d = &s.semi_active.damper;
+        let _ = writeln!(
+            t,
+            "semi-active (-mr): small MR damper f_MR(V) = {:?} kN (V in 0..{} V), c0 = {} N·s/m, lag {} s; desired force clipped to dissipative, voltage by the inverse of f_MR with sign check",
+            d.force_coefficients_kn, d.max_voltage_v, d.viscous_damping_n_s_per_m, d.lag_time_constant_s
+        );
+        let _ = writeln!(
+            t,
+            "inputs: white road displacement {}-{} Hz, {} s, RMS {} m, seed {}; ISO 8608 road G_d(n0) = {:.0}e-6 m^3, {} m, seed {}, at {:?} km/h",
+            s.white_noise.band_low_hz,
+            s.white_noise.band_high_hz,
+            s.white_noise.duration_s,
+            s.white_noise.rms_m,
+            s.white_noise.seed,
+            s.road.roughness.displacement_psd_at_n0_m3() * 1e6,
+            s.road.length_m,
+            s.road.seed,
+            s.speeds_kmh
+        );
+        let g = &self.gains;
+        let _ = writeln!(t, "\ngains by the source's criterion (white noise, equal peak to MCFB):");
+        let _ = writeln!(
+            t,
+            "  skyhook    {:>8.1} N·s/m (source 1650): peak z_s {:.2} mm vs MCFB {:.2} mm",
+            g.skyhook_n_s_per_m,
+            1e3 * g.skyhook_peak_z_s_m,
+            1e3 * g.mcfb_peak_z_s_m
+        );
+        let _ = writeln!(
+            t,
+            "  groundhook {:>8.1} N·s/m (source 300):  peak z_u {:.2} mm vs MCFB {:.2} mm",
+            g.groundhook_n_s_per_m,
+            1e3 * g.groundhook_peak_z_u_m,
+            1e3 * g.mcfb_peak_z_u_m
+        );
+        let _ = writeln!(
+            t,
+            "\ntransmissibility peaks (value @ Hz) within an octave of f1 (low) and f2 (high); * = maximum on the band edge (no resonance there):"
+        );
+        let _ = writeln!(
+            t,
+            "  {:<21} {:<6} {:>17} {:>17} {:>17} {:>17} {:>19} {:>19}",
+            "controller",
+            "method",
+            "|z_s/z_r| low",
+            "|z_s/z_r| high",
+            "|z_u/z_r| low",
+            "|z_u/z_r| high",
+            "|A_s/z_r| 1/s^2",
+            "|A_u/z_r| 1/s^2"
+        );
+        let p = |x: &Peak| {
+            format!("{:.3} @ {:.2}{}", x.value, x.frequency_hz, if x.at_band_edge { "*" } else { "" })
+        };
+        let pa = |x: &[Peak; 2]| {
+            let m = if x[0].value >= x[1].value { x[0] } else { x[1] };
+            format!("{:.1} @ {:.2}{}", m.value, m.frequency_hz, if m.at_band_edge { "*" } else { "" })
+        };
+        for pk in &self.transmissibility_peaks {
+            let _ = writeln!(
+                t,
+                "  {:<21} {:<6} {:>17} {:>17} {:>17} {:>17} {:>19} {:>19}",
+                pk.controller,
+                pk.method,
+                p(&pk.z_s[0]),
+                p(&pk.z_s[1]),
+                p(&pk.z_u[0]),
+                p(&pk.z_u[1]),
+                pa(&pk.a_s),
+                pa(&pk.a_u)
+            );
+        }
+        for (input, speed) in inputs(&self.runs) {
+            let _ = writeln!(
+                t,
+                "\n{}:",
+                if input == "white-noise" {
+                    "white noise".to_owned()
+                } else {
+                    format!("road at {}", label(&input, speed))
+                }
+            );
+            table(&mut t, self.runs.iter().filter(|r| r.input == input && r.speed_kmh == speed));
+        }
+        let _ = writeln!(
+            t,
+            "\nrobustness at {} km/h (m_s scaled, designs fixed at nominal):",
+            s.robustness.speed_kmh
+        );
+        let _ = writeln!(
+            t,
+            "  {:<11} {:>7} {:>11} {:>11} {:>11} {:>11}",
+            "controller", "m_s x", "rms x (mm)", "Wk A_s", "rms A_s", "tire ratio"
+        );
+        for r in &self.robustness {
+            let _ = writeln!(
+                t,
+                "  {:<11} {:>7.2} {:>11.3} {:>11.4} {:>11.4} {:>11.4}",
+                r.controller,
+                r.sprung_mass_factor,
+                1e3 * r.rms.suspension_deflection_m,
+                r.iso2631_weighted_rms_m_per_s2,
+                r.rms.a_s_m_per_s2,
+                r.dynamic_tire_load_ratio_rms
+            );
+        }
+        let _ = writeln!(
+            t,
+            "\nMCFB on Kalman estimates (accelerometer noise {} m/s^2 RMS, seed {}) vs true states:",
+            s.kalman.accelerometer.noise_rms, s.kalman.accelerometer.seed
+        );
+        let _ = writeln!(
+            t,
+            "  {:>6} {:>10} {:>19} {:>19} {:>19} {:>19} {:>10}",
+            "km/h",
+            "q m^2/s",
+            "Wk A_s true/kalman",
+            "rms x mm true/kalm",
+            "tire true/kalman",
+            "F NRMSE ideal t/k",
+            "F vs true"
+        );
+        for k in &self.kalman {
+            let _ = writeln!(
+                t,
+                "  {:>6} {:>10.3e} {:>9.4}/{:<9.4} {:>9.3}/{:<9.3} {:>9.4}/{:<9.4} {:>9.3}/{:<9.3} {:>10.3}",
+                k.speed_kmh,
+                k.road_velocity_density_m2_per_s,
+                k.true_states.iso2631_weighted_rms_m_per_s2,
+                k.kalman.iso2631_weighted_rms_m_per_s2,
+                1e3 * k.true_states.rms.suspension_deflection_m,
+                1e3 * k.kalman.rms.suspension_deflection_m,
+                k.true_states.dynamic_tire_load_ratio_rms,
+                k.kalman.dynamic_tire_load_ratio_rms,
+                k.true_states.nrmse_force_vs_ideal,
+                k.kalman.nrmse_force_vs_ideal,
+                k.nrmse_force_vs_true_states
+            );
+        }
+        let a = &self.adaptive;
+        let _ = writeln!(
+            t,
+            "\nstop-and-go drive: {} cycles 0-{} km/h, classes {:?}, {:.0} m in {:.0} s; adaptive estimator {:?} at {} Hz over {} s, band {:?} Hz",
+            s.adaptive.cycles,
+            s.adaptive.top_speed_kmh,
+            s.adaptive.classes,
+            a.distance_m,
+            a.duration_s,
+            s.adaptive.estimator,
+            s.adaptive.sampling_rate_hz,
+            s.adaptive.sampling_range_s,
+            s.adaptive.band_hz
+        );
+        table(&mut t, a.runs.iter());
+        for (name, e) in &a.mean_estimates_hz {
+            let _ = writeln!(
+                t,
+                "  mean estimate while moving, {name}: {:.3} Hz{}",
+                e[0],
+                if e[1].is_finite() { format!(", {:.3} Hz", e[1]) } else { String::new() }
+            );
+        }
+        let _ = writeln!(t, "\nfindings:");
+        for f in &self.findings {
+            let _ = writeln!(
+                t,
+                "  [{}] {}\n      {}",
+                if f.holds { "holds" } else { "does not hold" },
+                f.statement,
+                f.evidence
+            );
+        }
+        t
+    }
+
+    /// Writes summary.json, the CSV files, scenario.ron and the figures into `dir`.
+    pub fn write(&self, s: &SuspensionScenario, dir: &Path) -> Result<Vec<std::path::PathBuf>, StudyError> {
+        create_dir(dir)?;
+        let mut written = Vec::new();
+        let mut file = |name: &str| {
+            let p = dir.join(name);
+            written.push(p.clone());
+            p
+        };
+        write_json(&file("summary.json"), self)?;
+        write_text(&file("scenario.ron"), &crate::config::scenario_to_ron(s)?)?;
+        let mut names = vec!["frequency_hz".to_owned()];
+        let mut columns: Vec<&[f64]> = vec![&self.frequency_hz];
+        for (name, is_exact, t) in &self.curves {
+            let suffix = if *is_exact { "exact" } else { "h1" };
+            for (q, v) in [("z_s", &t.z_s), ("z_u", &t.z_u), ("a_s_per_s2", &t.a_s), ("a_u_per_s2", &t.a_u)] {
+                names.push(format!("{name}.{suffix}.{q}"));
+                columns.push(v);
+            }
+        }
+        write_csv(&file("transmissibility.csv"), &names, &columns)?;
+        let (names, columns): (Vec<String>, Vec<&[f64]>) =
+            self.timeseries.iter().map(|(n, c)| (n.clone(), c.as_slice())).unzip();
+        write_csv(&file("timeseries.csv"), &names, &columns)?;
+        let (names, columns): (Vec<String>, Vec<&[f64]>) =
+            self.figures.drive.iter().map(|(n, c)| (n.clone(), c.as_slice())).unzip();
+        write_csv(&file("stop-and-go.csv"), &names, &columns)?;
+        for (name, svg) in super::super::figures::all(self, s) {
+            write_text(&file(&name), &svg)?;
+        }
+        Ok(written)
+    }
+}
+
+pub(super) fn table<'a>(t: &mut String, rows: impl Iterator<Item = &'a RunSummary>) {
+    let _ = writeln!(
+        t,
+        "  {:<21} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7}",
+        "controller",
+        "pk x mm",
+        "rms x",
+        "pk z_u",
+        "rms z_u",
+        "pk A_s",
+        "rms A_s",
+        "pk A_u",
+        "rms A_u",
+        "Wk A_s",
+        "tire",
+        "F nrmse",
+        "corrFx"
+    );
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "  {:<21} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.2} {:>8.2} {:>8.4} {:>8.4} {:>7.3} {:>7.3}",
+            r.controller,
+            1e3 * r.peak.suspension_deflection_m,
+            1e3 * r.rms.suspension_deflection_m,
+            1e3 * r.peak.z_u_m,
+            1e3 * r.rms.z_u_m,
+            r.peak.a_s_m_per_s2,
+            r.rms.a_s_m_per_s2,
+            r.peak.a_u_m_per_s2,
+            r.rms.a_u_m_per_s2,
+            r.iso2631_weighted_rms_m_per_s2,
+            r.dynamic_tire_load_ratio_rms,
+            r.nrmse_force_vs_ideal,
+            r.force_deflection_correlation
+        );
+    }
+}

@@ -5,13 +5,20 @@ must agree with rild's own run within the difference of the two integrators, mea
 and added:
   (a) in the loop: rild alone with its Newmark average-acceleration integrator against rild
       alone with the scenario's ZOH, same controller, damper and actuator (how much the
-      nonlinear closed loop moves when only the integrator changes);
+      nonlinear closed loop moves when only rild's integrator changes), as the difference of
+      the peaks;
   (b) on the structure alone, with a linear dashpot across the isolation story: OpenSees'
-      Newmark against rild's ZOH (how far the two programs' integrators and ground-motion
-      handling differ where nothing else can).
+      Newmark against rild's ZOH, as the largest difference at any instant. Two responses that
+      differ by at most e at every instant have peaks that differ by at most e, so (b) bounds
+      what the two programs' integrators alone can do to a peak; the difference of the two
+      peaks can be far smaller by chance (it is here), so it is printed but not used.
+Most of (b) is how the two programs hold the ground motion within a step: rild's integrators
+hold each sample over its step, OpenSees' Newmark interpolates it linearly, so OpenSees runs
+half a step ahead. The script shows it by reading OpenSees' response half a step later.
 Exits 1 when a quantity is off by more than (a) + (b); prints the table either way.
 """
 
+import csv
 import json
 import sys
 from pathlib import Path
@@ -27,54 +34,71 @@ def rild_run(folder):
     return runs[0]
 
 
-def rild_response_peaks(folder):
-    s = json.loads((out / folder / "summary.json").read_text())
-    cols = s["columns"]
+def columns(path, names):
+    """The named columns of a CSV, keyed by step index (time / dt, rounded)."""
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        missing = [n for n in names + ["time_s"] if n not in (reader.fieldnames or [])]
+        if missing:
+            sys.exit(f"{path}: no column {missing}; have {reader.fieldnames}")
+        rows = list(reader)
+    dt = float(rows[1]["time_s"]) - float(rows[0]["time_s"])
+    return {n: {round(float(r["time_s"]) / dt): float(r[n]) for r in rows} for n in names}
 
-    def find(prefix):
-        names = [n for n in cols if n.startswith(prefix)]
-        if not names:
-            sys.exit(f"{folder}/summary.json: no column starting with {prefix}; have {sorted(cols)}")
-        return cols[names[0]]["peak"]
 
-    # Story 0 is the isolation story: its drift is the base mat's displacement.
-    return find("x_0_m"), find("a_abs_0_m_per_s2")
+def largest_difference(a, b, lag=0.0):
+    """max |a(t) − b(t − lag·dt)| over the common steps, with b read between samples for lag = 1/2."""
+    worst = 0.0
+    for i, x in a.items():
+        if i - 1 not in b or i not in b:
+            continue
+        y = b[i] if lag == 0.0 else (1.0 - lag) * b[i] + lag * b[i - 1]
+        worst = max(worst, abs(x - y))
+    return worst
 
 
 zoh, newmark = rild_run("rild-zoh"), rild_run("rild-newmark")
 coupled = json.loads((out / "coupled" / "opensees.json").read_text())
 site = json.loads((out / "site" / "summary.json").read_text())
 visc_os = json.loads((out / "viscous-opensees" / "opensees.json").read_text())
-visc_rild_drift, visc_rild_acc = rild_response_peaks("viscous-rild")
+visc_rild = columns(out / "viscous-rild" / "timeseries.csv", ["x_0_m", "a_abs_0_m_per_s2"])
+visc_os_series = columns(out / "viscous-opensees" / "opensees.csv", ["x_0_m", "abs_acc_0_m_per_s2"])
 
 rows = []
 failed = False
-for name, key_rild, key_os, visc_rild, visc_key in [
-    ("peak isolation drift (m)", "peak_drift_m", "peak_isolation_drift_m", visc_rild_drift, "peak_isolation_drift_m"),
+for name, key_rild, key_os, rild_col, os_col in [
+    ("peak isolation drift (m)", "peak_drift_m", "peak_isolation_drift_m", "x_0_m", "x_0_m"),
     ("peak base abs. acceleration (m/s²)", "peak_abs_accel_m_per_s2", "peak_base_acceleration_m_per_s2",
-     visc_rild_acc, "peak_base_acceleration_m_per_s2"),
+     "a_abs_0_m_per_s2", "abs_acc_0_m_per_s2"),
 ]:
     r = zoh[key_rild]
     in_loop = abs(newmark[key_rild] - r) / r
-    structure = abs(visc_os[visc_key] - visc_rild) / visc_rild
+    pointwise = largest_difference(visc_rild[rild_col], visc_os_series[os_col])
+    half_step = largest_difference(visc_rild[rild_col], visc_os_series[os_col], lag=0.5)
+    visc_peak = max(abs(v) for v in visc_rild[rild_col].values())
+    structure = pointwise / visc_peak
+    peaks_only = abs(visc_os[key_os] - visc_peak) / visc_peak
     bound = in_loop + structure
     diff = abs(coupled[key_os] - r) / r
     ok = diff <= bound
     failed |= not ok
-    rows.append((name, r, newmark[key_rild], coupled[key_os], diff, in_loop, structure, bound, ok))
+    rows.append((name, r, newmark[key_rild], coupled[key_os], diff, in_loop, structure, bound, ok,
+                 peaks_only, half_step / visc_peak))
 
 print("| quantity | rild alone (ZOH) | rild alone (Newmark) | OpenSees + rild site | coupled vs rild | "
       "(a) in-loop integrator | (b) structure-alone integrator | bound (a)+(b) | within |")
 print("|---|---|---|---|---|---|---|---|---|")
-for name, r, n, c, d, a, b, bound, ok in rows:
-    print(f"| {name} | {r:.5f} | {n:.5f} | {c:.5f} | {100 * d:.3f} % | {100 * a:.3f} % | {100 * b:.3f} % | "
-          f"{100 * bound:.3f} % | {'yes' if ok else 'NO'} |")
+for name, r, n, c, d, a, b, bound, ok, _, _ in rows:
+    print(f"| {name} | {r:.6f} | {n:.6f} | {c:.6f} | {100 * d:.4f} % | {100 * a:.4f} % | {100 * b:.4f} % | "
+          f"{100 * bound:.4f} % | {'yes' if ok else 'NO'} |")
+print()
+print("(b) is the largest difference at any instant, relative to the peak. On the structure alone:")
+for name, *_, peaks_only, half_step in rows:
+    print(f"  {name}: peaks alone differ by {100 * peaks_only:.4f} %; with OpenSees read half a step later "
+          f"the largest difference is {100 * half_step:.4f} % (the ground-motion hold, not the integrators)")
 rep = site["report"]
 rt = rep["round_trip"]
 print()
-print(f"structure alone with a {visc_os['device']} dashpot: drift rild {visc_rild_drift:.5f} m, OpenSees "
-      f"{visc_os['peak_isolation_drift_m']:.5f} m; base acceleration rild {visc_rild_acc:.5f}, OpenSees "
-      f"{visc_os['peak_base_acceleration_m_per_s2']:.5f} m/s²")
 print(f"coupled run: {rep['steps_done']}/{rep['steps']} steps, ended: {rep['ended']}")
 print(f"round trip per step (site: trial response sent -> reply read): mean {rep['round_trip_mean_ns'] / 1e3:.1f} µs, "
       f"p50 {rt['p50_ns'] / 1e3:.1f} µs, p99 {rt['p99_ns'] / 1e3:.1f} µs, max {rt['max_ns'] / 1e3:.1f} µs")

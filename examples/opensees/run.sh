@@ -23,7 +23,7 @@ echo "== ground motion of the served run ($RECORD × $SCALE at the loop step)"
 $XTASK opensees-site --record "$RECORD" --write-ground "$OUT/ground.txt"
 
 echo "== coupled: OpenSees + rild site on 127.0.0.1:$PORT"
-$XTASK opensees-site --record "$RECORD" --controller cfb --port "$PORT" --connect-timeout 120 \
+$XTASK opensees-site --record "$RECORD" --controller cfb --rates newmark-average-acceleration --port "$PORT" --connect-timeout 120 \
     --step-timeout 30 --out "$OUT/site" > "$OUT/site.log" 2>&1 &
 SITE=$!
 # Stop the site if anything below fails (it is ours; by its pid only).

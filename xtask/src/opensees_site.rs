@@ -6,10 +6,19 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use rild_rths::adapter::{AdapterSettings, ByteOrder, LinkNodes};
+use rild_rths::adapter::{AdapterSettings, ByteOrder, InterfaceRates, LinkNodes};
 use rild_studies::actuator::ActuatorRthsConfig;
 use rild_studies::opensees_site::{self, SiteOptions};
 use rild_studies::overrides::Override;
+
+/// How the link's velocity and acceleration come from the reported deformations.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Rates {
+    /// Backward differences: right for any OpenSees integrator, half a step late.
+    BackwardDifference,
+    /// Exact for `integrator('Newmark', 0.5, 0.25)` with a model that converges exactly per step.
+    NewmarkAverageAcceleration,
+}
 
 /// Arguments of `cargo xtask opensees-site`.
 #[derive(clap::Args)]
@@ -41,6 +50,9 @@ pub struct Args {
     /// The OpenSees host is big-endian.
     #[arg(long)]
     big_endian: bool,
+    /// How the controller's and compensator's link velocity and acceleration are derived.
+    #[arg(long, value_enum, default_value_t = Rates::BackwardDifference)]
+    rates: Rates,
     /// Seconds to keep trying to connect.
     #[arg(long, default_value_t = 120.0)]
     connect_timeout: f64,
@@ -94,6 +106,10 @@ pub fn run(args: &Args) -> crate::Result {
             byte_order: if args.big_endian { ByteOrder::Big } else { ByteOrder::Little },
             connect_timeout_s: args.connect_timeout,
             step_timeout_s: args.step_timeout,
+            rates: match args.rates {
+                Rates::BackwardDifference => InterfaceRates::BackwardDifference,
+                Rates::NewmarkAverageAcceleration => InterfaceRates::NewmarkAverageAcceleration,
+            },
         },
         controller: args.controller.clone(),
         record: args.record.clone(),

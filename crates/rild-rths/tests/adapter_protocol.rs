@@ -10,8 +10,10 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use rild_dsp::Process;
-use rild_rths::adapter::{AdapterClient, AdapterError, AdapterSettings, LinkNodes, RemoteSubstructure};
-use rild_rths::hybrid::SubstructureInput;
+use rild_rths::adapter::{
+    AdapterClient, AdapterError, AdapterSettings, InterfaceRates, LinkNodes, RemoteSubstructure,
+};
+use rild_rths::hybrid::{InterfaceTarget, SubstructureInput};
 
 #[derive(Clone, Copy, PartialEq)]
 enum Fault {
@@ -147,21 +149,101 @@ fn run(
     fault: Fault,
     steps: usize,
 ) -> (RemoteSubstructure<TcpStream>, Seen, Vec<f64>) {
+    let (sub, seen, targets) =
+        run_history(nodes, k_client, fault, deformation(steps), InterfaceRates::BackwardDifference);
+    (sub, seen, targets.iter().map(|t| t.displacement_m).collect())
+}
+
+/// Runs one step per sample of `history` (the deformation OpenSees reports after each of its
+/// steps) with the link's rates derived as `rates` says.
+fn run_history(
+    nodes: LinkNodes,
+    k_client: f64,
+    fault: Fault,
+    history: Vec<f64>,
+    rates: InterfaceRates,
+) -> (RemoteSubstructure<TcpStream>, Seen, Vec<InterfaceTarget>) {
     let listener = TcpListener::bind("127.0.0.1:0").unwrap();
     let port = listener.local_addr().unwrap().port();
     let k_server = 1000.0;
-    let server = stand_in(listener, k_server, nodes.basic_dof(), deformation(steps), fault);
+    let steps = history.len();
+    let server = stand_in(listener, k_server, nodes.basic_dof(), history, fault);
     let client = AdapterClient::connect(&settings(port, nodes, k_client)).unwrap();
-    let dt = 0.0005;
-    let mut sub = RemoteSubstructure::new(client, dt, steps);
+    let dt = DT_S;
+    let mut sub = RemoteSubstructure::new(client, dt, steps).with_rates(rates);
     let mut targets = Vec::new();
     for k in 0..steps {
-        let t =
-            sub.process(SubstructureInput { ground_acceleration_m_per_s2: 0.0, specimen_force_n: force(k) });
-        targets.push(t.displacement_m);
+        targets.push(
+            sub.process(SubstructureInput { ground_acceleration_m_per_s2: 0.0, specimen_force_n: force(k) }),
+        );
     }
     sub.client().shutdown();
     (sub, server.join().unwrap(), targets)
+}
+
+const DT_S: f64 = 0.0005;
+
+/// A trajectory of OpenSees' `Newmark 0.5 0.25` from rest under a prescribed acceleration:
+/// displacement, velocity and acceleration after each step.
+fn newmark_trajectory(steps: usize) -> Vec<(f64, f64, f64)> {
+    let accel = |j: usize| 3.0 * (0.02 * j as f64).sin() + 1.5 * (0.31 * j as f64).cos() - 1.5;
+    let (mut d, mut v, mut a) = (0.0, 0.0, accel(0));
+    (1..=steps)
+        .map(|j| {
+            let a1 = accel(j);
+            d += DT_S * v + DT_S * DT_S / 4.0 * (a + a1);
+            v += DT_S / 2.0 * (a + a1);
+            a = a1;
+            (d, v, a)
+        })
+        .collect()
+}
+
+#[test]
+fn newmark_rates_recover_the_integrators_velocity_and_acceleration_and_differences_lag() {
+    let steps = 400;
+    let truth = newmark_trajectory(steps);
+    let history: Vec<f64> = truth.iter().map(|s| s.0).collect();
+    let (sub, _, exact) = run_history(
+        LinkNodes::One,
+        1000.0,
+        Fault::None,
+        history.clone(),
+        InterfaceRates::NewmarkAverageAcceleration,
+    );
+    assert!(sub.error().is_none(), "{:?}", sub.error());
+    let (v_peak, a_peak) =
+        truth.iter().fold((0.0_f64, 0.0_f64), |m, s| (m.0.max(s.1.abs()), m.1.max(s.2.abs())));
+    assert!(v_peak > 1e-3 && a_peak > 1.0, "a trajectory that moves: {v_peak} {a_peak}");
+    // The recursion is exact arithmetic on the trapezoidal relations; rounding of d (~1e-17 m)
+    // is amplified by 2/Δt in v and 4/Δt² in a, hence the bounds.
+    for (j, (t, s)) in exact.iter().zip(&truth).take(steps - 1).enumerate() {
+        assert!((t.displacement_m - s.0).abs() < 1e-15, "step {j}");
+        assert!(
+            (t.velocity_m_per_s - s.1).abs() < 1e-9 * v_peak,
+            "step {j}: v {} vs {}",
+            t.velocity_m_per_s,
+            s.1
+        );
+        assert!(
+            (t.acceleration_m_per_s2 - s.2).abs() < 1e-5 * a_peak,
+            "step {j}: a {} vs {}",
+            t.acceleration_m_per_s2,
+            s.2
+        );
+    }
+    // The last step has no reply and repeats the previous target.
+    assert_eq!(exact[steps - 1], exact[steps - 2]);
+    // Backward differences are the same numbers half a step (v) and a step (a) late: their
+    // error is of the order of Δt/2·a and Δt·ȧ, far above the recursion's.
+    let (_, _, lagged) =
+        run_history(LinkNodes::One, 1000.0, Fault::None, history, InterfaceRates::BackwardDifference);
+    let worst_v = lagged
+        .iter()
+        .zip(&truth)
+        .take(steps - 1)
+        .fold(0.0_f64, |m, (t, s)| m.max((t.velocity_m_per_s - s.1).abs()));
+    assert!(worst_v > 1e-4 * v_peak, "backward differences lag: {worst_v}");
 }
 
 #[test]

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use rild_rths::RthsError;
-use rild_rths::adapter::{AdapterClient, AdapterSettings, RemoteSubstructure};
+use rild_rths::adapter::{AdapterClient, AdapterSettings, InterfaceRates, RemoteSubstructure};
 use rild_rths::fixed_step::{FixedStepLoop, Outcome};
 use rild_rths::latency::LatencyReport;
 use serde::Serialize;
@@ -94,10 +94,12 @@ fn build_site(
     p: &Prepared,
     spec: &ControllerSpec,
     client: AdapterClient<std::net::TcpStream>,
+    rates: InterfaceRates,
     steps: usize,
 ) -> Result<SiteLoop, StudyError> {
-    let remote =
-        RemoteSubstructure::new(client, config.dt_s, steps).with_force_scale(config.device_count as f64);
+    let remote = RemoteSubstructure::new(client, config.dt_s, steps)
+        .with_force_scale(config.device_count as f64)
+        .with_rates(rates);
     build_specimen_loop(config, p, spec, remote, &["link".to_owned()], steps)
 }
 
@@ -114,7 +116,7 @@ pub fn serve(config: &ActuatorRthsConfig, options: &SiteOptions) -> Result<SiteR
     outputs::create_dir(&options.out_dir)?;
     let runtime = |e: rild_rths::adapter::AdapterError| StudyError::from(RthsError::from(e));
     let client = AdapterClient::connect(&options.adapter).map_err(runtime)?;
-    let mut sim = build_site(config, &p, &spec, client, steps)?;
+    let mut sim = build_site(config, &p, &spec, client, options.adapter.rates, steps)?;
     let started = Instant::now();
     let outcome = sim.run(&ground, |_| {});
     let wall_s = started.elapsed().as_secs_f64();

@@ -45,6 +45,23 @@ impl LinkNodes {
     }
 }
 
+/// How the site derives the link's velocity and acceleration from the deformations the
+/// adapter reports (it reports no rates).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InterfaceRates {
+    /// Backward differences, `v = Δd/Δt`, `a = Δv/Δt`: half a step and a step late, right for
+    /// any integrator.
+    #[default]
+    BackwardDifference,
+    /// The rates of OpenSees' `Newmark 0.5 0.25` (average acceleration), recovered exactly
+    /// from its trapezoidal relations `Δd = Δt/2·(v₀ + v₁)`, `Δv = Δt/2·(a₀ + a₁)` from rest.
+    /// Only for a model using that integrator and converging exactly within a step (a linear
+    /// model with the `Linear` algorithm): the recursion keeps any error in `d`, alternating in
+    /// sign, so a loose convergence test shows as noise of `2e/Δt` in `v` and `4e/Δt²` in `a`.
+    NewmarkAverageAcceleration,
+}
+
 /// Where the adapter listens and how its element is set up. Units are in the names.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -63,6 +80,9 @@ pub struct AdapterSettings {
     pub connect_timeout_s: f64,
     /// Longest wait for one read or write (s); a step that takes longer stops the run.
     pub step_timeout_s: f64,
+    /// How the link's velocity and acceleration are derived.
+    #[serde(default)]
+    pub rates: InterfaceRates,
 }
 
 impl Default for AdapterSettings {
@@ -75,6 +95,7 @@ impl Default for AdapterSettings {
             byte_order: ByteOrder::Little,
             connect_timeout_s: 120.0,
             step_timeout_s: 30.0,
+            rates: InterfaceRates::BackwardDifference,
         }
     }
 }

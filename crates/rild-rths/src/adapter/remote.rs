@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use rild_dsp::Process;
 
-use super::{AdapterClient, AdapterError};
+use super::{AdapterClient, AdapterError, InterfaceRates};
 use crate::hybrid::{InterfaceTarget, NumericalSubstructure, SubstructureInput};
 
 /// The target after a failed exchange or past the last step: NaN, which the loop's interlock
@@ -15,8 +15,8 @@ const NO_TARGET: InterfaceTarget =
 
 /// A [`NumericalSubstructure`] whose step is one exchange with OpenSees' adapter element: the
 /// measured specimen force goes out, the link's deformation at the end of OpenSees' step comes
-/// back. Its one DOF is the link; velocity and acceleration are backward differences of the
-/// reported deformation (the adapter reports displacements and forces only).
+/// back. Its one DOF is the link; its velocity and acceleration are derived from the reported
+/// deformations as [`InterfaceRates`] says (the adapter reports displacements and forces only).
 ///
 /// `process` cannot fail: when the exchange does, the error is kept ([`Self::error`]), the
 /// termination message goes to OpenSees (also when the run is dropped before its last
@@ -38,6 +38,7 @@ pub struct RemoteSubstructure<S: Read + Write> {
     round_trip_ns: Vec<u64>,
     applied_force_n: Vec<f64>,
     force_scale: f64,
+    rates: InterfaceRates,
     error: Option<AdapterError>,
 }
 
@@ -56,6 +57,7 @@ impl<S: Read + Write> RemoteSubstructure<S> {
             round_trip_ns: vec![0; steps],
             applied_force_n: vec![0.0; steps],
             force_scale: 1.0,
+            rates: InterfaceRates::BackwardDifference,
             error: None,
         }
     }
@@ -65,6 +67,13 @@ impl<S: Read + Write> RemoteSubstructure<S> {
     #[must_use]
     pub fn with_force_scale(mut self, scale: f64) -> Self {
         self.force_scale = scale;
+        self
+    }
+
+    /// Derives the link's rates as `rates` says (default: backward differences).
+    #[must_use]
+    pub fn with_rates(mut self, rates: InterfaceRates) -> Self {
+        self.rates = rates;
         self
     }
 
@@ -116,24 +125,35 @@ impl<S: Read + Write> Process<SubstructureInput, InterfaceTarget> for RemoteSubs
         let k = self.step;
         let force = self.force_scale * input.specimen_force_n;
         let began = Instant::now();
-        let deformation = if k + 1 == self.steps {
-            match self.client.finish(force) {
-                Ok(()) => self.last.displacement_m,
-                Err(e) => return self.failed(e),
+        if k + 1 == self.steps {
+            // OpenSees' last step carries no reply: the force goes out and the target repeats.
+            if let Err(e) = self.client.finish(force) {
+                return self.failed(e);
             }
-        } else {
-            match self.client.exchange(force) {
-                Ok(d) => {
-                    self.round_trip_ns[k] = u64::try_from(began.elapsed().as_nanos()).unwrap_or(u64::MAX);
-                    d
-                }
-                Err(e) => return self.failed(e),
+            self.applied_force_n[k] = self.client.applied_force_n();
+            self.step = k + 1;
+            return self.last;
+        }
+        let deformation = match self.client.exchange(force) {
+            Ok(d) => {
+                self.round_trip_ns[k] = u64::try_from(began.elapsed().as_nanos()).unwrap_or(u64::MAX);
+                d
             }
+            Err(e) => return self.failed(e),
         };
         self.applied_force_n[k] = self.client.applied_force_n();
         self.step = k + 1;
-        let velocity = (deformation - self.last.displacement_m) / self.dt_s;
-        let acceleration = (velocity - self.last.velocity_m_per_s) / self.dt_s;
+        let (dt, last) = (self.dt_s, self.last);
+        let (velocity, acceleration) = match self.rates {
+            InterfaceRates::BackwardDifference => {
+                let v = (deformation - last.displacement_m) / dt;
+                (v, (v - last.velocity_m_per_s) / dt)
+            }
+            InterfaceRates::NewmarkAverageAcceleration => {
+                let v = 2.0 * (deformation - last.displacement_m) / dt - last.velocity_m_per_s;
+                (v, 2.0 * (v - last.velocity_m_per_s) / dt - last.acceleration_m_per_s2)
+            }
+        };
         self.last = InterfaceTarget {
             displacement_m: deformation,
             velocity_m_per_s: velocity,

@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod firmware_check;
+mod fuzz;
 mod modal;
 mod opensees_site;
 mod report;
@@ -25,6 +26,13 @@ type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 #[derive(Parser)]
 #[command(name = "cargo xtask", about = "rild workspace tasks: analyses, scenarios and reports")]
 struct Cli {
+    /// Memory an input may imply before it is refused (GiB); every command sizes its buffers
+    /// (samples, FFT length, DOFs, runs) against it before allocating.
+    #[arg(long, global = true, default_value_t = 4.0)]
+    memory_budget_gib: f64,
+    /// Floating-point operations one analysis step may take before it is refused (Gflop).
+    #[arg(long, global = true, default_value_t = 1000.0)]
+    work_budget_gflop: f64,
     #[command(subcommand)]
     command: Command,
 }
@@ -57,6 +65,8 @@ enum Command {
     FirmwareCheck(firmware_check::Args),
     /// Every study against the source's statements: docs/validation.md (`--check` verifies it).
     Report(report::Args),
+    /// Coverage-guided fuzzing (libFuzzer) of the readers, loaders and `--set`, bounded in time.
+    Fuzz(fuzz::Args),
 }
 
 /// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
@@ -69,8 +79,57 @@ fn print_out(text: &str) -> Result {
     }
 }
 
+/// Sets the process-wide budgets from the flags.
+fn set_budgets(cli: &Cli) -> Result {
+    use rild_structures::budget;
+    let bytes = cli.memory_budget_gib * f64::from(1u32 << 30);
+    if !(bytes.is_finite() && bytes >= 1.0 && bytes < 1.8e19) {
+        return Err(format!(
+            "--memory-budget-gib {}: must be positive and below 1.6e10",
+            cli.memory_budget_gib
+        )
+        .into());
+    }
+    let flops = cli.work_budget_gflop * 1e9;
+    if !(flops.is_finite() && flops >= 1.0 && flops < 1.8e19) {
+        return Err(format!(
+            "--work-budget-gflop {}: must be positive and below 1.8e10",
+            cli.work_budget_gflop
+        )
+        .into());
+    }
+    #[allow(clippy::cast_sign_loss, reason = "checked positive and in range above")]
+    {
+        budget::set_limit_bytes(bytes as u64);
+        budget::set_limit_flops(flops as u64);
+    }
+    Ok(())
+}
+
+/// SIGINT/SIGTERM: the first asks every loop to stop at its next step boundary (the runner
+/// then writes what was computed, marked incomplete); a second one exits at once.
+fn install_stop_handler() {
+    let result = ctrlc::set_handler(|| {
+        if rild_rths::interrupt::requested() {
+            std::process::exit(130);
+        }
+        rild_rths::interrupt::request();
+        eprintln!("\nstopping at the next step; interrupt again to quit at once");
+    });
+    if let Err(e) = result {
+        eprintln!(
+            "warning: no SIGINT/SIGTERM handler ({e}); an interrupted run leaves only its staging folder"
+        );
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = set_budgets(&cli) {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    install_stop_handler();
     let result = match cli.command {
         Command::Modal(args) => modal::run(&args),
         Command::Run(args) => rths::run_named(&args),
@@ -83,6 +142,7 @@ fn main() -> ExitCode {
         Command::FirmwareCheck(args) => firmware_check::run(&args),
         Command::Report(args) => report::run(&args),
         Command::OpenseesSite(args) => opensees_site::run(&args),
+        Command::Fuzz(args) => fuzz::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -13,7 +13,8 @@ use rild_rths::interlock::Limits;
 use rild_rths::numerical::NumericalLoop;
 use rild_structures::{Element, FrequencyDomainModel, GroundMotion, Output, Padding, Scheme, Structure};
 use rild_studies::columns_io;
-use rild_studies::outputs::write_with;
+use rild_studies::outputs::{write_json, write_with};
+use rild_studies::staging::StagedDir;
 
 /// Solution method.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -88,10 +89,20 @@ pub fn run(args: &Args) -> crate::Result {
     if !args.scale.is_finite() {
         return Err(format!("--scale must be finite, got {}", args.scale).into());
     }
-    let mut record = GroundMotion::load(&args.record)?.scaled(args.scale);
+    let raw = GroundMotion::load(&args.record)?;
+    let warnings = rild_studies::runner::suspicious(&raw, args.scale, args.dt.unwrap_or(raw.dt_s));
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut record = raw.scaled(args.scale);
     if let Some(dt) = args.dt {
         record = record.resampled(dt)?;
     }
+    if record.acceleration_m_per_s2.len() < 2 {
+        return Err(format!("record {}: a response needs at least 2 samples", args.record).into());
+    }
+    // Writable before anything is computed; the folder appears only when complete.
+    let staged = StagedDir::create(&args.out)?;
     let elements =
         args.devices.iter().map(|s| Element::parse(&structure, s)).collect::<Result<Vec<_>, _>>()?;
     let n = structure.dof_count();
@@ -103,22 +114,23 @@ pub fn run(args: &Args) -> crate::Result {
         let dup = elements[..i].iter().any(|p| p.kind.name() == e.kind.name() && p.link == e.link);
         names.push(if dup { format!("f_{base}_{i}_n") } else { format!("f_{base}_n") });
     }
-    let columns = match args.method {
-        MethodArg::Frequency => frequency(&structure, &elements, &record)?,
+    let (columns, stopped_at_s) = match args.method {
+        MethodArg::Frequency => (frequency(&structure, &elements, &record)?, None),
         MethodArg::Time => time(&structure, &elements, &record, args.integrator)?,
     };
     debug_assert_eq!(columns.len(), 2 * n + elements.len());
-    std::fs::create_dir_all(&args.out)?;
-    let time = sample_times(record.acceleration_m_per_s2.len(), record.dt_s);
+    // An interrupted time run recorded fewer rows than the record has samples.
+    let rows = columns.iter().map(Vec::len).min().unwrap_or(0);
+    let time = sample_times(rows, record.dt_s);
     let mut header = vec!["time_s".to_string()];
     header.extend(names.iter().cloned());
     let mut table: Vec<&[f64]> = vec![&time];
     table.extend(columns.iter().map(Vec::as_slice));
     if args.format != FormatArg::Npy {
-        write_with(&args.out.join("timeseries.csv"), |out| columns_io::write_csv(out, &header, &table))?;
+        write_with(&staged.path().join("timeseries.csv"), |out| columns_io::write_csv(out, &header, &table))?;
     }
     if args.format != FormatArg::Csv {
-        write_with(&args.out.join("timeseries.npy"), |out| columns_io::write_npy(out, &table))?;
+        write_with(&staged.path().join("timeseries.npy"), |out| columns_io::write_npy(out, &table))?;
     }
     let mut stats = serde_json::Map::new();
     println!("{:<32} {:>14} {:>14}", "column", "peak", "rms");
@@ -138,8 +150,20 @@ pub fn run(args: &Args) -> crate::Result {
         "devices": args.devices,
         "columns": stats,
         "npy_columns": (args.format != FormatArg::Csv).then_some(&header),
+        "complete": stopped_at_s.is_none(),
+        "stopped_at_s": stopped_at_s,
+        "warnings": warnings,
     });
-    rild_studies::outputs::write_json(&args.out.join("summary.json"), &summary)?;
+    write_json(&staged.path().join("summary.json"), &summary)?;
+    if let Some(t) = stopped_at_s {
+        let kept = staged.keep_incomplete()?;
+        return Err(format!(
+            "interrupted at t = {t} s; the partial outputs are in {} (summary.json has \"complete\": false)",
+            kept.display()
+        )
+        .into());
+    }
+    staged.commit()?;
     println!(
         "structure {}, record {} ×{}, dt {} s, {} samples; wrote {}",
         structure.name(),
@@ -182,7 +206,7 @@ fn time(
     elements: &[Element],
     record: &GroundMotion,
     integrator: IntegratorArg,
-) -> crate::Result<Vec<Vec<f64>>> {
+) -> crate::Result<(Vec<Vec<f64>>, Option<f64>)> {
     let n = structure.dof_count();
     let dt = record.dt_s;
     for e in elements {
@@ -207,18 +231,29 @@ fn time(
         .map(|e| Ok((e.link, AnyElement::from_element(structure, e, dt)?)))
         .collect::<Result<Vec<_>, RthsError>>()?;
     let len = record.acceleration_m_per_s2.len();
+    // The recorder: time, displacement, velocity and acceleration of every DOF and each
+    // element's force and drift, at most.
+    let channels = 8 + 4 * n as u128 + 2 * elements.len() as u128;
+    rild_structures::budget::check((len as u128).saturating_mul(8 * channels), || {
+        format!("the time-domain response: {len} samples × {channels} recorded values")
+    })?;
     let mut sim =
         NumericalLoop::new(ControlledStructure::new(structure, scheme, dt, placed)?, Limits::OFF, len);
+    let mut stopped_at_s = None;
     if let Outcome::Stopped(trip) = sim.run(&record.acceleration_m_per_s2, |_| {}) {
-        return Err(trip.to_string().into());
+        if trip.limit != rild_rths::interlock::Limit::Interrupted {
+            return Err(trip.to_string().into());
+        }
+        stopped_at_s = Some(trip.time_s);
     }
     let channels = (0..n)
         .map(Channel::Displacement)
         .chain((0..n).map(Channel::AbsoluteAcceleration))
         .chain((0..elements.len()).map(Channel::ElementForce));
-    channels
+    let columns = channels
         .map(|c| {
             sim.recorder().column(c).ok_or_else(|| format!("the numerical loop did not record {c:?}").into())
         })
-        .collect()
+        .collect::<crate::Result<_>>()?;
+    Ok((columns, stopped_at_s))
 }

@@ -183,6 +183,11 @@ fn effective_config<E: Experiment>(a: &StudyArgs, default: &std::path::Path) -> 
         config.set_dt_s(dt);
     }
     if let Some(c) = &a.compensator {
+        // A delay is a physical lag: finite, non-negative and below a second (an RTHS transfer
+        // system lags by 1–50 ms).
+        if !(a.delay_ms.is_finite() && (0.0..1000.0).contains(&a.delay_ms)) {
+            return Err(format!("--delay-ms {}: must be a finite delay from 0 to 1000 ms", a.delay_ms).into());
+        }
         let choice = match c.as_str() {
             "none" => CompensatorChoice::None,
             "poly1" => CompensatorChoice::Polynomial { order: 1, delay_ms: a.delay_ms },
@@ -231,6 +236,10 @@ impl Observer for Console {
         if !self.quiet {
             let _ = crate::print_out(&format!("{text}\n"));
         }
+    }
+
+    fn warn(&self, text: &str) {
+        self.bar.suspend(|| eprintln!("warning: {text}"));
     }
 }
 

@@ -81,13 +81,17 @@ pub fn run(args: &Args) -> crate::Result {
     };
     let cases = BuildingCase::standard()?;
     let record = el_centro()?;
+    // Writable before anything runs; the folder appears only when the sweep is complete.
+    let staged = rild_studies::staging::StagedDir::create(&args.out)?;
     let start = Instant::now();
-    let total_runs = options.cases.len() * options.controllers.len() * (options.perturbed + 1);
     let sweep = report::sweep(&options, &cases, &record, |done, total| {
         if !args.json {
-            eprint!("\r{done}/{total} case × controller sweeps done");
+            let elapsed = start.elapsed().as_secs_f64();
+            let left = elapsed / done as f64 * (total - done) as f64;
+            eprint!("\r{done}/{total} runs, {elapsed:.0} s elapsed, about {left:.0} s left   ");
         }
     })?;
+    let total_runs: usize = sweep.summary.cases.len() * (options.perturbed + 1);
     let elapsed = start.elapsed().as_secs_f64();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&sweep.summary)?);
@@ -129,12 +133,13 @@ pub fn run(args: &Args) -> crate::Result {
         );
         println!("\n{total_runs} runs in {elapsed:.1} s");
     }
-    let written = outputs::write_outputs(&args.out, &sweep)?;
+    let written = outputs::write_outputs(staged.path(), &sweep)?;
     let summary = serde_json::json!({
         "scenario": "rths-benchmark",
         "record": "elcentro-1940-ns",
         "scale": EL_CENTRO_SCALE,
         "dt_s": DT_S,
+        "complete": !sweep.interrupted,
         "cases": sweep.summary.cases,
         "settings": {
             "perturbed": options.perturbed,
@@ -145,10 +150,19 @@ pub fn run(args: &Args) -> crate::Result {
             "stops": sweep.summary.cases.iter().flat_map(|r| r.stops.iter().map(move |s| format!("case {} {}: {s}", r.case, r.controller))).collect::<Vec<_>>(),
         },
     });
-    let path = args.out.join("summary.json");
-    rild_studies::outputs::write_json(&path, &summary)?;
+    rild_studies::outputs::write_json(&staged.path().join("summary.json"), &summary)?;
+    if sweep.interrupted {
+        let kept = staged.keep_incomplete()?;
+        return Err(format!(
+            "interrupted after {} of the case × controller pairs; their outputs are in {} (summary.json has \"complete\": false)",
+            sweep.summary.cases.len(),
+            kept.display()
+        )
+        .into());
+    }
+    let dir = staged.commit()?;
     if !args.json {
-        println!("wrote {} and {}", path.display(), written.join(", "));
+        println!("wrote {} and {}", dir.join("summary.json").display(), written.join(", "));
     }
     Ok(())
 }

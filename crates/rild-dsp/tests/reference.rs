@@ -89,6 +89,8 @@ fn butterworth_matches_scipy() {
         let (bw, dt) = design(case);
         let (f, re, im) =
             (floats(case, "frequency_hz"), floats(case, "response_re"), floats(case, "response_im"));
+        // Non-trivial and of equal length: a zip would pass on an empty side.
+        assert!(!f.is_empty() && f.len() == re.len() && f.len() == im.len(), "{case:?}");
         for ((f, re), im) in f.iter().zip(re).zip(im) {
             let h = bw.discrete_response(2.0 * core::f64::consts::PI * f, dt);
             let tol = 1e-12 + 16.0 * evaluation_bound(&bw, *f, dt);
@@ -117,6 +119,7 @@ fn analytic_signal_matches_scipy() {
         let x = floats(case, "x");
         let padded = usize::try_from(case["padded_len"].as_u64().unwrap()).unwrap();
         let z = analytic_signal(&x, padded).unwrap();
+        assert!(!z.is_empty() && z.len() == floats(case, "re").len() && z.len() == floats(case, "im").len());
         for ((z, re), im) in z.iter().zip(floats(case, "re")).zip(floats(case, "im")) {
             assert!((z.re - re).abs() < 1e-12 && (z.im - im).abs() < 1e-12, "N={padded}: {z} vs {re}+{im}i");
         }
@@ -137,6 +140,7 @@ fn welch_matches_scipy() {
     for (k, (p, e)) in psd.density.iter().zip(&expect).enumerate() {
         assert!((p - e).abs() < 1e-10 * peak, "bin {k}: {p} vs {e}");
     }
+    assert!(!expect.is_empty() && psd.frequency_hz.len() == floats(w, "frequency_hz").len());
     for (f, e) in psd.frequency_hz.iter().zip(floats(w, "frequency_hz")) {
         assert!((f - e).abs() < 1e-12);
     }
@@ -154,6 +158,7 @@ fn filtfilt_matches_scipy() {
         let (bw, _) = design(case);
         let sections: Vec<_> = bw.sections().collect();
         let y = filtfilt(&sections, &x).unwrap();
+        assert!(!y.is_empty() && y.len() == floats(case, "y").len(), "{case:?}");
         for (n, (a, b)) in y.iter().zip(floats(case, "y")).enumerate() {
             assert!((a - b).abs() < 1e-9 * scale, "{case:?} sample {n}: {a} vs {b}");
         }

@@ -71,4 +71,7 @@ pub enum RthsError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// The inputs imply more memory than the budget allows.
+    #[error(transparent)]
+    Budget(#[from] rild_structures::budget::BudgetExceeded),
 }

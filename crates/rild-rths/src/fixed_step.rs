@@ -45,13 +45,17 @@ pub trait FixedStepLoop: Process<f64, Option<Trip>> {
     /// Everything recorded so far.
     fn recorder(&self) -> &Recorder;
 
-    /// Runs the whole excitation, or until an interlock trips; `on_progress(k)` is called
-    /// every [`PROGRESS_INTERVAL`] samples. Allocation-free.
+    /// Runs the whole excitation, or until an interlock trips or a stop is requested
+    /// ([`crate::interrupt`], checked before every step); `on_progress(k)` is called every
+    /// [`PROGRESS_INTERVAL`] samples. Allocation-free.
     fn run(&mut self, ground_acceleration_m_per_s2: &[f64], mut on_progress: impl FnMut(usize)) -> Outcome
     where
         Self: Sized,
     {
         for (k, ag) in ground_acceleration_m_per_s2.iter().enumerate() {
+            if crate::interrupt::requested() {
+                return Outcome::Stopped(Trip::interrupted(k as f64 * self.dt_s()));
+            }
             if let Some(trip) = self.process(*ag) {
                 return Outcome::Stopped(trip);
             }
@@ -97,6 +101,10 @@ pub trait FixedStepLoop: Process<f64, Option<Trip>> {
                     Some(margin) if left > margin => std::thread::sleep(left.saturating_sub(margin)),
                     _ => std::hint::spin_loop(),
                 }
+            }
+            if crate::interrupt::requested() {
+                outcome = Outcome::Stopped(Trip::interrupted(k as f64 * self.dt_s()));
+                break;
             }
             let began = Instant::now();
             let trip = self.process(*ag);

@@ -378,7 +378,9 @@ where
                 hydraulic_flag(
                     plant.force_exceeded,
                     Limit::ActuatorForce,
-                    "actuator model force flag",
+                    // The flag is the piston force reaching the model's capacity; that force
+                    // is internal to the plant, so the value shown is what the actuator carries.
+                    "actuator model: piston force at its capacity; value is the specimen force on the actuator",
                     self.specimen_force_n,
                 )
             })

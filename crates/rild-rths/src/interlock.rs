@@ -28,6 +28,8 @@ pub enum Limit {
     TableVelocity,
     /// Shake-table acceleration beyond its limit.
     TableAcceleration,
+    /// Not a limit: the operator asked the run to stop (SIGINT/SIGTERM, [`crate::interrupt`]).
+    Interrupted,
 }
 
 impl Limit {
@@ -43,6 +45,7 @@ impl Limit {
             Self::TableStroke => "table stroke",
             Self::TableVelocity => "table velocity",
             Self::TableAcceleration => "table acceleration",
+            Self::Interrupted => "interrupted",
         }
     }
 
@@ -64,7 +67,7 @@ impl Limit {
             Self::ActuatorVelocity | Self::TableVelocity => "m/s",
             Self::TableAcceleration => "m/s²",
             Self::ActuatorForce => "N",
-            Self::NonFinite => "",
+            Self::NonFinite | Self::Interrupted => "",
         }
     }
 }
@@ -84,9 +87,24 @@ pub struct Trip {
     pub time_s: f64,
 }
 
+impl Trip {
+    /// The stop an operator requested, before the step at `time_s`.
+    pub fn interrupted(time_s: f64) -> Self {
+        Self {
+            limit: Limit::Interrupted,
+            signal: "stop request",
+            value: f64::NAN,
+            threshold: f64::NAN,
+            time_s,
+        }
+    }
+}
+
 impl fmt::Display for Trip {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.threshold.is_nan() {
+        if self.limit == Limit::Interrupted {
+            write!(f, "interrupted (SIGINT/SIGTERM) before the step at t = {:.4} s", self.time_s)
+        } else if self.threshold.is_nan() {
             // A limit the plant or specimen model enforces itself (its own status flag).
             write!(
                 f,

@@ -99,6 +99,12 @@ pub enum AnalysisError {
     /// The signal is too short or otherwise unusable.
     #[error("{0}")]
     Signal(String),
+    /// The inputs imply more memory than the budget allows.
+    #[error(transparent)]
+    Budget(#[from] crate::budget::BudgetExceeded),
+    /// The inputs imply more computation than the work budget allows.
+    #[error(transparent)]
+    Work(#[from] crate::budget::WorkExceeded),
 }
 
 /// Why a ground-motion or excitation file could not be read or processed.
@@ -144,4 +150,7 @@ pub enum RecordError {
     /// A filter from rild-dsp rejected its configuration.
     #[error("filter design: {0}")]
     Filter(#[from] rild_dsp::ConfigError),
+    /// The record implies more memory than the budget allows.
+    #[error(transparent)]
+    Budget(#[from] crate::budget::BudgetExceeded),
 }

@@ -22,6 +22,52 @@ pub struct GroundMotion {
     pub acceleration_m_per_s2: Vec<f64>,
 }
 
+/// Admissible sample step of a record file (s): 1 µs (1 MHz, beyond any accelerograph or
+/// laboratory controller) to 1 s (slower than any strong-motion record, whose content reaches
+/// 10–25 Hz). Outside it the header is a typo, and a step of `1e-300` would size buffers by
+/// `duration/dt`.
+pub const RECORD_DT_RANGE_S: (f64, f64) = (1e-6, 1.0);
+
+fn check_record_dt(file: &Path, line: usize, key: &str, dt: f64) -> Result<(), RecordError> {
+    let (lo, hi) = RECORD_DT_RANGE_S;
+    if !(lo..=hi).contains(&dt) {
+        return Err(format_err(
+            file,
+            line,
+            format!(
+                "{key} = {dt:e} s is outside the physical range [{lo:e}, {hi:e}] s of a record's sample step"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Range-checks a header's sample count before anything is sized by it: each value takes at
+/// least two bytes (a digit and a separator), so a file of `text_len` bytes holds at most
+/// `text_len / 2 + 1` values; and the values must fit the memory budget.
+fn check_count(
+    file: &Path,
+    line: usize,
+    key: &str,
+    token: &str,
+    text_len: usize,
+) -> Result<usize, RecordError> {
+    let count: u128 =
+        token.parse().map_err(|_| format_err(file, line, format!("{key}: `{token}` is not a count")))?;
+    let most = text_len as u128 / 2 + 1;
+    if count > most {
+        return Err(format_err(
+            file,
+            line,
+            format!("{key} = {count}, but a file of {text_len} bytes holds at most {most} values"),
+        ));
+    }
+    crate::budget::check(crate::budget::bytes_of::<f64>(count), || {
+        format!("{}: {key} = {count} samples", file.display())
+    })?;
+    usize::try_from(count).map_err(|_| format_err(file, line, format!("{key} = {count} is too large")))
+}
+
 fn format_err(file: &Path, line: usize, message: impl Into<String>) -> RecordError {
     RecordError::Format { file: file.to_path_buf(), line, message: message.into() }
 }
@@ -121,12 +167,12 @@ impl GroundMotion {
                 if let Some((key, value)) = header.split_once(':') {
                     let first = value.split_whitespace().next().unwrap_or("");
                     match key.trim() {
-                        "dt_s" => dt = Some((parse_num(file, ln, first, "dt_s")?, ln)),
-                        "npts" => {
-                            npts = Some(first.parse::<usize>().map_err(|_| {
-                                format_err(file, ln, format!("npts: `{first}` is not a count"))
-                            })?);
+                        "dt_s" => {
+                            let v = parse_num(file, ln, first, "dt_s")?;
+                            check_record_dt(file, ln, "dt_s", v)?;
+                            dt = Some((v, ln));
                         }
+                        "npts" => npts = Some(check_count(file, ln, "npts", first, text.len())?),
                         "name" => name = value.trim().to_string(),
                         _ => {}
                     }
@@ -161,16 +207,13 @@ impl GroundMotion {
             }
             samples.push(a);
         }
-        let (Some((dt, dt_line)), Some(npts)) = (dt, npts) else {
+        let (Some((dt, _)), Some(npts)) = (dt, npts) else {
             return Err(format_err(
                 file,
                 0,
                 format!("missing header field {}", missing(dt.is_none(), npts.is_none())),
             ));
         };
-        if dt <= 0.0 {
-            return Err(format_err(file, dt_line, format!("dt_s must be positive, got {dt}")));
-        }
         if samples.len() != npts {
             return Err(format_err(
                 file,
@@ -201,11 +244,8 @@ impl GroundMotion {
             format_err(file, 4, format!("expected `NPTS= n, DT= dt SEC`, got `{}`", lines[3].trim()))
         })?;
         let dt = parse_num(file, 4, &dt, "DT")?;
-        let npts: usize =
-            npts.parse().map_err(|_| format_err(file, 4, format!("NPTS: `{npts}` is not a count")))?;
-        if dt <= 0.0 {
-            return Err(format_err(file, 4, format!("DT must be positive, got {dt}")));
-        }
+        let npts = check_count(file, 4, "NPTS", &npts, text.len())?;
+        check_record_dt(file, 4, "DT", dt)?;
         let mut samples = Vec::with_capacity(npts);
         for (i, line) in lines.iter().enumerate().skip(4) {
             for token in line.split_whitespace() {
@@ -255,6 +295,7 @@ impl GroundMotion {
         if freq <= 0.0 {
             return Err(format_err(file, 0, format!("Sampling Freq(Hz) must be positive, got {freq}")));
         }
+        check_record_dt(file, 0, "1 / Sampling Freq(Hz)", 1.0 / freq)?;
         let station = field("Station Code").map(|(_, s)| s.to_string()).unwrap_or_default();
         let dir = field("Dir.").map(|(_, s)| s.to_string()).unwrap_or_default();
         let mut gal = Vec::new();
@@ -315,7 +356,22 @@ impl GroundMotion {
         if a.len() < 2 {
             return Ok(Self { dt_s, ..self.clone() });
         }
-        let count = (self.duration_s() / dt_s + 1e-9).floor() as usize + 1;
+        let count = crate::budget::samples_for(self.duration_s(), dt_s);
+        crate::budget::check(crate::budget::bytes_of::<f64>(count), || {
+            format!(
+                "resampling `{}` ({} s) to dt_s = {dt_s} s: {count} samples",
+                self.name,
+                self.duration_s()
+            )
+        })?;
+        if count < 2 {
+            return Err(RecordError::Parameter {
+                parameter: "dt_s",
+                value: dt_s,
+                reason: "is longer than the record: the resampled record would be a single sample",
+            });
+        }
+        let count = usize::try_from(count).unwrap_or(usize::MAX);
         let samples = (0..count)
             .map(|i| {
                 let raw = i as f64 * dt_s / self.dt_s;

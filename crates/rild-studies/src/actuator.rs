@@ -14,6 +14,7 @@ use rild_devices::{
     ServoActuatorConfig,
 };
 use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
+use rild_rths::fault::{Fault, FaultyDevice, FaultyPlant, FaultySensor, SensorName};
 use rild_rths::fixed_step::Pacing;
 use rild_rths::hybrid::{Components, HybridSimulation, MotionSource, NumericalSubstructure, Sensors};
 use rild_rths::interlock::Limits;
@@ -86,6 +87,11 @@ pub struct ActuatorRthsConfig {
     /// Every how many loop samples a row goes into `timeseries.csv` and the figures
     /// (1 = full rate); the metrics always use every sample.
     pub csv_decimation: usize,
+    /// Faults injected into every case (sensor dropout, stuck, spike or NaN; frame overrun;
+    /// actuator saturation; coil open circuit); `summary.json` lists each with the steps it
+    /// acted on.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<Fault>,
 }
 
 fn one() -> usize {
@@ -99,14 +105,11 @@ const MAX_DEVICES: usize = 1000;
 
 /// Checks the values a run depends on, before anything is built or written.
 pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
-    positive("dt_s", config.dt_s)?;
-    if config.dt_s > MAX_DT_S {
-        return Err(StudyError::parameter(
-            "dt_s",
-            config.dt_s,
-            "must be at most 0.01 s: the loop must run at 100 Hz or faster to resolve the damper and the building",
-        ));
-    }
+    crate::loop_step(
+        config.dt_s,
+        MAX_DT_S,
+        "the loop must run at 100 Hz or faster to resolve the damper and the building",
+    )?;
     positive("loss_factor", config.loss_factor)?;
     positive("passive_on_current_a", config.passive_on_current_a)?;
     positive("cfb_frequency_hz", config.cfb_frequency_hz)?;
@@ -141,6 +144,9 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
             .lag_aware(damper_model(&config.damper))
             .build::<f64>(config.dt_s)
             .map_err(|source| StudyError::Control { component: "tracking (lag_aware)".into(), source })?;
+    }
+    for fault in &config.faults {
+        fault.window(config.dt_s)?;
     }
     if config.csv_decimation == 0 {
         return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
@@ -276,9 +282,9 @@ pub type SpecimenLoop<N> = HybridSimulation<
     AnyController,
     AnyTrackingLaw,
     AnyCompensator,
-    ServoActuator,
-    LargeMrDamper,
-    ConditionedSensor<LabSensor>,
+    FaultyPlant<ServoActuator>,
+    FaultyDevice<LargeMrDamper>,
+    FaultySensor<ConditionedSensor<LabSensor>>,
 >;
 
 /// Builds the hybrid simulation of one controller for `steps` samples.
@@ -322,10 +328,25 @@ pub fn build_specimen_loop<N: NumericalSubstructure>(
         // tolerates at 2 kHz: use the linearly implicit coupling at its tangent damping.
         actuator.interface_damping_n_s_per_m = specimen.max_tangent_damping_n_s_per_m();
     }
-    let plant = actuator.build(dt).map_err(device("actuator"))?;
+    let mut plant = FaultyPlant::healthy(actuator.build(dt).map_err(device("actuator"))?);
+    let mut open_coil = None;
+    let mut sensor_faults = Vec::new();
+    for fault in &config.faults {
+        let window = fault.window(dt)?;
+        match *fault {
+            Fault::Sensor { sensor, kind, .. } => sensor_faults.push((sensor, kind, window)),
+            Fault::FrameOverrun { .. } => plant = plant.with_overrun(window),
+            Fault::ActuatorSaturation { limit_m, .. } => plant = plant.with_saturation(limit_m, window),
+            Fault::CoilOpenCircuit { .. } => open_coil = Some(window),
+        }
+    }
     let s = &config.sensors;
-    let sensor = |c: &LabSensorConfig, component, lowpass_hz| -> Result<_, StudyError> {
-        Ok(ConditionedSensor::new(c.build().map_err(device(component))?, lowpass_hz, dt)?)
+    let sensor = |c: &LabSensorConfig, component, lowpass_hz, name| -> Result<_, StudyError> {
+        let conditioned = ConditionedSensor::new(c.build().map_err(device(component))?, lowpass_hz, dt)?;
+        Ok(match sensor_faults.iter().find(|(n, ..)| *n == name) {
+            Some(&(_, kind, window)) => FaultySensor::with_fault(conditioned, kind, window),
+            None => FaultySensor::healthy(conditioned),
+        })
     };
     let components = Components {
         substructure,
@@ -333,12 +354,20 @@ pub fn build_specimen_loop<N: NumericalSubstructure>(
         tracking_law: build_law(config, spec, &specimen)?,
         compensator: config.compensator.build(dt)?,
         plant,
-        specimen,
+        specimen: match open_coil {
+            Some(window) => FaultyDevice::healthy(specimen).with_open_coil(window),
+            None => FaultyDevice::healthy(specimen),
+        },
         sensors: Sensors {
-            displacement: sensor(&s.displacement, "sensors.displacement", 0.0)?,
-            velocity: sensor(&s.velocity, "sensors.velocity", s.anti_alias_hz)?,
-            acceleration: sensor(&s.acceleration, "sensors.acceleration", s.anti_alias_hz)?,
-            force: sensor(&s.force, "sensors.force", 0.0)?,
+            displacement: sensor(&s.displacement, "sensors.displacement", 0.0, SensorName::Displacement)?,
+            velocity: sensor(&s.velocity, "sensors.velocity", s.anti_alias_hz, SensorName::Velocity)?,
+            acceleration: sensor(
+                &s.acceleration,
+                "sensors.acceleration",
+                s.anti_alias_hz,
+                SensorName::Acceleration,
+            )?,
+            force: sensor(&s.force, "sensors.force", 0.0, SensorName::Force)?,
         },
     };
     Ok(HybridSimulation::new(components, config.limits, dt, steps, dof_labels)
@@ -460,6 +489,10 @@ impl Experiment for ActuatorRthsConfig {
 
     fn nominal_frequency_hz(&self) -> f64 {
         self.nominal_frequency_hz
+    }
+
+    fn fault_windows(&self) -> Result<Vec<(String, rild_rths::fault::StepWindow)>, StudyError> {
+        self.faults.iter().map(|f| Ok((f.label(), f.window(self.dt_s)?))).collect()
     }
 
     fn csv_decimation(&self) -> usize {

@@ -84,6 +84,22 @@ pub enum StudyError {
         #[source]
         source: rild_dsp::ConfigError,
     },
+    /// The inputs imply more memory than the budget allows.
+    #[error(transparent)]
+    Budget(#[from] rild_structures::budget::BudgetExceeded),
+    /// The run was interrupted (SIGINT/SIGTERM); what was computed is in `out_dir`, marked
+    /// incomplete.
+    #[error(
+        "interrupted at t = {stopped_at_s} s of {record}; the partial outputs are in {out_dir} (summary.json has \"complete\": false)"
+    )]
+    Interrupted {
+        /// The record being run.
+        record: String,
+        /// Simulated time reached by the case that was running (s).
+        stopped_at_s: f64,
+        /// The folder holding what was computed.
+        out_dir: PathBuf,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {
@@ -106,6 +122,26 @@ impl StudyError {
     pub fn parameter(parameter: impl Into<String>, value: f64, reason: impl Into<String>) -> Self {
         Self::Parameter { parameter: parameter.into(), value, reason: reason.into() }
     }
+}
+
+/// Shortest loop step a study accepts (s): 100 kHz, ten times the fastest RTHS controllers
+/// (10 kHz); nothing in the devices' dynamics (lags of 1–50 ms) is resolved better below it.
+pub const MIN_LOOP_DT_S: f64 = 1e-5;
+
+/// Checks a loop step against [`MIN_LOOP_DT_S`] and `max_s`, naming the field.
+pub fn loop_step(value: f64, max_s: f64, why_max: &str) -> Result<(), StudyError> {
+    positive("dt_s", value)?;
+    if value < MIN_LOOP_DT_S {
+        return Err(StudyError::parameter(
+            "dt_s",
+            value,
+            "must be at least 1e-5 s (100 kHz): ten times the fastest RTHS loops, and far below any lag of the devices",
+        ));
+    }
+    if value > max_s {
+        return Err(StudyError::parameter("dt_s", value, format!("must be at most {max_s} s: {why_max}")));
+    }
+    Ok(())
 }
 
 /// Checks that `value` is finite and positive, naming the field.

@@ -7,6 +7,7 @@
 //! reference, the metrics, the summary and the figures are the runner's, written once.
 
 use rild_rths::fixed_step::{FixedStepLoop, Outcome, Pacing};
+use rild_rths::interlock::Trip;
 use rild_rths::latency::LatencyReport;
 use rild_structures::Structure;
 use serde::Serialize;
@@ -56,8 +57,8 @@ impl Prepared {
 pub struct CaseOutcome {
     /// Its signals at the loop rate.
     pub signals: Signals,
-    /// The interlock message if one tripped.
-    pub stopped: Option<String>,
+    /// The interlock that tripped or the stop request that ended the run early, if any.
+    pub stopped: Option<Trip>,
     /// Step-latency statistics of a paced run.
     pub latency: Option<LatencyReport>,
     /// A device parameter the case found before its run.
@@ -68,6 +69,12 @@ pub struct CaseOutcome {
 pub trait Experiment: Clone + Serialize + DeserializeOwned + Sync {
     /// Loop step (s).
     fn dt_s(&self) -> f64;
+
+    /// The injected faults, each with its label and the loop steps it acts on (none by
+    /// default).
+    fn fault_windows(&self) -> Result<Vec<(String, rild_rths::fault::StepWindow)>, StudyError> {
+        Ok(Vec::new())
+    }
     /// Loss factor `η` of the ideal RILD reference and of the CFB controllers.
     fn loss_factor(&self) -> f64;
     /// Records run in turn.
@@ -145,13 +152,13 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned + Sync {
 }
 
 /// Runs a built loop over `ground`, paced or as fast as possible with progress, and returns its
-/// outcome as text and the latency statistics of a paced run.
+/// early stop, if any, and the latency statistics of a paced run.
 pub fn drive<L: FixedStepLoop>(
     sim: &mut L,
     ground: &[f64],
     paced: Option<Pacing>,
     observer: &dyn Observer,
-) -> (Option<String>, Option<LatencyReport>) {
+) -> (Option<Trip>, Option<LatencyReport>) {
     let (outcome, latency) = if let Some(pacing) = paced {
         let mut latencies = vec![0_u64; ground.len()];
         let (outcome, report) = sim.run_paced(ground, &mut latencies, pacing);
@@ -161,7 +168,7 @@ pub fn drive<L: FixedStepLoop>(
     };
     let stopped = match outcome {
         Outcome::Completed => None,
-        Outcome::Stopped(trip) => Some(trip.to_string()),
+        Outcome::Stopped(trip) => Some(trip),
     };
     (stopped, latency)
 }

@@ -25,9 +25,10 @@ pub mod shake_table;
 pub mod shake_table_inter_story;
 pub mod shake_table_specimen;
 pub mod signals;
+pub mod staging;
 pub mod summary;
 pub mod suspension;
 pub mod timeseries;
 pub mod tracking_quality;
 
-pub use error::{StudyError, positive};
+pub use error::{MIN_LOOP_DT_S, StudyError, loop_step, positive};

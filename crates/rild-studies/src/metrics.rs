@@ -109,6 +109,8 @@ pub fn summarise(
         table_tracking_nrmse,
         table_delay_ms,
         calibrated: None,
+        stopped_at_s: None,
+        faults: Vec::new(),
     }
 }
 

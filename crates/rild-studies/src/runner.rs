@@ -7,15 +7,17 @@
 use std::path::PathBuf;
 
 use rild_rths::fixed_step::Pacing;
+use rild_rths::interlock::Limit;
 
 use crate::config::{ControllerSpec, RecordChoice, record_folder, scenario_to_ron};
 use crate::experiment::{CaseOutcome, Experiment, Prepared};
 use crate::figures::{self, FigureSet};
 use crate::metrics::{MetricSpec, cwt_ridge, frequency_tracking, summarise};
-use crate::outputs::{create_dir, write_json, write_text};
+use crate::outputs::{write_json, write_text};
 use crate::reference::{ReferenceSpec, noncausal};
 use crate::signals::{Signal, Signals};
-use crate::summary::{Summary, table};
+use crate::staging::StagedDir;
+use crate::summary::{FaultSteps, Summary, table};
 use crate::{StudyError, timeseries};
 
 /// What a study adds to the shared runner.
@@ -52,6 +54,8 @@ pub trait Observer {
     fn case_finished(&self) {}
     /// A block of text for the reader (record header and table, paced latencies).
     fn report(&self, _text: &str) {}
+    /// A legal but suspicious input (also kept in `summary.json`).
+    fn warn(&self, _text: &str) {}
 }
 
 /// An observer that ignores everything.
@@ -101,6 +105,8 @@ pub fn run<S: Study>(
     observer: &dyn Observer,
 ) -> Result<Vec<RecordResult>, StudyError> {
     config.validate()?;
+    // Writable before anything is simulated: a folder that cannot be created fails here.
+    drop(StagedDir::create(&options.out_dir.join("probe"))?);
     let p = config.prepare()?;
     let description = S::describe(config, &p)?;
     if !description.is_empty() {
@@ -139,17 +145,33 @@ fn run_record<S: Study>(
         loss_factor: config.loss_factor(),
         keep_floors: &keep,
     };
-    let (ag, scale) = load_scaled(config, record, &reference_spec)?;
+    let (ag, scale, warnings) = load_scaled(config, record, &reference_spec)?;
+    for w in &warnings {
+        observer.warn(w);
+    }
+    check_budget(config, p, record, ag.len())?;
+    let staged = StagedDir::create(&options.out_dir.join(record_folder(&record.name, scale)))?;
     let reference = noncausal(&reference_spec, &ag, dt_s)?;
     let mut rows = vec![summarise("noncausal", &reference, None, &spec, None)];
     let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), dt_s)?;
     let decimation = config.csv_decimation();
-    // One case: run, metrics at the full rate, offline estimate, then decimation.
+    let fault_windows = config.fault_windows()?;
+    // One case: run, metrics at the full rate, offline estimate, then decimation. A stop
+    // request ends every running case at its next step boundary (and any case not yet started
+    // at its first); each keeps what it computed.
     let case = |controller: &ControllerSpec, observer: &dyn Observer| {
-        let run = config.run_case(p, controller, &ag, options.paced, observer);
-        let CaseOutcome { signals, stopped, latency, calibrated } = run?;
-        let mut row = summarise(controller.name(), &signals, Some(&reference), &spec, stopped);
+        let CaseOutcome { signals, stopped, latency, calibrated } =
+            config.run_case(p, controller, &ag, options.paced, observer)?;
+        let interrupted_at_s = stopped.filter(|t| t.limit == Limit::Interrupted).map(|t| t.time_s);
+        let mut row =
+            summarise(controller.name(), &signals, Some(&reference), &spec, stopped.map(|t| t.to_string()));
         row.calibrated = calibrated;
+        row.stopped_at_s = interrupted_at_s;
+        // Per case: the steps of each fault's window this case ran through.
+        row.faults = fault_windows
+            .iter()
+            .map(|(label, window)| FaultSteps { fault: label.clone(), steps: window.overlap(signals.len() as u64) })
+            .collect();
         if let Some(l) = latency {
             observer.report(&format!(
                 "{} paced at {} Hz: {} steps, {} deadline misses, latency p50 {} ns, p99 {} ns, p99.9 {} ns, max {} ns",
@@ -209,8 +231,9 @@ fn run_record<S: Study>(
         rows.push(row);
         cases.push(kept);
     }
-    let out_dir = options.out_dir.join(record_folder(&record.name, scale));
-    create_dir(&out_dir)?;
+    // The furthest any interrupted case got; each row has its own.
+    let stopped_at_s = rows.iter().filter_map(|r| r.stopped_at_s).reduce(f64::max);
+    let out_dir = staged.path();
     let summary = Summary {
         scenario: S::NAME.to_owned(),
         record: record.name.clone(),
@@ -219,6 +242,10 @@ fn run_record<S: Study>(
         runs: rows,
         settings: config.settings_json(p),
         note: record.note.clone(),
+        complete: stopped_at_s.is_none(),
+        faults: fault_windows.iter().map(|(label, w)| format!("{label}: steps {}..{}", w.first, w.end)).collect(),
+        stopped_at_s,
+        warnings,
     };
     write_json(&out_dir.join("summary.json"), &summary)?;
     // The effective scenario (file plus overrides), so `--scenario <dir>/scenario.ron`
@@ -234,9 +261,14 @@ fn run_record<S: Study>(
         &reference,
         &cases,
     )?;
+    if let Some(stopped_at_s) = stopped_at_s {
+        // What was computed, figures skipped: the operator asked to stop.
+        let out_dir = staged.keep_incomplete()?;
+        return Err(StudyError::Interrupted { record: record.name.clone(), stopped_at_s, out_dir });
+    }
     if options.figures {
         let set = FigureSet {
-            out_dir: &out_dir,
+            out_dir,
             cfb_frequency_hz: config.cfb_frequency_hz(),
             prepared: p,
             record,
@@ -251,7 +283,33 @@ fn run_record<S: Study>(
         S::extra_figures(&set)?;
     }
     observer.report(&header(config, p, record, scale, ag.len(), &summary)?);
+    let out_dir = staged.commit()?;
     Ok(RecordResult { summary, out_dir })
+}
+
+/// Refuses a record whose runs would exceed the memory budget, before the reference and the
+/// recorders are allocated. An upper estimate per loop sample: the recorder's columns (at most
+/// 64 fixed channels plus displacement, velocity and acceleration of every DOF), the ground
+/// motion and the reference's and every case's kept signals (at most 32 each, decimated).
+fn check_budget<E: Experiment>(
+    config: &E,
+    p: &Prepared,
+    record: &RecordChoice,
+    samples: usize,
+) -> Result<(), StudyError> {
+    let dofs = p.structure.dof_count() as u128;
+    let kept = 32 * (config.controllers().len() as u128 + 1) / config.csv_decimation().max(1) as u128;
+    let per_sample = 8 * (64 + 3 * dofs + 1 + 32 + kept);
+    rild_structures::budget::check((samples as u128).saturating_mul(per_sample), || {
+        format!(
+            "record {} at dt_s = {} s: {samples} loop samples × {} recorded values ({dofs} DOFs, {} controllers)",
+            record.name,
+            config.dt_s(),
+            per_sample / 8,
+            config.controllers().len()
+        )
+    })?;
+    Ok(())
 }
 
 /// The record resampled to the loop step and scaled: by its `scale`, or by the scale that
@@ -260,7 +318,7 @@ fn load_scaled<E: Experiment>(
     config: &E,
     record: &RecordChoice,
     reference: &ReferenceSpec<'_>,
-) -> Result<(Vec<f64>, f64), StudyError> {
+) -> Result<(Vec<f64>, f64, Vec<String>), StudyError> {
     let dt_s = config.dt_s();
     let scale = match record.scale_to_reference_drift_m {
         None => record.scale,
@@ -278,7 +336,39 @@ fn load_scaled<E: Experiment>(
             target / peak
         }
     };
-    Ok((config.ground_motion(load_ground_motion(&record.name, scale, dt_s)?)?, scale))
+    let err = |source| StudyError::Record { record: record.name.clone(), source };
+    let raw = rild_structures::GroundMotion::load(&record.name).map_err(err)?;
+    let warnings = suspicious(&raw, scale, dt_s);
+    Ok((config.ground_motion(load_ground_motion(&record.name, scale, dt_s)?)?, scale, warnings))
+}
+
+/// Peak ground acceleration above which a scaled record is flagged (m/s², about 5 g; the
+/// largest recorded are near 30 m/s²).
+pub const SUSPICIOUS_PGA_M_PER_S2: f64 = 50.0;
+
+/// Legal but suspicious inputs: a very short record, a loop step coarser than the record's
+/// (content between the two Nyquist frequencies is lost), an implausible peak acceleration.
+pub fn suspicious(record: &rild_structures::GroundMotion, scale: f64, dt_s: f64) -> Vec<String> {
+    let mut out = Vec::new();
+    let n = record.acceleration_m_per_s2.len();
+    if n < 16 {
+        out.push(format!("record {} has only {n} samples", record.name));
+    }
+    if dt_s > record.dt_s * (1.0 + 1e-9) {
+        out.push(format!(
+            "loop step {dt_s} s is coarser than the record's {} s: content above {:.3} Hz is lost in the resampling",
+            record.dt_s,
+            0.5 / dt_s
+        ));
+    }
+    let pga = scale.abs() * record.pga_m_per_s2();
+    if pga > SUSPICIOUS_PGA_M_PER_S2 {
+        out.push(format!(
+            "record {} scaled by {scale} peaks at {pga:.1} m/s², above {SUSPICIOUS_PGA_M_PER_S2} m/s² (≈ 5 g)",
+            record.name
+        ));
+    }
+    out
 }
 
 /// Loads a record by name or path, scales it and resamples it to the loop step.

@@ -67,6 +67,23 @@ pub struct RunSummary {
     /// matching another controller's peak drift).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub calibrated: Option<Calibration>,
+    /// Where a stop request (SIGINT/SIGTERM) ended this case (s of the record); `stopped` says
+    /// the same in words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_at_s: Option<f64>,
+    /// Each injected fault with the number of steps it acted on in this case: a case that
+    /// completes with a fault that acted ran degraded.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultSteps>,
+}
+
+/// How long one injected fault acted in one case.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct FaultSteps {
+    /// The fault (`sensor force dropout_hold`, `frame_overrun`, …).
+    pub fault: String,
+    /// Loop steps of the case inside the fault's window.
+    pub steps: u64,
 }
 
 /// A parameter found by calibration, and what it was matched to.
@@ -117,6 +134,20 @@ pub struct Summary {
     /// The record's note from the scenario (e.g. that it stands in for another record).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// Whether every case ran to its end; `false` when the run was interrupted: every case
+    /// then stopped at its next step boundary and its row and columns hold what it computed.
+    pub complete: bool,
+    /// Where an interrupted run stopped: the furthest simulated time (s) a case reached; each
+    /// row's `stopped_at_s` is its own.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_at_s: Option<f64>,
+    /// Each injected fault and its window of loop steps (`"sensor force dropout_hold: steps
+    /// 4000..5000"`); each row's `faults` says how many of them its case ran through.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<String>,
+    /// Inputs that are legal but suspicious (also printed on stderr).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// Formats the runs as a fixed-width text table (peaks, RMS, NRMSE in %). `track_dis` is the

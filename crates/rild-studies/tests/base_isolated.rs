@@ -40,8 +40,14 @@ fn same_scenario_gives_bit_identical_output() {
     let (b, rb) = run(&c, &ControllerName::AdaptiveVd, &ag);
     assert_eq!(a, Outcome::Completed);
     assert_eq!(a, b);
+    // Equal lengths and a non-trivial run: a zip over empty recorders would pass.
+    assert_eq!((ra.len(), ra.columns().count()), (rb.len(), rb.columns().count()));
+    assert_eq!(ra.len(), ag.len());
+    let force = ra.column(rild_rths::channel::Channel::MeasuredForce).unwrap();
+    assert!(force.iter().any(|f| f.abs() > 1e3), "the damper works");
     for (x, y) in ra.columns().zip(rb.columns()) {
-        assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()));
+        assert_eq!(x.len(), y.len());
+        assert!(x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits()));
     }
 }
 

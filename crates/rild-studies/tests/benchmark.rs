@@ -200,8 +200,9 @@ fn sample_controller_short_run_is_stable_with_the_closed_loop_delay() {
     assert!(rec.stable(), "{:?}", rec.trip());
     assert_eq!(rec.len(), p.len());
     let j = p.criteria(&rec);
-    // Independent estimate: the phase delay of the discrete closed loop
-    // T = G_d·G_C·G_T/(1 + G_d·G_C) at the first mode (3.61 Hz) is 4.59 ms.
+    // The phase delay of the discrete closed loop T = G_d·G_C·G_T/(1 + G_d·G_C) at the first
+    // mode (3.61 Hz), from the plant's frequency response; checked against an independent
+    // time-domain measurement below (stepping the plant and the controller on a sine).
     let f = 3.61;
     let w = 2.0 * PI * f;
     let z1 = Complex::from_polar(1.0, -w * DT_S);
@@ -211,7 +212,14 @@ fn sample_controller_short_run_is_stable_with_the_closed_loop_delay() {
     let pi = Complex::from(SAMPLE_KP) + Complex::from(SAMPLE_KI_PER_S) / s;
     let t = g * pi * lead / (Complex::from(1.0) + g * pi);
     let delay_ms = -t.arg() / w * 1e3;
-    assert!((delay_ms - 4.59).abs() < 0.01, "closed-loop delay {delay_ms}");
+    let stepped_ms = stepped_closed_loop_delay_ms(f);
+    // The sine fit over 10 s resolves the phase to far better than 1 µs; the two methods share
+    // only the plant's and controller's definitions.
+    assert!(
+        (delay_ms - stepped_ms).abs() < 1e-3,
+        "closed-loop delay {delay_ms} ms vs stepped {stepped_ms} ms"
+    );
+    assert!((1.0..20.0).contains(&delay_ms), "a delay of a few ms: {delay_ms}");
     // J1 is a whole number of samples (0.244 ms each) and sees the noise: within 2 samples.
     assert!((j.j1 - delay_ms).abs() < 0.5, "J1 = {} ms vs {delay_ms}", j.j1);
     // The sensor noise alone (0.018 mm RMS) sets a floor under J2 of 0.018 mm / std(y).
@@ -320,4 +328,40 @@ fn bad_inputs_are_named() {
     assert!(e.contains("stiffness_n_per_m"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(ControllerKind::from_name("pid").unwrap_err().to_string().contains("sample"));
+}
+
+/// The sample controller and the nominal plant stepped in closed loop on a target sine of
+/// `f` Hz (the controller reads the plant's displacement of the previous step, as in the
+/// loop), and the delay of the displacement behind the target from least-squares sine fits
+/// over the last 10 s of 12 s (the first 2 s let the PI's integrator settle).
+fn stepped_closed_loop_delay_ms(f: f64) -> f64 {
+    use rild_devices::PlantInput;
+    let mut plant = BenchmarkPlantConfig::default().build(DT_S).unwrap();
+    let mut controller = SampleController::new(DT_S).unwrap();
+    let w = 2.0 * PI * f;
+    let steps = (12.0 / DT_S) as usize;
+    let settle = (2.0 / DT_S) as usize;
+    let mut measured = 0.0;
+    // Σ x·sin, Σ x·cos for the target (r) and the displacement (x).
+    let (mut rs, mut rc, mut xs, mut xc) = (0.0, 0.0, 0.0, 0.0);
+    for k in 0..steps {
+        let t = k as f64 * DT_S;
+        let r = 1e-3 * (w * t).sin();
+        let u = controller.process(CompensatorInput {
+            target_m: r,
+            target_velocity_m_per_s: 0.0,
+            target_acceleration_m_per_s2: 0.0,
+            measured_m: measured,
+        });
+        if k >= settle {
+            rs += r * (w * t).sin();
+            rc += r * (w * t).cos();
+            xs += measured * (w * t).sin();
+            xc += measured * (w * t).cos();
+        }
+        measured = plant.process(PlantInput { command_m: u, reaction_force_n: 0.0 }).displacement_m;
+    }
+    let lag = rc.atan2(rs) - xc.atan2(xs);
+    let lag = (lag + PI).rem_euclid(2.0 * PI) - PI;
+    lag / w * 1e3
 }

@@ -99,6 +99,16 @@ impl FrequencyDomainModel {
     /// assert_eq!(model.method(), Method::Modal);
     /// ```
     pub fn new(structure: &Structure, elements: &[Element]) -> Result<Self, AnalysisError> {
+        let n = structure.dof_count() as f64;
+        // The eigendecomposition of the 2n×2n A₊ (≈ 10·(2n)³) and its self-check, 4n dense
+        // complex solves of ≈ (8/3)·n³ each.
+        crate::budget::check_work(80.0 * n.powi(3) + 10.7 * n.powi(4), || {
+            format!(
+                "the modal form of `{}` ({} DOFs) and its self-check",
+                structure.name(),
+                structure.dof_count()
+            )
+        })?;
         let mut model = Self::assemble(structure, elements)?;
         if model.dispersive.is_empty() {
             model.build_modal()?;

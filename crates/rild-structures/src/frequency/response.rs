@@ -77,6 +77,24 @@ impl FrequencyDomainModel {
             }
         }
         let dofs: Vec<usize> = (0..self.n).filter(|&i| needed[i]).collect();
+        // Everything below, sized before it is allocated: the DOF spectra, the time and
+        // spectrum buffers and FFT scratch, and the outputs.
+        let bytes = (bins as u128 * 16)
+            .saturating_mul(dofs.len() as u128 + 4)
+            .saturating_add(nfft as u128 * 8 * 3)
+            .saturating_add((len as u128 * 8).saturating_mul(outputs.len() as u128));
+        crate::budget::check(bytes, || {
+            format!(
+                "the frequency-domain response of {} DOFs over {bins} bins (FFT length {nfft} for {len} samples) with {} outputs",
+                dofs.len(),
+                outputs.len()
+            )
+        })?;
+        let n = self.n as f64;
+        let per_bin = if self.modal.is_some() { 8.0 * 2.0 * n * dofs.len() as f64 } else { 2.7 * n.powi(3) };
+        crate::budget::check_work(bins as f64 * per_bin, || {
+            format!("the frequency-domain response of {} DOFs over {bins} bins", self.n)
+        })?;
         let mut slot = vec![usize::MAX; self.n];
         for (s, &i) in dofs.iter().enumerate() {
             slot[i] = s;

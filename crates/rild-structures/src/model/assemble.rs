@@ -19,6 +19,17 @@ impl StructureFile {
         let v = Validator { file };
         let name = self.name.clone();
         let description = self.description.clone();
+        let dofs = match &self.model {
+            ModelConfig::Sdof(_) => 1,
+            ModelConfig::ShearBuilding(c) => c.stories.len(),
+            ModelConfig::QuarterCar(_) => 2,
+            ModelConfig::Matrices(c) => c.mass_kg.len(),
+        } as u128;
+        // M, C, K and the RILD matrix E are dense n×n.
+        crate::budget::check(crate::budget::bytes_of::<f64>(4 * dofs * dofs), || {
+            format!("{}: the dense matrices of {dofs} DOFs", file.display())
+        })
+        .map_err(|e| v.err("model", &format!("{dofs} DOFs"), &e.to_string()))?;
         match &self.model {
             ModelConfig::Sdof(c) => c.assemble(&v, name, description),
             ModelConfig::ShearBuilding(c) => c.assemble(&v, name, description),

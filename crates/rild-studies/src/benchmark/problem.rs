@@ -28,6 +28,9 @@ pub struct Problem {
     pub reference_floors_m: [Vec<f64>; 3],
 }
 
+/// Shortest record cut accepted (s).
+pub const MIN_DURATION_S: f64 = 1.0;
+
 impl Problem {
     /// `record` resampled to 4096 Hz, scaled by `scale`, optionally cut to `duration_s`.
     ///
@@ -56,11 +59,13 @@ impl Problem {
             .scaled(scale)
             .acceleration_m_per_s2;
         if let Some(d) = duration_s {
-            if !(d.is_finite() && d > 0.0) {
+            // The criteria are ratios to the reference response, which is (nearly) zero in the
+            // first instants of the record: below a second they are NaN or noise.
+            if !(d.is_finite() && d >= MIN_DURATION_S) {
                 return Err(RthsError::Parameter {
                     parameter: "duration_s",
                     value: d,
-                    reason: "must be positive",
+                    reason: "must be at least 1 s: the criteria are ratios to the reference response, which is (nearly) zero before",
                 });
             }
             ground.truncate((d / DT_S).round() as usize + 1);

@@ -146,16 +146,32 @@ pub struct Sweep {
     pub nominal: Vec<NominalRun>,
     /// The problems, in case order (they hold the reference responses).
     pub problems: Vec<Problem>,
+    /// A stop request ended the sweep early: only the finished case × controller pairs are in
+    /// `summary`.
+    pub interrupted: bool,
 }
 
-/// Runs the sweep. `progress` is called after each case × controller with
-/// `(done, total)`.
+/// Runs the sweep. `progress` is called after each run (every plant of every case ×
+/// controller) with `(done, total)` runs. Sized against the memory budget before anything is
+/// allocated; a stop request ([`rild_rths::interrupt`]) ends it after the current run, with
+/// `interrupted` set and the rows of the case × controller pairs that finished.
 pub fn sweep(
     options: &SweepOptions,
     cases: &[BuildingCase],
     record: &GroundMotion,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Sweep, RthsError> {
+    let plants_per_pair = options.perturbed.checked_add(1);
+    let pairs = options.cases.len().checked_mul(options.controllers.len());
+    let total_runs = plants_per_pair.zip(pairs).and_then(|(a, b)| a.checked_mul(b)).unwrap_or(usize::MAX);
+    let per_plant = std::mem::size_of::<BenchmarkPlantConfig>()
+        + std::mem::size_of::<Criteria>() * (1 + options.controllers.len());
+    rild_structures::budget::check((options.perturbed as u128).saturating_mul(per_plant as u128), || {
+        format!(
+            "{} perturbed plants ({per_plant} bytes each with their criteria; {total_runs} runs in all)",
+            options.perturbed
+        )
+    })?;
     let plants: Vec<BenchmarkPlantConfig> = (0..options.perturbed as u64)
         .map(|i| BenchmarkPlantConfig::perturbed(options.seed.wrapping_add(PLANT_SEED_OFFSET + i)))
         .collect();
@@ -165,8 +181,15 @@ pub fn sweep(
         floors: Vec::new(),
         nominal: Vec::new(),
         problems: Vec::new(),
+        interrupted: false,
     };
-    let total = options.cases.len() * options.controllers.len();
+    let mut done = 0;
+    let mut tick = |out: &mut Sweep| {
+        done += 1;
+        progress(done, total_runs);
+        out.interrupted = rild_rths::interrupt::requested();
+        out.interrupted
+    };
     for &number in &options.cases {
         let case = cases.iter().find(|c| c.number == number).ok_or(RthsError::Parameter {
             parameter: "case",
@@ -192,6 +215,10 @@ pub fn sweep(
             let controller = kind.build(DT_S)?;
             let description = controller.describe();
             let nominal = run(&problem, &BenchmarkPlantConfig::default(), controller, settings)?;
+            if tick(&mut out) {
+                out.problems.push(problem);
+                return Ok(out);
+            }
             let mut stops = Vec::new();
             if let Some(t) = nominal.trip() {
                 stops.push(format!("nominal: {t}"));
@@ -203,6 +230,10 @@ pub fn sweep(
                     stops.push(format!("perturbed {i}: {t}"));
                 }
                 perturbed.push(problem.criteria(&rec));
+                if tick(&mut out) {
+                    out.problems.push(problem);
+                    return Ok(out);
+                }
             }
             out.summary.cases.push(CaseResult {
                 case: number,
@@ -214,7 +245,6 @@ pub fn sweep(
                 description,
             });
             out.nominal.push(NominalRun { case: number, controller: kind, recording: nominal });
-            progress(out.summary.cases.len(), total);
         }
         out.problems.push(problem);
     }

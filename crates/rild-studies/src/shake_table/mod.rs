@@ -17,7 +17,7 @@ use rild_rths::components::{AnyDevice, AnyElement, AnyTrackingLaw};
 use rild_rths::controlled::ControlledStructure;
 use rild_rths::element::{ControlledDevice, LinearElement, PassiveDevice};
 use rild_rths::fixed_step::{FixedStepLoop, Pacing};
-use rild_rths::interlock::Limits;
+use rild_rths::interlock::{Limits, Trip};
 use rild_rths::recorder::Recorder;
 use rild_rths::shake_table::{ShakeTableLoop, TableLimits, TableTarget};
 use rild_structures::{ElementKind, ModelConfig, Structure, StructureFile};
@@ -319,7 +319,7 @@ impl ShakeTableRthsConfig {
         ground: &[f64],
         paced: Option<Pacing>,
         observer: &dyn Observer,
-    ) -> Result<(Signals, Option<String>, Option<rild_rths::latency::LatencyReport>), StudyError> {
+    ) -> Result<(Signals, Option<Trip>, Option<rild_rths::latency::LatencyReport>), StudyError> {
         let mut sim = build_loop(self, p, spec, viscous_n_s_per_m, ground.len())?;
         let (stopped, latency) = drive(&mut sim, ground, paced, observer);
         Ok((signals_of(sim.recorder(), p), stopped, latency))
@@ -426,14 +426,11 @@ impl Experiment for ShakeTableRthsConfig {
     }
 
     fn validate(&self) -> Result<(), StudyError> {
-        positive("dt_s", self.dt_s)?;
-        if self.dt_s > MAX_DT_S {
-            return Err(StudyError::parameter(
-                "dt_s",
-                self.dt_s,
-                "must be at most 0.005 s: the table's valve and the damper's 3 ms lag need 200 Hz or faster",
-            ));
-        }
+        crate::loop_step(
+            self.dt_s,
+            MAX_DT_S,
+            "the table's valve and the damper's 3 ms lag need 200 Hz or faster",
+        )?;
         if self.loss_factors.is_empty() {
             return Err(StudyError::parameter("loss_factors", 0.0, "at least one loss factor is needed"));
         }

@@ -1,0 +1,193 @@
+//! Fault injection in the base-isolated hybrid loop, one test per fault: each either leaves
+//! the run complete and visibly degraded (compared with the healthy run over the fault's
+//! window) or drives a signal non-finite so that the interlock stops the run with every sample
+//! up to the trip kept. The faults act from 2 s on the first 4 s of 30 % Kobe.
+
+use rild_rths::channel::Channel;
+use rild_rths::fault::{Fault, SensorFaultKind, SensorName};
+use rild_rths::fixed_step::FixedStepLoop as _;
+use rild_rths::hybrid::Outcome;
+use rild_rths::interlock::Limit;
+use rild_rths::recorder::Recorder;
+use rild_studies::actuator::{self, ActuatorRthsConfig};
+use rild_studies::base_isolated::BaseIsolated;
+use rild_studies::config::{ControllerSpec, read_scenario};
+use rild_studies::runner::{self, Study as _};
+
+const START_S: f64 = 2.0;
+const LENGTH_S: f64 = 0.5;
+
+fn config(faults: Vec<Fault>) -> ActuatorRthsConfig {
+    let mut c: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario()).unwrap();
+    c.faults = faults;
+    c
+}
+
+fn run(faults: Vec<Fault>) -> (Outcome, Recorder, ActuatorRthsConfig) {
+    let c = config(faults);
+    let mut ag = runner::load_ground_motion("kobe-jma-ns", 0.3, c.dt_s).unwrap();
+    ag.truncate((4.0 / c.dt_s) as usize);
+    let prepared = actuator::prepare(&c).unwrap();
+    let mut sim = actuator::build_loop(&c, &prepared, &ControllerSpec::Cfb, ag.len()).unwrap();
+    let outcome = sim.run(&ag, |_| {});
+    (outcome, sim.into_recorder(), c)
+}
+
+fn sensor(sensor: SensorName, kind: SensorFaultKind) -> Fault {
+    Fault::Sensor { sensor, kind, start_s: START_S, duration_s: LENGTH_S }
+}
+
+/// The fault's window in samples of the run.
+fn window(c: &ActuatorRthsConfig) -> std::ops::Range<usize> {
+    let first = (START_S / c.dt_s).round() as usize;
+    first..first + (LENGTH_S / c.dt_s).round() as usize
+}
+
+/// Largest difference between the faulty and the healthy run of `channel` over the window.
+fn degradation(faulty: &Recorder, channel: Channel, c: &ActuatorRthsConfig) -> (f64, f64) {
+    let (_, healthy, _) = run(Vec::new());
+    let a = faulty.column(channel).unwrap();
+    let b = healthy.column(channel).unwrap();
+    assert_eq!(a.len(), b.len(), "both runs complete");
+    let w = window(c);
+    let diff = a[w.clone()].iter().zip(&b[w.clone()]).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+    let scale = b[w].iter().fold(0.0_f64, |m, y| m.max(y.abs()));
+    (diff, scale)
+}
+
+#[test]
+fn a_force_sensor_dropout_holds_its_reading_and_the_run_continues_degraded() {
+    let (outcome, r, c) = run(vec![sensor(SensorName::Force, SensorFaultKind::DropoutHold)]);
+    assert_eq!(outcome, Outcome::Completed);
+    let f = r.column(Channel::MeasuredForce).unwrap();
+    let w = window(&c);
+    assert!(f[w.clone()].iter().all(|v| *v == f[w.start - 1]), "held at the last reading");
+    assert!(f[w.end] != f[w.start - 1], "reads again after the window");
+    let (diff, scale) = degradation(&r, Channel::MeasuredForce, &c);
+    assert!(diff > 0.05 * scale, "the hold changes what the law sees: {diff} vs {scale}");
+}
+
+#[test]
+fn a_force_sensor_dropout_to_zero_reads_zero() {
+    let (outcome, r, c) = run(vec![sensor(SensorName::Force, SensorFaultKind::DropoutZero)]);
+    assert_eq!(outcome, Outcome::Completed);
+    let f = r.column(Channel::MeasuredForce).unwrap();
+    assert!(f[window(&c)].iter().all(|v| *v == 0.0));
+    assert!(f[window(&c).end + 10].abs() > 0.0);
+}
+
+#[test]
+fn a_stuck_displacement_sensor_degrades_the_run() {
+    let (outcome, r, c) = run(vec![sensor(SensorName::Displacement, SensorFaultKind::Stuck { value: 0.0 })]);
+    assert_eq!(outcome, Outcome::Completed);
+    let (diff, scale) = degradation(&r, Channel::DesiredForce, &c);
+    assert!(diff > 0.05 * scale && scale > 0.0, "the CFB reads a stuck drift: {diff} vs {scale}");
+}
+
+#[test]
+fn a_spike_on_the_acceleration_sensor_degrades_the_run() {
+    let (outcome, r, c) = run(vec![Fault::Sensor {
+        sensor: SensorName::Acceleration,
+        kind: SensorFaultKind::Spike { magnitude: 50.0 },
+        start_s: START_S,
+        duration_s: 0.01,
+    }]);
+    assert_eq!(outcome, Outcome::Completed);
+    let (_, healthy, _) = run(Vec::new());
+    let a = r.column(Channel::DeviceCommand).unwrap();
+    let b = healthy.column(Channel::DeviceCommand).unwrap();
+    assert!(a != b, "a 50 m/s² spike reaches the command");
+}
+
+#[test]
+fn a_nan_velocity_reading_trips_the_interlock_and_keeps_every_sample() {
+    let (outcome, r, c) = run(vec![sensor(SensorName::Velocity, SensorFaultKind::NotANumber)]);
+    let Outcome::Stopped(trip) = outcome else { panic!("a NaN reading must stop the run") };
+    assert_eq!(trip.limit, Limit::NonFinite, "{trip}");
+    // Within a few steps of the fault's start (the anti-alias filter passes NaN at once).
+    assert!((trip.time_s - START_S).abs() < 10.0 * c.dt_s, "{trip}");
+    let kept = r.column(Channel::Time).unwrap();
+    assert_eq!(kept.len(), (trip.time_s / c.dt_s).round() as usize + 1, "every sample up to the trip");
+    assert!(kept.iter().all(|t| t.is_finite()));
+}
+
+#[test]
+fn a_frame_overrun_keeps_the_previous_command_and_degrades_tracking() {
+    let (outcome, r, c) = run(vec![Fault::FrameOverrun { start_s: START_S, duration_s: LENGTH_S }]);
+    assert_eq!(outcome, Outcome::Completed);
+    let (diff, scale) = degradation(&r, Channel::InterfaceDisplacement, &c);
+    assert!(diff > 0.0 && scale > 0.0, "{diff} vs {scale}");
+    // Held for the whole window, the actuator stands still at its last command: its
+    // displacement settles and moves far less than the healthy one's.
+    let x = r.column(Channel::InterfaceDisplacement).unwrap();
+    let w = window(&c);
+    let tail = &x[w.start + w.len() / 2..w.end];
+    let spread = tail.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v))
+        - tail.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    assert!(spread < 0.2 * scale, "the actuator holds still: spread {spread} vs healthy peak {scale}");
+}
+
+#[test]
+fn actuator_saturation_clips_the_imposed_displacement() {
+    let (_, healthy, c) = run(Vec::new());
+    let w = window(&c);
+    let peak = healthy.column(Channel::InterfaceDisplacement).unwrap()[w.clone()]
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let limit_m = 0.3 * peak;
+    let (outcome, r, _) =
+        run(vec![Fault::ActuatorSaturation { limit_m, start_s: START_S, duration_s: LENGTH_S }]);
+    assert_eq!(outcome, Outcome::Completed);
+    let x = r.column(Channel::InterfaceDisplacement).unwrap();
+    // After the actuator's lag (20 ms) the imposed motion stays within the clipped command.
+    let clipped = x[w.start + 100..w.end].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(clipped <= 1.05 * limit_m, "{clipped} vs limit {limit_m} (healthy peak {peak})");
+}
+
+#[test]
+fn an_open_coil_lets_the_current_fall_to_zero_and_the_run_continues_passive_off() {
+    let (outcome, r, c) = run(vec![Fault::CoilOpenCircuit { start_s: START_S, duration_s: LENGTH_S }]);
+    assert_eq!(outcome, Outcome::Completed);
+    let (_, healthy, _) = run(Vec::new());
+    let w = window(&c);
+    let i = r.column(Channel::CoilCurrent).unwrap();
+    let i_healthy = healthy.column(Channel::CoilCurrent).unwrap();
+    let late = w.start + w.len() / 2..w.end;
+    let healthy_peak = i_healthy[late.clone()].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let faulty_peak = i[late].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(healthy_peak > 0.1, "the healthy law drives the coil: {healthy_peak} A");
+    assert!(faulty_peak < 0.02 * healthy_peak, "{faulty_peak} A vs {healthy_peak} A");
+}
+
+#[test]
+fn the_summary_lists_each_fault_with_the_steps_it_acted_on() {
+    let dir = std::env::temp_dir().join(format!("rild-faults-summary-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut c = config(vec![sensor(SensorName::Force, SensorFaultKind::DropoutHold)]);
+    let path = {
+        let record = rild_structures::GroundMotion::load("kobe-jma-ns").unwrap();
+        let mut text = format!("# dt_s: {}\n# npts: 400\n", record.dt_s);
+        for (i, a) in record.acceleration_m_per_s2.iter().take(400).enumerate() {
+            text.push_str(&format!("{:.4} {a:e}\n", i as f64 * record.dt_s));
+        }
+        let p = dir.join("kobe-4s.txt");
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    c.records = vec![rild_studies::config::RecordChoice {
+        name: path.display().to_string(),
+        scale: 0.3,
+        scale_to_reference_drift_m: None,
+        note: None,
+        window_s: None,
+    }];
+    c.controllers = vec![ControllerSpec::Cfb];
+    let options = runner::RunOptions { out_dir: dir.join("out"), figures: false, paced: None };
+    let results = runner::run::<BaseIsolated>(&c, &options, &runner::Quiet).unwrap();
+    let faults = &results[0].summary.faults;
+    assert_eq!(faults, &["sensor force dropout_hold: steps 4000..5000; cfb 1000".to_owned()]);
+    let json = std::fs::read_to_string(results[0].out_dir.join("summary.json")).unwrap();
+    assert!(json.contains("dropout_hold: steps 4000..5000; cfb 1000"), "{json}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

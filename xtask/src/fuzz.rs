@@ -1,9 +1,9 @@
 //! `cargo xtask fuzz [--seconds N] [--target NAME]…`: runs the libFuzzer targets of `fuzz/`
 //! (the three record readers, the structure and scenario loaders, `--set` parsing) for a
-//! bounded time each, seeded from `fixtures/`. Installs `cargo-fuzz` from crates.io if it is
-//! missing; uses the nightly toolchain when rustup has one, and otherwise the stable one with
-//! `RUSTC_BOOTSTRAP=1` (the `-Z` sanitizer flags cargo-fuzz passes need one or the other). The
-//! normal build never compiles `fuzz/`. A crash is saved under `fuzz/artifacts/<target>/` and
+//! bounded time each, seeded from `fixtures/`. Installs `cargo-fuzz` from crates.io and the
+//! nightly toolchain through rustup when they are missing (the `-Z` sanitizer flags cargo-fuzz
+//! passes need nightly); without rustup it falls back to the stable toolchain with
+//! `RUSTC_BOOTSTRAP=1`. The normal build never compiles `fuzz/` (excluded from the workspace). A crash is saved under `fuzz/artifacts/<target>/` and
 //! the command fails: turn the input into a regression test.
 
 use std::path::{Path, PathBuf};
@@ -104,7 +104,14 @@ pub fn run(args: &Args) -> crate::Result {
             return Err("cargo install cargo-fuzz failed".into());
         }
     }
-    let nightly = succeeds(Command::new("rustup").args(["run", "nightly", "rustc", "--version"]));
+    let mut nightly = succeeds(Command::new("rustup").args(["run", "nightly", "rustc", "--version"]));
+    if !nightly && succeeds(Command::new("rustup").arg("--version")) {
+        eprintln!("installing the nightly toolchain through rustup (once)");
+        nightly = Command::new("rustup")
+            .args(["toolchain", "install", "nightly", "--profile", "minimal"])
+            .status()?
+            .success();
+    }
     let targets: Vec<&str> = if args.targets.is_empty() {
         TARGETS.to_vec()
     } else {

@@ -95,7 +95,7 @@ pub enum StudyError {
     Interrupted {
         /// The record being run.
         record: String,
-        /// Simulated time reached by the case that was running (s).
+        /// The furthest simulated time an interrupted case reached (s).
         stopped_at_s: f64,
         /// The folder holding what was computed.
         out_dir: PathBuf,

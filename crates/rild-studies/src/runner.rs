@@ -170,7 +170,10 @@ fn run_record<S: Study>(
         // Per case: the steps of each fault's window this case ran through.
         row.faults = fault_windows
             .iter()
-            .map(|(label, window)| FaultSteps { fault: label.clone(), steps: window.overlap(signals.len() as u64) })
+            .map(|(label, window)| FaultSteps {
+                fault: label.clone(),
+                steps: window.overlap(signals.len() as u64),
+            })
             .collect();
         if let Some(l) = latency {
             observer.report(&format!(
@@ -243,7 +246,10 @@ fn run_record<S: Study>(
         settings: config.settings_json(p),
         note: record.note.clone(),
         complete: stopped_at_s.is_none(),
-        faults: fault_windows.iter().map(|(label, w)| format!("{label}: steps {}..{}", w.first, w.end)).collect(),
+        faults: fault_windows
+            .iter()
+            .map(|(label, w)| format!("{label}: steps {}..{}", w.first, w.end))
+            .collect(),
         stopped_at_s,
         warnings,
     };

@@ -339,8 +339,11 @@ fn stepped_closed_loop_delay_ms(f: f64) -> f64 {
     let mut plant = BenchmarkPlantConfig::default().build(DT_S).unwrap();
     let mut controller = SampleController::new(DT_S).unwrap();
     let w = 2.0 * PI * f;
-    let steps = (12.0 / DT_S) as usize;
     let settle = (2.0 / DT_S) as usize;
+    // Correlated over a whole number of periods (36 at 3.61 Hz, about 10 s): over a fractional
+    // one the sin/cos sums leak into each other and bias the phase by about 0.1 sample.
+    let periods = (10.0 * f).floor();
+    let steps = settle + (periods / f / DT_S).round() as usize;
     let mut measured = 0.0;
     // Σ x·sin, Σ x·cos for the target (r) and the displacement (x).
     let (mut rs, mut rc, mut xs, mut xc) = (0.0, 0.0, 0.0, 0.0);

@@ -1,7 +1,8 @@
 //! Fault injection in the base-isolated hybrid loop, one test per fault: each either leaves
 //! the run complete and visibly degraded (compared with the healthy run over the fault's
 //! window) or drives a signal non-finite so that the interlock stops the run with every sample
-//! up to the trip kept. The faults act from 2 s on the first 4 s of 30 % Kobe.
+//! up to the trip kept. The faults act from 2 s on the first 4 s of 30 % Kobe (saturation: 6–7 s
+//! of the first 8 s).
 
 use rild_rths::channel::Channel;
 use rild_rths::fault::{Fault, SensorFaultKind, SensorName};
@@ -24,9 +25,14 @@ fn config(faults: Vec<Fault>) -> ActuatorRthsConfig {
 }
 
 fn run(faults: Vec<Fault>) -> (Outcome, Recorder, ActuatorRthsConfig) {
+    run_for(faults, 4.0)
+}
+
+/// The first `seconds` of 30 % Kobe.
+fn run_for(faults: Vec<Fault>, seconds: f64) -> (Outcome, Recorder, ActuatorRthsConfig) {
     let c = config(faults);
     let mut ag = runner::load_ground_motion("kobe-jma-ns", 0.3, c.dt_s).unwrap();
-    ag.truncate((4.0 / c.dt_s) as usize);
+    ag.truncate((seconds / c.dt_s) as usize);
     let prepared = actuator::prepare(&c).unwrap();
     let mut sim = actuator::build_loop(&c, &prepared, &ControllerSpec::Cfb, ag.len()).unwrap();
     let outcome = sim.run(&ag, |_| {});
@@ -85,10 +91,10 @@ fn a_stuck_displacement_sensor_degrades_the_run() {
 }
 
 #[test]
-fn a_spike_on_the_acceleration_sensor_degrades_the_run() {
-    let (outcome, r, c) = run(vec![Fault::Sensor {
-        sensor: SensorName::Acceleration,
-        kind: SensorFaultKind::Spike { magnitude: 50.0 },
+fn a_spike_on_the_load_cell_degrades_the_run() {
+    let (outcome, r, _) = run(vec![Fault::Sensor {
+        sensor: SensorName::Force,
+        kind: SensorFaultKind::Spike { magnitude: 50e3 },
         start_s: START_S,
         duration_s: 0.01,
     }]);
@@ -96,15 +102,20 @@ fn a_spike_on_the_acceleration_sensor_degrades_the_run() {
     let (_, healthy, _) = run(Vec::new());
     let a = r.column(Channel::DeviceCommand).unwrap();
     let b = healthy.column(Channel::DeviceCommand).unwrap();
-    assert!(a != b, "a 50 m/s² spike reaches the command");
+    assert_eq!(a.len(), b.len());
+    let w = (START_S / 0.0005) as usize..((START_S + 0.05) / 0.0005) as usize;
+    let changed = a[w.clone()].iter().zip(&b[w]).filter(|(x, y)| x != y).count();
+    assert!(changed > 0, "a 50 kN spike on the measured force reaches the coil command");
+    assert_eq!(a[..(START_S / 0.0005) as usize], b[..(START_S / 0.0005) as usize], "identical before it");
 }
 
 #[test]
-fn a_nan_velocity_reading_trips_the_interlock_and_keeps_every_sample() {
-    let (outcome, r, c) = run(vec![sensor(SensorName::Velocity, SensorFaultKind::NotANumber)]);
+fn a_nan_load_cell_reading_trips_the_interlock_and_keeps_every_sample() {
+    // The measured force drives the numerical substructure, so NaN reaches the target at once.
+    let (outcome, r, c) = run(vec![sensor(SensorName::Force, SensorFaultKind::NotANumber)]);
     let Outcome::Stopped(trip) = outcome else { panic!("a NaN reading must stop the run") };
     assert_eq!(trip.limit, Limit::NonFinite, "{trip}");
-    // Within a few steps of the fault's start (the anti-alias filter passes NaN at once).
+    // Within a few steps of the fault's start.
     assert!((trip.time_s - START_S).abs() < 10.0 * c.dt_s, "{trip}");
     let kept = r.column(Channel::Time).unwrap();
     assert_eq!(kept.len(), (trip.time_s / c.dt_s).round() as usize + 1, "every sample up to the trip");
@@ -129,19 +140,26 @@ fn a_frame_overrun_keeps_the_previous_command_and_degrades_tracking() {
 
 #[test]
 fn actuator_saturation_clips_the_imposed_displacement() {
-    let (_, healthy, c) = run(Vec::new());
-    let w = window(&c);
+    // Over 6–7 s of 30 % Kobe, where the isolation drift is centimetres (before 4 s it is tens
+    // of micrometres, the size of the oil column's compliance under the damper force).
+    let (start_s, duration_s) = (6.0, 1.0);
+    let (_, healthy, c) = run_for(Vec::new(), 8.0);
+    let w = (start_s / c.dt_s) as usize..((start_s + duration_s) / c.dt_s) as usize;
     let peak = healthy.column(Channel::InterfaceDisplacement).unwrap()[w.clone()]
         .iter()
         .fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(peak > 1e-3, "a motion worth clipping: {peak} m");
     let limit_m = 0.3 * peak;
-    let (outcome, r, _) =
-        run(vec![Fault::ActuatorSaturation { limit_m, start_s: START_S, duration_s: LENGTH_S }]);
+    let (outcome, r, _) = run_for(vec![Fault::ActuatorSaturation { limit_m, start_s, duration_s }], 8.0);
     assert_eq!(outcome, Outcome::Completed);
     let x = r.column(Channel::InterfaceDisplacement).unwrap();
-    // After the actuator's lag (20 ms) the imposed motion stays within the clipped command.
+    // After the actuator's lag (50 ms) the imposed motion stays within the clipped command
+    // (5 % for the actuator's overshoot and compliance), and reaches it.
     let clipped = x[w.start + 100..w.end].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    assert!(clipped <= 1.05 * limit_m, "{clipped} vs limit {limit_m} (healthy peak {peak})");
+    assert!(
+        clipped <= 1.05 * limit_m && clipped > 0.9 * limit_m,
+        "{clipped} vs limit {limit_m} (healthy peak {peak})"
+    );
 }
 
 #[test]
@@ -160,34 +178,63 @@ fn an_open_coil_lets_the_current_fall_to_zero_and_the_run_continues_passive_off(
 }
 
 #[test]
-fn the_summary_lists_each_fault_with_the_steps_it_acted_on() {
+fn the_summary_lists_each_fault_and_every_case_the_steps_it_acted_on() {
     let dir = std::env::temp_dir().join(format!("rild-faults-summary-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let mut c = config(vec![sensor(SensorName::Force, SensorFaultKind::DropoutHold)]);
+    let mut c = config(vec![
+        sensor(SensorName::Force, SensorFaultKind::DropoutHold),
+        // From 3 s to the end of the 8 s record, and one that starts after it.
+        Fault::CoilOpenCircuit { start_s: 3.0, duration_s: f64::INFINITY },
+        Fault::FrameOverrun { start_s: 100.0, duration_s: 1.0 },
+    ]);
     let path = {
         let record = rild_structures::GroundMotion::load("kobe-jma-ns").unwrap();
         let mut text = format!("# dt_s: {}\n# npts: 400\n", record.dt_s);
         for (i, a) in record.acceleration_m_per_s2.iter().take(400).enumerate() {
             text.push_str(&format!("{:.4} {a:e}\n", i as f64 * record.dt_s));
         }
-        let p = dir.join("kobe-4s.txt");
+        let p = dir.join("kobe-8s.txt");
         std::fs::write(&p, text).unwrap();
         p
     };
+    let name = path.display().to_string();
     c.records = vec![rild_studies::config::RecordChoice {
-        name: path.display().to_string(),
+        name: name.clone(),
         scale: 0.3,
         scale_to_reference_drift_m: None,
         note: None,
         window_s: None,
     }];
-    c.controllers = vec![ControllerSpec::Cfb];
+    c.controllers = vec![ControllerSpec::Cfb, ControllerSpec::PassiveOff];
+    let steps = runner::load_ground_motion(&name, 0.3, c.dt_s).unwrap().len() as u64;
+    assert_eq!(steps, 15961, "399 record steps of 20 ms at 0.5 ms, and the first sample");
     let options = runner::RunOptions { out_dir: dir.join("out"), figures: false, paced: None };
     let results = runner::run::<BaseIsolated>(&c, &options, &runner::Quiet).unwrap();
-    let faults = &results[0].summary.faults;
-    assert_eq!(faults, &["sensor force dropout_hold: steps 4000..5000; cfb 1000".to_owned()]);
-    let json = std::fs::read_to_string(results[0].out_dir.join("summary.json")).unwrap();
-    assert!(json.contains("dropout_hold: steps 4000..5000; cfb 1000"), "{json}");
+    let summary = &results[0].summary;
+    assert_eq!(
+        summary.faults,
+        [
+            "sensor force dropout_hold: steps 4000..5000".to_owned(),
+            format!("coil_open_circuit: steps 6000..{}", u64::MAX),
+            "frame_overrun: steps 200000..202000".to_owned(),
+        ]
+    );
+    assert!(summary.runs[0].faults.is_empty(), "the noncausal reference has no faults");
+    for run in &summary.runs[1..] {
+        assert!(run.stopped.is_none(), "{}: {:?}", run.controller, run.stopped);
+        let counts: Vec<(&str, u64)> = run.faults.iter().map(|f| (f.fault.as_str(), f.steps)).collect();
+        assert_eq!(
+            counts,
+            [("sensor force dropout_hold", 1000), ("coil_open_circuit", steps - 6000), ("frame_overrun", 0)],
+            "{}",
+            run.controller
+        );
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(results[0].out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["runs"][2]["controller"], "passive-off");
+    assert_eq!(json["runs"][2]["faults"][1]["steps"], steps - 6000, "{json}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

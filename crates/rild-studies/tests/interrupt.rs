@@ -1,45 +1,45 @@
-//! An interrupted study (the SIGINT/SIGTERM handler's stop request) keeps what it computed in
-//! `<folder>.incomplete`, marked `"complete": false` with the stop time, and leaves the earlier
-//! complete folder untouched; the next complete run replaces both. One test in its own binary
-//! because the stop request is process-wide.
+//! An interrupted study (the SIGINT/SIGTERM handler's stop request) stops every case that runs
+//! in parallel at its next step boundary, keeps what each computed in `<folder>.incomplete`,
+//! marked `"complete": false` with the stop times, and leaves the earlier complete folder
+//! untouched; the next complete run replaces both. One test in its own binary because the stop
+//! request is process-wide.
 
-mod common;
-
-use std::cell::Cell;
-
+use rild_rths::fixed_step::PROGRESS_INTERVAL;
 use rild_studies::StudyError;
 use rild_studies::actuator::ActuatorRthsConfig;
 use rild_studies::base_isolated::BaseIsolated;
 use rild_studies::config::{ControllerSpec, RecordChoice, read_scenario};
 use rild_studies::runner::{self, Observer, Quiet, RunOptions, Study as _};
 
-/// Requests the stop as the `case`-th case (1-based) reports its first progress.
-struct StopDuring {
-    case: usize,
-    started: Cell<usize>,
-}
+/// Requests the stop as soon as the summed progress of the parallel cases is non-zero: some
+/// case has passed its first progress report ([`PROGRESS_INTERVAL`] loop samples).
+struct StopOnFirstProgress;
 
-impl Observer for StopDuring {
-    fn case_started(&self, _label: &str, _steps: usize) {
-        self.started.set(self.started.get() + 1);
-    }
-
-    fn case_progress(&self, _done: usize) {
-        if self.started.get() == self.case {
+impl Observer for StopOnFirstProgress {
+    fn case_progress(&self, done: usize) {
+        if done > 0 {
             rild_rths::interrupt::request();
         }
     }
 }
 
+/// Non-empty cells of CSV column `name`.
+fn filled(csv: &str, name: &str) -> usize {
+    let mut lines = csv.lines();
+    let column = lines.next().unwrap().split(',').position(|c| c == name).unwrap_or_else(|| panic!("{name}"));
+    lines.filter(|l| !l.split(',').nth(column).unwrap().is_empty()).count()
+}
+
 #[test]
-fn an_interrupted_run_is_kept_beside_the_complete_one_and_marked_incomplete() {
+fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_marks_it_incomplete() {
     let dir = std::env::temp_dir().join(format!("rild-interrupt-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let path = common::record_prefix(&dir, "kobe-jma-ns", 4.0);
     let mut config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario()).unwrap();
+    // The whole record (300 000 loop samples per case): the cases are still running when the
+    // first progress report reaches the observer.
     config.records = vec![RecordChoice {
-        name: path.display().to_string(),
+        name: "kobe-jma-ns".into(),
         scale: 0.3,
         scale_to_reference_drift_m: None,
         note: None,
@@ -47,20 +47,20 @@ fn an_interrupted_run_is_kept_beside_the_complete_one_and_marked_incomplete() {
     }];
     config.controllers = vec![ControllerSpec::Cfb, ControllerSpec::PassiveOff];
     let options = RunOptions { out_dir: dir.join("out"), figures: false, paced: None };
+    let samples = runner::load_ground_motion("kobe-jma-ns", 0.3, config.dt_s).unwrap().len();
+    let decimation = config.csv_decimation;
 
     // An earlier complete result.
     let first = runner::run::<BaseIsolated>(&config, &options, &Quiet).unwrap();
     let folder = first[0].out_dir.clone();
     let earlier = std::fs::read_to_string(folder.join("summary.json")).unwrap();
     assert!(earlier.contains("\"complete\": true"), "{earlier}");
+    assert!(!earlier.contains("stopped_at_s"), "{earlier}");
     std::fs::write(folder.join("marker"), "from the earlier run").unwrap();
 
-    // Stopped during the second case: the request is seen before its second step.
-    let err = runner::run::<BaseIsolated>(&config, &options, &StopDuring { case: 2, started: Cell::new(0) })
-        .unwrap_err();
+    let err = runner::run::<BaseIsolated>(&config, &options, &StopOnFirstProgress).unwrap_err();
     rild_rths::interrupt::clear();
     let StudyError::Interrupted { stopped_at_s, out_dir, .. } = &err else { panic!("{err}") };
-    assert_eq!(*stopped_at_s, config.dt_s, "{err}");
     assert_eq!(
         out_dir.file_name().unwrap().to_string_lossy(),
         format!("{}.incomplete", folder.file_name().unwrap().to_string_lossy())
@@ -68,20 +68,31 @@ fn an_interrupted_run_is_kept_beside_the_complete_one_and_marked_incomplete() {
     let partial: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(partial["complete"], false);
-    assert_eq!(partial["stopped_at_s"], config.dt_s);
     let runs = partial["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 3, "noncausal, the complete first case and the stopped second");
-    assert!(runs[1]["stopped"].is_null(), "{}", runs[1]);
-    assert!(runs[2]["stopped"].as_str().unwrap().contains("interrupted"), "{}", runs[2]);
-    // The CSV holds the first case in full (every `csv_decimation`-th loop sample).
-    let samples = rild_structures::GroundMotion::load(path.to_str().unwrap())
-        .unwrap()
-        .resampled(config.dt_s)
-        .unwrap()
-        .acceleration_m_per_s2
-        .len();
+    assert_eq!(runs.len(), 3, "noncausal and both cases: {runs:?}");
+    assert!(runs[0]["stopped"].is_null(), "the reference is computed before the cases");
     let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + samples.div_ceil(config.csv_decimation), "header and rows");
+    assert_eq!(csv.lines().count(), 1 + samples.div_ceil(decimation), "header and the record's rows");
+    assert_eq!(filled(&csv, "drift_noncausal_m"), samples.div_ceil(decimation));
+    let mut furthest = 0.0_f64;
+    for (run, column) in runs[1..].iter().zip(["drift_cfb_m", "drift_passive_off_m"]) {
+        // Every case was stopped, not only the one that reported: the request is process-wide
+        // and each loop reads it before every step (a case not yet started stops at 0 s).
+        assert!(run["stopped"].as_str().unwrap().contains("interrupted"), "{run}");
+        let t = run["stopped_at_s"].as_f64().unwrap();
+        let steps = (t / config.dt_s).round() as usize;
+        assert!(steps < samples, "{run}");
+        assert!((t - steps as f64 * config.dt_s).abs() < 1e-9, "at a step boundary: {t}");
+        // Its samples up to the stop are in the CSV, every `csv_decimation`-th one.
+        assert_eq!(filled(&csv, column), steps.div_ceil(decimation), "{column} stopped at {t} s");
+        furthest = furthest.max(t);
+    }
+    assert!(
+        furthest >= PROGRESS_INTERVAL as f64 * config.dt_s,
+        "the case that reported progress had run {PROGRESS_INTERVAL} samples: {furthest} s"
+    );
+    assert_eq!(*stopped_at_s, furthest, "{err}");
+    assert_eq!(partial["stopped_at_s"], furthest);
     // The earlier complete folder is as it was.
     assert_eq!(std::fs::read_to_string(folder.join("summary.json")).unwrap(), earlier);
     assert!(folder.join("marker").exists());

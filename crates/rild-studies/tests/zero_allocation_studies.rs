@@ -12,6 +12,7 @@
 
 mod counting;
 
+use rild_rths::fault::{Fault, SensorFaultKind, SensorName};
 use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
 use rild_studies::actuator::{self, ActuatorRthsConfig};
 use rild_studies::base_isolated::BaseIsolated;
@@ -48,6 +49,41 @@ fn check<S: Study>(record: &str, scale: f64, seconds: f64) {
             assert_eq!(outcome, Outcome::Completed, "{name}");
             assert_eq!(sim.recorder().len(), ag.len(), "{name}");
         }
+    }
+    // Every fault that lets the run continue, acting at once, on every controller.
+    let window = |start_s| (start_s, 2.0);
+    let (a, b, c, d) = (window(1.0), window(3.0), window(5.0), window(7.0));
+    config.faults = vec![
+        Fault::Sensor {
+            sensor: SensorName::Force,
+            kind: SensorFaultKind::DropoutHold,
+            start_s: a.0,
+            duration_s: a.1,
+        },
+        Fault::Sensor {
+            sensor: SensorName::Acceleration,
+            kind: SensorFaultKind::Spike { magnitude: 1.0 },
+            start_s: a.0,
+            duration_s: a.1,
+        },
+        Fault::FrameOverrun { start_s: b.0, duration_s: b.1 },
+        Fault::ActuatorSaturation { limit_m: 0.01, start_s: c.0, duration_s: c.1 },
+        Fault::CoilOpenCircuit { start_s: d.0, duration_s: d.1 },
+    ];
+    for controller in &config.controllers {
+        let mut sim = actuator::build_loop(&config, &prepared, controller, ag.len()).unwrap();
+        let name = format!("{} {} with faults", S::NAME, controller.name());
+        let outcome = counting::assert_allocation_free(&name, || sim.run(&ag, |_| {}));
+        // A fault may trip an interlock (a clipped command jerks the actuator against the
+        // damper); the run must have gone through the sensor faults and the frame overrun.
+        let steps = match outcome {
+            Outcome::Completed => ag.len(),
+            Outcome::Stopped(trip) => {
+                assert!(trip.time_s >= b.0 + b.1, "{name}: {trip}");
+                (trip.time_s / config.dt_s).round() as usize + 1
+            }
+        };
+        assert_eq!(sim.recorder().len(), steps, "{name}");
     }
 }
 

@@ -71,7 +71,14 @@ pub enum RthsError {
         /// The underlying error.
         source: std::io::Error,
     },
-    /// The inputs imply more memory than the budget allows.
+    /// The inputs imply more memory than the budget allows (boxed: it carries the sizes and
+    /// their description, and every `Result` of the crate carries this enum).
     #[error(transparent)]
-    Budget(#[from] rild_structures::budget::BudgetExceeded),
+    Budget(Box<rild_structures::budget::BudgetExceeded>),
+}
+
+impl From<rild_structures::budget::BudgetExceeded> for RthsError {
+    fn from(e: rild_structures::budget::BudgetExceeded) -> Self {
+        Self::Budget(Box::new(e))
+    }
 }

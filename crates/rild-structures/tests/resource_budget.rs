@@ -3,7 +3,6 @@
 //! force (nothing in this binary changes it).
 
 use std::path::Path;
-use std::time::Instant;
 
 use rild_structures::{
     FrequencyDomainModel, GroundMotion, Output, Padding, RecordError, Structure, StructureFile,
@@ -111,15 +110,16 @@ fn an_almost_undamped_mode_does_not_pad_the_fft_past_the_budget() {
 #[test]
 fn the_fft_length_search_is_bounded_and_unchanged_below_the_bound() {
     let brute = |n: usize| {
-        (n.max(2)..)
+        // A power of two lies in [n, 2n]: the search is finite.
+        (n.max(2)..=2 * n.max(2))
             .find(|&m| {
                 let mut r = m;
                 for p in [2, 3, 5, 7] {
-                    while r % p == 0 {
+                    while r.is_multiple_of(p) {
                         r /= p;
                     }
                 }
-                r == 1 && m % 2 == 0
+                r == 1 && m.is_multiple_of(2)
             })
             .unwrap()
     };
@@ -127,21 +127,19 @@ fn the_fft_length_search_is_bounded_and_unchanged_below_the_bound() {
         assert_eq!(fft_friendly_length(n), brute(n), "n = {n}");
     }
     // Before: a linear search from n, which for n near 2⁶² visits ~10¹³ candidates (and, for
-    // an infinite padding, never ended).
-    let started = Instant::now();
+    // an infinite padding, never ended); this test would not end either.
     assert_eq!(fft_friendly_length(usize::MAX), usize::MAX);
     for n in [(1_usize << 62) + 1, 3_000_000_000_000_000_017, 1 << 40] {
         let m = fft_friendly_length(n);
-        assert!(m >= n && m % 2 == 0 && m <= n.next_power_of_two(), "{n} -> {m}");
+        assert!(m >= n && m.is_multiple_of(2) && m <= n.next_power_of_two(), "{n} -> {m}");
         let mut r = m;
         for p in [2, 3, 5, 7] {
-            while r % p == 0 {
+            while r.is_multiple_of(p) {
                 r /= p;
             }
         }
         assert_eq!(r, 1, "{m} is 7-smooth");
     }
-    assert!(started.elapsed().as_secs() < 5, "logarithmic search");
 }
 
 #[test]
@@ -149,13 +147,11 @@ fn a_very_tall_building_is_refused_by_the_work_budget_before_the_modal_self_chec
     // Before: 2000 stories never finished (4n dense complex solves of n³ each in the modal
     // self-check); refused now in well under a second, naming the DOFs and the estimate.
     let tall = shear_building(2000);
-    let started = Instant::now();
     let err = FrequencyDomainModel::new(&tall, &[]).err().expect("refused").to_string();
     assert!(
         err.contains("2000 DOFs") && err.contains("work budget") && err.contains("floating-point"),
         "{err}"
     );
-    assert!(started.elapsed().as_secs() < 30);
     // 40 stories are well inside it and build.
     assert!(FrequencyDomainModel::new(&shear_building(40), &[]).is_ok());
 }

@@ -33,11 +33,9 @@ impl StagedDir {
     /// destination writable before anything is computed. A stale sibling of this process id
     /// is replaced.
     pub fn create(destination: &Path) -> Result<Self, StudyError> {
-        let destination = if destination.is_absolute() {
-            destination.to_owned()
-        } else {
-            std::env::current_dir().map_err(io(destination))?.join(destination)
-        };
+        // Kept as given (relative or not): callers compare the returned folder with their own
+        // paths.
+        let destination = destination.to_owned();
         let staging = sibling(&destination, ".", &format!(".partial-{}", std::process::id()));
         if let Some(parent) = destination.parent() {
             std::fs::create_dir_all(parent).map_err(io(parent))?;

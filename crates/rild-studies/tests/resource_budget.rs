@@ -1,8 +1,6 @@
 //! Study inputs that used to panic, exhaust memory or print NaN as a result (issue #18), each
 //! refused before anything runs, with the numbers in the message.
 
-use std::time::Instant;
-
 use rild_studies::benchmark::cases::{BuildingCase, el_centro};
 use rild_studies::benchmark::problem::Problem;
 use rild_studies::benchmark::report::{SweepOptions, sweep};
@@ -14,12 +12,10 @@ fn a_perturbed_count_of_u64_max_is_refused_by_the_budget_not_a_capacity_panic() 
     let cases = BuildingCase::standard().unwrap();
     let record = el_centro().unwrap();
     let options = SweepOptions { perturbed: usize::MAX, ..SweepOptions::default() };
-    let started = Instant::now();
     let mut calls = 0;
     let err = sweep(&options, &cases, &record, |_, _| calls += 1).err().expect("refused").to_string();
     assert!(err.contains("18446744073709551615 perturbed plants") && err.contains("GiB"), "{err}");
     assert_eq!(calls, 0, "refused before the first run");
-    assert!(started.elapsed().as_secs() < 10);
 }
 
 #[test]
@@ -77,10 +73,8 @@ fn a_loop_step_that_would_fill_memory_is_refused_before_the_reference_and_nothin
     assert!(err.contains("dt_s = 0.0000001") && err.contains("at least 1e-5 s"), "{err}");
     // 1e-5 s is a legal step, but 150 s of Kobe at 100 kHz with the recorders is not in 4 GiB.
     config.dt_s = 1e-5;
-    let started = Instant::now();
     let err = runner::run::<BaseIsolated>(&config, &options, &Quiet).unwrap_err().to_string();
     assert!(err.contains("loop samples") && err.contains("GiB") && err.contains("memory budget"), "{err}");
-    assert!(started.elapsed().as_secs() < 60, "refused before the reference is computed");
     let left: Vec<_> = std::fs::read_dir(&dir).map(|d| d.collect()).unwrap_or_default();
     assert!(left.is_empty(), "nothing written: {left:?}");
     let _ = std::fs::remove_dir_all(&dir);

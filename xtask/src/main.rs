@@ -18,6 +18,7 @@ mod rths;
 mod rths_benchmark;
 mod study;
 mod suspension;
+mod sweep;
 
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -57,6 +58,9 @@ enum Command {
     FirmwareCheck(firmware_check::Args),
     /// Every study against the source's statements: docs/validation.md (`--check` verifies it).
     Report(report::Args),
+    /// A parameter sweep (records × scales × η × controllers × overrides) in parallel,
+    /// resumable, one row per run in results.csv and results.npy.
+    Sweep(sweep::Args),
 }
 
 /// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
@@ -83,6 +87,7 @@ fn main() -> ExitCode {
         Command::FirmwareCheck(args) => firmware_check::run(&args),
         Command::Report(args) => report::run(&args),
         Command::OpenseesSite(args) => opensees_site::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -12,6 +12,7 @@ pub mod experiment;
 pub mod figures;
 pub mod inter_story;
 pub mod metrics;
+pub mod named;
 pub mod opensees_site;
 pub mod outputs;
 pub mod overrides;
@@ -27,6 +28,7 @@ pub mod shake_table_specimen;
 pub mod signals;
 pub mod summary;
 pub mod suspension;
+pub mod sweep;
 pub mod timeseries;
 pub mod tracking_quality;
 

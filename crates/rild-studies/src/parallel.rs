@@ -48,19 +48,27 @@ where
     let counter = AtomicUsize::new(0);
     let total = &counter;
     let work = &work;
+    let run_item = move |item: &T| {
+        let progress = CaseProgress { total, reported: Cell::new(0) };
+        let r = work(item, &progress);
+        // The rest of the case (the loop reports every 65 536 samples).
+        progress.case_progress(steps_each);
+        r
+    };
+    if rayon::current_thread_index().is_some() {
+        // Nested in a parallel map already (a sweep's run): this thread is a pool worker,
+        // which must help with the items (work stealing) rather than block on a channel
+        // while they wait in the queue for a free worker, which with every worker blocked
+        // would never come. The progress is reported once, at the end.
+        let results: Vec<R> = items.par_iter().map(run_item).collect();
+        observer.case_progress(total.load(Ordering::Relaxed));
+        observer.case_finished();
+        return results;
+    }
     let results = std::thread::scope(|scope| {
         let (sender, receiver) = mpsc::channel();
         let worker = scope.spawn(move || {
-            let results: Vec<R> = items
-                .par_iter()
-                .map(|item| {
-                    let progress = CaseProgress { total, reported: Cell::new(0) };
-                    let r = work(item, &progress);
-                    // The rest of the case (the loop reports every 65 536 samples).
-                    progress.case_progress(steps_each);
-                    r
-                })
-                .collect();
+            let results: Vec<R> = items.par_iter().map(run_item).collect();
             // The receiver outlives this thread's scope; a failed send cannot happen.
             let _ = sender.send(results);
         });
@@ -116,5 +124,22 @@ mod tests {
         assert_eq!(log.last(), Some(&("progress".to_owned(), 37_000)));
         let counts: Vec<usize> = log[1..].iter().map(|(_, n)| *n).collect();
         assert!(counts.windows(2).all(|w| w[0] <= w[1]), "{counts:?}");
+    }
+
+    struct Silent;
+    impl Observer for Silent {}
+
+    #[test]
+    fn a_map_nested_in_a_map_finishes() {
+        // As a sweep does: the outer map from a plain thread, each of its items (one per pool
+        // worker at a time, more items than workers) mapping its own inner items. Before the
+        // nested path every worker blocked on its inner map's channel while the inner items
+        // waited in the queue for a free worker: a hang.
+        let outer: Vec<u64> = (0..64).collect();
+        let out = map_with_progress(&outer, 1, "outer", &Silent, |&i, _| {
+            let inner: Vec<u64> = (0..4).collect();
+            map_with_progress(&inner, 10, "inner", &Silent, |&j, _| i * 10 + j).iter().sum::<u64>()
+        });
+        assert_eq!(out, outer.iter().map(|i| 40 * i + 6).collect::<Vec<_>>());
     }
 }

@@ -1,0 +1,158 @@
+//! The study runner and sweeps for Python: `run_study` is `rild.run`, the `sweep_*`
+//! functions are what `rild.sweep` (and each Dask task) calls; all go through
+//! `rild_studies::named::run_named`, the code `cargo xtask sweep` runs.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::prelude::*;
+use rild_studies::named::{Edits, run_named};
+use rild_studies::overrides::Override;
+use rild_studies::runner::{Quiet, RunOptions};
+use rild_studies::sweep::{self, RunSpec, SweepSpec};
+
+use crate::{err, err_chain};
+
+fn study_err(e: &rild_studies::StudyError) -> PyErr {
+    err_chain(e)
+}
+
+/// A fresh folder under the system's temporary folder, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new() -> PyResult<Self> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let nanos =
+            std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("rild-py-{}-{nanos}-{n}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| err(format!("cannot create {}: {e}", dir.display())))?;
+        Ok(Self(dir))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The columns of a `timeseries.csv` (empty cells are NaN).
+fn read_columns(path: &Path) -> PyResult<Vec<(String, Vec<f64>)>> {
+    let named = |e: csv::Error| err(format!("{}: {e}", path.display()));
+    let mut reader = csv::Reader::from_path(path).map_err(named)?;
+    let mut columns: Vec<(String, Vec<f64>)> =
+        reader.headers().map_err(named)?.iter().map(|h| (h.to_owned(), Vec::new())).collect();
+    for (line, record) in reader.records().enumerate() {
+        let record = record.map_err(named)?;
+        for ((name, column), field) in columns.iter_mut().zip(record.iter()) {
+            let value = if field.is_empty() {
+                f64::NAN
+            } else {
+                field.parse().map_err(|_| {
+                    err(format!(
+                        "{} line {}: column {name}: {field:?} is not a number",
+                        path.display(),
+                        line + 2
+                    ))
+                })?
+            };
+            column.push(value);
+        }
+    }
+    Ok(columns)
+}
+
+/// One record's result: `summary.json` text, the time-series columns (if asked for) and the
+/// folder the outputs went to (`None` when they went to a scratch folder, since removed).
+type RecordOut = (String, Option<Vec<(String, Py<PyArray1<f64>>)>>, Option<String>);
+
+/// Runs study `study` with the given edits. `overrides` are `path=value` strings (JSON values).
+#[pyfunction]
+#[pyo3(signature = (study, scenario=None, records=None, controllers=None, loss_factor=None, overrides=Vec::new(), out_dir=None, figures=false, timeseries=true))]
+fn run_study(
+    py: Python<'_>,
+    study: &str,
+    scenario: Option<PathBuf>,
+    records: Option<Vec<(String, f64)>>,
+    controllers: Option<Vec<String>>,
+    loss_factor: Option<f64>,
+    overrides: Vec<String>,
+    out_dir: Option<PathBuf>,
+    figures: bool,
+    timeseries: bool,
+) -> PyResult<Vec<RecordOut>> {
+    let overrides = overrides
+        .iter()
+        .map(|s| Override::parse(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| study_err(&e))?;
+    let edits = Edits {
+        records: records.map(|r| r.iter().map(|(name, scale)| Edits::record(name, *scale)).collect()),
+        controllers,
+        loss_factor,
+        overrides,
+    };
+    let scratch = if out_dir.is_none() { Some(Scratch::new()?) } else { None };
+    let root = out_dir.clone().unwrap_or_else(|| scratch.as_ref().map(|s| s.0.clone()).unwrap_or_default());
+    let options = RunOptions { out_dir: root, figures, paced: None };
+    let named = py
+        .detach(|| run_named(study, scenario.as_deref(), &edits, &options, &Quiet))
+        .map_err(|e| study_err(&e))?;
+    let mut out = Vec::new();
+    for r in &named.results {
+        let summary = serde_json::to_string(&r.summary).map_err(err)?;
+        let series = if timeseries {
+            let columns = py.detach(|| read_columns(&r.out_dir.join("timeseries.csv")))?;
+            Some(columns.into_iter().map(|(n, c)| (n, c.into_pyarray(py).unbind())).collect())
+        } else {
+            None
+        };
+        let folder = out_dir.as_ref().map(|_| r.out_dir.display().to_string());
+        out.push((summary, series, folder));
+    }
+    Ok(out)
+}
+
+fn parse_spec(text: &str) -> PyResult<SweepSpec> {
+    SweepSpec::parse(text, Path::new("<sweep>")).map_err(|e| study_err(&e))
+}
+
+/// The runs of a sweep (RON text): `(index, id, run as JSON)` each.
+#[pyfunction]
+fn sweep_expand(spec: &str) -> PyResult<Vec<(usize, String, String)>> {
+    let spec = parse_spec(spec)?;
+    spec.expand()
+        .into_iter()
+        .map(|p| Ok((p.index, p.id, serde_json::to_string(&p.run).map_err(err)?)))
+        .collect()
+}
+
+/// Runs one run of a sweep into `out_dir` (no figures, no time series kept): its row as
+/// `[(column, value)]` with JSON values, the same row `cargo xtask sweep` writes.
+#[pyfunction]
+fn sweep_run(py: Python<'_>, spec: &str, run: &str, out_dir: PathBuf) -> PyResult<String> {
+    let spec = parse_spec(spec)?;
+    let run: RunSpec = serde_json::from_str(run).map_err(|e| err(format!("run: {e}")))?;
+    let (row, outputs) = py.detach(|| sweep::run_one(&spec, &run, &out_dir)).map_err(|e| study_err(&e))?;
+    for o in outputs {
+        let _ = std::fs::remove_file(o.join("timeseries.csv"));
+    }
+    serde_json::to_string(&row).map_err(err)
+}
+
+/// The studies `run_study` knows.
+#[pyfunction]
+fn study_names() -> Vec<&'static str> {
+    rild_studies::named::STUDIES.to_vec()
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(run_study, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_expand, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_run, m)?)?;
+    m.add_function(wrap_pyfunction!(study_names, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,253 @@
+//! Parameter sweeps over the structural studies (`cargo xtask sweep SPEC.ron`, and from
+//! Python/Dask through `rild.sweep`): a sweep file ([`spec`]) expands to runs, each one record
+//! at one scale under one controller; [`run_sweep`] executes them in parallel on rayon's pool,
+//! skips every run whose `runs/<id>/row.json` exists (so a stopped sweep resumes), and writes
+//! one row per run to `results.csv` and `results.npy` ([`table`]).
+//!
+//! A row holds the run's parameters, its wall time, the controller's `summary.json` metrics,
+//! the roof's peak absolute acceleration and the noncausal reference's peaks (`ref_*`).
+
+pub mod spec;
+pub mod table;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde_json::{Value, json};
+
+pub use spec::{Grid, PlannedRun, RunSpec, SweepSpec};
+pub use table::Row;
+
+use crate::StudyError;
+use crate::named::{NamedRun, run_named};
+use crate::outputs::{create_dir, write_json, write_text};
+use crate::parallel::map_with_progress;
+use crate::runner::{Observer, Quiet, RunOptions};
+use crate::summary::RunSummary;
+
+/// Options of [`run_sweep`].
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    /// Output folder: `runs/<id>/`, `results.csv`, `results.npy`, `results.json`, `sweep.ron`.
+    pub out_dir: PathBuf,
+    /// Keep each run's `timeseries.csv` (a 10 000-run sweep of long records fills gigabytes).
+    pub keep_timeseries: bool,
+}
+
+/// What a sweep did.
+#[derive(Debug)]
+pub struct SweepReport {
+    /// Rows of every run that has one, in sweep order.
+    pub rows: Vec<Row>,
+    /// Runs skipped because their row existed.
+    pub skipped: usize,
+    /// Runs that failed, with their error text.
+    pub failed: Vec<(PlannedRun, String)>,
+    /// The table files written: `results.csv`, `results.npy`, `results.json`.
+    pub tables: [PathBuf; 3],
+}
+
+/// Runs `spec`, resuming from what `options.out_dir` holds, the pending runs in parallel on
+/// rayon's global pool (its size is the caller's choice) through
+/// [`crate::parallel::map_with_progress`]: `observer` sees one case `"runs"` whose steps are
+/// the pending runs, and a `report` line for a resumed sweep and for each failed run.
+pub fn run_sweep(
+    spec: &SweepSpec,
+    options: &SweepOptions,
+    observer: &dyn Observer,
+) -> Result<SweepReport, StudyError> {
+    let planned = spec.expand();
+    let runs_dir = options.out_dir.join("runs");
+    create_dir(&runs_dir)?;
+    let spec_text = ron::ser::to_string_pretty(spec, ron::ser::PrettyConfig::new())
+        .map_err(|e| StudyError::Scenario { path: "sweep".into(), message: e.to_string() })?;
+    write_text(&options.out_dir.join("sweep.ron"), &(spec_text + "\n"))?;
+    let pending: Vec<&PlannedRun> =
+        planned.iter().filter(|p| read_row(&row_path(&runs_dir, p)).is_none()).collect();
+    let skipped = planned.len() - pending.len();
+    if skipped > 0 {
+        observer.report(&format!("resuming: {skipped} of {} runs already have their row", planned.len()));
+    }
+    let outcomes = map_with_progress(&pending, 1, "runs", observer, |p, _| {
+        run_planned(spec, p, &runs_dir, options.keep_timeseries)
+    });
+    let mut failed = Vec::new();
+    for (p, outcome) in pending.iter().zip(outcomes) {
+        if let Err(e) = outcome {
+            let r = &p.run;
+            observer.report(&format!(
+                "run {} ({} × {} · {}) failed: {e}",
+                p.index, r.record, r.scale, r.controller
+            ));
+            failed.push(((*p).clone(), e.to_string()));
+        }
+    }
+    let mut rows = Vec::new();
+    for p in &planned {
+        if let Some(mut row) = read_row(&row_path(&runs_dir, p)) {
+            row.insert(0, ("index".into(), json!(p.index)));
+            rows.push(row);
+        }
+    }
+    let tables = [
+        options.out_dir.join("results.csv"),
+        options.out_dir.join("results.npy"),
+        options.out_dir.join("results.json"),
+    ];
+    table::write_csv(&tables[0], &rows)?;
+    table::write_npy(&tables[1], &tables[2], &rows)?;
+    Ok(SweepReport { rows, skipped, failed, tables })
+}
+
+fn row_path(runs_dir: &Path, p: &PlannedRun) -> PathBuf {
+    runs_dir.join(&p.id).join("row.json")
+}
+
+/// A finished run's row, or `None` when it has none (or an unreadable one: run it again).
+fn read_row(path: &Path) -> Option<Row> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let Value::Array(cells) = serde_json::from_str(&text).ok()? else { return None };
+    cells
+        .into_iter()
+        .map(|c| match c {
+            Value::Array(mut pair) if pair.len() == 2 => {
+                let value = pair.pop()?;
+                Some((pair.pop()?.as_str()?.to_owned(), value))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// Runs one planned run into `runs_dir/<id>/` and writes its `row.json` last.
+fn run_planned(
+    spec: &SweepSpec,
+    p: &PlannedRun,
+    runs_dir: &Path,
+    keep_timeseries: bool,
+) -> Result<Row, StudyError> {
+    let dir = runs_dir.join(&p.id);
+    let (row, outputs) = run_one(spec, &p.run, &dir)?;
+    if !keep_timeseries {
+        for out in outputs {
+            let _ = std::fs::remove_file(out.join("timeseries.csv"));
+        }
+    }
+    let cells: Vec<Value> = row.iter().map(|(n, v)| json!([n, v])).collect();
+    write_json(&dir.join("row.json"), &cells)?;
+    Ok(row)
+}
+
+/// Runs `run` of `spec` with its outputs under `dir` (no figures) and returns its row and
+/// the record folders written. This is what each Dask task does through `rild.run`.
+pub fn run_one(spec: &SweepSpec, run: &RunSpec, dir: &Path) -> Result<(Row, Vec<PathBuf>), StudyError> {
+    let edits = spec.edits(run)?;
+    let options = RunOptions { out_dir: dir.to_owned(), figures: false, paced: None };
+    let start = Instant::now();
+    let named = run_named(&spec.study, spec.scenario.as_deref(), &edits, &options, &Quiet)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let row = row_of(spec, run, &named, seconds)?;
+    Ok((row, named.results.into_iter().map(|r| r.out_dir).collect()))
+}
+
+/// The row of a finished run (see the module docs for its columns).
+pub fn row_of(spec: &SweepSpec, run: &RunSpec, named: &NamedRun, seconds: f64) -> Result<Row, StudyError> {
+    let missing = |what: &str| StudyError::Scenario {
+        path: "sweep".into(),
+        message: format!(
+            "run {} × {} · {}: the study returned no {what}",
+            run.record, run.scale, run.controller
+        ),
+    };
+    let summary = &named.results.first().ok_or_else(|| missing("record"))?.summary;
+    let reference = summary.runs.first().ok_or_else(|| missing("reference row"))?;
+    let case = summary.runs.get(1).ok_or_else(|| missing("controller row"))?;
+    let mut row: Row = vec![
+        ("id".into(), json!(spec.run_id(run))),
+        ("study".into(), json!(spec.study)),
+        ("record".into(), json!(run.record)),
+        ("scale".into(), json!(summary.scale)),
+        ("loss_factor".into(), json!(named.loss_factor)),
+        ("controller".into(), json!(case.controller)),
+        ("set".into(), json!(spec.set.iter().chain(&run.set).cloned().collect::<Vec<_>>().join("; "))),
+        ("seconds".into(), json!(seconds)),
+    ];
+    metrics(&mut row, "", case, &named.roof_floor);
+    let mut reference_cells = Row::new();
+    metrics(&mut reference_cells, "ref_", reference, &named.roof_floor);
+    let keep = [
+        "ref_peak_drift_m",
+        "ref_peak_abs_accel_m_per_s2",
+        "ref_roof_peak_abs_accel_m_per_s2",
+        "ref_peak_force_n",
+    ];
+    row.extend(reference_cells.into_iter().filter(|(n, _)| keep.contains(&n.as_str())));
+    Ok(row)
+}
+
+/// The numeric fields of `case` (nested ones joined with `_`), its interlock message, and the
+/// roof's and the largest floor's peaks.
+fn metrics(row: &mut Row, prefix: &str, case: &RunSummary, roof: &str) {
+    let Ok(Value::Object(fields)) = serde_json::to_value(case) else { return };
+    for (name, value) in &fields {
+        match (name.as_str(), value) {
+            ("controller" | "floors" | "latency", _) => {}
+            ("stopped", v) => row.push((format!("{prefix}stopped"), v.clone())),
+            (_, Value::Number(_) | Value::Null) => row.push((format!("{prefix}{name}"), value.clone())),
+            (_, Value::Object(inner)) => {
+                for (k, v) in inner {
+                    if v.is_number() {
+                        row.push((format!("{prefix}{name}_{k}"), v.clone()));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    if let Some(f) = case.floors.iter().find(|f| f.floor == roof) {
+        row.push((format!("{prefix}roof_peak_abs_accel_m_per_s2"), json!(f.peak_abs_accel_m_per_s2)));
+        row.push((format!("{prefix}roof_peak_displacement_m"), json!(f.peak_displacement_m)));
+    }
+    let max_drift = case.floors.iter().map(|f| f.peak_drift_m).fold(f64::NAN, f64::max);
+    row.push((format!("{prefix}max_story_drift_m"), json!(max_drift)));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_with_a_row_is_skipped_and_a_failed_run_leaves_none() {
+        let dir = std::env::temp_dir().join(format!("rild-sweep-resume-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let spec = SweepSpec::parse(
+            r#"(study: "base-isolated", runs: [
+                (record: "kobe-jma-ns", scale: 0.3, controller: "cfb"),
+                (record: "no-such-record", scale: 1.0, controller: "cfb"),
+                (record: "no-such-record", scale: 2.0, controller: "cfb"),
+            ])"#,
+            Path::new("resume.ron"),
+        )
+        .unwrap();
+        let planned = spec.expand();
+        // Run 0 "done" with a row no study would write: resuming must keep it, not rerun it.
+        // Run 2 has an unreadable row (a crash mid-write by another tool): it runs again.
+        let done = dir.join("runs").join(&planned[0].id);
+        std::fs::create_dir_all(&done).unwrap();
+        std::fs::write(done.join("row.json"), r#"[["id", "kept"], ["peak_drift_m", 123.0]]"#).unwrap();
+        let torn = dir.join("runs").join(&planned[2].id);
+        std::fs::create_dir_all(&torn).unwrap();
+        std::fs::write(torn.join("row.json"), "[[\"id\", ").unwrap();
+        let options = SweepOptions { out_dir: dir.clone(), keep_timeseries: false };
+        let report = run_sweep(&spec, &options, &Quiet).unwrap();
+        assert_eq!(report.skipped, 1);
+        assert_eq!(report.rows.len(), 1);
+        assert_eq!(report.rows[0][1], ("id".to_owned(), json!("kept")));
+        let failed: Vec<usize> = report.failed.iter().map(|(p, _)| p.index).collect();
+        assert_eq!(failed, [1, 2]);
+        assert!(report.failed[0].1.contains("no-such-record"), "{}", report.failed[0].1);
+        let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+        assert_eq!(csv, "index,id,peak_drift_m\n0,kept,123\n");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,260 @@
+//! The sweep file (RON): a study, edits shared by every run, and the runs as a grid (every
+//! combination of records × scales × loss factors × controllers × override sets) and/or a
+//! list. Each run gets an id derived from everything that defines it, so a resumed sweep
+//! recognises the runs it has done even after the file gained or reordered runs.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::StudyError;
+use crate::named::{Edits, STUDIES};
+use crate::overrides::Override;
+
+/// A sweep file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// The study (`base-isolated`, `inter-story`, `shake-table-specimen`, `shake-table-inter-story`).
+    pub study: String,
+    /// Scenario file instead of the study's own (relative paths from the sweep file's folder).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenario: Option<PathBuf>,
+    /// `path=value` overrides applied to every run before its own.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// Every combination of these.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<Grid>,
+    /// Runs listed one by one (after the grid's).
+    #[serde(default)]
+    pub runs: Vec<RunSpec>,
+}
+
+/// A grid of runs; an empty `loss_factors` keeps the scenario's `η`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// Record names or paths.
+    pub records: Vec<String>,
+    /// Amplitude scales.
+    pub scales: Vec<f64>,
+    /// Loss factors `η` (empty: the scenario's).
+    #[serde(default)]
+    pub loss_factors: Vec<f64>,
+    /// Controller names.
+    pub controllers: Vec<String>,
+    /// Sets of overrides, one grid axis (e.g. perturbed plants); empty: one empty set.
+    #[serde(default)]
+    pub sets: Vec<Vec<String>>,
+}
+
+/// One run: one record at one scale under one controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Record name or path.
+    pub record: String,
+    /// Amplitude scale.
+    pub scale: f64,
+    /// Loss factor `η`; `None` keeps the scenario's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loss_factor: Option<f64>,
+    /// Controller name.
+    pub controller: String,
+    /// Overrides of this run, after the sweep's.
+    #[serde(default)]
+    pub set: Vec<String>,
+}
+
+/// A run with its id and position in the sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedRun {
+    /// Position in the expanded sweep (grid first, then the list).
+    pub index: usize,
+    /// `r` and 16 hex digits of a 64-bit FNV-1a hash of the study, scenario, the sweep's
+    /// overrides and the run: its folder name under `runs/`.
+    pub id: String,
+    /// The run.
+    pub run: RunSpec,
+}
+
+impl SweepSpec {
+    /// Reads a sweep file; a relative `scenario` is resolved against the file's folder.
+    pub fn read(path: &Path) -> Result<Self, StudyError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| StudyError::Io { path: path.to_owned(), source })?;
+        let mut spec = Self::parse(&text, path)?;
+        if let Some(s) = &spec.scenario
+            && s.is_relative()
+        {
+            spec.scenario = Some(path.parent().unwrap_or(Path::new(".")).join(s));
+        }
+        Ok(spec)
+    }
+
+    /// Parses sweep text (`Some(…)` optional around optional fields); `path` names it in errors. Refuses an unknown study, an empty sweep,
+    /// a non-positive or non-finite scale or `η`, an empty name and a malformed override.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, StudyError> {
+        let bad = |message: String| StudyError::Scenario { path: path.to_owned(), message };
+        // `grid: (…)` without `Some(…)`.
+        let options =
+            ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let spec: Self = options.from_str(text).map_err(|e| bad(e.to_string()))?;
+        if !STUDIES.contains(&spec.study.as_str()) {
+            return Err(bad(format!("study `{}` is not one of {}", spec.study, STUDIES.join(", "))));
+        }
+        let runs = spec.expand();
+        if runs.is_empty() {
+            return Err(bad("the sweep has no runs: give a grid with no empty axis, or runs".into()));
+        }
+        for s in &spec.set {
+            Override::parse(s).map_err(|e| bad(format!("set: {e}")))?;
+        }
+        for p in &runs {
+            let r = &p.run;
+            let at = format!("run {} ({} × {} · {})", p.index, r.record, r.scale, r.controller);
+            if !(r.scale.is_finite() && r.scale > 0.0) {
+                return Err(bad(format!("{at}: scale = {} must be finite and > 0", r.scale)));
+            }
+            if let Some(eta) = r.loss_factor
+                && !(eta.is_finite() && eta > 0.0)
+            {
+                return Err(bad(format!("{at}: loss_factor = {eta} must be finite and > 0")));
+            }
+            if r.record.trim().is_empty() || r.controller.trim().is_empty() {
+                return Err(bad(format!("{at}: record and controller must be named")));
+            }
+            for s in &r.set {
+                Override::parse(s).map_err(|e| bad(format!("{at}: set: {e}")))?;
+            }
+        }
+        Ok(spec)
+    }
+
+    /// Every run, grid first (records outermost, then scales, loss factors, controllers and
+    /// override sets), then the list, each with its id.
+    pub fn expand(&self) -> Vec<PlannedRun> {
+        let mut runs = Vec::new();
+        if let Some(g) = &self.grid {
+            let etas: Vec<Option<f64>> = if g.loss_factors.is_empty() {
+                vec![None]
+            } else {
+                g.loss_factors.iter().copied().map(Some).collect()
+            };
+            let sets = if g.sets.is_empty() { vec![Vec::new()] } else { g.sets.clone() };
+            for record in &g.records {
+                for &scale in &g.scales {
+                    for &loss_factor in &etas {
+                        for controller in &g.controllers {
+                            for set in &sets {
+                                runs.push(RunSpec {
+                                    record: record.clone(),
+                                    scale,
+                                    loss_factor,
+                                    controller: controller.clone(),
+                                    set: set.clone(),
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        runs.extend(self.runs.iter().cloned());
+        runs.into_iter()
+            .enumerate()
+            .map(|(index, run)| PlannedRun { index, id: self.run_id(&run), run })
+            .collect()
+    }
+
+    /// The id of `run` in this sweep (see [`PlannedRun::id`]).
+    pub fn run_id(&self, run: &RunSpec) -> String {
+        let key = serde_json::json!({
+            "study": self.study,
+            "scenario": self.scenario,
+            "set": self.set,
+            "run": run,
+        });
+        format!("r{:016x}", fnv1a(key.to_string().as_bytes()))
+    }
+
+    /// The scenario edits of `run`: its record and controller, `η`, then the sweep's and the
+    /// run's overrides.
+    pub fn edits(&self, run: &RunSpec) -> Result<Edits, StudyError> {
+        let overrides =
+            self.set.iter().chain(&run.set).map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+        Ok(Edits {
+            records: Some(vec![Edits::record(&run.record, run.scale)]),
+            controllers: Some(vec![run.controller.clone()]),
+            loss_factor: run.loss_factor,
+            overrides,
+        })
+    }
+}
+
+/// 64-bit FNV-1a: stable across platforms and releases, unlike std's hasher.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SPEC: &str = r#"(
+        study: "base-isolated",
+        set: ["csv_decimation=20"],
+        grid: (records: ["kobe-jma-ns", "hachinohe-ns"], scales: [0.1, 0.2, 0.3], controllers: ["cfb", "passive-on"]),
+        runs: [(record: "kobe-jma-ns", scale: 0.5, loss_factor: 0.4, controller: "cfb", set: ["dt_s=0.001"])],
+    )"#;
+
+    #[test]
+    fn the_grid_expands_in_order_and_ids_follow_the_content() {
+        let spec = SweepSpec::parse(SPEC, Path::new("t.ron")).unwrap();
+        let runs = spec.expand();
+        assert_eq!(runs.len(), 2 * 3 * 2 + 1);
+        assert_eq!(
+            (runs[0].run.record.as_str(), runs[0].run.scale, runs[0].run.controller.as_str()),
+            ("kobe-jma-ns", 0.1, "cfb")
+        );
+        assert_eq!(runs[1].run.controller, "passive-on");
+        assert_eq!(runs[12].run.loss_factor, Some(0.4));
+        let mut ids: Vec<&str> = runs.iter().map(|r| r.id.as_str()).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), runs.len(), "ids are unique");
+        // The same run keeps its id when the sweep lists it elsewhere; a changed shared
+        // override changes every id.
+        let reordered = SweepSpec { runs: Vec::new(), ..spec.clone() };
+        assert_eq!(reordered.expand()[3].id, runs[3].id);
+        let other = SweepSpec { set: vec!["csv_decimation=10".into()], ..spec.clone() };
+        assert_ne!(other.expand()[0].id, runs[0].id);
+        assert_eq!(fnv1a(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+    }
+
+    #[test]
+    fn bad_sweeps_are_refused_by_name() {
+        let err = |text: &str| SweepSpec::parse(text, Path::new("s.ron")).unwrap_err().to_string();
+        let unknown =
+            err(r#"(study: "nope", runs: [(record: "kobe-jma-ns", scale: 1.0, controller: "cfb")])"#);
+        assert!(
+            unknown.contains("s.ron") && unknown.contains("nope") && unknown.contains("base-isolated"),
+            "{unknown}"
+        );
+        let empty =
+            err(r#"(study: "base-isolated", grid: (records: [], scales: [1.0], controllers: ["cfb"]))"#);
+        assert!(empty.contains("no runs"), "{empty}");
+        let scale = err(
+            r#"(study: "base-isolated", runs: [(record: "kobe-jma-ns", scale: -1.0, controller: "cfb")])"#,
+        );
+        assert!(scale.contains("scale = -1") && scale.contains("run 0"), "{scale}");
+        let set = err(
+            r#"(study: "base-isolated", set: ["oops"], runs: [(record: "k", scale: 1.0, controller: "cfb")])"#,
+        );
+        assert!(set.contains("oops") && set.contains("path=value"), "{set}");
+        let field = err(r#"(study: "base-isolated", grids: None)"#);
+        assert!(field.contains("grids"), "{field}");
+    }
+}

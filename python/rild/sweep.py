@@ -1,0 +1,139 @@
+"""Parameter sweeps from Python, on one machine or a Dask cluster.
+
+A sweep is the same RON file ``cargo xtask sweep`` reads (or a dict of the same fields):
+a study, overrides shared by every run, and the runs as a grid and/or a list. Each run is one
+record at one scale under one controller; its row (parameters, wall time, the controller's
+``summary.json`` metrics, the roof's peak acceleration, the reference's peaks) is the row
+``cargo xtask sweep`` writes, and lands in ``<out_dir>/runs/<id>/row.json`` in the same
+format, so a sweep started on the command line can be finished on Dask and the other way
+round: a run whose ``row.json`` exists is skipped.
+
+On a cluster::
+
+    from dask.distributed import Client
+    from dask_jobqueue import SLURMCluster
+    cluster = SLURMCluster(cores=1, processes=1, memory="2GB", walltime="02:00:00")
+    cluster.scale(jobs=50)
+    frame = rild.sweep.dask_sweep(spec, Client(cluster), out_dir="/shared/scratch/ida")
+
+``out_dir`` must be a folder every worker can write (a shared file system).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from typing import Any, Mapping
+
+from . import _rild
+
+__all__ = ["to_ron", "spec_text", "expand", "run_task", "pending", "rows", "frame", "run_local", "dask_sweep"]
+
+
+def to_ron(value: Any) -> str:
+    """A Python value as RON: dicts as structs, lists as sequences, ``None`` as ``None``."""
+    if isinstance(value, Mapping):
+        return "(" + ", ".join(f"{k}: {to_ron(v)}" for k, v in value.items()) + ")"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(to_ron(v) for v in value) + "]"
+    if value is None:
+        return "None"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(float(value)) if isinstance(value, float) else str(value)
+    return json.dumps(str(value))
+
+
+def spec_text(spec: str | os.PathLike | Mapping[str, Any]) -> str:
+    """The sweep as RON text, from a dict, a path to a ``.ron`` file or RON text itself."""
+    if isinstance(spec, Mapping):
+        return to_ron(spec)
+    text = os.fspath(spec)
+    if "\n" not in text and text.strip().endswith(".ron") and os.path.exists(text):
+        with open(text, encoding="utf-8") as f:
+            return f.read()
+    return text
+
+
+def expand(spec: str | os.PathLike | Mapping[str, Any]) -> list[dict[str, Any]]:
+    """Every run: ``{"index", "id", "run"}`` with ``run`` the run's fields, in sweep order."""
+    return [{"index": i, "id": rid, "run": json.loads(run)} for i, rid, run in _rild.sweep_expand(spec_text(spec))]
+
+
+def _row_path(out_dir: str, run_id: str) -> str:
+    return os.path.join(out_dir, "runs", run_id, "row.json")
+
+
+def _read_row(path: str) -> dict[str, Any] | None:
+    try:
+        with open(path, encoding="utf-8") as f:
+            return {name: value for name, value in json.load(f)}
+    except (OSError, ValueError):
+        return None
+
+
+def run_task(text: str, planned: dict[str, Any], out_dir: str) -> dict[str, Any]:
+    """One run (the unit of work of a Dask task): runs it through the study runner into
+    ``out_dir/runs/<id>/``, writes its ``row.json`` atomically and returns the row. Rust
+    releases the GIL while it runs."""
+    run_dir = os.path.join(out_dir, "runs", planned["id"])
+    os.makedirs(run_dir, exist_ok=True)
+    cells = json.loads(_rild.sweep_run(text, json.dumps(planned["run"]), run_dir))
+    fd, partial = tempfile.mkstemp(dir=run_dir, prefix=".row.", suffix=".partial")
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        json.dump(cells, f, indent=2)
+    os.replace(partial, os.path.join(run_dir, "row.json"))
+    return {"index": planned["index"], **{name: value for name, value in cells}}
+
+
+def pending(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> list[dict[str, Any]]:
+    """The runs of ``spec`` without a row in ``out_dir`` yet."""
+    return [p for p in expand(spec) if _read_row(_row_path(out_dir, p["id"])) is None]
+
+
+def rows(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> list[dict[str, Any]]:
+    """The rows ``out_dir`` holds for ``spec``, in sweep order."""
+    out = []
+    for p in expand(spec):
+        row = _read_row(_row_path(out_dir, p["id"]))
+        if row is not None:
+            out.append({"index": p["index"], **row})
+    return out
+
+
+def frame(rows_: list[dict[str, Any]]) -> Any:
+    """Rows as a pandas DataFrame sorted by sweep index."""
+    import pandas as pd
+
+    return pd.DataFrame(rows_).sort_values("index").reset_index(drop=True)
+
+
+def run_local(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> Any:
+    """The sweep in this process, one run after another (resuming); a DataFrame."""
+    text = spec_text(spec)
+    for p in pending(text, out_dir):
+        run_task(text, p, out_dir)
+    return frame(rows(text, out_dir))
+
+
+def dask_sweep(spec: str | os.PathLike | Mapping[str, Any], client: Any, out_dir: str, *,
+               retries: int = 1) -> Any:
+    """The sweep on a Dask cluster: one task per run still without a row, gathered into one
+    DataFrame with the rows already there. A failed run raises after the others finish (its
+    error is the Rust message); ``retries`` re-runs a task whose worker died."""
+    from dask.distributed import wait
+
+    text = spec_text(spec)
+    os.makedirs(out_dir, exist_ok=True)
+    todo = pending(text, out_dir)
+    futures = [client.submit(run_task, text, p, out_dir, key=f"rild-run-{p['id']}", retries=retries,
+                             pure=False) for p in todo]
+    wait(futures)
+    errors = [(p, f.exception()) for p, f in zip(todo, futures) if f.status == "error"]
+    if errors:
+        p, e = errors[0]
+        raise _rild.RildError(f"{len(errors)} of {len(todo)} runs failed; first, run {p['index']} "
+                              f"({p['run']['record']} × {p['run']['scale']} · {p['run']['controller']}): {e}")
+    return frame(rows(text, out_dir))

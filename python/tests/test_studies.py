@@ -1,0 +1,54 @@
+"""`rild.run` against `cargo xtask run … --json`: the same runner, so the summaries agree
+exactly (a given scenario gives bit-identical output, an architecture invariant)."""
+
+import json
+
+import numpy as np
+import pytest
+
+import rild
+
+ARGS = dict(records=[("northridge-sylmar-ns", 0.2)], controllers=["cfb"], overrides={"dt_s": 0.001})
+
+
+def strip(summary):
+    return json.loads(json.dumps(summary))
+
+
+def test_run_equals_the_cli_summary(cli_json):
+    ref = cli_json("run", "base-isolated", "--record", "northridge-sylmar-ns", "--scale", "0.2",
+                   "--controller", "cfb", "--set", "dt_s=0.001", "--json", "--no-figures",
+                   "--out", "target/rild/pytest-run")
+    (got,) = rild.run("base-isolated", **ARGS)
+    assert strip(got.summary) == ref[0]
+    assert [r["controller"] for r in got.summary["runs"]] == ["noncausal", "cfb"]
+
+
+def test_timeseries_come_back_as_a_frame_or_arrays(tmp_path):
+    (frame,) = rild.run("base-isolated", **ARGS)
+    (arrays,) = rild.run("base-isolated", **ARGS, as_frame=False, out_dir=str(tmp_path))
+    pd = pytest.importorskip("pandas")
+    assert isinstance(frame.timeseries, pd.DataFrame)
+    assert isinstance(arrays.timeseries["drift_cfb_m"], np.ndarray)
+    assert list(frame.timeseries.columns) == list(arrays.timeseries)
+    assert np.array_equal(frame.timeseries["drift_cfb_m"].to_numpy(), arrays.timeseries["drift_cfb_m"])
+    # The kept folder holds what the CLI writes; the peak in the summary is the series' peak
+    # at the full loop rate, so at least the decimated series' peak.
+    assert (tmp_path / "northridge-sylmar-ns-20pct" / "summary.json").exists()
+    peak = frame.row("cfb")["peak_drift_m"]
+    assert peak >= np.max(np.abs(arrays.timeseries["drift_cfb_m"])) - 1e-15
+    assert frame.out_dir is None
+
+
+def test_overrides_reach_the_scenario_and_bad_ones_are_refused():
+    (r,) = rild.run("base-isolated", **{**ARGS, "overrides": {"dt_s": 0.001, "tracking_deadband_n": 5000}},
+                    timeseries=False)
+    assert r.timeseries is None
+    with pytest.raises(rild.RildError, match="no field `no_such_field`"):
+        rild.run("base-isolated", {"no_such_field": 1}, **{k: v for k, v in ARGS.items() if k != "overrides"})
+    with pytest.raises(rild.RildError, match="unknown study"):
+        rild.run("no-such-study")
+    with pytest.raises(rild.RildError, match="unknown controller `nope`"):
+        rild.run("base-isolated", controllers=["nope"])
+    with pytest.raises(rild.RildError, match="no controller 'x'"):
+        r.row("x")

@@ -45,3 +45,27 @@ def cli():
 @pytest.fixture(scope="session")
 def cli_json(cli):
     return lambda *args: json.loads(cli(*args))
+
+
+#: The extension and the command line are separate builds of the same code (the extension's
+#: rild crates at opt-level 3 and with its own feature set, e.g. std against libm math), so
+#: their floats may differ in the last digits: measured 2 ulps (a damper energy, a long sum).
+#: 1e-12 relative is far tighter than any physical difference and far looser than rounding.
+REL = 1e-12
+
+
+def assert_same(got, want, path="summary"):
+    """Equal structure and text; numbers to REL (both NaN/None where one is)."""
+    if isinstance(want, dict):
+        assert isinstance(got, dict) and set(got) == set(want), path
+        for k in want:
+            assert_same(got[k], want[k], f"{path}.{k}")
+    elif isinstance(want, list):
+        assert isinstance(got, list) and len(got) == len(want), path
+        for i, (g, w) in enumerate(zip(got, want)):
+            assert_same(g, w, f"{path}[{i}]")
+    elif isinstance(want, float) and not isinstance(want, bool):
+        assert isinstance(got, (int, float)), path
+        assert abs(got - want) <= REL * max(abs(want), abs(got)), f"{path}: {got} != {want}"
+    else:
+        assert got == want, f"{path}: {got!r} != {want!r}"

@@ -73,7 +73,7 @@ def test_records_load_parse_and_resample():
 def test_bad_inputs_name_what_is_wrong():
     with pytest.raises(rild.RildError, match="no-such-structure"):
         rild.modal("no-such-structure")
-    with pytest.raises(rild.RildError, match="story=9"):
+    with pytest.raises(rild.RildError, match="no story `9`"):
         rild.noncausal("base-isolated-5story", np.zeros(10), 0.01, ["rild:story=9:eta=0.6"])
     with pytest.raises(rild.RildError, match="nope"):
         rild.load_record("nope")

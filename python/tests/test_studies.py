@@ -1,5 +1,5 @@
-"""`rild.run` against `cargo xtask run … --json`: the same runner, so the summaries agree
-exactly (a given scenario gives bit-identical output, an architecture invariant)."""
+"""`rild.run` against `cargo xtask run … --json`: the same runner, so the summaries agree in
+every field and text, and in every number to conftest.REL (two builds of the same code)."""
 
 import json
 
@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import rild
+from conftest import assert_same
 
 ARGS = dict(records=[("northridge-sylmar-ns", 0.2)], controllers=["cfb"], overrides={"dt_s": 0.001})
 
@@ -20,7 +21,7 @@ def test_run_equals_the_cli_summary(cli_json):
                    "--controller", "cfb", "--set", "dt_s=0.001", "--json", "--no-figures",
                    "--out", "target/rild/pytest-run")
     (got,) = rild.run("base-isolated", **ARGS)
-    assert strip(got.summary) == ref[0]
+    assert_same(strip(got.summary), ref[0])
     assert [r["controller"] for r in got.summary["runs"]] == ["noncausal", "cfb"]
 
 

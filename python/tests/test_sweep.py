@@ -13,6 +13,7 @@ import pytest
 
 import rild
 import rild.sweep
+from conftest import REL
 
 SPEC = Path(__file__).resolve().parents[2] / "fixtures" / "sweeps" / "smoke.ron"
 
@@ -34,7 +35,7 @@ def same_rows(frame, cli_rows):
             elif text == "":
                 assert value is None or np.isnan(value), name
             else:
-                assert float(value) == float(text), name
+                assert float(value) == pytest.approx(float(text), rel=REL, abs=0.0), name
 
 
 @pytest.fixture(scope="module")

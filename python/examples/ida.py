@@ -44,6 +44,13 @@ def sweep(args) -> "pandas.DataFrame":  # noqa: F821
     return frame
 
 
+def label_of(record: str) -> str:
+    """`SUBSTITUTE-for-sakishima-chichi-chy101-n` → `substitute (chy101-n)`."""
+    if record.startswith("SUBSTITUTE-for-"):
+        return "substitute (" + "-".join(record.split("-")[-2:]) + ")"
+    return record
+
+
 def figure(frame, path: Path) -> None:
     import matplotlib
 
@@ -60,17 +67,18 @@ def figure(frame, path: Path) -> None:
             for controller, style in (("cfb", "-o"), ("passive-on", "--s")):
                 rows = frame[(frame["record"] == record) & (frame["controller"] == controller)].sort_values("scale")
                 ax.plot(rows["scale"], rows[column] * factor, style, color=colours[i % 10], ms=3.5, lw=1.3,
-                        label=f"{record.split('-for-')[0]} · {controller}")
+                        label=f"{label_of(record)} · {controller}")
         ax.set_xlabel("record scale")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     stopped = frame[frame["stopped"].notna() & (frame["stopped"] != "")]
-    for _, row in stopped.iterrows():
-        axes[0].plot(row["scale"], row["peak_drift_m"] * 100, "x", color="k", ms=7)
+    for ax, (column, factor, _) in zip(axes, panels):
+        ax.plot(stopped["scale"], stopped[column] * factor, "x", color="k", ms=7, zorder=5)
     handles, labels = axes[1].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside right center", fontsize=7.5, frameon=False)
     fig.suptitle("IDA, 5-story base-isolated building: fixed CFB (solid) against passive-on (dashed)"
-                 + ("; × interlock stop" if len(stopped) else ""), fontsize=10)
+                 + (f"; × the actuator's interlock stopped the run ({len(stopped)} of {len(frame)}): peaks up to the stop"
+                    if len(stopped) else ""), fontsize=9)
     fig.savefig(path)
     fig.savefig(path.with_suffix(".png"), dpi=110)
     print(f"wrote {path} and {path.with_suffix('.png')}")

@@ -38,7 +38,12 @@ impl Observer for Bar {
     }
 
     fn report(&self, text: &str) {
-        self.0.println(text);
+        // Not a terminal: indicatif draws nothing, `println` included.
+        if self.0.is_hidden() {
+            eprintln!("{text}");
+        } else {
+            self.0.println(text);
+        }
     }
 }
 

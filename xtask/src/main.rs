@@ -19,6 +19,7 @@ mod rths;
 mod rths_benchmark;
 mod study;
 mod suspension;
+mod sweep;
 
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -67,6 +68,9 @@ enum Command {
     Report(report::Args),
     /// Coverage-guided fuzzing (libFuzzer) of the readers, loaders and `--set`, bounded in time.
     Fuzz(fuzz::Args),
+    /// A parameter sweep (records × scales × η × controllers × overrides) in parallel,
+    /// resumable, one row per run in results.csv and results.npy.
+    Sweep(sweep::Args),
 }
 
 /// Writes `text` to stdout; a reader that stops early (`| head`) closes the pipe, which is not
@@ -143,6 +147,7 @@ fn main() -> ExitCode {
         Command::Report(args) => report::run(&args),
         Command::OpenseesSite(args) => opensees_site::run(&args),
         Command::Fuzz(args) => fuzz::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -56,6 +56,9 @@ impl<'a> Inputs<'a> {
 
 type Opt<'py> = Option<PyReadonlyArray1<'py, f64>>;
 
+/// The desired forces (N) and the frequency estimates (rad/s) of an adaptive `step`.
+type ForcesAndEstimates = (Py<PyArray1<f64>>, Py<PyArray1<f64>>);
+
 /// Device-measurement inputs `(displacement, velocity, acceleration, force)`.
 fn device_inputs<'a>(
     d: &'a PyReadonlyArray1<'_, f64>,
@@ -148,7 +151,7 @@ impl AdaptiveCfb {
         velocity: Opt<'py>,
         acceleration: Opt<'py>,
         force: Opt<'py>,
-    ) -> PyResult<(Py<PyArray1<f64>>, Py<PyArray1<f64>>)> {
+    ) -> PyResult<ForcesAndEstimates> {
         let inputs = device_inputs(&displacement, &velocity, &acceleration, &force)?;
         check_needs(&inputs, self.inner.needs())?;
         let mut forces = Vec::with_capacity(inputs.len);

@@ -96,7 +96,7 @@ fn structure_info<'py>(py: Python<'py>, structure: &str) -> PyResult<Bound<'py, 
     Ok(d)
 }
 
-fn record_dict<'py>(py: Python<'py>, g: GroundMotion) -> PyResult<Bound<'py, PyDict>> {
+fn record_dict(py: Python<'_>, g: GroundMotion) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("name", g.name.clone())?;
     d.set_item("dt", g.dt_s)?;

@@ -83,7 +83,7 @@ fn print_out(text: &str) -> Result {
 fn set_budgets(cli: &Cli) -> Result {
     use rild_structures::budget;
     let bytes = cli.memory_budget_gib * f64::from(1u32 << 30);
-    if !(bytes.is_finite() && bytes >= 1.0 && bytes < 1.8e19) {
+    if !(1.0..1.8e19).contains(&bytes) {
         return Err(format!(
             "--memory-budget-gib {}: must be positive and below 1.6e10",
             cli.memory_budget_gib
@@ -91,7 +91,7 @@ fn set_budgets(cli: &Cli) -> Result {
         .into());
     }
     let flops = cli.work_budget_gflop * 1e9;
-    if !(flops.is_finite() && flops >= 1.0 && flops < 1.8e19) {
+    if !(1.0..1.8e19).contains(&flops) {
         return Err(format!(
             "--work-budget-gflop {}: must be positive and below 1.8e10",
             cli.work_budget_gflop

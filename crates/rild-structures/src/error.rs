@@ -99,12 +99,25 @@ pub enum AnalysisError {
     /// The signal is too short or otherwise unusable.
     #[error("{0}")]
     Signal(String),
-    /// The inputs imply more memory than the budget allows.
+    /// The inputs imply more memory than the budget allows (boxed, as in every error enum
+    /// here: it carries its description and sizes, and would double the enum).
     #[error(transparent)]
-    Budget(#[from] crate::budget::BudgetExceeded),
+    Budget(Box<crate::budget::BudgetExceeded>),
     /// The inputs imply more computation than the work budget allows.
     #[error(transparent)]
-    Work(#[from] crate::budget::WorkExceeded),
+    Work(Box<crate::budget::WorkExceeded>),
+}
+
+impl From<crate::budget::BudgetExceeded> for AnalysisError {
+    fn from(e: crate::budget::BudgetExceeded) -> Self {
+        Self::Budget(Box::new(e))
+    }
+}
+
+impl From<crate::budget::WorkExceeded> for AnalysisError {
+    fn from(e: crate::budget::WorkExceeded) -> Self {
+        Self::Work(Box::new(e))
+    }
 }
 
 /// Why a ground-motion or excitation file could not be read or processed.
@@ -152,5 +165,11 @@ pub enum RecordError {
     Filter(#[from] rild_dsp::ConfigError),
     /// The record implies more memory than the budget allows.
     #[error(transparent)]
-    Budget(#[from] crate::budget::BudgetExceeded),
+    Budget(Box<crate::budget::BudgetExceeded>),
+}
+
+impl From<crate::budget::BudgetExceeded> for RecordError {
+    fn from(e: crate::budget::BudgetExceeded) -> Self {
+        Self::Budget(Box::new(e))
+    }
 }

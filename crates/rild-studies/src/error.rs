@@ -84,9 +84,9 @@ pub enum StudyError {
         #[source]
         source: rild_dsp::ConfigError,
     },
-    /// The inputs imply more memory than the budget allows.
+    /// The inputs imply more memory than the budget allows (boxed, as in the other crates).
     #[error(transparent)]
-    Budget(#[from] rild_structures::budget::BudgetExceeded),
+    Budget(Box<rild_structures::budget::BudgetExceeded>),
     /// The run was interrupted (SIGINT/SIGTERM); what was computed is in `out_dir`, marked
     /// incomplete.
     #[error(
@@ -150,5 +150,11 @@ pub fn positive(parameter: &str, value: f64) -> Result<(), StudyError> {
         Ok(())
     } else {
         Err(StudyError::parameter(parameter, value, "must be finite and positive"))
+    }
+}
+
+impl From<rild_structures::budget::BudgetExceeded> for StudyError {
+    fn from(e: rild_structures::budget::BudgetExceeded) -> Self {
+        Self::Budget(Box::new(e))
     }
 }

@@ -4,6 +4,8 @@
 //! up to the trip kept. The faults act from 2 s on the first 4 s of 30 % Kobe (saturation: 6–7 s
 //! of the first 8 s).
 
+use std::fmt::Write as _;
+
 use rild_rths::channel::Channel;
 use rild_rths::fault::{Fault, SensorFaultKind, SensorName};
 use rild_rths::fixed_step::FixedStepLoop as _;
@@ -192,7 +194,7 @@ fn the_summary_lists_each_fault_and_every_case_the_steps_it_acted_on() {
         let record = rild_structures::GroundMotion::load("kobe-jma-ns").unwrap();
         let mut text = format!("# dt_s: {}\n# npts: 400\n", record.dt_s);
         for (i, a) in record.acceleration_m_per_s2.iter().take(400).enumerate() {
-            text.push_str(&format!("{:.4} {a:e}\n", i as f64 * record.dt_s));
+            writeln!(text, "{:.4} {a:e}", i as f64 * record.dt_s).unwrap();
         }
         let p = dir.join("kobe-8s.txt");
         std::fs::write(&p, text).unwrap();

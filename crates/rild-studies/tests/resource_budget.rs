@@ -13,7 +13,8 @@ fn a_perturbed_count_of_u64_max_is_refused_by_the_budget_not_a_capacity_panic() 
     let record = el_centro().unwrap();
     let options = SweepOptions { perturbed: usize::MAX, ..SweepOptions::default() };
     let mut calls = 0;
-    let err = sweep(&options, &cases, &record, |_, _| calls += 1).err().expect("refused").to_string();
+    let Err(err) = sweep(&options, &cases, &record, |_, _| calls += 1) else { panic!("refused") };
+    let err = err.to_string();
     assert!(err.contains("18446744073709551615 perturbed plants") && err.contains("GiB"), "{err}");
     assert_eq!(calls, 0, "refused before the first run");
 }
@@ -43,8 +44,10 @@ fn a_duration_too_short_for_the_criteria_is_refused() {
     let case = BuildingCase::standard().unwrap().remove(0);
     let record = el_centro().unwrap();
     for d in [1e-9, 0.5, f64::NAN, -1.0] {
-        let err =
-            Problem::new(case.clone(), &record, EL_CENTRO_SCALE, Some(d)).err().expect("refused").to_string();
+        let err = match Problem::new(case.clone(), &record, EL_CENTRO_SCALE, Some(d)) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("refused"),
+        };
         assert!(err.contains("duration_s") && err.contains("at least 1 s"), "{d}: {err}");
     }
     assert!(Problem::new(case, &record, EL_CENTRO_SCALE, Some(1.0)).is_ok());
@@ -75,7 +78,7 @@ fn a_loop_step_that_would_fill_memory_is_refused_before_the_reference_and_nothin
     config.dt_s = 1e-5;
     let err = runner::run::<BaseIsolated>(&config, &options, &Quiet).unwrap_err().to_string();
     assert!(err.contains("loop samples") && err.contains("GiB") && err.contains("memory budget"), "{err}");
-    let left: Vec<_> = std::fs::read_dir(&dir).map(|d| d.collect()).unwrap_or_default();
+    let left: Vec<_> = std::fs::read_dir(&dir).map(Iterator::collect).unwrap_or_default();
     assert!(left.is_empty(), "nothing written: {left:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

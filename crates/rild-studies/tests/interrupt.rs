@@ -91,7 +91,8 @@ fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_mark
         furthest >= PROGRESS_INTERVAL as f64 * config.dt_s,
         "the case that reported progress had run {PROGRESS_INTERVAL} samples: {furthest} s"
     );
-    assert_eq!(*stopped_at_s, furthest, "{err}");
+    // serde_json's reader (without `float_roundtrip`) may be an ulp off what was written.
+    assert!((*stopped_at_s - furthest).abs() <= 4.0 * f64::EPSILON * furthest, "{err} vs {furthest}");
     assert_eq!(partial["stopped_at_s"], furthest);
     // The earlier complete folder is as it was.
     assert_eq!(std::fs::read_to_string(folder.join("summary.json")).unwrap(), earlier);

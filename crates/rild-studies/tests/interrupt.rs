@@ -36,8 +36,8 @@ fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_mark
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let mut config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario()).unwrap();
-    // The whole record (300 000 loop samples per case): the cases are still running when the
-    // first progress report reaches the observer.
+    // The whole record: the cases are still running when the first progress report reaches
+    // the observer.
     config.records = vec![RecordChoice {
         name: "kobe-jma-ns".into(),
         scale: 0.3,
@@ -46,6 +46,9 @@ fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_mark
         window_s: None,
     }];
     config.controllers = vec![ControllerSpec::Cfb, ControllerSpec::PassiveOff];
+    // A 4 kHz loop (600 000 samples per case), so that a case rarely finishes within the
+    // observer's 100 ms between progress reports.
+    config.dt_s = 0.00025;
     let options = RunOptions { out_dir: dir.join("out"), figures: false, paced: None };
     let samples = runner::load_ground_motion("kobe-jma-ns", 0.3, config.dt_s).unwrap().len();
     let decimation = config.csv_decimation;
@@ -75,10 +78,19 @@ fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_mark
     assert_eq!(csv.lines().count(), 1 + samples.div_ceil(decimation), "header and the record's rows");
     assert_eq!(filled(&csv, "drift_noncausal_m"), samples.div_ceil(decimation));
     let mut furthest = 0.0_f64;
+    let (mut interrupted, mut completed) = (0, 0);
     for (run, column) in runs[1..].iter().zip(["drift_cfb_m", "drift_passive_off_m"]) {
-        // Every case was stopped, not only the one that reported: the request is process-wide
-        // and each loop reads it before every step (a case not yet started stops at 0 s).
-        assert!(run["stopped"].as_str().unwrap().contains("interrupted"), "{run}");
+        // The request is process-wide and each loop reads it before every step, so every case
+        // still running stops at its next step (a case not yet started stops at 0 s). The
+        // observer sees progress only every 100 ms, so a fast case may have finished first:
+        // then it is complete, with all its samples.
+        let Some(stopped) = run["stopped"].as_str() else {
+            assert_eq!(filled(&csv, column), samples.div_ceil(decimation), "{column} ran to the end");
+            completed += 1;
+            continue;
+        };
+        assert!(stopped.contains("interrupted"), "{run}");
+        interrupted += 1;
         let t = run["stopped_at_s"].as_f64().unwrap();
         let steps = (t / config.dt_s).round() as usize;
         assert!(steps < samples, "{run}");
@@ -87,8 +99,10 @@ fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_mark
         assert_eq!(filled(&csv, column), steps.div_ceil(decimation), "{column} stopped at {t} s");
         furthest = furthest.max(t);
     }
+    assert!(interrupted > 0, "the run was reported interrupted, so some case stopped early: {runs:?}");
+    // Unless a case finished first, the one that reported had run its first report's samples.
     assert!(
-        furthest >= PROGRESS_INTERVAL as f64 * config.dt_s,
+        completed > 0 || furthest >= PROGRESS_INTERVAL as f64 * config.dt_s,
         "the case that reported progress had run {PROGRESS_INTERVAL} samples: {furthest} s"
     );
     // serde_json's reader (without `float_roundtrip`) may be an ulp off what was written.

@@ -272,3 +272,41 @@ fn study<S: Study>(a: &StudyArgs) -> crate::Result {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+    use rild_studies::base_isolated::BaseIsolated;
+    use rild_studies::runner::Study as _;
+
+    use super::{StudyArgs, effective_config};
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        study: StudyArgs,
+    }
+
+    fn config_error(args: &[&str]) -> String {
+        let cli = Cli::try_parse_from(std::iter::once("rths").chain(args.iter().copied())).unwrap();
+        match effective_config::<<BaseIsolated as rild_studies::runner::Study>::Config>(
+            &cli.study,
+            &BaseIsolated::default_scenario(),
+        ) {
+            Ok(_) => String::new(),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn a_delay_that_is_not_a_physical_lag_is_refused_by_name() {
+        // The reproducer: `--delay-ms NaN` was silently ignored by the adaptive
+        // compensator.
+        for bad in ["NaN", "-1", "1000", "inf"] {
+            let flag = format!("--delay-ms={bad}");
+            let err = config_error(&["--compensator", "adaptive", &flag]);
+            assert!(err.contains(&format!("--delay-ms {}", bad.parse::<f64>().unwrap())), "{bad}: {err}");
+        }
+        assert_eq!(config_error(&["--compensator", "adaptive", "--delay-ms=12"]), "");
+    }
+}

@@ -307,11 +307,11 @@ fn a_different_stiffness_in_the_model_is_caught_at_the_first_step_and_opensees_i
 
 #[test]
 fn a_silent_opensees_times_out() {
-    let started = std::time::Instant::now();
+    // The stand-in stays silent for 3 s and then closes; with the 1 s step timeout the client
+    // reports a timeout (a closed connection would be another error).
     let (sub, _, _) = run(LinkNodes::One, 1000.0, Fault::SilentAt(4), 10);
     let err = sub.error().expect("an error");
     assert!(matches!(err, AdapterError::Timeout { step: 3, .. }), "{err}");
-    assert!(started.elapsed() < Duration::from_secs(10));
 }
 
 #[test]

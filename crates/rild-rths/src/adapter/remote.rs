@@ -125,24 +125,20 @@ impl<S: Read + Write> Process<SubstructureInput, InterfaceTarget> for RemoteSubs
         let k = self.step;
         let force = self.force_scale * input.specimen_force_n;
         let began = Instant::now();
-        if k + 1 == self.steps {
-            // OpenSees' last step carries no reply: the force goes out and the target repeats.
-            if let Err(e) = self.client.finish(force) {
-                return self.failed(e);
-            }
-            self.applied_force_n[k] = self.client.applied_force_n();
-            self.step = k + 1;
-            return self.last;
-        }
-        let deformation = match self.client.exchange(force) {
-            Ok(d) => {
-                self.round_trip_ns[k] = u64::try_from(began.elapsed().as_nanos()).unwrap_or(u64::MAX);
-                d
-            }
+        // OpenSees' last step carries no reply: the force goes out and the target repeats.
+        let reply = if k + 1 == self.steps {
+            self.client.finish(force).map(|()| None)
+        } else {
+            self.client.exchange(force).map(Some)
+        };
+        let deformation = match reply {
+            Ok(d) => d,
             Err(e) => return self.failed(e),
         };
         self.applied_force_n[k] = self.client.applied_force_n();
         self.step = k + 1;
+        let Some(deformation) = deformation else { return self.last };
+        self.round_trip_ns[k] = u64::try_from(began.elapsed().as_nanos()).unwrap_or(u64::MAX);
         let (dt, last) = (self.dt_s, self.last);
         let (velocity, acceleration) = match self.rates {
             InterfaceRates::BackwardDifference => {

@@ -41,7 +41,7 @@ pub fn run(args: &Args) -> crate::Result {
         // Built outside the timed region: construction allocates, the loop does not.
         let mut sim = actuator::build_loop(&config, &prepared, &name, ag.len())?;
         let start = std::time::Instant::now();
-        let outcome = sim.run(&ag, |_| {});
+        let outcome = full_run(&mut sim, &ag);
         let elapsed = start.elapsed();
         std::hint::black_box(Recorder::len(sim.recorder()));
         if let rild_rths::hybrid::Outcome::Stopped(trip) = outcome {
@@ -105,8 +105,6 @@ fn structure_only_ns(
     ag: &[f64],
     repetitions: usize,
 ) -> crate::Result<f64> {
-    use rild_dsp::Process as _;
-    use rild_rths::hybrid::SubstructureInput;
     let mut per_step_ns = Vec::with_capacity(repetitions);
     for _ in 0..repetitions.max(1) {
         let mut sub = LinearSubstructure::new(
@@ -116,14 +114,29 @@ fn structure_only_ns(
             config.dt_s,
         )?;
         let start = std::time::Instant::now();
-        for a in ag {
-            std::hint::black_box(sub.process(SubstructureInput {
-                ground_acceleration_m_per_s2: *a,
-                specimen_force_n: std::hint::black_box(0.0),
-            }));
-        }
+        structure_only_run(&mut sub, ag);
         per_step_ns.push(start.elapsed().as_secs_f64() * 1e9 / ag.len() as f64);
     }
     per_step_ns.sort_by(f64::total_cmp);
     Ok(per_step_ns[per_step_ns.len() / 2])
+}
+
+// The timed loops, kept out of line so that an instruction counter can attribute their cost
+// (`valgrind --tool=callgrind`, then the inclusive cost of these two symbols divided by the
+// steps); the call is once per record, so it does not change the timings.
+#[inline(never)]
+fn full_run(sim: &mut actuator::ActuatorLoop, ag: &[f64]) -> rild_rths::hybrid::Outcome {
+    sim.run(ag, |_| {})
+}
+
+#[inline(never)]
+fn structure_only_run(sub: &mut LinearSubstructure, ag: &[f64]) {
+    use rild_dsp::Process as _;
+    use rild_rths::hybrid::SubstructureInput;
+    for a in ag {
+        std::hint::black_box(sub.process(SubstructureInput {
+            ground_acceleration_m_per_s2: *a,
+            specimen_force_n: std::hint::black_box(0.0),
+        }));
+    }
 }

@@ -93,16 +93,38 @@ const PANEL: usize = 4;
 /// panel stored column by column, so one pass over `x` feeds four independent accumulators
 /// that the compiler keeps in vector registers (a row-by-row dot product is a serial
 /// reduction and stays scalar). The last panel is padded with zero rows.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// The product runs in code compiled for AVX2 when the CPU has it (detected once, at
+/// packing, through `pulp`), else for the baseline SSE2. Both paths do the same multiplies
+/// and adds in the same order (no fused multiply-add), so their results are bit-identical.
+#[derive(Clone, Debug)]
 pub(crate) struct PanelMatrix {
     rows: usize,
     cols: usize,
     packed: Vec<f64>,
+    arch: pulp::Arch,
+}
+
+impl PartialEq for PanelMatrix {
+    fn eq(&self, other: &Self) -> bool {
+        (self.rows, self.cols, &self.packed) == (other.rows, other.cols, &other.packed)
+    }
 }
 
 impl PanelMatrix {
     /// Packs the row-major `rows × cols` matrix `a`.
     pub(crate) fn from_row_major(a: &[f64], rows: usize, cols: usize) -> Self {
+        Self::packed_for(a, rows, cols, pulp::Arch::new())
+    }
+
+    /// [`Self::from_row_major`] with the product always on the baseline instruction set: the
+    /// reference the dispatched path is tested against.
+    #[cfg(test)]
+    fn from_row_major_baseline(a: &[f64], rows: usize, cols: usize) -> Self {
+        Self::packed_for(a, rows, cols, pulp::Arch::Scalar)
+    }
+
+    fn packed_for(a: &[f64], rows: usize, cols: usize, arch: pulp::Arch) -> Self {
         debug_assert_eq!(a.len(), rows * cols);
         let panels = rows.div_ceil(PANEL);
         let mut packed = vec![0.0; panels * cols * PANEL];
@@ -116,7 +138,7 @@ impl PanelMatrix {
                 }
             }
         }
-        Self { rows, cols, packed }
+        Self { rows, cols, packed, arch }
     }
 
     /// `y = A x` with `x` and `y` each given in two consecutive parts (`x = [x0; x1]`,
@@ -126,31 +148,89 @@ impl PanelMatrix {
     #[inline]
     pub(crate) fn mul_split_into(&self, x: [&[f64]; 2], y: [&mut [f64]; 2]) {
         debug_assert_eq!((x[0].len() + x[1].len(), y[0].len() + y[1].len()), (self.cols, self.rows));
-        let [y0, y1] = y;
-        let split = y0.len();
-        let head_columns = x[0].len().min(self.cols);
+        self.arch.dispatch(PanelProduct { packed: &self.packed, cols: self.cols, x, y });
+    }
+}
+
+/// The body of [`PanelMatrix::mul_split_into`], as a `pulp` operation so that it is compiled
+/// once per instruction set and the vectoriser can use the widest one.
+struct PanelProduct<'a, 'b> {
+    packed: &'a [f64],
+    cols: usize,
+    x: [&'b [f64]; 2],
+    y: [&'b mut [f64]; 2],
+}
+
+impl pulp::WithSimd for PanelProduct<'_, '_> {
+    type Output = ();
+
+    // pulp's contract: the body must be inlined into its per-instruction-set wrapper, or it
+    // is compiled for the baseline only.
+    #[expect(clippy::inline_always, reason = "required for pulp's dispatch to take effect")]
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let Self { packed, cols, x, y } = self;
+        if cols == 0 {
+            return;
+        }
         // Fixed-size `[f64; PANEL]` columns: no bounds checks inside, and the four rows of a
-        // column are one vector multiply-add (two with SSE2).
-        let (columns, _) = self.packed.as_chunks::<PANEL>();
-        for (p, panel) in columns.chunks_exact(self.cols).enumerate() {
-            let (head, tail) = panel.split_at(head_columns);
-            let mut acc = [0.0_f64; PANEL];
-            for (column, xj) in head.iter().zip(x[0]) {
-                for r in 0..PANEL {
-                    acc[r] += column[r] * xj;
-                }
+        // column are one vector multiply and one add (two of each with SSE2).
+        let (columns, _) = packed.as_chunks::<PANEL>();
+        let whole = &columns[..columns.len() / cols * cols];
+        let mut y = y;
+        let mut first = 0;
+        // Four panels at a time, so four independent chains of adds hide each other's
+        // latency; the rest two and one at a time. Every row still sums its columns in
+        // order, so the grouping does not change a bit.
+        let mut groups = whole.chunks_exact(4 * cols);
+        for group in &mut groups {
+            panel_group::<4>(group, cols, x, &mut y, first);
+            first += 4 * PANEL;
+        }
+        let mut rest = groups.remainder().chunks_exact(cols);
+        for panel in &mut rest {
+            panel_group::<1>(panel, cols, x, &mut y, first);
+            first += PANEL;
+        }
+    }
+}
+
+/// `G` consecutive panels (`G · cols` columns) of the product, whose first row is `first`.
+#[expect(clippy::inline_always, reason = "part of the dispatched body, see `with_simd`")]
+#[inline(always)]
+fn panel_group<const G: usize>(
+    group: &[[f64; PANEL]],
+    cols: usize,
+    x: [&[f64]; 2],
+    y: &mut [&mut [f64]; 2],
+    first: usize,
+) {
+    let mut acc = [[0.0_f64; PANEL]; G];
+    let panel: [&[[f64; PANEL]]; G] = core::array::from_fn(|g| &group[g * cols..(g + 1) * cols]);
+    let head = x[0].len().min(cols);
+    for (j, xj) in x[0][..head].iter().enumerate() {
+        for g in 0..G {
+            let column = panel[g][j];
+            for r in 0..PANEL {
+                acc[g][r] += column[r] * xj;
             }
-            for (column, xj) in tail.iter().zip(x[1]) {
-                for r in 0..PANEL {
-                    acc[r] += column[r] * xj;
-                }
+        }
+    }
+    for (j, xj) in (head..cols).zip(x[1]) {
+        for g in 0..G {
+            let column = panel[g][j];
+            for r in 0..PANEL {
+                acc[g][r] += column[r] * xj;
             }
-            for (r, a) in acc.into_iter().enumerate() {
-                let i = p * PANEL + r;
-                let slot = if i < split { y0.get_mut(i) } else { y1.get_mut(i - split) };
-                if let Some(slot) = slot {
-                    *slot = a;
-                }
+        }
+    }
+    let split = y[0].len();
+    for (g, rows) in acc.into_iter().enumerate() {
+        for (r, a) in rows.into_iter().enumerate() {
+            let i = first + g * PANEL + r;
+            let slot = if i < split { y[0].get_mut(i) } else { y[1].get_mut(i - split) };
+            if let Some(slot) = slot {
+                *slot = a;
             }
         }
     }
@@ -204,6 +284,31 @@ mod tests {
             for (g, w) in got.iter().zip(&want) {
                 assert!((g - w).abs() <= 1e-14 * (1.0 + w.abs()), "{rows}×{cols}: {g} vs {w}");
             }
+        }
+    }
+
+    #[test]
+    fn dispatched_product_is_bit_identical_to_the_baseline_one() {
+        // Same multiplies and adds in the same order on every instruction set: equal bits,
+        // not merely close (the studies' outputs must not depend on the CPU).
+        for (rows, cols) in [(18_usize, 14_usize), (12, 14), (42, 30), (5, 3), (36, 1), (16, 16)] {
+            let a: Vec<f64> = (0..rows * cols)
+                .map(|i| ((i * 37 + 11) % 23) as f64 / 7.0 - 1.5 + 1e-3 / (i + 1) as f64)
+                .collect();
+            let x: Vec<f64> = (0..cols).map(|j| (j as f64 * 0.3).sin() * [1.0, 1e3, 1e6][j % 3]).collect();
+            let (x0, x1) = x.split_at(cols.saturating_sub(2));
+            let mut fast = vec![f64::NAN; rows];
+            let mut baseline = vec![f64::NAN; rows];
+            let (f0, f1) = fast.split_at_mut(rows / 2);
+            PanelMatrix::from_row_major(&a, rows, cols).mul_split_into([x0, x1], [f0, f1]);
+            let (b0, b1) = baseline.split_at_mut(rows / 2);
+            PanelMatrix::from_row_major_baseline(&a, rows, cols).mul_split_into([x0, x1], [b0, b1]);
+            // And both sum each row's columns in order, as the loop did before the dispatch.
+            let in_order: Vec<f64> =
+                a.chunks_exact(cols).map(|row| row.iter().zip(&x).fold(0.0, |s, (a, x)| s + a * x)).collect();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&fast), bits(&baseline), "{rows}×{cols}");
+            assert_eq!(bits(&fast), bits(&in_order), "{rows}×{cols}");
         }
     }
 

@@ -109,6 +109,31 @@ impl Recorder {
         (0..self.names.len()).map(|i| self.gather(i))
     }
 
+    /// The recorded samples of each of `wanted` (`None` where a channel is not recorded),
+    /// gathered in one pass over the record: one [`Self::column`] per channel would stream the
+    /// whole interleaved record from memory once per channel.
+    pub fn columns_of(&self, wanted: &[Channel]) -> Vec<Option<Vec<f64>>> {
+        // Rows per block: a block of the record (here at most a few hundred kB) stays in
+        // cache while each wanted channel is copied out of it.
+        const BLOCK_ROWS: usize = 1024;
+        let channels = self.names.len();
+        let index: Vec<Option<usize>> =
+            wanted.iter().map(|w| self.channels.iter().position(|c| c == w)).collect();
+        let mut out: Vec<Option<Vec<f64>>> =
+            index.iter().map(|i| i.map(|_| Vec::with_capacity(self.len))).collect();
+        if channels == 0 {
+            return out;
+        }
+        for block in self.rows[..self.len * channels].chunks(BLOCK_ROWS * channels) {
+            for (column, i) in out.iter_mut().zip(&index) {
+                if let (Some(column), Some(i)) = (column, i) {
+                    column.extend(block.chunks_exact(channels).map(|row| row[*i]));
+                }
+            }
+        }
+        out
+    }
+
     fn gather(&self, channel: usize) -> Vec<f64> {
         let channels = self.names.len();
         self.rows[..self.len * channels].chunks_exact(channels).map(|row| row[channel]).collect()
@@ -132,5 +157,25 @@ mod tests {
         assert_eq!(r.column(d), None);
         assert_eq!(r.names(), ["time_s", "desired_force_n", "v_0_m_per_s"]);
         assert_eq!(r.columns().map(|c| c.len()).collect::<Vec<_>>(), [2, 2, 2]);
+        assert_eq!(
+            r.columns_of(&[c, d, a, c]),
+            [Some(vec![3.0, 6.0]), None, Some(vec![1.0, 4.0]), Some(vec![3.0, 6.0])]
+        );
+    }
+
+    #[test]
+    fn one_pass_gather_equals_column_by_column_across_blocks() {
+        // More rows than one block, and a partial last block.
+        let channels = [Channel::Time, Channel::DesiredForce, Channel::Velocity(0)];
+        let rows = 2500;
+        let mut r = Recorder::new(&channels, &[], rows);
+        for k in 0..rows {
+            let k = k as f64;
+            r.record(&[k, -k, 0.5 * k]);
+        }
+        let once = r.columns_of(&channels);
+        for (c, got) in channels.iter().zip(once) {
+            assert_eq!(got, r.column(*c));
+        }
     }
 }

@@ -429,40 +429,55 @@ pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
 /// time, so a long run never holds its whole recorder twice.
 pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
     use rild_rths::channel::Channel;
-    let column = |c: Channel| r.column(c).unwrap_or_default();
     let s = &p.structure;
+    // Every channel read below, gathered from the record in one pass.
+    let mut wanted = vec![
+        Channel::InterfaceVelocity,
+        Channel::AbsoluteAcceleration(p.floor),
+        Channel::AbsoluteAcceleration(p.roof),
+        Channel::SpecimenForce,
+        Channel::DesiredForce,
+        Channel::TargetDisplacement,
+        Channel::InterfaceDisplacement,
+        Channel::ControllerFrequency,
+    ];
+    for link in s.links() {
+        wanted.extend([Some(link.upper), link.lower].into_iter().flatten().map(Channel::Displacement));
+        wanted.push(Channel::AbsoluteAcceleration(link.upper));
+    }
+    wanted.sort_unstable();
+    wanted.dedup();
+    let gathered = r.columns_of(&wanted);
+    let column = |c: Channel| -> &[f64] {
+        wanted.binary_search(&c).ok().and_then(|i| gathered[i].as_deref()).unwrap_or_default()
+    };
     let mut floors = Vec::with_capacity(s.links().len());
     let mut drift = Vec::new();
     for (i, link) in s.links().iter().enumerate() {
-        // Only this link's two DOFs are gathered; the other slots stay empty.
-        let gathered: Vec<(usize, Vec<f64>)> = [Some(link.upper), link.lower]
-            .into_iter()
-            .flatten()
-            .map(|d| (d, column(Channel::Displacement(d))))
-            .collect();
-        let accel = column(Channel::AbsoluteAcceleration(link.upper));
+        // Only this link's DOFs are filled in; the other slots stay empty.
         let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
-        for (d, x) in &gathered {
-            dofs[*d] = x;
+        for d in [Some(link.upper), link.lower].into_iter().flatten() {
+            dofs[d] = column(Channel::Displacement(d));
         }
         let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
-        accels[link.upper] = &accel;
+        accels[link.upper] = column(Channel::AbsoluteAcceleration(link.upper));
         floors.push(s.link_peaks(i, &dofs, &accels));
         if i == p.link {
             drift = s.across_link(i, &dofs);
         }
     }
-    let scaled = |c: Channel| column(c).into_iter().map(|f| devices * f).collect::<Vec<f64>>();
+    let owned = |c: Channel| column(c).to_vec();
+    let scaled = |c: Channel| column(c).iter().map(|f| devices * f).collect::<Vec<f64>>();
     let mut out = Signals::with_floors(floors);
     out.insert(Signal::Drift(p.link), drift);
-    out.insert(Signal::DriftVelocity(p.link), column(Channel::InterfaceVelocity));
-    out.insert(Signal::AbsoluteAcceleration(p.floor), column(Channel::AbsoluteAcceleration(p.floor)));
-    out.insert(Signal::AbsoluteAcceleration(p.roof), column(Channel::AbsoluteAcceleration(p.roof)));
+    out.insert(Signal::DriftVelocity(p.link), owned(Channel::InterfaceVelocity));
+    out.insert(Signal::AbsoluteAcceleration(p.floor), owned(Channel::AbsoluteAcceleration(p.floor)));
+    out.insert(Signal::AbsoluteAcceleration(p.roof), owned(Channel::AbsoluteAcceleration(p.roof)));
     out.insert(Signal::DeviceForce, scaled(Channel::SpecimenForce));
     out.insert(Signal::DesiredForce, scaled(Channel::DesiredForce));
-    out.insert(Signal::TargetDisplacement, column(Channel::TargetDisplacement));
-    out.insert(Signal::AchievedDisplacement, column(Channel::InterfaceDisplacement));
-    out.insert(Signal::FrequencyEstimate, column(Channel::ControllerFrequency));
+    out.insert(Signal::TargetDisplacement, owned(Channel::TargetDisplacement));
+    out.insert(Signal::AchievedDisplacement, owned(Channel::InterfaceDisplacement));
+    out.insert(Signal::FrequencyEstimate, owned(Channel::ControllerFrequency));
     out
 }
 

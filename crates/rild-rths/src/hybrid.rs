@@ -282,7 +282,19 @@ where
             c.substructure.absolute_accelerations_m_per_s2(),
         ]);
         self.step += 1;
-        self.check(t, &target, u)
+        // A non-finite reading stops the run at the step it is read, naming the sensor: the
+        // controller and the tracking law clip their inputs, and `max`/`clamp` would turn a
+        // NaN velocity into a plausible current instead of an error.
+        let readings = [
+            ("displacement sensor reading", x_m),
+            ("velocity sensor reading", v_m),
+            ("acceleration sensor reading", a_m),
+            ("force sensor reading", f_m),
+        ];
+        readings
+            .into_iter()
+            .find_map(|(signal, value)| Limits::check(Limit::NonFinite, signal, value, f64::INFINITY, t))
+            .or_else(|| self.check(t, &target, u))
     }
 
     fn check(&self, t: f64, target: &InterfaceTarget, u: f64) -> Option<Trip> {

@@ -125,6 +125,24 @@ fn a_nan_load_cell_reading_trips_the_interlock_and_keeps_every_sample() {
 }
 
 #[test]
+fn a_nan_reading_on_any_sensor_trips_at_its_first_step_naming_the_sensor() {
+    // Before: a NaN velocity or acceleration reading was absorbed by the controller's and the
+    // tracking law's clipping, and the run completed with no trip.
+    for (name, signal) in [
+        (SensorName::Displacement, "displacement sensor reading"),
+        (SensorName::Velocity, "velocity sensor reading"),
+        (SensorName::Acceleration, "acceleration sensor reading"),
+        (SensorName::Force, "force sensor reading"),
+    ] {
+        let (outcome, r, c) = run(vec![sensor(name, SensorFaultKind::NotANumber)]);
+        let Outcome::Stopped(trip) = outcome else { panic!("{name:?}: a NaN reading must stop the run") };
+        assert_eq!((trip.limit, trip.signal), (Limit::NonFinite, signal), "{trip}");
+        assert!((trip.time_s - START_S).abs() <= c.dt_s, "{name:?}: {trip}");
+        assert_eq!(r.len(), (trip.time_s / c.dt_s).round() as usize + 1, "every sample up to the trip");
+    }
+}
+
+#[test]
 fn a_frame_overrun_keeps_the_previous_command_and_degrades_tracking() {
     let (outcome, r, c) = run(vec![Fault::FrameOverrun { start_s: START_S, duration_s: LENGTH_S }]);
     assert_eq!(outcome, Outcome::Completed);

@@ -282,22 +282,12 @@ where
             c.substructure.absolute_accelerations_m_per_s2(),
         ]);
         self.step += 1;
-        // A non-finite reading stops the run at the step it is read, naming the sensor: the
-        // controller and the tracking law clip their inputs, and `max`/`clamp` would turn a
-        // NaN velocity into a plausible current instead of an error.
-        let readings = [
-            ("displacement sensor reading", x_m),
-            ("velocity sensor reading", v_m),
-            ("acceleration sensor reading", a_m),
-            ("force sensor reading", f_m),
-        ];
-        readings
-            .into_iter()
-            .find_map(|(signal, value)| Limits::check(Limit::NonFinite, signal, value, f64::INFINITY, t))
-            .or_else(|| self.check(t, &target, u))
+        self.check(t, &target, u, [x_m, v_m, a_m, f_m])
     }
 
-    fn check(&self, t: f64, target: &InterfaceTarget, u: f64) -> Option<Trip> {
+    /// The interlocks after a step; `readings` are the step's displacement, velocity,
+    /// acceleration and force sensor readings.
+    fn check(&self, t: f64, target: &InterfaceTarget, u: f64, readings: [f64; 4]) -> Option<Trip> {
         let l = &self.limits;
         let c = &self.c;
         let out = &self.plant_output;
@@ -311,99 +301,105 @@ where
         let hydraulic_flag = |flag: bool, limit: Limit, signal: &'static str, value: f64| {
             flag.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
         };
-        Limits::check(Limit::NonFinite, "actuator command", u, f64::INFINITY, t)
-            .or_else(|| Limits::check(Limit::NonFinite, "device command", self.command, f64::INFINITY, t))
-            .or_else(|| {
-                Limits::check(Limit::NonFinite, "specimen force", self.specimen_force_n, f64::INFINITY, t)
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::Divergence,
-                    "numerical substructure displacement",
-                    divergence,
-                    l.divergence_m,
-                    t,
-                )
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::Divergence,
-                    "target displacement",
-                    target.displacement_m,
-                    l.divergence_m,
-                    t,
-                )
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::ActuatorStroke,
-                    "actuator displacement",
-                    out.displacement_m,
-                    l.actuator_stroke_m,
-                    t,
-                )
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::ActuatorVelocity,
-                    "actuator velocity",
-                    out.velocity_m_per_s,
-                    l.actuator_velocity_m_per_s,
-                    t,
-                )
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::ActuatorForce,
-                    "specimen force on actuator",
-                    self.specimen_force_n,
-                    l.actuator_force_n,
-                    t,
-                )
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::SpecimenStroke,
-                    "specimen displacement",
-                    out.displacement_m,
-                    l.specimen_stroke_m,
-                    t,
-                )
-            })
-            .or_else(|| {
-                hydraulic_flag(
-                    plant.stroke_exceeded,
-                    Limit::ActuatorStroke,
-                    "actuator model stroke flag",
-                    out.displacement_m,
-                )
-            })
-            .or_else(|| {
-                hydraulic_flag(
-                    plant.velocity_exceeded,
-                    Limit::ActuatorVelocity,
-                    "actuator model velocity flag",
-                    out.velocity_m_per_s,
-                )
-            })
-            .or_else(|| {
-                hydraulic_flag(
-                    plant.force_exceeded,
-                    Limit::ActuatorForce,
-                    // The flag is the piston force reaching the model's capacity; that force
-                    // is internal to the plant, so the value shown is what the actuator carries.
-                    "actuator model: piston force at its capacity; value is the specimen force on the actuator",
-                    self.specimen_force_n,
-                )
-            })
-            .or_else(|| {
-                hydraulic_flag(
-                    specimen.stroke_exceeded,
-                    Limit::SpecimenStroke,
-                    "specimen model stroke flag",
-                    out.displacement_m,
-                )
-            })
+        // A non-finite reading stops the run at the step it is read, naming the sensor: the
+        // controller and the tracking law clip their inputs, and `max`/`clamp` would turn a
+        // NaN velocity into a plausible current instead of an error.
+        [
+            "displacement sensor reading",
+            "velocity sensor reading",
+            "acceleration sensor reading",
+            "force sensor reading",
+        ]
+        .into_iter()
+        .zip(readings)
+        .find_map(|(signal, value)| Limits::check(Limit::NonFinite, signal, value, f64::INFINITY, t))
+        .or_else(|| Limits::check(Limit::NonFinite, "actuator command", u, f64::INFINITY, t))
+        .or_else(|| Limits::check(Limit::NonFinite, "device command", self.command, f64::INFINITY, t))
+        .or_else(|| {
+            Limits::check(Limit::NonFinite, "specimen force", self.specimen_force_n, f64::INFINITY, t)
+        })
+        .or_else(|| {
+            Limits::check(
+                Limit::Divergence,
+                "numerical substructure displacement",
+                divergence,
+                l.divergence_m,
+                t,
+            )
+        })
+        .or_else(|| {
+            Limits::check(Limit::Divergence, "target displacement", target.displacement_m, l.divergence_m, t)
+        })
+        .or_else(|| {
+            Limits::check(
+                Limit::ActuatorStroke,
+                "actuator displacement",
+                out.displacement_m,
+                l.actuator_stroke_m,
+                t,
+            )
+        })
+        .or_else(|| {
+            Limits::check(
+                Limit::ActuatorVelocity,
+                "actuator velocity",
+                out.velocity_m_per_s,
+                l.actuator_velocity_m_per_s,
+                t,
+            )
+        })
+        .or_else(|| {
+            Limits::check(
+                Limit::ActuatorForce,
+                "specimen force on actuator",
+                self.specimen_force_n,
+                l.actuator_force_n,
+                t,
+            )
+        })
+        .or_else(|| {
+            Limits::check(
+                Limit::SpecimenStroke,
+                "specimen displacement",
+                out.displacement_m,
+                l.specimen_stroke_m,
+                t,
+            )
+        })
+        .or_else(|| {
+            hydraulic_flag(
+                plant.stroke_exceeded,
+                Limit::ActuatorStroke,
+                "actuator model stroke flag",
+                out.displacement_m,
+            )
+        })
+        .or_else(|| {
+            hydraulic_flag(
+                plant.velocity_exceeded,
+                Limit::ActuatorVelocity,
+                "actuator model velocity flag",
+                out.velocity_m_per_s,
+            )
+        })
+        .or_else(|| {
+            hydraulic_flag(
+                plant.force_exceeded,
+                Limit::ActuatorForce,
+                // The flag is the piston force reaching the model's capacity; that force
+                // is internal to the plant, so the value shown is what the actuator carries.
+                "actuator model: piston force at its capacity; value is the specimen force on the actuator",
+                self.specimen_force_n,
+            )
+        })
+        .or_else(|| {
+            hydraulic_flag(
+                specimen.stroke_exceeded,
+                Limit::SpecimenStroke,
+                "specimen model stroke flag",
+                out.displacement_m,
+            )
+        })
     }
 }
 

@@ -105,12 +105,6 @@ pub(crate) struct PanelMatrix {
     arch: pulp::Arch,
 }
 
-impl PartialEq for PanelMatrix {
-    fn eq(&self, other: &Self) -> bool {
-        (self.rows, self.cols, &self.packed) == (other.rows, other.cols, &other.packed)
-    }
-}
-
 impl PanelMatrix {
     /// Packs the row-major `rows × cols` matrix `a`.
     pub(crate) fn from_row_major(a: &[f64], rows: usize, cols: usize) -> Self {
@@ -169,26 +163,24 @@ impl pulp::WithSimd for PanelProduct<'_, '_> {
     #[expect(clippy::inline_always, reason = "required for pulp's dispatch to take effect")]
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        let Self { packed, cols, x, y } = self;
+        let Self { packed, cols, x, mut y } = self;
         if cols == 0 {
             return;
         }
-        // Fixed-size `[f64; PANEL]` columns: no bounds checks inside, and the four rows of a
-        // column are one vector multiply and one add (two of each with SSE2).
+        // Fixed-size `[f64; PANEL]` columns (the packing holds whole panels): no bounds
+        // checks inside, and the four rows of a column are one vector multiply and one add
+        // (two of each with SSE2).
         let (columns, _) = packed.as_chunks::<PANEL>();
-        let whole = &columns[..columns.len() / cols * cols];
-        let mut y = y;
         let mut first = 0;
         // Four panels at a time, so four independent chains of adds hide each other's
-        // latency; the rest two and one at a time. Every row still sums its columns in
-        // order, so the grouping does not change a bit.
-        let mut groups = whole.chunks_exact(4 * cols);
+        // latency; the rest one at a time. Every row still sums its columns in order, so the
+        // grouping does not change a bit.
+        let mut groups = columns.chunks_exact(4 * cols);
         for group in &mut groups {
             panel_group::<4>(group, cols, x, &mut y, first);
             first += 4 * PANEL;
         }
-        let mut rest = groups.remainder().chunks_exact(cols);
-        for panel in &mut rest {
+        for panel in groups.remainder().chunks_exact(cols) {
             panel_group::<1>(panel, cols, x, &mut y, first);
             first += PANEL;
         }

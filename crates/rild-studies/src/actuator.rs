@@ -425,13 +425,43 @@ pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
 /// displacement relative to the floor below, from the substructure), the specimen's velocity,
 /// the accelerations of the floor above the interface and of the roof, the total device and
 /// desired forces (one specimen times `devices`), target and achieved interface displacement,
-/// the controller's frequency, and every floor's peaks. Columns are gathered one or two at a
-/// time, so a long run never holds its whole recorder twice.
+/// the controller's frequency, and every floor's peaks. Each link's three columns are gathered
+/// in one pass over the record and dropped after its peaks, and the kept signals in one more
+/// pass straight into the output, so a long run never holds its whole recorder twice.
 pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
     use rild_rths::channel::Channel;
     let s = &p.structure;
-    // Every channel read below, gathered from the record in one pass.
-    let mut wanted = vec![
+    let mut floors = Vec::with_capacity(s.links().len());
+    let mut drift = Vec::new();
+    for (i, link) in s.links().iter().enumerate() {
+        let wanted: Vec<Channel> = [
+            Some(Channel::Displacement(link.upper)),
+            Some(Channel::AbsoluteAcceleration(link.upper)),
+            link.lower.map(Channel::Displacement),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let mut columns = r.columns_of(&wanted).into_iter().map(Option::unwrap_or_default);
+        let (upper_x, accel, lower_x) = (
+            columns.next().unwrap_or_default(),
+            columns.next().unwrap_or_default(),
+            columns.next().unwrap_or_default(),
+        );
+        // Only this link's DOFs are filled in; the other slots stay empty.
+        let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
+        dofs[link.upper] = &upper_x;
+        if let Some(d) = link.lower {
+            dofs[d] = &lower_x;
+        }
+        let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
+        accels[link.upper] = &accel;
+        floors.push(s.link_peaks(i, &dofs, &accels));
+        if i == p.link {
+            drift = s.across_link(i, &dofs);
+        }
+    }
+    let kept = [
         Channel::InterfaceVelocity,
         Channel::AbsoluteAcceleration(p.floor),
         Channel::AbsoluteAcceleration(p.roof),
@@ -441,43 +471,26 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
         Channel::InterfaceDisplacement,
         Channel::ControllerFrequency,
     ];
-    for link in s.links() {
-        wanted.extend([Some(link.upper), link.lower].into_iter().flatten().map(Channel::Displacement));
-        wanted.push(Channel::AbsoluteAcceleration(link.upper));
+    let [velocity, floor, roof, mut force, mut desired, target, achieved, frequency]: [Vec<f64>; 8] = r
+        .columns_of(&kept)
+        .into_iter()
+        .map(Option::unwrap_or_default)
+        .collect::<Vec<_>>()
+        .try_into()
+        .unwrap_or_default();
+    for f in force.iter_mut().chain(&mut desired) {
+        *f *= devices;
     }
-    wanted.sort_unstable();
-    wanted.dedup();
-    let gathered = r.columns_of(&wanted);
-    let column = |c: Channel| -> &[f64] {
-        wanted.binary_search(&c).ok().and_then(|i| gathered[i].as_deref()).unwrap_or_default()
-    };
-    let mut floors = Vec::with_capacity(s.links().len());
-    let mut drift = Vec::new();
-    for (i, link) in s.links().iter().enumerate() {
-        // Only this link's DOFs are filled in; the other slots stay empty.
-        let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
-        for d in [Some(link.upper), link.lower].into_iter().flatten() {
-            dofs[d] = column(Channel::Displacement(d));
-        }
-        let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
-        accels[link.upper] = column(Channel::AbsoluteAcceleration(link.upper));
-        floors.push(s.link_peaks(i, &dofs, &accels));
-        if i == p.link {
-            drift = s.across_link(i, &dofs);
-        }
-    }
-    let owned = |c: Channel| column(c).to_vec();
-    let scaled = |c: Channel| column(c).iter().map(|f| devices * f).collect::<Vec<f64>>();
     let mut out = Signals::with_floors(floors);
     out.insert(Signal::Drift(p.link), drift);
-    out.insert(Signal::DriftVelocity(p.link), owned(Channel::InterfaceVelocity));
-    out.insert(Signal::AbsoluteAcceleration(p.floor), owned(Channel::AbsoluteAcceleration(p.floor)));
-    out.insert(Signal::AbsoluteAcceleration(p.roof), owned(Channel::AbsoluteAcceleration(p.roof)));
-    out.insert(Signal::DeviceForce, scaled(Channel::SpecimenForce));
-    out.insert(Signal::DesiredForce, scaled(Channel::DesiredForce));
-    out.insert(Signal::TargetDisplacement, owned(Channel::TargetDisplacement));
-    out.insert(Signal::AchievedDisplacement, owned(Channel::InterfaceDisplacement));
-    out.insert(Signal::FrequencyEstimate, owned(Channel::ControllerFrequency));
+    out.insert(Signal::DriftVelocity(p.link), velocity);
+    out.insert(Signal::AbsoluteAcceleration(p.floor), floor);
+    out.insert(Signal::AbsoluteAcceleration(p.roof), roof);
+    out.insert(Signal::DeviceForce, force);
+    out.insert(Signal::DesiredForce, desired);
+    out.insert(Signal::TargetDisplacement, target);
+    out.insert(Signal::AchievedDisplacement, achieved);
+    out.insert(Signal::FrequencyEstimate, frequency);
     out
 }
 

@@ -94,29 +94,20 @@ pub fn cross_correlation_delay_between(
     } else {
         lagged_products_fft(&r, &m, first, last)
     };
-    let prefix = |x: &[f64], square: bool| -> Vec<f64> {
-        let mut p = Vec::with_capacity(x.len() + 1);
-        p.push(0.0);
-        let mut s = 0.0;
-        for v in x {
-            s += if square { v * v } else { *v };
-            p.push(s);
-        }
-        p
-    };
-    let (pr, pr2, pm, pm2) = (prefix(&r, false), prefix(&r, true), prefix(&m, false), prefix(&m, true));
-    let range = |p: &[f64], lo: usize, hi: usize| {
-        p.get(hi).copied().unwrap_or(0.0) - p.get(lo).copied().unwrap_or(0.0)
-    };
+    // Every overlap is the whole record less `|k|` samples at one end, so its sums are the
+    // totals less a sum over the first or last `|k|` samples: O(lags) memory, not O(n).
+    let reach = first.unsigned_abs().max(last.unsigned_abs()).min(n);
+    let (r_edges, r2_edges) = (EdgeSums::of(&r, reach, |v| v), EdgeSums::of(&r, reach, |v| v * v));
+    let (m_edges, m2_edges) = (EdgeSums::of(&m, reach, |v| v), EdgeSums::of(&m, reach, |v| v * v));
     let rho = |k: isize| -> f64 {
         let shift = k.unsigned_abs();
-        let overlap = n - shift;
-        let (r_lo, m_lo) = if k >= 0 { (0, shift) } else { (shift, 0) };
+        let len = (n - shift) as f64;
         let sxy = products.get((k - first).unsigned_abs()).copied().unwrap_or(0.0);
-        let len = overlap as f64;
-        let (sx, sy) = (range(&pr, r_lo, r_lo + overlap), range(&pm, m_lo, m_lo + overlap));
-        let sxx = range(&pr2, r_lo, r_lo + overlap) - sx * sx / len;
-        let syy = range(&pm2, m_lo, m_lo + overlap) - sy * sy / len;
+        // k ≥ 0 pairs r[..n − shift] with m[shift..]; k < 0 pairs r[shift..] with m[..n − shift].
+        let late = k >= 0;
+        let (sx, sxx) = (r_edges.without(shift, late), r2_edges.without(shift, late));
+        let (sy, syy) = (m_edges.without(shift, !late), m2_edges.without(shift, !late));
+        let (sxx, syy) = (sxx - sx * sx / len, syy - sy * sy / len);
         let den = (sxx * syy).sqrt();
         if den > 0.0 { (sxy - sx * sy / len) / den } else { 0.0 }
     };
@@ -131,13 +122,54 @@ pub fn cross_correlation_delay_between(
     Ok(DelayEstimate { lag_samples: lag, delay_s: lag * dt_s, best_lag: best, correlation: y0 })
 }
 
+/// The sum of `f(x[i])` over the whole record, and over its first and last `s` samples for
+/// every `s ≤ reach`.
+struct EdgeSums {
+    total: f64,
+    head: Vec<f64>,
+    tail: Vec<f64>,
+}
+
+impl EdgeSums {
+    fn of(x: &[f64], reach: usize, f: impl Fn(f64) -> f64) -> Self {
+        let running = |values: &mut dyn Iterator<Item = &f64>| {
+            let mut sum = 0.0;
+            core::iter::once(0.0)
+                .chain(values.take(reach).map(|v| {
+                    sum += f(*v);
+                    sum
+                }))
+                .collect()
+        };
+        let total = x.iter().map(|v| f(*v)).sum();
+        Self { total, head: running(&mut x.iter()), tail: running(&mut x.iter().rev()) }
+    }
+
+    /// The sum without the last `s` samples (`late`, the overlap starts at the record's
+    /// start) or without the first `s`.
+    fn without(&self, s: usize, late: bool) -> f64 {
+        let edge = if late { &self.tail } else { &self.head };
+        self.total - edge.get(s).copied().unwrap_or(0.0)
+    }
+}
+
 /// Whether summing the lagged products directly, `lags · n` multiply-adds, costs less than
-/// the FFT cross-correlation: three transforms of the zero-padded length and their planning,
-/// a few times `size · log2(size)` operations. A short range of lags over a long record (the
-/// RTHS benchmark's 50 lags over 168 674 samples) is several times faster summed directly.
+/// the blocked FFT cross-correlation: one transform of [`block_size`] per block of the
+/// record plus one inverse, about `4 · size · log2(size)` operations each. A short range of
+/// lags over a long record (the RTHS benchmark's 50 lags over 168 674 samples) is summed
+/// directly.
 fn prefers_direct_sums(n: usize, lags: usize) -> bool {
-    let size = (2 * n).next_power_of_two() as f64;
-    (lags as f64) * (n as f64) <= 4.0 * size * size.log2()
+    let size = block_size(lags);
+    let blocks = n.div_ceil(size - lags + 1) + 1;
+    let size = size as f64;
+    (lags as f64) * (n as f64) <= 4.0 * blocks as f64 * size * size.log2()
+}
+
+/// Transform length of the blocked cross-correlation for `lags` lags: a power of two at least
+/// four times the range, so that each block contributes `size − lags + 1` samples and the
+/// per-block overhead of the range stays under a quarter.
+fn block_size(lags: usize) -> usize {
+    (4 * lags).next_power_of_two().max(64)
 }
 
 /// `Σ r[i]·m[i + k]` over the overlap of two equally long signals, for every lag
@@ -161,31 +193,45 @@ fn lagged_products_direct(r: &[f64], m: &[f64], first: isize, last: isize) -> Ve
         .collect()
 }
 
-/// [`lagged_products_direct`] from one zero-padded FFT cross-correlation (no circular wrap):
-/// O(n log n) whatever the number of lags.
+/// [`lagged_products_direct`] by a blocked FFT cross-correlation, O(n log lags) whatever the
+/// length of the record. The sum over `i` splits into blocks of `b = size − lags + 1` samples
+/// of `r`; block `s` pairs `u[j] = r[s + j]` (`j < b`) with `v[j] = m[s + first + j]`
+/// (`j < size`, zero outside the record, which is what restricts each sum to the overlap), and
+/// for `d = k − first < lags` the circular correlation `Σ_j u[j]·v[(j + d) mod size]` never
+/// wraps, since `j + d ≤ size − 1`. Its spectrum `conj(U)·V` is linear in the blocks, so the
+/// blocks' spectra are summed and transformed back once. Each block's two real signals share
+/// one complex transform, `z = u + i·v`, split by the conjugate symmetry of real spectra.
 fn lagged_products_fft(r: &[f64], m: &[f64], first: isize, last: isize) -> Vec<f64> {
     let n = r.len();
-    let size = (2 * n).next_power_of_two();
-    let load = |x: &[f64]| -> Vec<Complex<f64>> {
-        (0..size).map(|i| Complex::new(x.get(i).copied().unwrap_or(0.0), 0.0)).collect()
-    };
+    let lags = (last - first).unsigned_abs() + 1;
+    let size = block_size(lags);
+    let block = size - lags + 1;
     let mut planner = FftPlanner::new();
     let forward = planner.plan_fft_forward(size);
     let inverse = planner.plan_fft_inverse(size);
-    let mut a = load(r);
-    let mut b = load(m);
-    forward.process(&mut a);
-    forward.process(&mut b);
-    for (x, y) in a.iter_mut().zip(&b) {
-        *x = x.conj() * y;
+    let mut scratch = vec![
+        Complex::new(0.0, 0.0);
+        forward.get_inplace_scratch_len().max(inverse.get_inplace_scratch_len())
+    ];
+    let mut z = vec![Complex::new(0.0, 0.0); size];
+    let mut spectrum = vec![Complex::new(0.0, 0.0); size];
+    let sample = |x: &[f64], i: isize| usize::try_from(i).ok().and_then(|i| x.get(i)).copied().unwrap_or(0.0);
+    for start in (0..n).step_by(block) {
+        for (j, slot) in z.iter_mut().enumerate() {
+            let u = if j < block { r.get(start + j).copied().unwrap_or(0.0) } else { 0.0 };
+            let v = sample(m, (start + j).cast_signed() + first);
+            *slot = Complex::new(u, v);
+        }
+        forward.process_with_scratch(&mut z, &mut scratch);
+        for (f, acc) in spectrum.iter_mut().enumerate() {
+            let (zf, zc) = (z[f], z[(size - f) % size].conj());
+            let u = (zf + zc) * 0.5;
+            let v = (zf - zc) * Complex::new(0.0, -0.5);
+            *acc += u.conj() * v;
+        }
     }
-    inverse.process(&mut a);
-    (first..=last)
-        .map(|k| {
-            let index = if k >= 0 { k.unsigned_abs() } else { size - k.unsigned_abs() };
-            a.get(index).map_or(0.0, |c| c.re / size as f64)
-        })
-        .collect()
+    inverse.process_with_scratch(&mut spectrum, &mut scratch);
+    spectrum.iter().take(lags).map(|c| c.re / size as f64).collect()
 }
 
 /// Result of [`frequency_evaluation_index`].
@@ -334,8 +380,8 @@ mod tests {
         let reference: Vec<f64> = (0..n).map(|i| signal(f64::from(i))).collect();
         let measured: Vec<f64> =
             (0..n).map(|i| 5.0 + 0.9 * signal(f64::from(i) - 17.0) + 0.2 * noise()).collect();
-        // Short ranges take the direct sums, the widest the FFT.
-        assert!(prefers_direct_sums(3000, 63) && !prefers_direct_sums(3000, 1003));
+        // The shortest range takes the direct sums, the others the FFT.
+        assert!(prefers_direct_sums(3000, 8) && !prefers_direct_sums(3000, 52));
         for (lo, hi) in [(0, 49), (-30, 30), (20, 25), (-500, 500)] {
             let d = cross_correlation_delay_between(&reference, &measured, 1.0, lo, hi).unwrap();
             let (best, rho) = (lo..=hi)
@@ -361,6 +407,26 @@ mod tests {
         assert_eq!(direct.len(), 1999);
         for (k, (d, f)) in direct.iter().zip(&fft).enumerate() {
             assert!((d - f).abs() < 1e-12 * bound, "lag {}: {d} vs {f}", k.cast_signed() - 999);
+        }
+    }
+
+    /// The same on a record many blocks long, for ranges of lags on both sides of zero, on one
+    /// side only and away from zero: the blocks' seams and the zero padding beyond the record's
+    /// ends leave every product equal to its direct sum.
+    #[test]
+    fn blocked_fft_lagged_products_agree_across_many_blocks() {
+        let r: Vec<f64> =
+            (0..20_011).map(|i| (0.0137 * f64::from(i)).sin() + 0.1 * f64::from(i % 11)).collect();
+        let m: Vec<f64> =
+            (0..20_011).map(|i| (0.0137 * f64::from(i) - 0.4).cos() - 0.05 * f64::from(i % 5)).collect();
+        let bound = (r.iter().map(|v| v * v).sum::<f64>() * m.iter().map(|v| v * v).sum::<f64>()).sqrt();
+        for (first, last) in [(-40, 40), (0, 51), (-300, -200), (150, 1150)] {
+            let (direct, fft) =
+                (lagged_products_direct(&r, &m, first, last), lagged_products_fft(&r, &m, first, last));
+            assert_eq!(fft.len(), direct.len());
+            for (d, f) in direct.iter().zip(&fft) {
+                assert!((d - f).abs() < 1e-12 * bound, "lags {first}..={last}: {d} vs {f}");
+            }
         }
     }
 

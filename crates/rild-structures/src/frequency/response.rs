@@ -4,10 +4,33 @@
 use std::f64::consts::PI;
 
 use faer::Mat;
-use realfft::RealFftPlanner;
+use std::sync::{Arc, Mutex, PoisonError};
+
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
 use super::{C64, FrequencyDomainModel, Output, Padding};
 use crate::AnalysisError;
+
+/// A forward and an inverse real FFT plan of one length.
+type Plans = (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexToReal<f64>>);
+
+/// The plans of `nfft`. The last length's plans are kept: a study solves several groups of
+/// outputs of one record, and planning a transform of a million points (its twiddle factors)
+/// costs about as much as running it. Only one length is kept, so a sweep over many records
+/// holds no more than one set of twiddles.
+fn plans(nfft: usize) -> Plans {
+    static LAST: Mutex<Option<(usize, Plans)>> = Mutex::new(None);
+    let mut last = LAST.lock().unwrap_or_else(PoisonError::into_inner);
+    match &*last {
+        Some((n, plans)) if *n == nfft => plans.clone(),
+        _ => {
+            let mut planner = RealFftPlanner::<f64>::new();
+            let plans = (planner.plan_fft_forward(nfft), planner.plan_fft_inverse(nfft));
+            *last = Some((nfft, plans.clone()));
+            plans
+        }
+    }
+}
 
 impl FrequencyDomainModel {
     /// Time histories of `outputs` under the ground acceleration `ground_m_per_s2` sampled
@@ -56,9 +79,7 @@ impl FrequencyDomainModel {
         let bins = nfft / 2 + 1;
         let dw = 2.0 * PI / (nfft as f64 * dt_s);
 
-        let mut planner = RealFftPlanner::<f64>::new();
-        let forward = planner.plan_fft_forward(nfft);
-        let inverse = planner.plan_fft_inverse(nfft);
+        let (forward, inverse) = plans(nfft);
         let mut time = vec![0.0; nfft];
         time[..len].copy_from_slice(ground_m_per_s2);
         let mut ag = forward.make_output_vec();
@@ -120,13 +141,13 @@ impl FrequencyDomainModel {
             }
         }
 
-        let mut y = inverse.make_input_vec();
-        let mut scratch = inverse.make_scratch_vec();
         let scale = 1.0 / nfft as f64;
-        let mut result = Vec::with_capacity(outputs.len());
         let column = |i: usize| {
             spectra.col(slot[i]).try_as_col_major().expect("owned columns are contiguous").as_slice()
         };
+        let (mut y, mut time, mut scratch) =
+            (inverse.make_input_vec(), vec![0.0; nfft], inverse.make_scratch_vec());
+        let mut result = Vec::with_capacity(outputs.len());
         for &o in outputs {
             let (weights, _, feed) = self.output_form(o, 0.0);
             // Combine the (at most two) DOF spectra, then apply the output's gain per bin.
@@ -139,27 +160,7 @@ impl FrequencyDomainModel {
                     *yk = a - b;
                 }
             }
-            match o {
-                Output::Displacement(_) | Output::Drift(_) => {}
-                Output::Velocity(_) => {
-                    for (k, yk) in y.iter_mut().enumerate() {
-                        *yk *= C64::new(0.0, k as f64 * dw);
-                    }
-                }
-                Output::AbsoluteAcceleration(_) => {
-                    for (k, (yk, a)) in y.iter_mut().zip(&ag).enumerate() {
-                        let w = k as f64 * dw;
-                        *yk = *yk * (-w * w) + a * feed;
-                    }
-                }
-                Output::ElementForce(e) => {
-                    let el = self.elements[e];
-                    let k_link = self.links[el.link].2;
-                    for (k, yk) in y.iter_mut().enumerate() {
-                        *yk *= el.kind.dynamic_stiffness(k as f64 * dw, k_link);
-                    }
-                }
-            }
+            self.apply_gain(o, &mut y, &ag, dw, feed);
             y[0].im = 0.0;
             if nfft % 2 == 0 {
                 y[bins - 1].im = 0.0;
@@ -170,5 +171,30 @@ impl FrequencyDomainModel {
             result.push(time[..len].iter().map(|v| v * scale).collect());
         }
         Ok(result)
+    }
+
+    /// Multiplies the displacement-like spectrum `y` by output `o`'s gain, bin by bin.
+    fn apply_gain(&self, o: Output, y: &mut [C64], ag: &[C64], dw: f64, feed: f64) {
+        match o {
+            Output::Displacement(_) | Output::Drift(_) => {}
+            Output::Velocity(_) => {
+                for (k, yk) in y.iter_mut().enumerate() {
+                    *yk *= C64::new(0.0, k as f64 * dw);
+                }
+            }
+            Output::AbsoluteAcceleration(_) => {
+                for (k, (yk, a)) in y.iter_mut().zip(ag).enumerate() {
+                    let w = k as f64 * dw;
+                    *yk = *yk * (-w * w) + a * feed;
+                }
+            }
+            Output::ElementForce(e) => {
+                let el = self.elements[e];
+                let k_link = self.links[el.link].2;
+                for (k, yk) in y.iter_mut().enumerate() {
+                    *yk *= el.kind.dynamic_stiffness(k as f64 * dw, k_link);
+                }
+            }
+        }
     }
 }

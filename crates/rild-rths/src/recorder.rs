@@ -1,9 +1,49 @@
 //! Preallocated recorders: every channel gets its full capacity when the simulation is built,
-//! and the memory is written once there, so recording a step neither allocates nor takes a
-//! page fault (a first touch of a fresh page costs about a microsecond: at 24 channels that
-//! was a fifth of the step).
+//! and the memory is resident from then (written once, or reused from a dropped recorder), so
+//! recording a step neither allocates nor takes a page fault (a first touch of a fresh page
+//! costs about a microsecond: at 24 channels that was a fifth of the step).
+
+use std::sync::{Mutex, PoisonError};
 
 use crate::channel::Channel;
+
+/// Buffers of dropped recorders, kept for the next ones: a fresh buffer's first touch is a
+/// page fault per 4 kB page, and for the main job's twelve 57 MB recorders that was a tenth of
+/// its time. A reused buffer is resident already. At most [`POOL_BYTES`] are kept, so what a
+/// process holds after its runs stays bounded.
+static POOL: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
+
+/// The most the pool keeps (bytes).
+const POOL_BYTES: usize = 256 << 20;
+
+/// A buffer of exactly `len` samples, resident: a pooled one when there is one (the largest,
+/// so that it rarely has to grow), else a fresh one written in full. What a pooled buffer held
+/// before is left in place: only rows recorded since are ever read.
+fn resident_buffer(len: usize) -> Vec<f64> {
+    let pooled = {
+        let mut pool = POOL.lock().unwrap_or_else(PoisonError::into_inner);
+        let largest = pool.iter().enumerate().max_by_key(|(_, b)| b.capacity()).map(|(i, _)| i);
+        largest.map(|i| pool.swap_remove(i))
+    };
+    let mut buffer = pooled.unwrap_or_default();
+    if buffer.len() > len {
+        buffer.truncate(len);
+    } else {
+        // `resize` writes every new element (unlike `vec![0.0; n]`, which maps zero pages
+        // lazily), so the pages are resident before the run.
+        buffer.resize(len, 0.0);
+    }
+    buffer
+}
+
+/// Returns `buffer` to the pool if it fits within [`POOL_BYTES`].
+fn recycle(buffer: Vec<f64>) {
+    let bytes = |b: &Vec<f64>| b.capacity() * size_of::<f64>();
+    let mut pool = POOL.lock().unwrap_or_else(PoisonError::into_inner);
+    if pool.iter().map(bytes).sum::<usize>() + bytes(&buffer) <= POOL_BYTES {
+        pool.push(buffer);
+    }
+}
 
 /// Recorder of typed [`Channel`]s for up to `capacity` steps. Samples are stored row by row
 /// (one step's channels side by side), so recording a step is one sequential write; columns
@@ -12,15 +52,15 @@ use crate::channel::Channel;
 pub struct Recorder {
     channels: Vec<Channel>,
     names: Vec<String>,
-    /// `capacity × channels`, row-major, allocated and touched up front; `len` rows recorded.
+    /// `capacity × channels`, row-major, resident from construction; `len` rows recorded.
     rows: Vec<f64>,
     len: usize,
     capacity: usize,
 }
 
 impl Recorder {
-    /// Allocates and touches `capacity` samples for each channel; `dof_labels` name the DOFs
-    /// in the column names (SI units in the suffix, as they head the CSV columns).
+    /// Allocates (or reuses) and touches `capacity` samples for each channel; `dof_labels` name
+    /// the DOFs in the column names (SI units in the suffix, as they head the CSV columns).
     ///
     /// ```
     /// use rild_rths::channel::Channel;
@@ -31,10 +71,7 @@ impl Recorder {
     /// assert_eq!(r.names(), ["time_s", "x_base_m"]);
     /// ```
     pub fn new(channels: &[Channel], dof_labels: &[String], capacity: usize) -> Self {
-        let mut rows = Vec::with_capacity(capacity * channels.len());
-        // `resize` writes every element (unlike `vec![0.0; n]`, which maps zero pages
-        // lazily), so the pages are resident before the run.
-        rows.resize(capacity * channels.len(), 0.0);
+        let rows = resident_buffer(capacity * channels.len());
         Self {
             channels: channels.to_vec(),
             names: channels.iter().map(|c| c.column_name(dof_labels)).collect(),
@@ -113,30 +150,54 @@ impl Recorder {
     /// gathered in one pass over the record: one [`Self::column`] per channel would stream the
     /// whole interleaved record from memory once per channel.
     pub fn columns_of(&self, wanted: &[Channel]) -> Vec<Option<Vec<f64>>> {
+        let mut out: Vec<Option<Vec<f64>>> =
+            wanted.iter().map(|w| self.channels.contains(w).then(|| Vec::with_capacity(self.len))).collect();
+        self.for_each_block(wanted, |block| {
+            for (column, samples) in out.iter_mut().zip(block) {
+                if let Some(column) = column {
+                    column.extend_from_slice(samples);
+                }
+            }
+        });
+        out
+    }
+
+    /// Calls `each` with consecutive blocks of the record, in order, each as one slice per
+    /// channel of `wanted` (empty where a channel is not recorded), all of the same length:
+    /// one pass over the record, holding only a block of each wanted channel, for a reduction
+    /// (peaks, sums) over many channels that need not all be kept.
+    pub fn for_each_block(&self, wanted: &[Channel], mut each: impl FnMut(&[&[f64]])) {
         // Rows per block: a block of the record (here at most a few hundred kB) stays in
         // cache while each wanted channel is copied out of it.
         const BLOCK_ROWS: usize = 1024;
         let channels = self.names.len();
+        if channels == 0 || self.len == 0 {
+            return;
+        }
         let index: Vec<Option<usize>> =
             wanted.iter().map(|w| self.channels.iter().position(|c| c == w)).collect();
-        let mut out: Vec<Option<Vec<f64>>> =
-            index.iter().map(|i| i.map(|_| Vec::with_capacity(self.len))).collect();
-        if channels == 0 {
-            return out;
-        }
+        let mut buffers: Vec<Vec<f64>> = index.iter().map(|_| Vec::with_capacity(BLOCK_ROWS)).collect();
         for block in self.rows[..self.len * channels].chunks(BLOCK_ROWS * channels) {
-            for (column, i) in out.iter_mut().zip(&index) {
-                if let (Some(column), Some(i)) = (column, i) {
-                    column.extend(block.chunks_exact(channels).map(|row| row[*i]));
+            for (buffer, i) in buffers.iter_mut().zip(&index) {
+                buffer.clear();
+                if let Some(i) = i {
+                    buffer.extend(block.chunks_exact(channels).map(|row| row[*i]));
                 }
             }
+            let slices: Vec<&[f64]> = buffers.iter().map(Vec::as_slice).collect();
+            each(&slices);
         }
-        out
     }
 
     fn gather(&self, channel: usize) -> Vec<f64> {
         let channels = self.names.len();
         self.rows[..self.len * channels].chunks_exact(channels).map(|row| row[channel]).collect()
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        recycle(std::mem::take(&mut self.rows));
     }
 }
 
@@ -163,6 +224,26 @@ mod tests {
         );
     }
 
+    /// A recorder built on a dropped one's buffer reads back only what it recorded itself,
+    /// whatever the dropped one held, for a smaller and a larger capacity.
+    #[test]
+    fn a_reused_buffer_shows_nothing_of_its_last_run() {
+        let channels = [Channel::Time, Channel::DesiredForce];
+        let mut old = Recorder::new(&channels, &[], 50);
+        for k in 0..50 {
+            old.record(&[f64::from(k), 99.0]);
+        }
+        drop(old);
+        for capacity in [10, 80] {
+            let mut r = Recorder::new(&channels, &[], capacity);
+            assert!(r.is_empty());
+            r.record(&[1.0, 2.0]);
+            r.record(&[3.0, 4.0]);
+            assert_eq!(r.columns_of(&channels), [Some(vec![1.0, 3.0]), Some(vec![2.0, 4.0])]);
+            assert_eq!(r.columns().map(|c| c.len()).collect::<Vec<_>>(), [2, 2]);
+        }
+    }
+
     #[test]
     fn one_pass_gather_equals_column_by_column_across_blocks() {
         // More rows than one block, and a partial last block.
@@ -177,5 +258,16 @@ mod tests {
         for (c, got) in channels.iter().zip(once) {
             assert_eq!(got, r.column(*c));
         }
+        // The blocks: in order, equally long across channels, empty for an unrecorded one.
+        let mut lengths = Vec::new();
+        let mut velocity = Vec::new();
+        r.for_each_block(&[Channel::Velocity(0), Channel::Velocity(7)], |block| {
+            assert_eq!(block.len(), 2);
+            assert!(block[1].is_empty());
+            lengths.push(block[0].len());
+            velocity.extend_from_slice(block[0]);
+        });
+        assert_eq!(lengths, [1024, 1024, 452]);
+        assert_eq!(Some(velocity), r.column(Channel::Velocity(0)));
     }
 }

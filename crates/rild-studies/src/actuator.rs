@@ -20,7 +20,7 @@ use rild_rths::hybrid::{Components, HybridSimulation, MotionSource, NumericalSub
 use rild_rths::interlock::Limits;
 use rild_rths::sensor::ConditionedSensor;
 use rild_rths::substructure::LinearSubstructure;
-use rild_structures::Scheme;
+use rild_structures::{FloorPeaks, Scheme};
 use serde::{Deserialize, Serialize};
 
 use crate::StudyError;
@@ -425,42 +425,12 @@ pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
 /// displacement relative to the floor below, from the substructure), the specimen's velocity,
 /// the accelerations of the floor above the interface and of the roof, the total device and
 /// desired forces (one specimen times `devices`), target and achieved interface displacement,
-/// the controller's frequency, and every floor's peaks. Each link's three columns are gathered
-/// in one pass over the record and dropped after its peaks, and the kept signals in one more
-/// pass straight into the output, so a long run never holds its whole recorder twice.
+/// the controller's frequency, and every floor's peaks. One pass over the record, block by
+/// block: the peaks are maxima, so each block's peaks combine exactly, and only the kept
+/// signals grow to the record's length, so a long run never holds its whole recorder twice.
 pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
     use rild_rths::channel::Channel;
     let s = &p.structure;
-    let mut floors = Vec::with_capacity(s.links().len());
-    let mut drift = Vec::new();
-    for (i, link) in s.links().iter().enumerate() {
-        let wanted: Vec<Channel> = [
-            Some(Channel::Displacement(link.upper)),
-            Some(Channel::AbsoluteAcceleration(link.upper)),
-            link.lower.map(Channel::Displacement),
-        ]
-        .into_iter()
-        .flatten()
-        .collect();
-        let mut columns = r.columns_of(&wanted).into_iter().map(Option::unwrap_or_default);
-        let (upper_x, accel, lower_x) = (
-            columns.next().unwrap_or_default(),
-            columns.next().unwrap_or_default(),
-            columns.next().unwrap_or_default(),
-        );
-        // Only this link's DOFs are filled in; the other slots stay empty.
-        let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
-        dofs[link.upper] = &upper_x;
-        if let Some(d) = link.lower {
-            dofs[d] = &lower_x;
-        }
-        let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
-        accels[link.upper] = &accel;
-        floors.push(s.link_peaks(i, &dofs, &accels));
-        if i == p.link {
-            drift = s.across_link(i, &dofs);
-        }
-    }
     let kept = [
         Channel::InterfaceVelocity,
         Channel::AbsoluteAcceleration(p.floor),
@@ -471,13 +441,56 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
         Channel::InterfaceDisplacement,
         Channel::ControllerFrequency,
     ];
-    let [velocity, floor, roof, mut force, mut desired, target, achieved, frequency]: [Vec<f64>; 8] = r
-        .columns_of(&kept)
+    // Each link's upper displacement, upper acceleration and lower displacement, after the kept
+    // ones (a link to the ground repeats its upper displacement there, unread).
+    let mut wanted = kept.to_vec();
+    for link in s.links() {
+        wanted.push(Channel::Displacement(link.upper));
+        wanted.push(Channel::AbsoluteAcceleration(link.upper));
+        wanted.push(Channel::Displacement(link.lower.unwrap_or(link.upper)));
+    }
+    let mut columns: Vec<Vec<f64>> = kept.iter().map(|_| Vec::with_capacity(r.len())).collect();
+    let mut floors: Vec<Option<FloorPeaks>> = vec![None; s.links().len()];
+    let mut drift = Vec::with_capacity(r.len());
+    r.for_each_block(&wanted, |block| {
+        let (kept_block, links_block) = block.split_at(kept.len());
+        for (column, samples) in columns.iter_mut().zip(kept_block) {
+            column.extend_from_slice(samples);
+        }
+        for (i, (link, series)) in s.links().iter().zip(links_block.chunks_exact(3)).enumerate() {
+            // Only this link's DOFs are filled in; the other slots stay empty.
+            let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
+            dofs[link.upper] = series[0];
+            if let Some(d) = link.lower {
+                dofs[d] = series[2];
+            }
+            let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
+            accels[link.upper] = series[1];
+            let peaks = s.link_peaks(i, &dofs, &accels);
+            floors[i] = Some(match floors[i].take() {
+                None => peaks,
+                Some(so_far) => FloorPeaks {
+                    peak_displacement_m: so_far.peak_displacement_m.max(peaks.peak_displacement_m),
+                    peak_drift_m: so_far.peak_drift_m.max(peaks.peak_drift_m),
+                    peak_abs_accel_m_per_s2: so_far
+                        .peak_abs_accel_m_per_s2
+                        .max(peaks.peak_abs_accel_m_per_s2),
+                    ..so_far
+                },
+            });
+            if i == p.link {
+                drift.extend(s.across_link(i, &dofs));
+            }
+        }
+    });
+    // An empty record still names every floor, with zero peaks.
+    let floors = floors
         .into_iter()
-        .map(Option::unwrap_or_default)
-        .collect::<Vec<_>>()
-        .try_into()
-        .unwrap_or_default();
+        .enumerate()
+        .map(|(i, f)| f.unwrap_or_else(|| s.link_peaks(i, &vec![&[][..]; s.dof_count()], &[])))
+        .collect();
+    let [velocity, floor, roof, mut force, mut desired, target, achieved, frequency]: [Vec<f64>; 8] =
+        columns.try_into().unwrap_or_default();
     for f in force.iter_mut().chain(&mut desired) {
         *f *= devices;
     }

@@ -259,34 +259,45 @@ fn run_record<S: Study>(
     write_text(&out_dir.join("scenario.ron"), &(scenario_to_ron(config)? + "\n"))?;
     let reference = reference.decimated(decimation);
     let ground: Vec<f64> = ag.iter().step_by(decimation).copied().collect();
-    timeseries::write(
-        &out_dir.join("timeseries.csv"),
-        p,
-        dt_s * decimation as f64,
-        &ground,
-        &reference,
-        &cases,
-    )?;
+    let timeseries = || {
+        timeseries::write(
+            &out_dir.join("timeseries.csv"),
+            p,
+            dt_s * decimation as f64,
+            &ground,
+            &reference,
+            &cases,
+        )
+    };
+    let set = FigureSet {
+        out_dir,
+        cfb_frequency_hz: config.cfb_frequency_hz(),
+        prepared: p,
+        record,
+        dt_s: dt_s * decimation as f64,
+        reference: &reference,
+        cases: &cases,
+        ridge: &ridge,
+        decimation,
+    };
+    // The figures when asked for, and not when the operator asked to stop: what was
+    // computed is kept, figures skipped. The table and the figures are independent files,
+    // written side by side on the pool.
+    let figures = options.figures && stopped_at_s.is_none();
+    let (written, drawn) = rayon::join(timeseries, || {
+        if !figures {
+            return Ok(());
+        }
+        let (shared, own) = rayon::join(|| figures::shared(&set), || config.figures(&set));
+        shared?;
+        own?;
+        S::extra_figures(&set)
+    });
+    written?;
+    drawn?;
     if let Some(stopped_at_s) = stopped_at_s {
-        // What was computed, figures skipped: the operator asked to stop.
         let out_dir = staged.keep_incomplete()?;
         return Err(StudyError::Interrupted { record: record.name.clone(), stopped_at_s, out_dir });
-    }
-    if options.figures {
-        let set = FigureSet {
-            out_dir,
-            cfb_frequency_hz: config.cfb_frequency_hz(),
-            prepared: p,
-            record,
-            dt_s: dt_s * decimation as f64,
-            reference: &reference,
-            cases: &cases,
-            ridge: &ridge,
-            decimation,
-        };
-        figures::shared(&set)?;
-        config.figures(&set)?;
-        S::extra_figures(&set)?;
     }
     observer.report(&header(config, p, record, scale, ag.len(), &summary)?);
     let out_dir = staged.commit()?;

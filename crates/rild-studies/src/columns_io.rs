@@ -94,6 +94,33 @@ pub fn write_npy(out: &mut dyn Write, columns: &[&[f64]]) -> std::io::Result<()>
 mod tests {
     use super::*;
 
+    /// Columns of four lengths (the longest, ending part way, ending on a power of two, empty):
+    /// each row has a cell per column, empty in the CSV and NaN in the `.npy` past a column's
+    /// end, and every value as formatted by Rust's shortest round trip.
+    #[test]
+    fn ragged_columns_leave_empty_cells_and_nans() {
+        let long: Vec<f64> = (0..700).map(|i| f64::from(i) * 0.5).collect();
+        let columns: [&[f64]; 4] = [&long, &long[..300], &long[..256], &[]];
+        let names: Vec<String> = ["a", "b", "c", "d"].map(String::from).to_vec();
+        let mut csv = Vec::new();
+        write_csv(&mut csv, &names, &columns).unwrap();
+        let mut expected = String::from("a,b,c,d\n");
+        let mut npy_cells = Vec::new();
+        for r in 0..700 {
+            let cells: Vec<String> =
+                columns.iter().map(|c| c.get(r).map(|v| format!("{v:?}")).unwrap_or_default()).collect();
+            expected += &(cells.join(",") + "\n");
+            npy_cells.extend(columns.iter().map(|c| c.get(r).copied().unwrap_or(f64::NAN)));
+        }
+        assert_eq!(String::from_utf8(csv).unwrap(), expected);
+        let mut npy = Vec::new();
+        write_npy(&mut npy, &columns).unwrap();
+        let data: Vec<f64> =
+            npy[128..].chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect();
+        assert_eq!(data.len(), npy_cells.len());
+        assert!(data.iter().zip(&npy_cells).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
     #[test]
     fn csv_values_parse_back_exactly() {
         let values: Vec<f64> =

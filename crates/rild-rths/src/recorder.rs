@@ -17,22 +17,17 @@ static POOL: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
 const POOL_BYTES: usize = 256 << 20;
 
 /// A buffer of exactly `len` samples, resident: a pooled one when there is one (the largest,
-/// so that it rarely has to grow), else a fresh one written in full. What a pooled buffer held
-/// before is left in place: only rows recorded since are ever read.
+/// so that it rarely has to grow), else a fresh one. What a pooled buffer held before is left
+/// in place: only rows recorded since are ever read.
 fn resident_buffer(len: usize) -> Vec<f64> {
-    let pooled = {
+    let mut buffer = {
         let mut pool = POOL.lock().unwrap_or_else(PoisonError::into_inner);
         let largest = pool.iter().enumerate().max_by_key(|(_, b)| b.capacity()).map(|(i, _)| i);
-        largest.map(|i| pool.swap_remove(i))
+        largest.map(|i| pool.swap_remove(i)).unwrap_or_default()
     };
-    let mut buffer = pooled.unwrap_or_default();
-    if buffer.len() > len {
-        buffer.truncate(len);
-    } else {
-        // `resize` writes every new element (unlike `vec![0.0; n]`, which maps zero pages
-        // lazily), so the pages are resident before the run.
-        buffer.resize(len, 0.0);
-    }
+    // `resize` truncates, or writes every new element (unlike `vec![0.0; n]`, which maps zero
+    // pages lazily), so the pages are resident before the run.
+    buffer.resize(len, 0.0);
     buffer
 }
 

@@ -450,7 +450,11 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
         wanted.push(Channel::Displacement(link.lower.unwrap_or(link.upper)));
     }
     let mut columns: Vec<Vec<f64>> = kept.iter().map(|_| Vec::with_capacity(r.len())).collect();
-    let mut floors: Vec<Option<FloorPeaks>> = vec![None; s.links().len()];
+    // Every floor named, with zero peaks (an empty record keeps these); each block's peaks, all
+    // absolute values, raise them.
+    let no_series: Vec<&[f64]> = vec![&[]; s.dof_count()];
+    let mut floors: Vec<FloorPeaks> =
+        (0..s.links().len()).map(|i| s.link_peaks(i, &no_series, &[])).collect();
     let mut drift = Vec::with_capacity(r.len());
     r.for_each_block(&wanted, |block| {
         let (kept_block, links_block) = block.split_at(kept.len());
@@ -459,36 +463,23 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
         }
         for (i, (link, series)) in s.links().iter().zip(links_block.chunks_exact(3)).enumerate() {
             // Only this link's DOFs are filled in; the other slots stay empty.
-            let mut dofs: Vec<&[f64]> = vec![&[]; s.dof_count()];
+            let mut dofs = no_series.clone();
             dofs[link.upper] = series[0];
             if let Some(d) = link.lower {
                 dofs[d] = series[2];
             }
-            let mut accels: Vec<&[f64]> = vec![&[]; s.dof_count()];
+            let mut accels = no_series.clone();
             accels[link.upper] = series[1];
             let peaks = s.link_peaks(i, &dofs, &accels);
-            floors[i] = Some(match floors[i].take() {
-                None => peaks,
-                Some(so_far) => FloorPeaks {
-                    peak_displacement_m: so_far.peak_displacement_m.max(peaks.peak_displacement_m),
-                    peak_drift_m: so_far.peak_drift_m.max(peaks.peak_drift_m),
-                    peak_abs_accel_m_per_s2: so_far
-                        .peak_abs_accel_m_per_s2
-                        .max(peaks.peak_abs_accel_m_per_s2),
-                    ..so_far
-                },
-            });
+            let floor = &mut floors[i];
+            floor.peak_displacement_m = floor.peak_displacement_m.max(peaks.peak_displacement_m);
+            floor.peak_drift_m = floor.peak_drift_m.max(peaks.peak_drift_m);
+            floor.peak_abs_accel_m_per_s2 = floor.peak_abs_accel_m_per_s2.max(peaks.peak_abs_accel_m_per_s2);
             if i == p.link {
                 drift.extend(s.across_link(i, &dofs));
             }
         }
     });
-    // An empty record still names every floor, with zero peaks.
-    let floors = floors
-        .into_iter()
-        .enumerate()
-        .map(|(i, f)| f.unwrap_or_else(|| s.link_peaks(i, &vec![&[][..]; s.dof_count()], &[])))
-        .collect();
     let [velocity, floor, roof, mut force, mut desired, target, achieved, frequency]: [Vec<f64>; 8] =
         columns.try_into().unwrap_or_default();
     for f in force.iter_mut().chain(&mut desired) {

@@ -2,10 +2,9 @@
 //! displacement spectra bin by bin (modal or direct), each output's gain, inverse transform.
 
 use std::f64::consts::PI;
-
-use faer::Mat;
 use std::sync::{Arc, Mutex, PoisonError};
 
+use faer::Mat;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
 use super::{C64, FrequencyDomainModel, Output, Padding};
@@ -145,8 +144,8 @@ impl FrequencyDomainModel {
         let column = |i: usize| {
             spectra.col(slot[i]).try_as_col_major().expect("owned columns are contiguous").as_slice()
         };
-        let (mut y, mut time, mut scratch) =
-            (inverse.make_input_vec(), vec![0.0; nfft], inverse.make_scratch_vec());
+        // The forward transform's time buffer is reused for every inverse one.
+        let (mut y, mut scratch) = (inverse.make_input_vec(), inverse.make_scratch_vec());
         let mut result = Vec::with_capacity(outputs.len());
         for &o in outputs {
             let (weights, _, feed) = self.output_form(o, 0.0);

@@ -87,12 +87,17 @@ pub(crate) fn mat_vec(a: &[f64], x: &[f64], y: &mut [f64]) {
 }
 
 /// Rows per panel of [`PanelMatrix`].
-const PANEL: usize = 4;
+/// Rows per block of a packed matrix: three vectors of four with AVX2. Larger blocks save
+/// passes but pad more (and each further block height compiled costs a prologue per product);
+/// callgrind on the 6- and 14-DOF buildings' steps (18 × 14 and 42 × 30) put 12 ahead of 8
+/// and 16, at 0.66 and 0.58 of the instructions of the earlier panels of four grouped by four.
+const BLOCK: usize = 12;
 
-/// A dense matrix packed for a fast `y = A x` at small sizes: rows in panels of four, each
-/// panel stored column by column, so one pass over `x` feeds four independent accumulators
-/// that the compiler keeps in vector registers (a row-by-row dot product is a serial
-/// reduction and stays scalar). The last panel is padded with zero rows.
+/// A dense matrix packed for a fast `y = A x` at small sizes: the rows, padded with zero rows
+/// to whole blocks of [`BLOCK`], each block stored column by column, so one pass over `x`
+/// feeds a block's independent accumulators, which the compiler keeps in vector registers (a
+/// row-by-row dot product is a serial reduction and stays scalar). A block's sums go to a
+/// staging buffer and from there to `y` in one copy per part.
 ///
 /// The product runs in code compiled for AVX2 when the CPU has it (detected once, at
 /// packing, through `pulp`), else for the baseline SSE2. Both paths do the same multiplies
@@ -102,6 +107,7 @@ pub(crate) struct PanelMatrix {
     rows: usize,
     cols: usize,
     packed: Vec<f64>,
+    staged: Vec<f64>,
     arch: pulp::Arch,
 }
 
@@ -120,29 +126,36 @@ impl PanelMatrix {
 
     fn packed_for(a: &[f64], rows: usize, cols: usize, arch: pulp::Arch) -> Self {
         debug_assert_eq!(a.len(), rows * cols);
-        let panels = rows.div_ceil(PANEL);
-        let mut packed = vec![0.0; panels * cols * PANEL];
-        for p in 0..panels {
-            for j in 0..cols {
-                for r in 0..PANEL {
-                    let i = p * PANEL + r;
+        let padded = rows.div_ceil(BLOCK) * BLOCK;
+        let mut packed = vec![0.0; padded * cols];
+        for (b, block) in packed.chunks_exact_mut(BLOCK * cols.max(1)).enumerate() {
+            for (j, column) in block.chunks_exact_mut(BLOCK).enumerate() {
+                for (r, slot) in column.iter_mut().enumerate() {
+                    let i = b * BLOCK + r;
                     if i < rows {
-                        packed[(p * cols + j) * PANEL + r] = a[i * cols + j];
+                        *slot = a[i * cols + j];
                     }
                 }
             }
         }
-        Self { rows, cols, packed, arch }
+        Self { rows, cols, packed, staged: vec![0.0; padded], arch }
     }
 
     /// `y = A x` with `x` and `y` each given in two consecutive parts (`x = [x0; x1]`,
     /// `y = [y0; y1]`), so a caller can multiply its state and input vectors in place of a
     /// concatenated copy. The parts must hold `cols` and `rows` entries in all (checked in
-    /// debug builds; extra entries are ignored, missing ones leave the product short).
+    /// debug builds; extra `x` entries are ignored and missing ones leave the product short;
+    /// a `y` part reaching past the padded rows is left as it was).
     #[inline]
-    pub(crate) fn mul_split_into(&self, x: [&[f64]; 2], y: [&mut [f64]; 2]) {
+    pub(crate) fn mul_split_into(&mut self, x: [&[f64]; 2], y: [&mut [f64]; 2]) {
         debug_assert_eq!((x[0].len() + x[1].len(), y[0].len() + y[1].len()), (self.cols, self.rows));
-        self.arch.dispatch(PanelProduct { packed: &self.packed, cols: self.cols, x, y });
+        self.arch.dispatch(PanelProduct {
+            packed: &self.packed,
+            staged: &mut self.staged,
+            cols: self.cols,
+            x,
+            y,
+        });
     }
 }
 
@@ -150,6 +163,7 @@ impl PanelMatrix {
 /// once per instruction set and the vectoriser can use the widest one.
 struct PanelProduct<'a, 'b> {
     packed: &'a [f64],
+    staged: &'a mut [f64],
     cols: usize,
     x: [&'b [f64]; 2],
     y: [&'b mut [f64]; 2],
@@ -163,69 +177,55 @@ impl pulp::WithSimd for PanelProduct<'_, '_> {
     #[expect(clippy::inline_always, reason = "required for pulp's dispatch to take effect")]
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        let Self { packed, cols, x, mut y } = self;
-        if cols == 0 {
-            return;
+        let Self { packed, staged, cols, x, y } = self;
+        let mut rest = packed;
+        let mut blocks = &mut *staged;
+        while !blocks.is_empty() {
+            (rest, blocks) = block_product(rest, blocks, cols, x);
         }
-        // Fixed-size `[f64; PANEL]` columns (the packing holds whole panels): no bounds
-        // checks inside, and the four rows of a column are one vector multiply and one add
-        // (two of each with SSE2).
-        let (columns, _) = packed.as_chunks::<PANEL>();
-        let mut first = 0;
-        // Four panels at a time, so four independent chains of adds hide each other's
-        // latency; the rest one at a time. Every row still sums its columns in order, so the
-        // grouping does not change a bit.
-        let mut groups = columns.chunks_exact(4 * cols);
-        for group in &mut groups {
-            panel_group::<4>(group, cols, x, &mut y, first);
-            first += 4 * PANEL;
+        // Whole-part copies (a `memcpy` each) cost less than an element-wise one that tests
+        // which part a row goes to.
+        let [y0, y1] = y;
+        let split = y0.len();
+        if let Some(upper) = staged.get(..split) {
+            y0.copy_from_slice(upper);
         }
-        for panel in groups.remainder().chunks_exact(cols) {
-            panel_group::<1>(panel, cols, x, &mut y, first);
-            first += PANEL;
+        if let Some(lower) = staged.get(split..split + y1.len()) {
+            y1.copy_from_slice(lower);
         }
     }
 }
 
-/// `G` consecutive panels (`G · cols` columns) of the product, whose first row is `first`.
+/// The product of the first block of `packed` into the first [`BLOCK`] slots of `staged`;
+/// returns the blocks and slots after them (both empty if either is short). Every row sums
+/// its columns in order, one multiply and one add each.
 #[expect(clippy::inline_always, reason = "part of the dispatched body, see `with_simd`")]
 #[inline(always)]
-fn panel_group<const G: usize>(
-    group: &[[f64; PANEL]],
+fn block_product<'a, 's>(
+    packed: &'a [f64],
+    staged: &'s mut [f64],
     cols: usize,
     x: [&[f64]; 2],
-    y: &mut [&mut [f64]; 2],
-    first: usize,
-) {
-    let mut acc = [[0.0_f64; PANEL]; G];
-    let panel: [&[[f64; PANEL]]; G] = core::array::from_fn(|g| &group[g * cols..(g + 1) * cols]);
-    let head = x[0].len().min(cols);
-    for (j, xj) in x[0][..head].iter().enumerate() {
-        for g in 0..G {
-            let column = panel[g][j];
-            for r in 0..PANEL {
-                acc[g][r] += column[r] * xj;
-            }
+) -> (&'a [f64], &'s mut [f64]) {
+    let Some((block, rest)) = packed.split_at_checked(BLOCK * cols) else { return (&[], &mut []) };
+    let Some((out, later)) = staged.split_first_chunk_mut::<BLOCK>() else { return (&[], &mut []) };
+    // Fixed-size `[f64; BLOCK]` columns: no bounds checks inside, and each column is three
+    // vector multiplies and adds with AVX2. Two zips of slices, so each loop has one counter.
+    let (columns, _) = block.as_chunks::<BLOCK>();
+    let (head, tail) = columns.split_at(x[0].len().min(columns.len()));
+    let mut acc = [0.0_f64; BLOCK];
+    for (xj, column) in x[0].iter().zip(head) {
+        for (a, c) in acc.iter_mut().zip(column) {
+            *a += c * xj;
         }
     }
-    for (j, xj) in (head..cols).zip(x[1]) {
-        for g in 0..G {
-            let column = panel[g][j];
-            for r in 0..PANEL {
-                acc[g][r] += column[r] * xj;
-            }
+    for (xj, column) in x[1].iter().zip(tail) {
+        for (a, c) in acc.iter_mut().zip(column) {
+            *a += c * xj;
         }
     }
-    let split = y[0].len();
-    for (g, rows) in acc.into_iter().enumerate() {
-        for (r, a) in rows.into_iter().enumerate() {
-            let i = first + g * PANEL + r;
-            let slot = if i < split { y[0].get_mut(i) } else { y[1].get_mut(i - split) };
-            if let Some(slot) = slot {
-                *slot = a;
-            }
-        }
-    }
+    *out = acc;
+    (rest, later)
 }
 
 /// Row-major copy of a faer matrix.

@@ -60,14 +60,24 @@ fn integrator_steps(c: &mut Criterion) {
                 elements: vec![],
             };
             let mut integ = cfg.build(&s).unwrap();
-            let mut t = 0.0_f64;
+            // The inputs of one 2 s cycle, computed before timing: a `sin` and a `cos` per
+            // step would cost about as much as the 6-DOF step itself.
+            const CYCLE: usize = 4096;
+            let inputs: Vec<(f64, [f64; 1])> = (1..=CYCLE as u32)
+                .map(|k| {
+                    let t = f64::from(k) * 0.0005;
+                    (t.sin(), [1e3 * t.cos()])
+                })
+                .collect();
+            let mut k = 0;
             group.bench_function(format!("{scheme:?}_{}dof", s.dof_count()), |b| {
                 b.iter(|| {
-                    t += 0.0005;
-                    let force = [black_box(1e3 * t.cos())];
+                    // A mask, not `%`: a division would be a tenth of the step.
+                    let (ag, force) = &inputs[k & (CYCLE - 1)];
+                    k += 1;
                     integ.process(StepInput {
-                        ground_acceleration_m_per_s2: black_box(t.sin()),
-                        forces_n: &force,
+                        ground_acceleration_m_per_s2: black_box(*ag),
+                        forces_n: black_box(force),
                     });
                     black_box(integ.displacement_m()[0])
                 });

@@ -42,6 +42,9 @@ fn noncausal_15dof(c: &mut Criterion) {
     group.finish();
 }
 
+/// Steps of precomputed input the step benches cycle through (a power of two: see the mask).
+const INPUT_CYCLE: usize = 4096;
+
 /// ns per `process` call: one ground acceleration and one device force across the isolation
 /// story, at 2 kHz.
 fn integrator_steps(c: &mut Criterion) {
@@ -62,8 +65,7 @@ fn integrator_steps(c: &mut Criterion) {
             let mut integ = cfg.build(&s).unwrap();
             // The inputs of one 2 s cycle, computed before timing: a `sin` and a `cos` per
             // step would cost about as much as the 6-DOF step itself.
-            const CYCLE: usize = 4096;
-            let inputs: Vec<(f64, [f64; 1])> = (1..=CYCLE as u32)
+            let inputs: Vec<(f64, [f64; 1])> = (1..=INPUT_CYCLE as u32)
                 .map(|k| {
                     let t = f64::from(k) * 0.0005;
                     (t.sin(), [1e3 * t.cos()])
@@ -73,7 +75,7 @@ fn integrator_steps(c: &mut Criterion) {
             group.bench_function(format!("{scheme:?}_{}dof", s.dof_count()), |b| {
                 b.iter(|| {
                     // A mask, not `%`: a division would be a tenth of the step.
-                    let (ag, force) = &inputs[k & (CYCLE - 1)];
+                    let (ag, force) = &inputs[k & (INPUT_CYCLE - 1)];
                     k += 1;
                     integ.process(StepInput {
                         ground_acceleration_m_per_s2: black_box(*ag),

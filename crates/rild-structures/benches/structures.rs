@@ -63,8 +63,8 @@ fn integrator_steps(c: &mut Criterion) {
                 elements: vec![],
             };
             let mut integ = cfg.build(&s).unwrap();
-            // The inputs of one 2 s cycle, computed before timing: a `sin` and a `cos` per
-            // step would cost about as much as the 6-DOF step itself.
+            // The inputs of one 2 s cycle, computed before timing, so that the bench times the
+            // step and not libm's `sin` and `cos`.
             let inputs: Vec<(f64, [f64; 1])> = (1..=INPUT_CYCLE as u32)
                 .map(|k| {
                     let t = f64::from(k) * 0.0005;

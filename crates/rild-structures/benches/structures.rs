@@ -74,7 +74,7 @@ fn integrator_steps(c: &mut Criterion) {
             let mut k = 0;
             group.bench_function(format!("{scheme:?}_{}dof", s.dof_count()), |b| {
                 b.iter(|| {
-                    // A mask, not `%`: a division would be a tenth of the step.
+                    // A mask, not `%`, so that no division is timed with the step.
                     let (ag, force) = &inputs[k & (INPUT_CYCLE - 1)];
                     k += 1;
                     integ.process(StepInput {

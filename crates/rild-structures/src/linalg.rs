@@ -86,7 +86,6 @@ pub(crate) fn mat_vec(a: &[f64], x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// Rows per panel of [`PanelMatrix`].
 /// Rows per block of a packed matrix: three vectors of four with AVX2. Larger blocks save
 /// passes but pad more (and each further block height compiled costs a prologue per product);
 /// callgrind on 18 × 14 and 42 × 30 products (the 6-DOF building's RTHS step, and a 14-DOF

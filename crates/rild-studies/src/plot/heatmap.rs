@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::{escape, format_tick, open_document, ticks};
+use super::{escape, format_tick, open_document, push_fixed, push_tenths, ticks};
 
 /// A scalogram-style heat map: `values[row * columns + column]`, rows at `y` (increasing,
 /// drawn on a log axis), columns at `x`.
@@ -79,14 +79,15 @@ pub fn heatmap(map: &Heatmap<'_>) -> String {
             for c0 in (0..cols).step_by(bucket) {
                 let v =
                     (c0..(c0 + bucket).min(cols)).map(|c| map.values[r * cols + c]).fold(0.0_f64, f64::max);
-                let _ = writeln!(
-                    svg,
-                    r#"<rect x="{:.1}" y="{top:.1}" width="{:.2}" height="{:.2}" fill="{}"/>"#,
-                    px(map.x[c0]),
-                    cell_w + 0.3,
-                    height + 0.3,
-                    colour(v / max)
-                );
+                svg.push_str(r#"<rect x=""#);
+                push_tenths(&mut svg, px(map.x[c0]));
+                svg.push_str(r#"" y=""#);
+                push_tenths(&mut svg, top);
+                svg.push_str(r#"" width=""#);
+                push_fixed(&mut svg, cell_w + 0.3, 2);
+                svg.push_str(r#"" height=""#);
+                push_fixed(&mut svg, height + 0.3, 2);
+                let _ = writeln!(svg, r#"" fill="{}"/>"#, colour(v / max));
             }
         }
     }
@@ -96,7 +97,13 @@ pub fn heatmap(map: &Heatmap<'_>) -> String {
             .zip(y)
             .filter(|(_, y)| y.is_finite() && **y > 0.0)
             .step_by(x.len().div_ceil(2000).max(1))
-            .map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y)))
+            .map(|(x, y)| {
+                let mut point = String::with_capacity(16);
+                push_tenths(&mut point, px(*x));
+                point.push(',');
+                push_tenths(&mut point, py(*y));
+                point
+            })
             .collect();
         let _ = writeln!(
             svg,

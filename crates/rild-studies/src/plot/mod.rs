@@ -83,6 +83,52 @@ pub(crate) fn format_tick(v: f64) -> String {
     }
 }
 
+/// Appends `v` with `decimals` decimals, the same text as `write!(out, "{v:.decimals$}")`, for
+/// the coordinates that are the bulk of a figure's text. The standard formatter rounds `v`'s exact
+/// binary value, which takes Grisu's exact mode per number; here `|v| · 10^decimals` is rounded
+/// in `f64` instead. Below 1e10 that product is off by at most half an ulp (under 1e-6), so it
+/// rounds to the same integer unless it lies within 1e-5 of a tie; those numbers, larger ones and
+/// more than three decimals go to the standard formatter.
+pub(crate) fn push_fixed(out: &mut String, v: f64, decimals: usize) {
+    const SCALES: [u64; 4] = [1, 10, 100, 1000];
+    let Some(&scale) = SCALES.get(decimals) else {
+        let _ = write!(out, "{v:.decimals$}");
+        return;
+    };
+    let scaled = v.abs() * scale as f64;
+    // `!(scaled < 1e10)` also sends NaN and the infinities to the standard formatter.
+    if !(scaled < 1e10) || (scaled - scaled.floor() - 0.5).abs() < 1e-5 {
+        let _ = write!(out, "{v:.decimals$}");
+        return;
+    }
+    let n = scaled.round() as u64;
+    if v.is_sign_negative() {
+        out.push('-');
+    }
+    push_digits(out, n / scale, 1);
+    if decimals > 0 {
+        out.push('.');
+        push_digits(out, n % scale, decimals);
+    }
+}
+
+/// [`push_fixed`] with one decimal, the polylines' coordinates.
+pub(crate) fn push_tenths(out: &mut String, v: f64) {
+    push_fixed(out, v, 1);
+}
+
+/// Appends `n` in decimal, zero-padded to `width` digits (`n` < 1e10, `width` ≤ 10).
+fn push_digits(out: &mut String, mut n: u64, width: usize) {
+    let mut digits = [b'0'; 10];
+    let mut first = digits.len();
+    while first > 0 && (n > 0 || digits.len() - first < width) {
+        first -= 1;
+        digits[first] = b'0' + (n % 10) as u8;
+        n /= 10;
+    }
+    digits[first..].iter().for_each(|d| out.push(char::from(*d)));
+}
+
 /// Escapes text for an SVG `<text>` element.
 pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
@@ -222,7 +268,10 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
         let dash = if series.dashed { r#" stroke-dasharray="6 3""# } else { "" };
         let mut path = String::with_capacity(points.len() * 16);
         for (x, y) in points {
-            let _ = write!(path, "{:.1},{:.1} ", sx(*x), sy(*y));
+            push_tenths(&mut path, sx(*x));
+            path.push(',');
+            push_tenths(&mut path, sy(*y));
+            path.push(' ');
         }
         let _ = writeln!(
             svg,
@@ -420,6 +469,62 @@ fn format_value(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fixed_decimals_are_the_text_of_the_standard_formatter() {
+        let edges = [
+            0.0,
+            -0.0,
+            0.04,
+            -0.04,
+            0.05,
+            -0.05,
+            0.15,
+            0.25,
+            12.25,
+            -12.35,
+            0.95,
+            9.95,
+            99.95,
+            1e9 - 0.05,
+            1e9 + 0.04,
+            1e10,
+            -1e12,
+            1e-300,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            123.449_999_999,
+            123.450_000_001,
+        ];
+        for v in edges {
+            for decimals in 0..6 {
+                let mut fast = String::new();
+                push_fixed(&mut fast, v, decimals);
+                assert_eq!(fast, format!("{v:.decimals$}"), "{v:e} to {decimals}");
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fixed_decimals_agree_with_the_standard_formatter(
+            v in proptest::num::f64::ANY,
+            coordinate in -2_000.0f64..2_000.0,
+            k in -100_000i64..100_000,
+        ) {
+            // Any bit pattern; chart coordinates; exact ties of one and two decimals; hundredths.
+            for x in [v, coordinate, k as f64 / 10.0 + 0.05, k as f64 / 20.0, k as f64 / 200.0] {
+                for decimals in 0..4 {
+                    let mut fast = String::new();
+                    push_fixed(&mut fast, x, decimals);
+                    proptest::prop_assert_eq!(fast, format!("{x:.decimals$}"), "{:e} to {}", x, decimals);
+                }
+            }
+        }
+    }
 
     #[test]
     fn ticks_are_round_and_cover_the_range() {

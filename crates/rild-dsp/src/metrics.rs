@@ -17,7 +17,19 @@ fn same_length<T>(name: &'static str, y: &[T], len: usize) -> Result<(), ConfigE
 /// ```
 pub fn peak<T: Real>(y: &[T]) -> Result<T, ConfigError> {
     non_empty("signal length", y)?;
-    Ok(y.iter().fold(T::zero(), |m, v| m.max(v.abs())))
+    // Eight running maxima, so the compiler can keep them in vector registers; a NaN sample is
+    // passed over, as `max` would. The maximum does not depend on the order, so the result is
+    // the same as one running `max`.
+    let larger = |m: T, v: T| if v > m { v } else { m };
+    let mut lanes = [T::zero(); 8];
+    let mut blocks = y.chunks_exact(lanes.len());
+    for block in blocks.by_ref() {
+        for (m, v) in lanes.iter_mut().zip(block) {
+            *m = larger(*m, v.abs());
+        }
+    }
+    let tail = blocks.remainder().iter().fold(T::zero(), |m, v| larger(m, v.abs()));
+    Ok(lanes.into_iter().fold(tail, larger))
 }
 
 /// Root mean square `sqrt(mean y²)`.
@@ -178,6 +190,18 @@ mod tests {
         let y: Vec<f64> = (0..n).map(|i| (f64::from(i) * core::f64::consts::TAU / 1000.0).cos()).collect();
         assert!(least_squares_slope(&x, &y).unwrap().abs() < 1e-12);
         assert_eq!(least_squares_slope(&[1.0, 1.0], &[0.0, 5.0]).unwrap(), 0.0);
+    }
+
+    proptest::proptest! {
+        /// The blocked peak is the one running `max`, bit for bit, NaNs included (passed over).
+        #[test]
+        fn peak_is_the_running_maximum(
+            y in proptest::collection::vec(
+                proptest::prop_oneof![proptest::num::f64::ANY, -1e3_f64..1e3], 1..70),
+        ) {
+            let running = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            proptest::prop_assert_eq!(peak(&y).unwrap().to_bits(), running.to_bits());
+        }
     }
 
     #[test]

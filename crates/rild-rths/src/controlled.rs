@@ -18,7 +18,7 @@ use rild_structures::{Element, ForceInput, Integrator, IntegratorConfig, Scheme,
 use crate::RthsError;
 use crate::channel::Channel;
 use crate::element::{ElementOutput, LinkElement, LinkMotion, Reports};
-use crate::interlock::{Limit, Limits, Trip};
+use crate::interlock::{Limit, Limits, Trip, largest_magnitude};
 
 /// Where an element sits and which force slot of the integrator it drives.
 #[derive(Clone, Copy, Debug)]
@@ -309,11 +309,7 @@ impl<E: LinkElement> ControlledStructure<E> {
         offset: usize,
         t: f64,
     ) -> Option<Trip> {
-        let worst = self
-            .integrator
-            .displacement_m()
-            .iter()
-            .fold(0.0_f64, |m, x| if x.is_nan() { f64::NAN } else { m.max(x.abs()) });
+        let worst = largest_magnitude(self.integrator.displacement_m());
         let model_flag = |flag: bool, limit: Limit, signal: &'static str, value: f64| {
             flag.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
         };

@@ -17,7 +17,7 @@ use rild_dsp::Process;
 
 use crate::channel::Channel;
 use crate::compensator::{Compensator, CompensatorInput};
-use crate::interlock::{Limit, Limits, Trip};
+use crate::interlock::{Limit, Limits, Trip, largest_magnitude};
 use crate::recorder::Recorder;
 
 pub use crate::fixed_step::{FixedStepLoop, Outcome, Pacing};
@@ -293,11 +293,7 @@ where
         let out = &self.plant_output;
         let plant = c.plant.status();
         let specimen = c.specimen.status();
-        let divergence = c
-            .substructure
-            .displacements_m()
-            .iter()
-            .fold(0.0_f64, |m, x| if x.is_nan() { f64::NAN } else { m.max(x.abs()) });
+        let divergence = largest_magnitude(c.substructure.displacements_m());
         let hydraulic_flag = |flag: bool, limit: Limit, signal: &'static str, value: f64| {
             flag.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
         };

@@ -207,9 +207,32 @@ impl Limits {
     }
 }
 
+/// The largest `|x|` of `values`, or NaN when any of them is NaN, so that a state gone NaN in
+/// any DOF trips at that step (a running `max` would pass over a NaN before the last value).
+/// One pass, for the few DOFs of a substructure checked every step.
+#[inline]
+pub(crate) fn largest_magnitude(values: &[f64]) -> f64 {
+    let (mut largest, mut nan) = (0.0_f64, false);
+    for v in values {
+        let a = v.abs();
+        nan |= a.is_nan();
+        largest = if a > largest { a } else { largest };
+    }
+    if nan { f64::NAN } else { largest }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn largest_magnitude_keeps_a_nan_anywhere() {
+        assert_eq!(largest_magnitude(&[0.1, -0.3, 0.2]), 0.3);
+        assert!(largest_magnitude(&[f64::NAN, 0.1, 0.2]).is_nan());
+        assert!(largest_magnitude(&[0.1, f64::NAN, 0.2]).is_nan());
+        assert_eq!(largest_magnitude(&[0.1, f64::NEG_INFINITY]), f64::INFINITY);
+        assert_eq!(largest_magnitude(&[]), 0.0);
+    }
 
     #[test]
     fn trips_name_the_limit_value_and_time() {

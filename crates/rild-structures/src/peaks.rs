@@ -68,7 +68,7 @@ impl Structure {
         displacement_m: &[&[f64]],
         absolute_acceleration_m_per_s2: &[&[f64]],
     ) -> FloorPeaks {
-        let peak = |y: Option<&&[f64]>| y.map_or(0.0, |y| y.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+        let peak = |y: Option<&&[f64]>| y.and_then(|y| rild_dsp::peak(y).ok()).unwrap_or(0.0);
         let upper = self.links().get(link).map_or(usize::MAX, |l| l.upper);
         let drift = self.across_link(link, displacement_m);
         FloorPeaks {

@@ -137,7 +137,7 @@ pub fn serve(config: &ActuatorRthsConfig, options: &SiteOptions) -> Result<SiteR
     let recorder = sim.into_recorder();
     let round_trip = LatencyReport::from_latencies(&mut round_trips, 0);
     let column = |c| recorder.column(c).unwrap_or_default();
-    let peak = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let peak = |v: &[f64]| rild_dsp::peak(v).unwrap_or(0.0);
     let report = SiteReport {
         steps,
         steps_done,

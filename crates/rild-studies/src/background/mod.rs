@@ -238,9 +238,9 @@ pub fn load_record(
     Ok(record)
 }
 
-/// `max |y|`.
+/// `max |y|` (0 for an empty series).
 pub fn peak(y: &[f64]) -> f64 {
-    y.iter().fold(0.0_f64, |a, &b| a.max(b.abs()))
+    rild_dsp::peak(y).unwrap_or(0.0)
 }
 
 /// `max |a − b| / max |b|` (0 when `b` is zero).

@@ -80,7 +80,7 @@ pub fn std_dev(x: &[f64]) -> f64 {
 }
 
 fn peak(x: &[f64]) -> f64 {
-    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+    rild_dsp::peak(x).unwrap_or(0.0)
 }
 
 /// The lag `L ∈ 0..=max_lag` (samples) maximising the Pearson correlation

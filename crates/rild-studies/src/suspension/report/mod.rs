@@ -67,7 +67,7 @@ pub struct RunSummary {
 }
 
 fn peak(x: &[f64]) -> f64 {
-    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+    rild_dsp::peak(x).unwrap_or(0.0)
 }
 
 fn rms(x: &[f64]) -> f64 {

@@ -23,9 +23,14 @@ pub struct MetricSpec {
     pub eta_k_n_per_m: f64,
 }
 
-/// Peak and RMS; zero for an empty series (a run stopped at its first step).
+/// `max |y|`; zero for an empty series (a run stopped at its first step).
+pub fn peak(y: &[f64]) -> f64 {
+    rild_dsp::peak(y).unwrap_or(0.0)
+}
+
+/// Peak and RMS; zero for an empty series.
 fn stats(y: &[f64]) -> (f64, f64) {
-    (rild_dsp::peak(y).unwrap_or(0.0), rild_dsp::rms(y).unwrap_or(0.0))
+    (peak(y), rild_dsp::rms(y).unwrap_or(0.0))
 }
 
 /// The common length of two series (a stopped run is compared over what it ran).

@@ -19,6 +19,7 @@ use crate::StudyError;
 use crate::actuator::{ActuatorRthsConfig, SpecimenLoop, build_specimen_loop, settings_json};
 use crate::config::{ControllerSpec, RecordChoice, scenario_to_ron};
 use crate::experiment::Prepared;
+use crate::metrics::peak;
 use crate::outputs;
 
 /// What the site serves besides the scenario.
@@ -137,7 +138,6 @@ pub fn serve(config: &ActuatorRthsConfig, options: &SiteOptions) -> Result<SiteR
     let recorder = sim.into_recorder();
     let round_trip = LatencyReport::from_latencies(&mut round_trips, 0);
     let column = |c| recorder.column(c).unwrap_or_default();
-    let peak = |v: &[f64]| rild_dsp::peak(v).unwrap_or(0.0);
     let report = SiteReport {
         steps,
         steps_done,

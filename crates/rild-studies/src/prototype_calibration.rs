@@ -321,7 +321,7 @@ fn modes(
     };
     // Largest component 1 in magnitude, roof positive.
     let unit_roof = |v: Vec<f64>| -> Vec<f64> {
-        let largest = rild_dsp::peak(&v).unwrap_or(0.0);
+        let largest = crate::metrics::peak(&v);
         let sign = if v.last().copied().unwrap_or(1.0) < 0.0 { -1.0 } else { 1.0 };
         let scale = if largest > 0.0 { sign * largest } else { 1.0 };
         v.into_iter().map(|x| x / scale).collect()

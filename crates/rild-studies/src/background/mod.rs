@@ -238,10 +238,7 @@ pub fn load_record(
     Ok(record)
 }
 
-/// `max |y|` (0 for an empty series).
-pub fn peak(y: &[f64]) -> f64 {
-    rild_dsp::peak(y).unwrap_or(0.0)
-}
+pub use crate::metrics::peak;
 
 /// `max |a − b| / max |b|` (0 when `b` is zero).
 pub fn relative_max_difference(a: &[f64], b: &[f64]) -> f64 {

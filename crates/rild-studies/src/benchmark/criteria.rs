@@ -2,6 +2,8 @@
 
 use serde::Serialize;
 
+use crate::metrics::peak;
+
 /// Largest lag (samples) J1 searches, inclusive: lags 0–49.
 pub const MAX_LAG_SAMPLES: usize = 49;
 
@@ -77,10 +79,6 @@ pub fn std_dev(x: &[f64]) -> f64 {
     }
     let mean = x.iter().sum::<f64>() / n as f64;
     (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
-}
-
-fn peak(x: &[f64]) -> f64 {
-    rild_dsp::peak(x).unwrap_or(0.0)
 }
 
 /// The lag `L ∈ 0..=max_lag` (samples) maximising the Pearson correlation

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::{escape, format_tick, open_document, push_fixed, push_tenths, ticks};
+use super::{escape, format_tick, open_document, push_fixed, push_point, ticks};
 
 /// A scalogram-style heat map: `values[row * columns + column]`, rows at `y` (increasing,
 /// drawn on a log axis), columns at `x`.
@@ -80,9 +80,9 @@ pub fn heatmap(map: &Heatmap<'_>) -> String {
                 let v =
                     (c0..(c0 + bucket).min(cols)).map(|c| map.values[r * cols + c]).fold(0.0_f64, f64::max);
                 svg.push_str(r#"<rect x=""#);
-                push_tenths(&mut svg, px(map.x[c0]));
+                push_fixed(&mut svg, px(map.x[c0]), 1);
                 svg.push_str(r#"" y=""#);
-                push_tenths(&mut svg, top);
+                push_fixed(&mut svg, top, 1);
                 svg.push_str(r#"" width=""#);
                 push_fixed(&mut svg, cell_w + 0.3, 2);
                 svg.push_str(r#"" height=""#);
@@ -92,24 +92,17 @@ pub fn heatmap(map: &Heatmap<'_>) -> String {
         }
     }
     if let Some((label, x, y)) = map.overlay.filter(|_| ok) {
-        let points: Vec<String> = x
-            .iter()
-            .zip(y)
-            .filter(|(_, y)| y.is_finite() && **y > 0.0)
-            .step_by(x.len().div_ceil(2000).max(1))
-            .map(|(x, y)| {
-                let mut point = String::with_capacity(16);
-                push_tenths(&mut point, px(*x));
-                point.push(',');
-                push_tenths(&mut point, py(*y));
-                point
-            })
-            .collect();
-        let _ = writeln!(
-            svg,
-            r##"<polyline points="{}" fill="none" stroke="#000" stroke-width="1"/>"##,
-            points.join(" ")
-        );
+        let mut points = String::new();
+        for (x, y) in
+            x.iter().zip(y).filter(|(_, y)| y.is_finite() && **y > 0.0).step_by(x.len().div_ceil(2000).max(1))
+        {
+            if !points.is_empty() {
+                points.push(' ');
+            }
+            push_point(&mut points, px(*x), py(*y));
+        }
+        let _ =
+            writeln!(svg, r##"<polyline points="{points}" fill="none" stroke="#000" stroke-width="1"/>"##);
         let _ = writeln!(
             svg,
             r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#000"/>"##,

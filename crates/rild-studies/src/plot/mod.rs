@@ -112,9 +112,11 @@ pub(crate) fn push_fixed(out: &mut String, v: f64, decimals: usize) {
     }
 }
 
-/// [`push_fixed`] with one decimal, the polylines' coordinates.
-pub(crate) fn push_tenths(out: &mut String, v: f64) {
-    push_fixed(out, v, 1);
+/// Appends a polyline point `x,y`, each with one decimal.
+pub(crate) fn push_point(out: &mut String, x: f64, y: f64) {
+    push_fixed(out, x, 1);
+    out.push(',');
+    push_fixed(out, y, 1);
 }
 
 /// Appends `n` in decimal, zero-padded to `width` digits (`n` < 1e10, `width` ≤ 10).
@@ -268,9 +270,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
         let dash = if series.dashed { r#" stroke-dasharray="6 3""# } else { "" };
         let mut path = String::with_capacity(points.len() * 16);
         for (x, y) in points {
-            push_tenths(&mut path, sx(*x));
-            path.push(',');
-            push_tenths(&mut path, sy(*y));
+            push_point(&mut path, sx(*x), sy(*y));
             path.push(' ');
         }
         let _ = writeln!(

@@ -11,6 +11,7 @@ use super::scenario::SuspensionScenario;
 use super::simulate::{Response, RoadRecord, simulate};
 use super::{Controller, Kind, Vehicle, controllers, force_law, kalman_mcfb};
 use crate::StudyError;
+use crate::metrics::peak;
 
 mod adaptive;
 mod findings;
@@ -64,10 +65,6 @@ pub struct RunSummary {
     pub force_deflection_correlation: f64,
     /// `m_s` factor of the robustness sweep (1 elsewhere).
     pub sprung_mass_factor: f64,
-}
-
-fn peak(x: &[f64]) -> f64 {
-    rild_dsp::peak(x).unwrap_or(0.0)
 }
 
 fn rms(x: &[f64]) -> f64 {

@@ -15,9 +15,10 @@ use rild_control::{Controller, Measurement, TrackingInput, TrackingLaw};
 use rild_devices::{Device, DeviceInput, Plant, PlantInput, PlantOutput, Sensor};
 use rild_dsp::Process;
 
+use crate::actuator_checks::StepSignals;
 use crate::channel::Channel;
 use crate::compensator::{Compensator, CompensatorInput};
-use crate::interlock::{Limit, Limits, Trip, largest_magnitude};
+use crate::interlock::{Limits, Trip, largest_magnitude};
 use crate::recorder::Recorder;
 
 pub use crate::fixed_step::{FixedStepLoop, Outcome, Pacing};
@@ -288,114 +289,20 @@ where
     /// The interlocks after a step; `readings` are the step's displacement, velocity,
     /// acceleration and force sensor readings.
     fn check(&self, t: f64, target: &InterfaceTarget, u: f64, readings: [f64; 4]) -> Option<Trip> {
-        let l = &self.limits;
         let c = &self.c;
-        let out = &self.plant_output;
-        let plant = c.plant.status();
-        let specimen = c.specimen.status();
-        let divergence = largest_magnitude(c.substructure.displacements_m());
-        let hydraulic_flag = |flag: bool, limit: Limit, signal: &'static str, value: f64| {
-            flag.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
-        };
-        // A non-finite reading stops the run at the step it is read, naming the sensor: the
-        // controller and the tracking law clip their inputs, and `max`/`clamp` would turn a
-        // NaN velocity into a plausible current instead of an error.
-        [
-            "displacement sensor reading",
-            "velocity sensor reading",
-            "acceleration sensor reading",
-            "force sensor reading",
-        ]
-        .into_iter()
-        .zip(readings)
-        .find_map(|(signal, value)| Limits::check(Limit::NonFinite, signal, value, f64::INFINITY, t))
-        .or_else(|| Limits::check(Limit::NonFinite, "actuator command", u, f64::INFINITY, t))
-        .or_else(|| Limits::check(Limit::NonFinite, "device command", self.command, f64::INFINITY, t))
-        .or_else(|| {
-            Limits::check(Limit::NonFinite, "specimen force", self.specimen_force_n, f64::INFINITY, t)
-        })
-        .or_else(|| {
-            Limits::check(
-                Limit::Divergence,
-                "numerical substructure displacement",
-                divergence,
-                l.divergence_m,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(Limit::Divergence, "target displacement", target.displacement_m, l.divergence_m, t)
-        })
-        .or_else(|| {
-            Limits::check(
-                Limit::ActuatorStroke,
-                "actuator displacement",
-                out.displacement_m,
-                l.actuator_stroke_m,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
-                Limit::ActuatorVelocity,
-                "actuator velocity",
-                out.velocity_m_per_s,
-                l.actuator_velocity_m_per_s,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
-                Limit::ActuatorForce,
-                "specimen force on actuator",
-                self.specimen_force_n,
-                l.actuator_force_n,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
-                Limit::SpecimenStroke,
-                "specimen displacement",
-                out.displacement_m,
-                l.specimen_stroke_m,
-                t,
-            )
-        })
-        .or_else(|| {
-            hydraulic_flag(
-                plant.stroke_exceeded,
-                Limit::ActuatorStroke,
-                "actuator model stroke flag",
-                out.displacement_m,
-            )
-        })
-        .or_else(|| {
-            hydraulic_flag(
-                plant.velocity_exceeded,
-                Limit::ActuatorVelocity,
-                "actuator model velocity flag",
-                out.velocity_m_per_s,
-            )
-        })
-        .or_else(|| {
-            hydraulic_flag(
-                plant.force_exceeded,
-                Limit::ActuatorForce,
-                // The flag is the piston force reaching the model's capacity; that force
-                // is internal to the plant, so the value shown is what the actuator carries.
-                "actuator model: piston force at its capacity; value is the specimen force on the actuator",
-                self.specimen_force_n,
-            )
-        })
-        .or_else(|| {
-            hydraulic_flag(
-                specimen.stroke_exceeded,
-                Limit::SpecimenStroke,
-                "specimen model stroke flag",
-                out.displacement_m,
-            )
-        })
+        StepSignals {
+            readings,
+            actuator_command_m: u,
+            device_command: self.command,
+            specimen_force_n: self.specimen_force_n,
+            substructure_displacement_m: largest_magnitude(c.substructure.displacements_m()),
+            target_displacement_m: target.displacement_m,
+            actuator_displacement_m: self.plant_output.displacement_m,
+            actuator_velocity_m_per_s: self.plant_output.velocity_m_per_s,
+            plant: c.plant.status(),
+            specimen: c.specimen.status(),
+        }
+        .first_trip(&self.limits, t)
     }
 }
 

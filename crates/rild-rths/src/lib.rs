@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod actuator_checks;
 pub mod adapter;
 pub mod channel;
 pub mod compensator;

@@ -1,6 +1,6 @@
 //! ns per step of the full base-isolated hybrid-simulation loop: 6-DOF building by ZOH,
 //! 200 kN MR damper, servo actuator with delay, adaptive compensator, adaptive CFB (V-D),
-//! over-driven tracking law, four sensors and the recorder.
+//! over-driven tracking law, four sensors and the recorder; and two such loops interleaved.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use rild_dsp::Process as _;
@@ -35,6 +35,30 @@ fn step(c: &mut Criterion) {
             );
         });
     }
+    // Two independent loops stepped alternately on one thread. Were a step bound by its chain
+    // of dependent operations, the core would overlap the two and the pair would cost less
+    // than twice one loop; about twice means the step is bound by the work it issues, and
+    // fewer instructions is what makes it faster.
+    let name = ControllerSpec::AdaptiveVd;
+    c.bench_function("base-isolated step, adaptive-vd, two loops interleaved", |b| {
+        b.iter_batched_ref(
+            || {
+                let mut pair = [(); 2]
+                    .map(|()| actuator::build_loop(&config, &prepared, &name, start + chunk.len()).unwrap());
+                for sim in &mut pair {
+                    sim.run(&ag[..start], |_| {});
+                }
+                pair
+            },
+            |[first, second]| {
+                for a in chunk {
+                    std::hint::black_box(first.process(*a));
+                    std::hint::black_box(second.process(*a));
+                }
+            },
+            BatchSize::LargeInput,
+        );
+    });
 }
 
 criterion_group! {

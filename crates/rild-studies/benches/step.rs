@@ -1,11 +1,14 @@
 //! ns per step of the full base-isolated hybrid-simulation loop: 6-DOF building by ZOH,
 //! 200 kN MR damper, servo actuator with delay, adaptive compensator, adaptive CFB (V-D),
-//! over-driven tracking law, four sensors and the recorder; and two such loops interleaved.
+//! over-driven tracking law, four sensors and the recorder; two such loops interleaved; and the
+//! loop with the building replayed from a recording of its targets.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use rild_dsp::Process as _;
+use rild_dsp::Process;
 use rild_rths::fixed_step::FixedStepLoop as _;
-use rild_studies::actuator::{self, ActuatorRthsConfig};
+use rild_rths::hybrid::{InterfaceTarget, NumericalSubstructure, SubstructureInput};
+use rild_rths::substructure::LinearSubstructure;
+use rild_studies::actuator::{self, ActuatorRthsConfig, Prepared};
 use rild_studies::base_isolated::BaseIsolated;
 use rild_studies::config::{ControllerSpec, read_scenario};
 use rild_studies::runner::{Study as _, load_ground_motion};
@@ -59,6 +62,120 @@ fn step(c: &mut Criterion) {
             BatchSize::LargeInput,
         );
     });
+    // The same loop with the building replaced by a recording of its interface targets: what
+    // the step costs outside the substructure, the floor that no faster substructure can
+    // go below.
+    let tape = captured_targets(&config, &prepared, &name, &ag[..start + chunk.len()]);
+    c.bench_function("base-isolated step, adaptive-vd, building replayed from a recording", |b| {
+        b.iter_batched_ref(
+            || {
+                let mut sim = replayed_loop(&config, &prepared, &name, &tape);
+                sim.run(&ag[..start], |_| {});
+                sim
+            },
+            |sim| {
+                for a in chunk {
+                    std::hint::black_box(sim.process(*a));
+                }
+            },
+            BatchSize::LargeInput,
+        );
+    });
+}
+
+/// The building's loop, keeping every interface target it computes.
+struct Capturing {
+    inner: LinearSubstructure,
+    targets: Vec<InterfaceTarget>,
+}
+
+impl Process<SubstructureInput, InterfaceTarget> for Capturing {
+    fn process(&mut self, input: SubstructureInput) -> InterfaceTarget {
+        let target = self.inner.process(input);
+        self.targets.push(target);
+        target
+    }
+}
+
+impl NumericalSubstructure for Capturing {
+    fn dof_count(&self) -> usize {
+        self.inner.dof_count()
+    }
+    fn displacements_m(&self) -> &[f64] {
+        self.inner.displacements_m()
+    }
+    fn absolute_accelerations_m_per_s2(&self) -> &[f64] {
+        self.inner.absolute_accelerations_m_per_s2()
+    }
+}
+
+/// A substructure that returns recorded targets in order and computes nothing; its DOFs
+/// read zero.
+struct Replayed<'a> {
+    targets: &'a [InterfaceTarget],
+    next: usize,
+    zeros: Vec<f64>,
+}
+
+impl Process<SubstructureInput, InterfaceTarget> for Replayed<'_> {
+    fn process(&mut self, _input: SubstructureInput) -> InterfaceTarget {
+        let target = self.targets.get(self.next).copied().unwrap_or_default();
+        self.next += 1;
+        target
+    }
+}
+
+impl NumericalSubstructure for Replayed<'_> {
+    fn dof_count(&self) -> usize {
+        self.zeros.len()
+    }
+    fn displacements_m(&self) -> &[f64] {
+        &self.zeros
+    }
+    fn absolute_accelerations_m_per_s2(&self) -> &[f64] {
+        &self.zeros
+    }
+}
+
+fn replayed_loop<'a>(
+    config: &ActuatorRthsConfig,
+    prepared: &Prepared,
+    name: &ControllerSpec,
+    tape: &'a [InterfaceTarget],
+) -> actuator::SpecimenLoop<Replayed<'a>> {
+    let s = &prepared.structure;
+    let replayed = Replayed { targets: tape, next: 0, zeros: vec![0.0; s.dof_count()] };
+    actuator::build_specimen_loop(config, prepared, name, replayed, s.dof_labels(), tape.len()).unwrap()
+}
+
+/// The targets of a normal run over `ag`; panics unless a replay of them gives the specimen
+/// side bit-identical signals (the timing would otherwise be of a different run).
+fn captured_targets(
+    config: &ActuatorRthsConfig,
+    prepared: &Prepared,
+    name: &ControllerSpec,
+    ag: &[f64],
+) -> Vec<InterfaceTarget> {
+    assert_eq!(config.integrator, "zoh", "the replay bench builds the ZOH substructure");
+    let s = &prepared.structure;
+    let inner =
+        LinearSubstructure::new(s, &config.isolation_story, rild_structures::Scheme::Zoh, config.dt_s)
+            .unwrap()
+            .with_force_scale(config.device_count as f64);
+    let capturing = Capturing { inner, targets: Vec::with_capacity(ag.len()) };
+    let mut sim =
+        actuator::build_specimen_loop(config, prepared, name, capturing, s.dof_labels(), ag.len()).unwrap();
+    sim.run(ag, |_| {});
+    // The loop's own signals (time, ground motion, target, commands, forces, current, probe).
+    let signals = |r: &rild_rths::recorder::Recorder| -> Vec<u64> {
+        r.columns().take(12).flatten().map(f64::to_bits).collect()
+    };
+    let reference = signals(sim.recorder());
+    let tape = sim.components().substructure.targets.clone();
+    let mut replay = replayed_loop(config, prepared, name, &tape);
+    replay.run(ag, |_| {});
+    assert!(signals(replay.recorder()) == reference, "the replayed run departs from the normal one");
+    tape
 }
 
 criterion_group! {

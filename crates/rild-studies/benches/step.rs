@@ -21,22 +21,13 @@ fn step(c: &mut Criterion) {
     let start = (8.0 / config.dt_s) as usize;
     let chunk = &ag[start..start + 4096];
     for name in [ControllerSpec::Cfb, ControllerSpec::AdaptiveVd, ControllerSpec::AdaptiveAd] {
-        c.bench_function(&format!("base-isolated step, {}", name.name()), |b| {
-            b.iter_batched_ref(
-                || {
-                    let mut sim =
-                        actuator::build_loop(&config, &prepared, &name, start + chunk.len()).unwrap();
-                    sim.run(&ag[..start], |_| {});
-                    sim
-                },
-                |sim| {
-                    for a in chunk {
-                        std::hint::black_box(sim.process(*a));
-                    }
-                },
-                BatchSize::LargeInput,
-            );
-        });
+        time_steps(
+            c,
+            &format!("base-isolated step, {}", name.name()),
+            || actuator::build_loop(&config, &prepared, &name, start + chunk.len()).unwrap(),
+            &ag[..start],
+            chunk,
+        );
     }
     // Two independent loops stepped alternately on one thread. Were a step bound by its chain
     // of dependent operations, the core would overlap the two and the pair would cost less
@@ -66,11 +57,29 @@ fn step(c: &mut Criterion) {
     // the step costs outside the substructure, the floor that no faster substructure can
     // go below.
     let tape = captured_targets(&config, &prepared, &name, &ag[..start + chunk.len()]);
-    c.bench_function("base-isolated step, adaptive-vd, building replayed from a recording", |b| {
+    time_steps(
+        c,
+        "base-isolated step, adaptive-vd, building replayed from a recording",
+        || replayed_loop(&config, &prepared, &name, &tape),
+        &ag[..start],
+        chunk,
+    );
+}
+
+/// Times the steps of `chunk` on a loop from `build`, warmed up over `warm_up` outside the
+/// timing.
+fn time_steps<N: NumericalSubstructure>(
+    c: &mut Criterion,
+    label: &str,
+    build: impl Fn() -> actuator::SpecimenLoop<N>,
+    warm_up: &[f64],
+    chunk: &[f64],
+) {
+    c.bench_function(label, |b| {
         b.iter_batched_ref(
             || {
-                let mut sim = replayed_loop(&config, &prepared, &name, &tape);
-                sim.run(&ag[..start], |_| {});
+                let mut sim = build();
+                sim.run(warm_up, |_| {});
                 sim
             },
             |sim| {

@@ -1,6 +1,6 @@
-//! The interlocks of the actuator loop ([`crate::hybrid`]), checked after every step: a pass
-//! over the step's values that only compares (nearly every step trips nothing), and the
-//! ordered chain that names the trip when one of them fails.
+//! The interlocks of the actuator loop ([`crate::hybrid`]), checked after every step. One
+//! ordered list of checks serves two passes: one that only compares (nearly every step trips
+//! nothing), and one that names the first trip when the first pass fails.
 
 use rild_devices::Status;
 
@@ -31,6 +31,12 @@ pub(crate) struct StepSignals {
     pub specimen: Status,
 }
 
+/// One value checked against its limit, as [`Limits::check`] takes it.
+type ValueCheck = (Limit, &'static str, f64, f64);
+
+/// A model's own range flag: raised, the limit it stands for, the signal, the value shown.
+type FlagCheck = (bool, Limit, &'static str, f64);
+
 impl StepSignals {
     /// The first trip in the loop's order, or `None`.
     #[inline]
@@ -38,141 +44,107 @@ impl StepSignals {
         if self.within(l) { None } else { self.named_trip(l, t) }
     }
 
-    /// Whether [`Self::named_trip`] finds nothing: every value finite and within its limit, no
-    /// flag raised. One comparison per value and no early exit. `|v| ≤ min(limit, f64::MAX)`
-    /// is false for NaN, and for ±∞ also where the limit is off (`∞`).
+    /// Whether [`Self::named_trip`] finds nothing: every value passes ([`Limits::passes`]) and
+    /// no flag is raised. One comparison per value and no early exit, for the step that trips
+    /// nothing (nearly all of them).
     #[inline]
     fn within(&self, l: &Limits) -> bool {
-        let finite = f64::MAX;
-        let [x, v, a, f] = self.readings;
-        let pairs = [
-            (x, finite),
-            (v, finite),
-            (a, finite),
-            (f, finite),
-            (self.actuator_command_m, finite),
-            (self.device_command, finite),
-            (self.specimen_force_n, l.actuator_force_n.min(finite)),
-            (self.substructure_displacement_m, l.divergence_m.min(finite)),
-            (self.target_displacement_m, l.divergence_m.min(finite)),
-            (self.actuator_displacement_m, l.actuator_stroke_m.min(l.specimen_stroke_m).min(finite)),
-            (self.actuator_velocity_m_per_s, l.actuator_velocity_m_per_s.min(finite)),
-        ];
-        let values_within = pairs.iter().fold(true, |ok, &(value, limit)| ok & (value.abs() <= limit));
-        let (p, s) = (&self.plant, &self.specimen);
-        values_within && !(p.stroke_exceeded | p.velocity_exceeded | p.force_exceeded | s.stroke_exceeded)
+        let values = self
+            .value_checks(l)
+            .iter()
+            .fold(true, |ok, &(_, _, value, limit)| ok & Limits::passes(value, limit));
+        values && !self.flag_checks().iter().any(|&(raised, ..)| raised)
     }
 
     /// The checks one by one, in the order that decides which trip is reported.
     fn named_trip(&self, l: &Limits, t: f64) -> Option<Trip> {
-        let flag = |flag: bool, limit: Limit, signal: &'static str, value: f64| {
-            flag.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
-        };
+        self.value_checks(l)
+            .into_iter()
+            .find_map(|(limit, signal, value, threshold)| Limits::check(limit, signal, value, threshold, t))
+            .or_else(|| {
+                self.flag_checks().into_iter().find_map(|(raised, limit, signal, value)| {
+                    raised.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
+                })
+            })
+    }
+
+    /// The values and their limits, in the loop's order (`∞`: only non-finite trips).
+    #[inline]
+    fn value_checks(&self, l: &Limits) -> [ValueCheck; 13] {
+        let [x, v, a, f] = self.readings;
+        let finite = f64::INFINITY;
         // A non-finite reading stops the run at the step it is read, naming the sensor: the
         // controller and the tracking law clip their inputs, and `max`/`clamp` would turn a
         // NaN velocity into a plausible current instead of an error.
         [
-            "displacement sensor reading",
-            "velocity sensor reading",
-            "acceleration sensor reading",
-            "force sensor reading",
-        ]
-        .into_iter()
-        .zip(self.readings)
-        .chain([
-            ("actuator command", self.actuator_command_m),
-            ("device command", self.device_command),
-            ("specimen force", self.specimen_force_n),
-        ])
-        .find_map(|(signal, value)| Limits::check(Limit::NonFinite, signal, value, f64::INFINITY, t))
-        .or_else(|| {
-            Limits::check(
+            (Limit::NonFinite, "displacement sensor reading", x, finite),
+            (Limit::NonFinite, "velocity sensor reading", v, finite),
+            (Limit::NonFinite, "acceleration sensor reading", a, finite),
+            (Limit::NonFinite, "force sensor reading", f, finite),
+            (Limit::NonFinite, "actuator command", self.actuator_command_m, finite),
+            (Limit::NonFinite, "device command", self.device_command, finite),
+            (Limit::NonFinite, "specimen force", self.specimen_force_n, finite),
+            (
                 Limit::Divergence,
                 "numerical substructure displacement",
                 self.substructure_displacement_m,
                 l.divergence_m,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
-                Limit::Divergence,
-                "target displacement",
-                self.target_displacement_m,
-                l.divergence_m,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
+            ),
+            (Limit::Divergence, "target displacement", self.target_displacement_m, l.divergence_m),
+            (
                 Limit::ActuatorStroke,
                 "actuator displacement",
                 self.actuator_displacement_m,
                 l.actuator_stroke_m,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
+            ),
+            (
                 Limit::ActuatorVelocity,
                 "actuator velocity",
                 self.actuator_velocity_m_per_s,
                 l.actuator_velocity_m_per_s,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
-                Limit::ActuatorForce,
-                "specimen force on actuator",
-                self.specimen_force_n,
-                l.actuator_force_n,
-                t,
-            )
-        })
-        .or_else(|| {
-            Limits::check(
+            ),
+            (Limit::ActuatorForce, "specimen force on actuator", self.specimen_force_n, l.actuator_force_n),
+            (
                 Limit::SpecimenStroke,
                 "specimen displacement",
                 self.actuator_displacement_m,
                 l.specimen_stroke_m,
-                t,
-            )
-        })
-        .or_else(|| {
-            flag(
-                self.plant.stroke_exceeded,
+            ),
+        ]
+    }
+
+    /// The plant's and specimen's flags, in the loop's order, after the values.
+    #[inline]
+    fn flag_checks(&self) -> [FlagCheck; 4] {
+        let (p, s) = (&self.plant, &self.specimen);
+        [
+            (
+                p.stroke_exceeded,
                 Limit::ActuatorStroke,
                 "actuator model stroke flag",
                 self.actuator_displacement_m,
-            )
-        })
-        .or_else(|| {
-            flag(
-                self.plant.velocity_exceeded,
+            ),
+            (
+                p.velocity_exceeded,
                 Limit::ActuatorVelocity,
                 "actuator model velocity flag",
                 self.actuator_velocity_m_per_s,
-            )
-        })
-        .or_else(|| {
-            flag(
-                self.plant.force_exceeded,
+            ),
+            (
+                p.force_exceeded,
                 Limit::ActuatorForce,
                 // The flag is the piston force reaching the model's capacity; that force
                 // is internal to the plant, so the value shown is what the actuator carries.
                 "actuator model: piston force at its capacity; value is the specimen force on the actuator",
                 self.specimen_force_n,
-            )
-        })
-        .or_else(|| {
-            flag(
-                self.specimen.stroke_exceeded,
+            ),
+            (
+                s.stroke_exceeded,
                 Limit::SpecimenStroke,
                 "specimen model stroke flag",
                 self.actuator_displacement_m,
-            )
-        })
+            ),
+        ]
     }
 }
 
@@ -244,8 +216,9 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(4096))]
 
-        /// The comparison-only pass agrees with the chain on every step: the chain finds a
-        /// trip exactly when the pass fails (so the loop reports the same trips as before).
+        /// The comparison-only pass agrees with the naming one on every step: the naming pass
+        /// finds a trip exactly when the comparison fails (`Limits::passes` against
+        /// `Limits::check`, and the flags), so `first_trip` is the naming pass's answer.
         #[test]
         fn the_pass_and_the_chain_agree(s in signals(), l in limits()) {
             prop_assert_eq!(s.within(&l), s.named_trip(&l, 1.0).is_none());

@@ -200,10 +200,19 @@ impl Limits {
         threshold: f64,
         time_s: f64,
     ) -> Option<Trip> {
-        if !value.is_finite() {
-            return Some(Trip { limit: Limit::NonFinite, signal, value, threshold, time_s });
+        if Self::passes(value, threshold) {
+            return None;
         }
-        (value.abs() > threshold).then_some(Trip { limit, signal, value, threshold, time_s })
+        let limit = if value.is_finite() { limit } else { Limit::NonFinite };
+        Some(Trip { limit, signal, value, threshold, time_s })
+    }
+
+    /// Whether [`Self::check`] passes `value`: finite and `|value| ≤ threshold`, in one
+    /// comparison. `|v| ≤ min(threshold, f64::MAX)` is false for NaN, and for ±∞ also where
+    /// the limit is off (`∞`).
+    #[inline]
+    pub fn passes(value: f64, threshold: f64) -> bool {
+        value.abs() <= threshold.min(f64::MAX)
     }
 }
 
@@ -232,6 +241,18 @@ mod tests {
         assert!(largest_magnitude(&[0.1, f64::NAN, 0.2]).is_nan());
         assert_eq!(largest_magnitude(&[0.1, f64::NEG_INFINITY]), f64::INFINITY);
         assert_eq!(largest_magnitude(&[]), 0.0);
+    }
+
+    #[test]
+    fn passes_is_check_finding_nothing() {
+        let values =
+            [0.0, 0.3, -0.3, 0.30000001, 1e308, f64::MAX, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        for value in values {
+            for threshold in [0.3, 1e308, f64::MAX, f64::INFINITY, f64::NAN] {
+                let found = Limits::check(Limit::ActuatorStroke, "x", value, threshold, 0.0);
+                assert_eq!(Limits::passes(value, threshold), found.is_none(), "{value} against {threshold}");
+            }
+        }
     }
 
     #[test]

@@ -165,12 +165,8 @@ fn captured_targets(
     name: &ControllerSpec,
     ag: &[f64],
 ) -> Vec<InterfaceTarget> {
-    assert_eq!(config.integrator, "zoh", "the replay bench builds the ZOH substructure");
     let s = &prepared.structure;
-    let inner =
-        LinearSubstructure::new(s, &config.isolation_story, rild_structures::Scheme::Zoh, config.dt_s)
-            .unwrap()
-            .with_force_scale(config.device_count as f64);
+    let inner = actuator::build_substructure(config, prepared).unwrap();
     let capturing = Capturing { inner, targets: Vec::with_capacity(ag.len()) };
     let mut sim =
         actuator::build_specimen_loop(config, prepared, name, capturing, s.dof_labels(), ag.len()).unwrap();

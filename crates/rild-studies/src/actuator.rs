@@ -294,14 +294,22 @@ pub fn build_loop(
     spec: &ControllerSpec,
     steps: usize,
 ) -> Result<ActuatorLoop, StudyError> {
-    let substructure = LinearSubstructure::new(
+    build_specimen_loop(config, p, spec, build_substructure(config, p)?, p.structure.dof_labels(), steps)
+}
+
+/// The building as [`build_loop`] integrates it: the scenario's integrator and step, the
+/// specimen across the isolation story, the force of all `device_count` dampers.
+pub fn build_substructure(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+) -> Result<LinearSubstructure, StudyError> {
+    Ok(LinearSubstructure::new(
         &p.structure,
         &config.isolation_story,
         scheme(&config.integrator)?,
         config.dt_s,
     )?
-    .with_force_scale(config.device_count as f64);
-    build_specimen_loop(config, p, spec, substructure, p.structure.dof_labels(), steps)
+    .with_force_scale(config.device_count as f64))
 }
 
 /// The specimen side of one controller's loop around `substructure`, which already carries

@@ -14,6 +14,7 @@ mod firmware_check;
 mod fuzz;
 mod modal;
 mod opensees_site;
+mod performance;
 mod report;
 mod response;
 mod run;
@@ -66,6 +67,9 @@ enum Command {
     FirmwareCheck(firmware_check::Args),
     /// Every study against the source's statements: docs/validation.md (`--check` verifies it).
     Report(report::Args),
+    /// Measures the loops, the main job, the peers, the benches and the firmware, and writes
+    /// docs/performance.md with the host, date and load in its header (takes minutes).
+    Performance(performance::Args),
     /// Coverage-guided fuzzing (libFuzzer) of the readers, loaders and `--set`, bounded in time.
     Fuzz(fuzz::Args),
     /// A parameter sweep (records × scales × η × controllers × overrides) in parallel,
@@ -145,6 +149,7 @@ fn main() -> ExitCode {
         Command::Suspension(args) => aliases::suspension(&args),
         Command::FirmwareCheck(args) => firmware_check::run(&args),
         Command::Report(args) => report::run(&args),
+        Command::Performance(args) => performance::run(&args),
         Command::OpenseesSite(args) => opensees_site::run(&args),
         Command::Fuzz(args) => fuzz::run(&args),
         Command::Sweep(args) => sweep::run(&args),

@@ -63,10 +63,13 @@ const CRITERION_ARGS: [&str; 6] = ["--warm-up-time", "1", "--measurement-time", 
 fn cargo(setting: &Setting) -> Command {
     let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned()));
     c.current_dir(&setting.root).args(["bench", "--profile", "release"]);
-    // One package list for every call, so cargo resolves one feature set and builds once.
+    // One package list for every call, so cargo resolves one feature set and builds once; with
+    // rild-feature-union in it, the third-party crates get the features xtask's build gave them,
+    // and their release artifacts are reused.
     for (package, ..) in BENCHES {
         c.args(["-p", package]);
     }
+    c.args(["-p", "rild-feature-union"]);
     c
 }
 
@@ -84,19 +87,13 @@ pub fn run(setting: &Setting) -> crate::Result<Measured<Vec<CriterionRun>>> {
         std::fs::create_dir_all(&home).map_err(|e| format!("{}: {e}", home.display()))?;
         let mut c = cargo(setting);
         c.args(["--bench", bench, "--"]).args(CRITERION_ARGS).env("CRITERION_HOME", &home);
+        let command = format!("CRITERION_HOME=DIR {}", child::describe(&c));
         child::run(c, Duration::from_hours(1))?;
         let rows = read_results(&home, per_iteration)?;
         if rows.is_empty() {
             return Err(format!("{}: criterion wrote no results", home.display()).into());
         }
-        runs.push(CriterionRun {
-            command: format!(
-                "cargo bench --profile release -p {package} --bench {bench} -- {}",
-                CRITERION_ARGS.join(" ")
-            ),
-            unit: unit.to_owned(),
-            rows,
-        });
+        runs.push(CriterionRun { command, package: package.to_owned(), unit: unit.to_owned(), rows });
     }
     Ok(Measured::Done(runs))
 }

@@ -83,6 +83,7 @@ pub struct PacedRow {
 /// One bench target's results.
 pub struct CriterionRun {
     pub command: String,
+    pub package: String,
     pub unit: String,
     pub rows: Vec<CriterionRow>,
 }
@@ -354,15 +355,15 @@ fn coupled(out: &mut String, o: &Output) {
 fn criterion(out: &mut String, runs: &Vec<CriterionRun>) {
     let _ = writeln!(
         out,
-        "Medians of criterion's samples, per unit of work. The bench profile's code in the release\n\
-         profile's build (the same optimisation; the release build keeps line tables), so that the\n\
-         benches reuse the binaries built above."
+        "Medians of criterion's samples, per unit of work. The benches are built in the release\n\
+         profile (the bench profile's optimisation, with line tables) and with one package list\n\
+         for every bench, so that they reuse the release build's dependencies."
     );
     for run in runs {
         let _ = write!(
             out,
-            "\n`{}`, per {}:\n\n| bench | median | target | |\n|---|---|---|---|\n",
-            run.command, run.unit
+            "\n### {}\n\n`{}`, per {}:\n\n| bench | median | target | |\n|---|---|---|---|\n",
+            run.package, run.command, run.unit
         );
         for r in &run.rows {
             let (target, met) = r

@@ -62,6 +62,7 @@ fn page() -> Page {
         coupled: output("run.sh DIR", "round trip per step: mean 30.0 µs\n"),
         criterion: Measured::Done(vec![CriterionRun {
             command: "cargo bench -p rild-studies --bench step".to_owned(),
+            package: "rild-studies".to_owned(),
             unit: "one RTHS step".to_owned(),
             rows: vec![
                 CriterionRow {
@@ -134,7 +135,7 @@ fn every_section_names_its_command_or_why_it_was_not_run() {
         "- `xtask rths base-isolated --paced`",
         "Not measured in this run: `python3` cannot import openseespy.",
         "`run.sh DIR`",
-        "`cargo bench -p rild-studies --bench step`, per one RTHS step:",
+        "### rild-studies\n\n`cargo bench -p rild-studies --bench step`, per one RTHS step:",
         "`xtask firmware-check --out DIR` printed:",
         "## Python\n\nNot measured in this run: skipped (`--skip`).",
     ] {

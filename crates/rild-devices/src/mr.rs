@@ -186,8 +186,8 @@ pub enum CoilDrive {
 /// - magnetic and fluid lag: `τ_f di_f/dt = i − i_f`; the coil and lag pair is integrated
 ///   exactly (ZOH of the 2-state linear system);
 /// - normalised field `h = r(ī)/r(i_max)`, `r(i) = i/(i + i_s)`, `ī = min(|i_f|, i_max)`: a
-///   saturating field curve (rational rather than `tanh`, to keep the step under 50 ns) that
-///   stops growing at the rated current;
+///   saturating field curve (rational rather than `tanh`, so that the step evaluates one
+///   `tanh`, not two) that stops growing at the rated current;
 /// - mechanics (hyperbolic-tangent model): `F = c(h) v + α(h) tanh(v/v_y)`, with
 ///   `c = c_off + (c_on − c_off) h`, `α = α_off + (α_on − α_off) h`: a sharp pre-yield rise
 ///   of slope `α/v_y + c` and a nearly flat post-yield branch of slope `c`.

@@ -89,8 +89,7 @@ pub(crate) fn mat_vec(a: &[f64], x: &[f64], y: &mut [f64]) {
 /// Rows per block of a packed matrix: three vectors of four with AVX2. Larger blocks save
 /// passes but pad more (and each further block height compiled costs a prologue per product);
 /// callgrind on 18 × 14 and 42 × 30 products (the 6-DOF building's RTHS step, and a 14-DOF
-/// one) put 12 ahead of 8 and 16, at 0.66 and 0.58 of the instructions of the earlier panels
-/// of four grouped by four.
+/// one) counted the fewest instructions at 12, ahead of 8, 16 and the earlier panels of four.
 const BLOCK: usize = 12;
 
 /// A dense matrix packed for a fast `y = A x` at small sizes: the rows, padded with zero rows

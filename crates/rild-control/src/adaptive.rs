@@ -23,9 +23,11 @@ use crate::{ControlError, Controller, Measurement, Needs};
 ///   Summing the geometric series, `S = cos(2θ₀ + (N−1)ωT_s) · sin(NωT_s)/sin(ωT_s)`, hence
 ///   `|S| ≤ D := |sin(NωT_s)/sin(ωT_s)|` for every phase, and for `D < N`
 ///   `√((N − D)/(N + D)) ≤ ω̂/ω ≤ √((N + D)/(N − D))`, i.e.
-///   `|ω̂/ω − 1| ≤ √((N + D)/(N − D)) − 1 ≈ D/N ≤ 1/(N |sin ωT_s|)`.
-///   The estimate is exact (`S = 0` at every phase) exactly when `sin(NωT_s) = 0`: the `N`
-///   samples, each standing for `T_s`, span a whole number of half-periods, `N T_s = mπ/ω`.
+///   `|ω̂/ω − 1| ≤ √((N + D)/(N − D)) − 1`, which is `≈ D/N ≲ 1/(N |sin ωT_s|)` to first
+///   order only (not a bound). The estimate is exact (`S = 0` at every phase) exactly when
+///   `sin(NωT_s) = 0`, `N T_s = mπ/ω`: `N` times the step, one step more than the window's
+///   span, is a whole number of half-periods. A window of `T_n/T_s + 1` samples at `ω_n`
+///   therefore has `D = 1` and an error of about `1/N`, not zero.
 ///   [`vd_error_bound`] evaluates the bound.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

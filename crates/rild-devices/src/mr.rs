@@ -25,7 +25,10 @@ pub struct SmallMrDamperConfig {
     pub lag_time_constant_s: f64,
     /// Smoothing velocity `v₀` of the friction term (m/s, > 0). Default 10 mm/s.
     pub smoothing_velocity_m_per_s: f64,
-    /// Viscous coefficient `c₀` (N·s/m, ≥ 0). Default 150 N·s/m (passive-off ≈ 0.1 kN at 0.35 m/s).
+    /// Viscous coefficient `c₀` (N·s/m, ≥ 0), added to the source's force law. Default 0: the
+    /// source's Eq. 6.1 gives the damper's *total* force, nominally independent of velocity, and
+    /// the tracking law (Eq. 6.2) inverts exactly that; a `c₀ > 0` is a force the law does not
+    /// know of (docs/devices.md §1).
     pub viscous_damping_n_s_per_m: f64,
     /// Largest admissible command (V, > 0). Default 50 V.
     pub max_voltage_v: f64,
@@ -39,7 +42,7 @@ impl Default for SmallMrDamperConfig {
             force_coefficients_kn: [0.0489, 0.0072, 0.0001],
             lag_time_constant_s: 0.003,
             smoothing_velocity_m_per_s: 0.01,
-            viscous_damping_n_s_per_m: 150.0,
+            viscous_damping_n_s_per_m: 0.0,
             max_voltage_v: 50.0,
             stroke_m: 0.4,
         }
@@ -57,8 +60,8 @@ impl SmallMrDamperConfig {
     /// for _ in 0..200 {
     ///     f = d.process(DeviceInput { displacement_m: 0.0, velocity_m_per_s: 0.3, command: 30.0 });
     /// }
-    /// // f_MR(30 V) = 0.3549 kN plus c₀·v = 45 N.
-    /// assert!((f - 399.9).abs() < 0.5);
+    /// // f_MR(30 V) = 0.3549 kN (tanh(v/v₀) = 1 to 1e-13 at 0.3 m/s).
+    /// assert!((f - 354.9).abs() < 0.5);
     /// ```
     pub fn build(&self, dt_s: f64) -> Result<SmallMrDamper, Error> {
         let c = Check("small_mr_damper");

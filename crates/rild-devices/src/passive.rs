@@ -344,9 +344,13 @@ passive_device!(NegativeStiffness);
 ///
 /// A spring of stiffness `k_s`, pre-compressed by `ΔL` at the origin, presses a roller on a
 /// template of height `f(x) = h cos(πx/L)`. Compression `c(x) = ΔL − f(0) + f(x)`, slope
-/// angle `α = atan f'(x)`, normal force `N = k_s c cos α`, force (resisting convention)
-/// `F = k_s c(x) f'(x) + μ N cos α · tanh(v/v_ε)`. Without friction it is conservative with
-/// potential `U = k_s c²/2`. Valid for `|x| ≤ stroke_m` (default `L`, where the template ends);
+/// angle `α = atan f'(x)`. The roller's statics (vertical spring force `k_s c`, normal
+/// reaction `N`, friction `μN` along the template, `s = tanh(v/v_ε)` for its direction) give
+/// `N = k_s c/(cos α − μ s sin α)` and the force (resisting convention)
+/// `F = N (sin α + μ s cos α) = k_s c (f' + μ s)/(1 − μ s f')`, which is
+/// `k_s c f' + μ s k_s c (1 + f'²) + O(μ²)`. Without friction it is conservative with
+/// potential `U = k_s c²/2`. Requires `μ h π/L < 1`: beyond it the roller self-locks on the
+/// template's steepest slope (the denominator reaches zero). Valid for `|x| ≤ stroke_m` (default `L`, where the template ends);
 /// beyond that the stroke flag is raised and the formula is still evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -405,12 +409,20 @@ impl TemplateNsdConfig {
             ));
         }
         let l = c.positive("template_half_period_m", self.template_half_period_m)?;
+        let mu = c.non_negative("friction_coefficient", self.friction_coefficient)?;
+        if mu * h * core::f64::consts::PI / l >= 1.0 {
+            return Err(c.inconsistent(
+                "friction_coefficient",
+                mu,
+                "must be below L/(π h), or the roller self-locks where the template is steepest",
+            ));
+        }
         Ok(TemplateNsd {
             ks,
             c0: dl - h,
             h,
             wavenumber: core::f64::consts::PI / l,
-            mu: c.non_negative("friction_coefficient", self.friction_coefficient)?,
+            mu,
             inv_v_eps: 1.0
                 / c.positive("regularisation_velocity_m_per_s", self.regularisation_velocity_m_per_s)?,
             stroke: c.positive("stroke_m", self.stroke_m)?,
@@ -474,9 +486,10 @@ impl Process<DeviceInput, f64> for TemplateNsd {
             self.status.stroke_exceeded = true;
         }
         let (c, fp) = self.geometry(x.displacement_m);
-        // μ N cos α = μ k_s c cos²α = μ k_s c / (1 + f'²).
-        let friction = self.mu * self.ks * c / (1.0 + fp * fp) * (x.velocity_m_per_s * self.inv_v_eps).tanh();
-        self.force = self.ks * c * fp + friction;
+        // N (sin α + μ s cos α) with N = k_s c/(cos α − μ s sin α), divided through by cos α;
+        // at μ = 0 this is k_s c f' to the bit.
+        let mu_s = self.mu * (x.velocity_m_per_s * self.inv_v_eps).tanh();
+        self.force = self.ks * c * (fp + mu_s) / (1.0 - mu_s * fp);
         self.force
     }
 }

@@ -168,13 +168,18 @@ fn large_damper_flags_over_current_stroke_and_clipping() {
 #[test]
 fn small_damper_characteristic_and_lag() {
     let cfg = SmallMrDamperConfig::default();
-    let mut d = cfg.build(DT).unwrap();
-    for &v in &[0.0, 10.0, 30.0, 50.0] {
-        d.reset();
-        let f = (0..400).map(|_| d.process(input(0.0, 0.3, v))).last().unwrap();
-        let expected = 1e3 * (0.0001 * v * v + 0.0072 * v + 0.0489) + 150.0 * 0.3;
-        assert!((f - expected).abs() < 1e-9 * expected + 1e-6 * 1e3, "{v} V: {f} vs {expected}");
+    assert_eq!(cfg.viscous_damping_n_s_per_m, 0.0, "Eq. 6.1 is the total force");
+    let with_c0 = SmallMrDamperConfig { viscous_damping_n_s_per_m: 150.0, ..cfg };
+    for (cfg, c0) in [(cfg, 0.0), (with_c0, 150.0)] {
+        let mut d = cfg.build(DT).unwrap();
+        for &v in &[0.0, 10.0, 30.0, 50.0] {
+            d.reset();
+            let f = (0..400).map(|_| d.process(input(0.0, 0.3, v))).last().unwrap();
+            let expected = 1e3 * (0.0001 * v * v + 0.0072 * v + 0.0489) + c0 * 0.3;
+            assert!((f - expected).abs() < 1e-9 * expected + 1e-6 * 1e3, "{v} V: {f} vs {expected}");
+        }
     }
+    let mut d = cfg.build(DT).unwrap();
     d.reset();
     let n_tau = (cfg.lag_time_constant_s / DT).round() as usize;
     for _ in 0..n_tau {
@@ -184,10 +189,14 @@ fn small_damper_characteristic_and_lag() {
     assert!(d.status().is_ok());
     d.process(input(0.5, 0.0, 60.0));
     assert!(d.status().stroke_exceeded && d.status().command_out_of_range);
-    // Passive-off force at ordinary velocity is about 0.1 kN (docs/devices.md §1).
+    // Passive-off force at ordinary velocity is Eq. 6.1's f_MR(0) = 48.9 N; the source's "about
+    // 0.1 kN" needs the optional c₀ (docs/devices.md §1): 150 N·s/m gives 101.4 N at 0.35 m/s.
     d.reset();
     let off = (0..100).map(|_| d.process(input(0.0, 0.35, 0.0))).last().unwrap();
-    assert!((off - 100.0).abs() < 5.0, "{off}");
+    assert!((off - 48.9).abs() < 1e-6, "{off}");
+    let mut d = with_c0.build(DT).unwrap();
+    let off = (0..100).map(|_| d.process(input(0.0, 0.35, 0.0))).last().unwrap();
+    assert!((off - 101.4).abs() < 1e-6, "{off}");
 }
 
 /// Step halving with a command that switches only on the coarse grid: both MR models are

@@ -353,3 +353,45 @@ fn inerter_force_is_mass_times_acceleration() {
         .fold(0.0, f64::max);
     assert!(worst < 1e-5 * b * 0.01 * w * w, "{worst}");
 }
+
+/// With friction the roller's statics, solved in angles (vertical balance for `N`, then the
+/// horizontal force), give the device's force; for small `μ` it is the elastic force plus
+/// `μ k_s c (1 + f'²)` (first order, so the difference is O(μ²): checked at 1e-3 of the term).
+#[test]
+fn template_nsd_friction_follows_the_roller_statics() {
+    let cfg = TemplateNsdConfig { friction_coefficient: 0.3, ..Default::default() };
+    let (ks, h, l, dl) = (
+        cfg.spring_stiffness_n_per_m,
+        cfg.template_height_m,
+        cfg.template_half_period_m,
+        cfg.precompression_m,
+    );
+    let mut nsd = cfg.build(1e-3).unwrap();
+    for &(x, v) in &[(0.3, 0.2), (0.3, -0.2), (-0.9, 0.05), (1.2, -1.0), (0.0, 0.5)] {
+        let c = dl - h + h * (PI * x / l).cos();
+        let alpha = (-h * PI / l * (PI * x / l).sin()).atan();
+        let s = (v / cfg.regularisation_velocity_m_per_s).tanh();
+        let mu = cfg.friction_coefficient;
+        let normal = ks * c / (alpha.cos() - mu * s * alpha.sin());
+        let expected = normal * (alpha.sin() + mu * s * alpha.cos());
+        let f = nsd.process(DeviceInput::motion(x, v));
+        assert!((f - expected).abs() < 1e-9 * expected.abs().max(1.0), "x {x} v {v}: {f} vs {expected}");
+    }
+    let small = 1e-3;
+    let mut nsd =
+        TemplateNsdConfig { friction_coefficient: small, ..Default::default() }.build(1e-3).unwrap();
+    let (x, v) = (0.8, 0.3);
+    let fp = -h * PI / l * (PI * x / l).sin();
+    let c = dl - h + h * (PI * x / l).cos();
+    let first_order = small * ks * c * (1.0 + fp * fp);
+    let term = nsd.process(DeviceInput::motion(x, v)) - nsd.elastic_force_n(x);
+    assert!((term - first_order).abs() < 1e-3 * first_order, "{term} vs {first_order}");
+}
+
+#[test]
+fn template_nsd_refuses_a_self_locking_friction() {
+    // μ h π / L = 1.9 · 0.3 π / 1.7 ≈ 1.05.
+    let err = TemplateNsdConfig { friction_coefficient: 1.9, ..Default::default() }.build(1e-3).unwrap_err();
+    assert!(err.to_string().contains("friction_coefficient"), "{err}");
+    assert!(TemplateNsdConfig { friction_coefficient: 1.7, ..Default::default() }.build(1e-3).is_ok());
+}

@@ -4,8 +4,6 @@
 
 use std::path::Path;
 
-use serde_json::Value;
-
 use rild_studies::background::causal_models::CausalModels;
 use rild_studies::background::damping_types::DampingTypes;
 use rild_studies::background::inerter::InerterRild;
@@ -48,33 +46,6 @@ pub(super) fn all(
     m.timed("causal-models", mode, &mut progress, |m| causal_models(dir, m))?;
     m.timed("inerter-rild", mode, &mut progress, |m| inerter(dir, m))?;
     m.timed("nonlinear-isolation", mode, &mut progress, |m| nonlinear(dir, m))
-}
-
-/// A number at a JSON pointer of a study's summary.
-fn num(v: &Value, pointer: &str, study: &str) -> Result<f64, StudyError> {
-    v.pointer(pointer).and_then(Value::as_f64).ok_or_else(|| {
-        StudyError::parameter("report", f64::NAN, format!("{study}'s summary has no number at {pointer}"))
-    })
-}
-
-/// The element of the array at `pointer` whose `key` is `value`.
-fn element<'a>(
-    v: &'a Value,
-    pointer: &str,
-    key: &str,
-    value: &str,
-    study: &str,
-) -> Result<&'a Value, StudyError> {
-    v.pointer(pointer)
-        .and_then(Value::as_array)
-        .and_then(|a| a.iter().find(|e| e.get(key).and_then(Value::as_str) == Some(value)))
-        .ok_or_else(|| {
-            StudyError::parameter(
-                "report",
-                f64::NAN,
-                format!("{study}'s summary has no {pointer}[{key} = {value}]"),
-            )
-        })
 }
 
 /// Runs study `S` on its own scenario file.
@@ -345,41 +316,31 @@ fn estimators(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
 }
 
 fn passive(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
-    let v = run_default::<Passive>(dir)?.summary;
+    let s = run_default::<Passive>(dir)?.summary;
     let study = "passive";
     m.put(
         "passive/template_slope",
         "template NSD slope at the origin",
         "N/m",
-        num(&v, "/template_slope_at_origin_n_per_m", study)?,
+        s.template_slope_at_origin_n_per_m,
     );
-    m.put(
-        "passive/minus_eta_k",
-        "−ηk of the SDOF",
-        "N/m",
-        -num(&v, "/loss_factor", study)? * num(&v, "/stiffness_n_per_m", study)?,
-    );
-    for r in v.pointer("/records").and_then(Value::as_array).into_iter().flatten() {
-        let rec = short_record(r.get("record").and_then(Value::as_str).unwrap_or("")).to_owned();
+    m.put("passive/minus_eta_k", "−ηk of the SDOF", "N/m", -s.loss_factor * s.stiffness_n_per_m);
+    for r in &s.records {
+        let rec = short_record(&r.record).to_owned();
         let p = |q: &str| format!("passive/{rec}/{q}");
         m.put(
             &p("cfb_vs_network"),
             "max |CFB − Maxwell + ideal NSD| drift / peak drift",
             "-",
-            num(r, "/cfb_vs_maxwell_ideal_nsd_max_relative_drift_difference", study)?,
+            r.cfb_vs_maxwell_ideal_nsd_max_relative_drift_difference,
         );
         m.put(
             &p("template_nrmse"),
             "template NSD drift NRMSE against ideal NSD",
             "-",
-            num(r, "/template_vs_ideal_nsd_nrmse_drift", study)?,
+            r.template_vs_ideal_nsd_nrmse_drift,
         );
-        m.put(
-            &p("template_peak_drift_m"),
-            "template NSD peak drift",
-            "m",
-            num(r, "/template_peak_drift_m", study)?,
-        );
+        m.put(&p("template_peak_drift_m"), "template NSD peak drift", "m", r.template_peak_drift_m);
     }
     let n = |r: &str| m.value(&format!("passive/{r}/template_nrmse"));
     let others = n("hachinohe").max(n("kobe"));
@@ -403,16 +364,13 @@ fn passive(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
 }
 
 fn damping_types(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
-    let v = run_default::<DampingTypes>(dir)?.summary;
+    let s = run_default::<DampingTypes>(dir)?.summary;
     let study = "damping-types";
-    let sines = v.pointer("/sines").and_then(Value::as_array).cloned().unwrap_or_default();
-    let first: Vec<f64> = sines
+    let first: Vec<f64> = s
+        .sines
         .iter()
-        .filter(|s| {
-            s.get("amplitude_m").and_then(Value::as_f64) == Some(0.25)
-                && s.get("frequency_hz").and_then(Value::as_f64) == Some(0.25)
-        })
-        .filter_map(|s| s.get("energy_per_cycle_j").and_then(Value::as_f64))
+        .filter(|s| s.amplitude_m == 0.25 && s.frequency_hz == 0.25)
+        .map(|s| s.energy_per_cycle_j)
         .collect();
     let (lo, hi) = first.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), e| (a.min(*e), b.max(*e)));
     m.put("damping-types/energy_min_j", "smallest element energy per cycle, 0.25 m at 0.25 Hz", "J", lo);
@@ -423,27 +381,28 @@ fn damping_types(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
         "-",
         (hi - lo) / lo,
     );
-    let rild = element(&v, "/sdof/runs", "damping", "rild", study)?;
-    let mhf = element(&v, "/sdof/runs", "damping", "mhf", study)?;
-    let drift = |r: &Value| num(r, "/peak_drift_m", study);
+    let drift = |damping: &str| {
+        s.sdof.runs.iter().find(|r| r.damping == damping).map(|r| r.peak_drift_m).ok_or_else(|| {
+            StudyError::parameter(
+                "report",
+                f64::NAN,
+                format!("{study}'s summary has no SDOF run of {damping}"),
+            )
+        })
+    };
     m.put(
         "damping-types/mhf_drift_over_rild",
         "MHF peak drift / RILD's (gain found for equal drift)",
         "-",
-        drift(mhf)? / drift(rild)?,
+        drift("mhf")? / drift("rild")?,
     );
     m.put(
         "damping-types/psv_peak_cm_s",
         "pseudo-velocity spectrum peak of the long-period record",
         "cm/s",
-        100.0 * num(&v, "/pseudo_velocity/peak_m_per_s", study)?,
+        100.0 * s.pseudo_velocity.peak_m_per_s,
     );
-    m.put(
-        "damping-types/psv_peak_period_s",
-        "its period",
-        "s",
-        num(&v, "/pseudo_velocity/peak_period_s", study)?,
-    );
+    m.put("damping-types/psv_peak_period_s", "its period", "s", s.pseudo_velocity.peak_period_s);
     {
         m.figure(
             study,
@@ -456,19 +415,16 @@ fn damping_types(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
 }
 
 fn causal_models(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
-    let v = run_default::<CausalModels>(dir)?.summary;
+    let s = run_default::<CausalModels>(dir)?.summary;
     let study = "causal-models";
     m.put(
         "causal-models/biot1_check",
         "Biot 1: |K_B(ω_n) − k| / ηk at its ε",
         "-",
-        num(&v, "/biot1_check_abs_k_minus_k_over_eta_k", study)?,
+        s.biot1_check_abs_k_minus_k_over_eta_k,
     );
-    let mut worst: f64 = 0.0;
-    for s in v.pointer("/cfb_sines").and_then(Value::as_array).into_iter().flatten() {
-        worst =
-            worst.max((num(s, "/phase_lead_deg", study)? - num(s, "/closed_form_lead_deg", study)?).abs());
-    }
+    let worst =
+        s.cfb_sines.iter().fold(0.0_f64, |w, s| w.max((s.phase_lead_deg - s.closed_form_lead_deg).abs()));
     m.put(
         "causal-models/cfb_lead_error_deg",
         "largest |discrete CFB phase lead − closed form| over the sines",
@@ -479,14 +435,9 @@ fn causal_models(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
         "causal-models/preceded_nrmse",
         "CFB preceded displacement NRMSE against −H{x}",
         "-",
-        num(&v, "/preceded_displacement/nrmse", study)?,
+        s.preceded_displacement.nrmse,
     );
-    m.put(
-        "causal-models/preceded_lag_s",
-        "its cross-correlation lag",
-        "s",
-        num(&v, "/preceded_displacement/lag_s", study)?,
-    );
+    m.put("causal-models/preceded_lag_s", "its cross-correlation lag", "s", s.preceded_displacement.lag_s);
     {
         m.figure(
             study,
@@ -499,25 +450,25 @@ fn causal_models(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
 }
 
 fn inerter(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
-    let v = run_default::<InerterRild>(dir)?.summary;
+    let band = run_default::<InerterRild>(dir)?.summary.in_band;
     let study = "inerter-rild";
     m.put(
         "inerter-rild/phase_error_deg",
         "inerter network: worst phase error in the band",
         "deg",
-        num(&v, "/in_band/inerter_worst_phase_error_deg", study)?,
+        band.inerter_worst_phase_error_deg,
     );
     m.put(
         "inerter-rild/nsd_phase_error_deg",
         "inerter network + NSD: worst phase error in the band",
         "deg",
-        num(&v, "/in_band/inerter_nsd_worst_phase_error_deg", study)?,
+        band.inerter_nsd_worst_phase_error_deg,
     );
     m.put(
         "inerter-rild/cfb_phase_error_deg",
         "CFB: worst phase error in the band",
         "deg",
-        num(&v, "/in_band/cfb_worst_phase_error_deg", study)?,
+        band.cfb_worst_phase_error_deg,
     );
     {
         m.figure(
@@ -531,21 +482,21 @@ fn inerter(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
 }
 
 fn nonlinear(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
-    let v = run_default::<NonlinearIsolation>(dir)?.summary;
+    let verdict = run_default::<NonlinearIsolation>(dir)?.summary.verdict;
     let study = "nonlinear-isolation";
-    for w in v.pointer("/verdict").and_then(Value::as_array).into_iter().flatten() {
-        let iso = w.get("isolator").and_then(Value::as_str).unwrap_or("?").to_owned();
+    for w in &verdict {
+        let iso = w.isolator;
         m.put(
             &format!("{study}/{iso}/cfb_accel_ratio"),
             &format!("{iso}: mean CFB / equal-drift viscous peak acceleration"),
             "-",
-            num(w, "/cfb_mean_accel_ratio", study)?,
+            w.cfb_mean_accel_ratio,
         );
         m.put(
             &format!("{study}/{iso}/adaptive_accel_ratio"),
             &format!("{iso}: mean adaptive / equal-drift viscous peak acceleration"),
             "-",
-            num(w, "/adaptive_mean_accel_ratio", study)?,
+            w.adaptive_mean_accel_ratio,
         );
     }
     {

@@ -17,7 +17,6 @@ use std::path::Path;
 use rild_dsp::Complex;
 use rild_structures::ElementKind;
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 
 use super::{Report, Sdof, SdofOutcome, frequency_response, load_record, nrmse, peak, write_figure};
 use rild_study_kit::{Context, Scenario, Study};
@@ -50,8 +49,71 @@ pub struct InerterConfig {
     pub records: Vec<RecordChoice>,
 }
 
+/// What `study inerter-rild` found: its `summary.json`, and the findings the validation
+/// report reads. Fields in alphabetical order (see [`SdofOutcome`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct InerterSummary {
+    /// Band of the fit (Hz).
+    pub band_hz: (f64, f64),
+    /// RMS of `|K_add − iηk|/ηk` over the fit points, passive network.
+    pub fit_rms_relative_error: f64,
+    /// The same with the parallel spring of free sign.
+    pub fit_with_nsd_rms_relative_error: f64,
+    /// Worst errors over the band, on a fine grid.
+    pub in_band: InBand,
+    /// Loss factor `η`.
+    pub loss_factor: f64,
+    /// The passive network.
+    pub network: Network,
+    /// The network with the parallel spring of free sign.
+    pub network_with_nsd: Network,
+    /// One row per record and case.
+    pub runs: Vec<InerterRun>,
+    /// `inerter-rild`.
+    pub scenario: &'static str,
+    /// Structure fixture.
+    pub structure: String,
+}
+
+/// Worst phase error (°), `|K|/ηk − 1` and `|storage|/ηk` of each network over the band.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[allow(missing_docs, reason = "one field per network and measure, named by both")]
+pub struct InBand {
+    pub cfb_worst_magnitude_error: f64,
+    pub cfb_worst_phase_error_deg: f64,
+    pub cfb_worst_storage_over_eta_k: f64,
+    pub inerter_nsd_worst_magnitude_error: f64,
+    pub inerter_nsd_worst_phase_error_deg: f64,
+    pub inerter_nsd_worst_storage_over_eta_k: f64,
+    pub inerter_worst_magnitude_error: f64,
+    pub inerter_worst_phase_error_deg: f64,
+    pub inerter_worst_storage_over_eta_k: f64,
+}
+
+/// One case under one record, against the noncausal reference.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct InerterRun {
+    /// Case name.
+    pub case: &'static str,
+    /// Absolute-acceleration NRMSE against the reference.
+    pub nrmse_abs_accel: f64,
+    /// Drift NRMSE against the reference.
+    pub nrmse_drift: f64,
+    /// Peak absolute acceleration (m/s²).
+    pub peak_abs_accel_m_per_s2: f64,
+    /// Peak drift (m).
+    pub peak_drift_m: f64,
+    /// Peak total added force (N).
+    pub peak_force_n: f64,
+    /// Record name.
+    pub record: String,
+    /// Scale of the record.
+    pub scale: f64,
+}
+
 /// A fitted network: Maxwell branches `(k_j N/m, c_j N·s/m)` and the inerter `b` (kg).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// Fields in alphabetical order: it is part of [`InerterSummary`].
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Network {
     /// `(k_j, c_j)` of each Maxwell branch.
     pub branches: Vec<(f64, f64)>,
@@ -244,7 +306,7 @@ fn log_spaced(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 impl InerterConfig {
     /// Runs the study (validated), writing its files under `out_dir`.
-    fn run_into(&self, out_dir: &Path) -> Result<Report, StudyError> {
+    fn run_into(&self, out_dir: &Path) -> Result<Report<InerterSummary>, StudyError> {
         let sdof = Sdof::load(&self.structure)?;
         let (k, wn) = (sdof.stiffness_n_per_m, sdof.natural_frequency_rad_s);
         let eta_k = self.loss_factor * k;
@@ -368,36 +430,51 @@ impl InerterConfig {
                 ("inerter_nsd", &nsd_run),
             ] {
                 let force = run.total_force_n();
-                let row = json!({"record": choice.name, "scale": choice.scale, "case": name,
-                    "peak_drift_m": peak(&run.drift_m), "peak_abs_accel_m_per_s2": peak(&run.abs_accel_m_per_s2), "peak_force_n": peak(&force),
-                    "nrmse_drift": nrmse(&run.drift_m, &reference.drift_m), "nrmse_abs_accel": nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2)});
+                let row = InerterRun {
+                    case: name,
+                    nrmse_abs_accel: nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
+                    nrmse_drift: nrmse(&run.drift_m, &reference.drift_m),
+                    peak_abs_accel_m_per_s2: peak(&run.abs_accel_m_per_s2),
+                    peak_drift_m: peak(&run.drift_m),
+                    peak_force_n: peak(&force),
+                    record: choice.name.clone(),
+                    scale: choice.scale,
+                };
                 let _ = writeln!(
                     text,
                     "{:<34} {name:<10} {:>10.4} {:>12.4} {:>10.1} {:>10.2} {:>10.2}",
                     format!("{} ×{}", choice.name, choice.scale),
-                    peak(&run.drift_m),
-                    peak(&run.abs_accel_m_per_s2),
-                    peak(&force),
-                    100.0 * nrmse(&run.drift_m, &reference.drift_m),
-                    100.0 * nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
+                    row.peak_drift_m,
+                    row.peak_abs_accel_m_per_s2,
+                    row.peak_force_n,
+                    100.0 * row.nrmse_drift,
+                    100.0 * row.nrmse_abs_accel,
                 );
                 rows.push(row);
             }
         }
-        let summary = json!({
-            "scenario": <InerterRild as Study>::NAME,
-            "structure": self.structure,
-            "loss_factor": self.loss_factor,
-            "band_hz": self.band_hz,
-            "network": net,
-            "fit_rms_relative_error": rms,
-            "network_with_nsd": nsd_net,
-            "fit_with_nsd_rms_relative_error": nsd_rms,
-            "in_band": {"inerter_worst_phase_error_deg": net_phase, "inerter_worst_magnitude_error": net_mag, "inerter_worst_storage_over_eta_k": net_storage,
-                "inerter_nsd_worst_phase_error_deg": nsd_phase, "inerter_nsd_worst_magnitude_error": nsd_mag, "inerter_nsd_worst_storage_over_eta_k": nsd_storage,
-                "cfb_worst_phase_error_deg": cfb_phase, "cfb_worst_magnitude_error": cfb_mag, "cfb_worst_storage_over_eta_k": cfb_storage},
-            "runs": rows,
-        });
+        let summary = InerterSummary {
+            band_hz: self.band_hz,
+            fit_rms_relative_error: rms,
+            fit_with_nsd_rms_relative_error: nsd_rms,
+            in_band: InBand {
+                cfb_worst_magnitude_error: cfb_mag,
+                cfb_worst_phase_error_deg: cfb_phase,
+                cfb_worst_storage_over_eta_k: cfb_storage,
+                inerter_nsd_worst_magnitude_error: nsd_mag,
+                inerter_nsd_worst_phase_error_deg: nsd_phase,
+                inerter_nsd_worst_storage_over_eta_k: nsd_storage,
+                inerter_worst_magnitude_error: net_mag,
+                inerter_worst_phase_error_deg: net_phase,
+                inerter_worst_storage_over_eta_k: net_storage,
+            },
+            loss_factor: self.loss_factor,
+            network: net,
+            network_with_nsd: nsd_net,
+            runs: rows,
+            scenario: <InerterRild as Study>::NAME,
+            structure: self.structure.clone(),
+        };
         Ok(Report { text, summary })
     }
 }
@@ -419,9 +496,9 @@ impl Study for InerterRild {
     const DESCRIPTION: &'static str = "beyond the source: a fitted spring–dashpot–inerter network approximating ideal RILD, against CFB and Maxwell + NSD";
 
     type Scenario = InerterConfig;
-    type Outcome = SdofOutcome;
+    type Outcome = SdofOutcome<InerterSummary>;
 
-    fn run(scenario: &InerterConfig, ctx: &Context<'_>) -> Result<SdofOutcome, StudyError> {
+    fn run(scenario: &InerterConfig, ctx: &Context<'_>) -> Result<SdofOutcome<InerterSummary>, StudyError> {
         super::run(scenario, ctx, InerterConfig::run_into)
     }
 }
@@ -475,5 +552,17 @@ mod tests {
             .fold(0.0_f64, f64::max);
         let cfb_worst = (PI / 2.0 - 2.0 * (2.0 * PI / wf).atan()).abs();
         assert!(rms < 0.35 && worst < 0.5 * cfb_worst, "rms {rms}, worst {worst} vs {cfb_worst}");
+    }
+
+    #[test]
+    fn the_summary_keeps_its_keys_in_alphabetical_order() {
+        let net = Network { branches: vec![(1.0, 2.0)], ..Network::default() };
+        let summary = InerterSummary {
+            network: net.clone(),
+            network_with_nsd: net,
+            runs: vec![InerterRun::default()],
+            ..InerterSummary::default()
+        };
+        super::super::assert_keys_sorted(&summary);
     }
 }

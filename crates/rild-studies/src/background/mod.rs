@@ -23,20 +23,27 @@ use rild_rths::numerical::NumericalLoop;
 use rild_structures::{Element, ElementKind, FrequencyDomainModel, Output, Padding, Scheme, Structure};
 use rild_study_kit::outputs::{write_json, write_text};
 use rild_study_kit::{Context, FolderOutcome, Scenario, scenario_to_ron};
+use serde::{Serialize, Serializer};
 
 use crate::StudyError;
 
-/// What a study's body reports: the text a reader checks, and `summary.json`'s content.
+/// What a study's body reports: the text a reader checks, and its typed summary (the content
+/// of `summary.json`, and the findings the validation report reads).
 #[derive(Clone, Debug)]
-pub struct Report {
+pub struct Report<T> {
     /// Printed tables and findings.
     pub text: String,
-    /// The contents of `summary.json`.
-    pub summary: serde_json::Value,
+    /// The summary.
+    pub summary: T,
 }
 
-/// What a background study's run produced: its `summary.json` and folder.
-pub type SdofOutcome = FolderOutcome<serde_json::Value>;
+/// What a background study's run produced: its typed summary and folder.
+///
+/// Every summary type declares its fields in alphabetical order, nested ones too: the order
+/// `summary.json` has held them in since it was written through `serde_json::Value` (whose
+/// maps sort their keys). Types that keep another order for their own file (a scenario's
+/// settings, written to `scenario.ron` in declared order) go in through [`sorted_keys`].
+pub type SdofOutcome<T> = FolderOutcome<T>;
 
 /// Runs a background study's `body` into the staged output folder, adds `summary.json` and
 /// `scenario.ron` beside its own files, commits the folder and reports the text.
@@ -44,17 +51,27 @@ pub type SdofOutcome = FolderOutcome<serde_json::Value>;
 /// # Errors
 ///
 /// The study's error, or a failed write.
-pub fn run<C: Scenario>(
+pub fn run<C: Scenario, T: Serialize>(
     config: &C,
     ctx: &Context<'_>,
-    body: fn(&C, &Path) -> Result<Report, StudyError>,
-) -> Result<SdofOutcome, StudyError> {
+    body: fn(&C, &Path) -> Result<Report<T>, StudyError>,
+) -> Result<SdofOutcome<T>, StudyError> {
     ctx.in_one_folder(|out_dir| {
         let report = body(config, out_dir)?;
         write_json(&out_dir.join("summary.json"), &report.summary)?;
         write_text(&out_dir.join("scenario.ron"), &(scenario_to_ron(config)? + "\n"))?;
         Ok((report.summary, report.text))
     })
+}
+
+/// Serialises `value` with the keys of its objects in alphabetical order, at every level: for
+/// a type declared in another order inside a summary (see [`SdofOutcome`]).
+///
+/// # Errors
+///
+/// `value` cannot be represented as JSON.
+pub fn sorted_keys<T: Serialize, S: Serializer>(value: &T, serializer: S) -> Result<S::Ok, S::Error> {
+    serde_json::to_value(value).map_err(serde::ser::Error::custom)?.serialize(serializer)
 }
 
 /// The SDOF every background study uses: mass, stiffness and natural frequency of a
@@ -233,6 +250,30 @@ pub fn write_figure(
     charts: &[rild_study_kit::plot::Chart<'_>],
 ) -> Result<(), StudyError> {
     write_text(&out_dir.join(format!("{name}.svg")), &rild_study_kit::plot::render(charts))
+}
+
+/// Fails unless `value` serialises to the same text directly as through `serde_json::Value`
+/// (whose maps sort their keys): every object's keys in alphabetical order, the order
+/// [`SdofOutcome`] requires of a summary. Every array must hold an element, so that each
+/// element type is checked too.
+#[cfg(test)]
+pub(crate) fn assert_keys_sorted<T: Serialize>(value: &T) {
+    fn no_empty_array(v: &serde_json::Value, at: &str) {
+        match v {
+            serde_json::Value::Object(map) => {
+                map.iter().for_each(|(k, v)| no_empty_array(v, &format!("{at}/{k}")))
+            }
+            serde_json::Value::Array(items) => {
+                assert!(!items.is_empty(), "empty array at {at}: give it an element to check");
+                items.iter().for_each(|v| no_empty_array(v, &format!("{at}/0")));
+            }
+            _ => {}
+        }
+    }
+    let through_value = serde_json::to_value(value).expect("a summary is JSON");
+    no_empty_array(&through_value, "");
+    let direct = serde_json::to_string_pretty(value).expect("a summary is JSON");
+    assert_eq!(direct, serde_json::to_string_pretty(&through_value).expect("JSON"), "keys out of order");
 }
 
 #[cfg(test)]

@@ -20,7 +20,6 @@ use rild_rths::components::{ADAPTIVE_WINDOW_CAPACITY, AnyController};
 use rild_rths::element::{IdealActuator, LinearElement};
 use rild_structures::ElementKind;
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 
 use super::elements::{Elastoplastic, cfb, passive};
 use super::{
@@ -59,7 +58,7 @@ pub struct NonlinearIsolationConfig {
 }
 
 /// Bilinear isolator.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BilinearSettings {
     /// Characteristic strength `Q` (N).
@@ -69,7 +68,7 @@ pub struct BilinearSettings {
 }
 
 /// Friction pendulum.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrictionSettings {
     /// Friction coefficient `μ` (the friction force is `μ m g`).
@@ -80,21 +79,76 @@ pub struct FrictionSettings {
 
 const ISOLATORS: [&str; 3] = ["linear", "bilinear", "friction_pendulum"];
 
+/// What `study nonlinear-isolation` found: its `summary.json`, and the findings the
+/// validation report reads. Fields in alphabetical order (see [`SdofOutcome`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct NonlinearIsolationSummary {
+    /// Bilinear isolator settings.
+    #[serde(serialize_with = "super::sorted_keys")]
+    pub bilinear: BilinearSettings,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Friction pendulum settings.
+    #[serde(serialize_with = "super::sorted_keys")]
+    pub friction_pendulum: FrictionSettings,
+    /// Loss factor `η`.
+    pub loss_factor: f64,
+    /// Peak drift (m) of the linear isolator with ideal RILD that each record is scaled to.
+    pub reference_drift_m: f64,
+    /// One row per isolator and record.
+    pub runs: Vec<IsolationRun>,
+    /// `nonlinear-isolation`.
+    pub scenario: &'static str,
+    /// Structure fixture.
+    pub structure: String,
+    /// One entry per isolator, over the records.
+    pub verdict: Vec<IsolatorVerdict>,
+}
+
 /// One isolator × record row.
-#[derive(Clone, Debug, Serialize)]
-struct Row {
-    isolator: &'static str,
-    record: String,
-    scale: f64,
-    cfb_peak_drift_m: f64,
-    cfb_peak_abs_accel_m_per_s2: f64,
-    viscous_at_cfb_drift_n_s_per_m: f64,
-    viscous_at_cfb_drift_peak_abs_accel_m_per_s2: f64,
-    adaptive_peak_drift_m: f64,
-    adaptive_peak_abs_accel_m_per_s2: f64,
-    viscous_at_adaptive_drift_n_s_per_m: f64,
-    viscous_at_adaptive_drift_peak_abs_accel_m_per_s2: f64,
-    undamped_peak_drift_m: f64,
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct IsolationRun {
+    /// Peak absolute acceleration with the adaptive law (m/s²).
+    pub adaptive_peak_abs_accel_m_per_s2: f64,
+    /// Peak drift with the adaptive law (m).
+    pub adaptive_peak_drift_m: f64,
+    /// Peak absolute acceleration with CFB (m/s²).
+    pub cfb_peak_abs_accel_m_per_s2: f64,
+    /// Peak drift with CFB (m).
+    pub cfb_peak_drift_m: f64,
+    /// Isolator name.
+    pub isolator: &'static str,
+    /// Record name.
+    pub record: String,
+    /// Scale that gives the reference drift.
+    pub scale: f64,
+    /// Peak drift without a damper (m).
+    pub undamped_peak_drift_m: f64,
+    /// Viscous coefficient with the adaptive law's peak drift (N·s/m).
+    pub viscous_at_adaptive_drift_n_s_per_m: f64,
+    /// Its peak absolute acceleration (m/s²).
+    pub viscous_at_adaptive_drift_peak_abs_accel_m_per_s2: f64,
+    /// Viscous coefficient with CFB's peak drift (N·s/m).
+    pub viscous_at_cfb_drift_n_s_per_m: f64,
+    /// Its peak absolute acceleration (m/s²).
+    pub viscous_at_cfb_drift_peak_abs_accel_m_per_s2: f64,
+}
+
+/// How one isolator fared over the records.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct IsolatorVerdict {
+    /// Mean adaptive / equal-drift viscous peak acceleration.
+    pub adaptive_mean_accel_ratio: f64,
+    /// Records on which the adaptive law's peak acceleration is below the viscous one's.
+    pub adaptive_wins: usize,
+    /// Mean CFB / equal-drift viscous peak acceleration.
+    pub cfb_mean_accel_ratio: f64,
+    /// Records on which CFB's peak acceleration is below the viscous one's.
+    pub cfb_wins: usize,
+    /// Isolator name.
+    pub isolator: &'static str,
+    /// Number of records.
+    pub records: usize,
 }
 
 impl NonlinearIsolationConfig {
@@ -208,7 +262,7 @@ impl NonlinearIsolationConfig {
 
 impl NonlinearIsolationConfig {
     /// Runs the study (validated), writing its files under `out_dir`.
-    fn run_into(&self, out_dir: &Path) -> Result<Report, StudyError> {
+    fn run_into(&self, out_dir: &Path) -> Result<Report<NonlinearIsolationSummary>, StudyError> {
         let sdof = Sdof::load(&self.structure)?;
         let k = sdof.stiffness_n_per_m;
         let fn_hz = sdof.natural_frequency_rad_s / (2.0 * PI);
@@ -266,7 +320,7 @@ impl NonlinearIsolationConfig {
                     self.equal_drift_viscous(which, &sdof, &ag, peak(&cfb_run.drift_m))?;
                 let (c_ad, visc_ad) =
                     self.equal_drift_viscous(which, &sdof, &ag, peak(&adaptive_run.drift_m))?;
-                let row = Row {
+                let row = IsolationRun {
                     isolator,
                     record: choice.name.clone(),
                     scale,
@@ -305,7 +359,7 @@ impl NonlinearIsolationConfig {
         text.push_str("(a ratio: peak absolute acceleration of the RILD law over that of the viscous dashpot with the same peak drift; below 1 the RILD advantage holds)\n");
         let mut wins = Vec::new();
         for isolator in ISOLATORS {
-            let mine: Vec<&Row> = rows.iter().filter(|r| r.isolator == isolator).collect();
+            let mine: Vec<&IsolationRun> = rows.iter().filter(|r| r.isolator == isolator).collect();
             let cfb_wins = mine
                 .iter()
                 .filter(|r| r.cfb_peak_abs_accel_m_per_s2 < r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2)
@@ -316,8 +370,9 @@ impl NonlinearIsolationConfig {
                     r.adaptive_peak_abs_accel_m_per_s2 < r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2
                 })
                 .count();
-            let mean =
-                |f: &dyn Fn(&Row) -> f64| mine.iter().map(|r| f(r)).sum::<f64>() / mine.len().max(1) as f64;
+            let mean = |f: &dyn Fn(&IsolationRun) -> f64| {
+                mine.iter().map(|r| f(r)).sum::<f64>() / mine.len().max(1) as f64
+            };
             let cfb_mean =
                 mean(&|r| r.cfb_peak_abs_accel_m_per_s2 / r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2);
             let ad_mean = mean(&|r| {
@@ -329,13 +384,19 @@ impl NonlinearIsolationConfig {
                 mine.len(),
                 mine.len()
             );
-            wins.push(json!({"isolator": isolator, "cfb_wins": cfb_wins, "adaptive_wins": ad_wins, "records": mine.len(),
-                "cfb_mean_accel_ratio": cfb_mean, "adaptive_mean_accel_ratio": ad_mean}));
+            wins.push(IsolatorVerdict {
+                adaptive_mean_accel_ratio: ad_mean,
+                adaptive_wins: ad_wins,
+                cfb_mean_accel_ratio: cfb_mean,
+                cfb_wins,
+                isolator,
+                records: mine.len(),
+            });
         }
         let panels: Vec<BarPanel> = ISOLATORS
             .iter()
             .map(|isolator| {
-                let mine: Vec<&Row> = rows.iter().filter(|r| r.isolator == *isolator).collect();
+                let mine: Vec<&IsolationRun> = rows.iter().filter(|r| r.isolator == *isolator).collect();
                 BarPanel {
                     title: format!("{isolator} isolator: peak absolute acceleration (m/s²); \"viscous =x\": dashpot of equal peak drift"),
                     categories: mine.iter().map(|r| short(&r.record)).collect(),
@@ -390,17 +451,17 @@ impl NonlinearIsolationConfig {
             }
             write_figure(out_dir, "first_record", &charts)?;
         }
-        let summary = json!({
-            "scenario": <NonlinearIsolation as Study>::NAME,
-            "structure": self.structure,
-            "loss_factor": self.loss_factor,
-            "dt_s": self.dt_s,
-            "reference_drift_m": self.reference_drift_m,
-            "bilinear": self.bilinear,
-            "friction_pendulum": self.friction_pendulum,
-            "runs": rows,
-            "verdict": wins,
-        });
+        let summary = NonlinearIsolationSummary {
+            bilinear: self.bilinear,
+            dt_s: self.dt_s,
+            friction_pendulum: self.friction_pendulum,
+            loss_factor: self.loss_factor,
+            reference_drift_m: self.reference_drift_m,
+            runs: rows,
+            scenario: <NonlinearIsolation as Study>::NAME,
+            structure: self.structure.clone(),
+            verdict: wins,
+        };
         Ok(Report { text, summary })
     }
 }
@@ -423,9 +484,12 @@ impl Study for NonlinearIsolation {
     const DESCRIPTION: &'static str = "beyond the source: bilinear and friction-pendulum isolators with CFB and the adaptive law against equal-drift viscous damping";
 
     type Scenario = NonlinearIsolationConfig;
-    type Outcome = SdofOutcome;
+    type Outcome = SdofOutcome<NonlinearIsolationSummary>;
 
-    fn run(scenario: &NonlinearIsolationConfig, ctx: &Context<'_>) -> Result<SdofOutcome, StudyError> {
+    fn run(
+        scenario: &NonlinearIsolationConfig,
+        ctx: &Context<'_>,
+    ) -> Result<SdofOutcome<NonlinearIsolationSummary>, StudyError> {
         super::run(scenario, ctx, NonlinearIsolationConfig::run_into)
     }
 }
@@ -456,5 +520,15 @@ mod tests {
         let f: Vec<f64> = x.iter().map(|&x| e.force(x)).collect();
         let energy = super::super::elements::loop_energy_j(&x[4000..], &f[4000..]);
         assert!((energy / (4.0 * q * (u0 - uy)) - 1.0).abs() < 1e-3, "{energy}");
+    }
+
+    #[test]
+    fn the_summary_keeps_its_keys_in_alphabetical_order() {
+        let summary = NonlinearIsolationSummary {
+            runs: vec![IsolationRun::default()],
+            verdict: vec![IsolatorVerdict::default()],
+            ..NonlinearIsolationSummary::default()
+        };
+        super::super::assert_keys_sorted(&summary);
     }
 }

@@ -15,7 +15,6 @@ use std::path::Path;
 use rild_devices::{MaxwellConfig, MaxwellDiscretisation, NegativeStiffnessConfig, TemplateNsdConfig};
 use rild_structures::ElementKind;
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 
 use super::elements::{cfb, passive};
 use super::{
@@ -29,6 +28,10 @@ use rild_study_kit::RecordChoice;
 use rild_study_kit::outputs::{create_dir, write_csv};
 use rild_study_kit::plot::{Chart, Series};
 use rild_study_kit::records::record_folder;
+
+mod summary;
+
+pub use summary::{PassiveRecord, PassiveRun, PassiveSummary};
 
 /// The scenario of `study passive` (`fixtures/scenarios/passive.ron`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -53,7 +56,7 @@ pub struct PassiveConfig {
 }
 
 /// docs/theory.md §9 parameters of the passive network.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PassiveParameters {
     /// `k_M = 2ηk` (N/m).
     pub maxwell_stiffness_n_per_m: f64,
@@ -157,7 +160,7 @@ const LABELS: [&str; 5] = [
 
 impl PassiveConfig {
     /// Runs the study (validated), writing its files under `out_dir`.
-    fn run_into(&self, out_dir: &Path) -> Result<Report, StudyError> {
+    fn run_into(&self, out_dir: &Path) -> Result<Report<PassiveSummary>, StudyError> {
         let sdof = Sdof::load(&self.structure)?;
         let k = sdof.stiffness_n_per_m;
         let eta_k = self.loss_factor * k;
@@ -214,25 +217,25 @@ impl PassiveConfig {
             let mut rows = Vec::new();
             for (name, run) in CASES.iter().zip(&runs) {
                 let total = run.total_force_n();
-                let row = json!({
-                    "case": name,
-                    "peak_drift_m": peak(&run.drift_m),
-                    "peak_abs_accel_m_per_s2": peak(&run.abs_accel_m_per_s2),
-                    "peak_force_n": peak(&total),
-                    "nrmse_drift": nrmse(&run.drift_m, &reference.drift_m),
-                    "nrmse_abs_accel": nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
-                    "nrmse_force": nrmse(&total, &reference.total_force_n()),
-                });
+                let row = PassiveRun {
+                    case: name,
+                    peak_drift_m: peak(&run.drift_m),
+                    peak_abs_accel_m_per_s2: peak(&run.abs_accel_m_per_s2),
+                    peak_force_n: peak(&total),
+                    nrmse_drift: nrmse(&run.drift_m, &reference.drift_m),
+                    nrmse_abs_accel: nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
+                    nrmse_force: nrmse(&total, &reference.total_force_n()),
+                };
                 let _ = writeln!(
                     text,
                     "{:<34} {:<24} {:>10.4} {:>10.4} {:>10.1} {:>10.3} {:>10.3}",
                     format!("{} ×{}", choice.name, choice.scale),
                     name,
-                    row["peak_drift_m"].as_f64().unwrap_or(f64::NAN),
-                    row["peak_abs_accel_m_per_s2"].as_f64().unwrap_or(f64::NAN),
-                    row["peak_force_n"].as_f64().unwrap_or(f64::NAN),
-                    100.0 * row["nrmse_drift"].as_f64().unwrap_or(f64::NAN),
-                    100.0 * row["nrmse_abs_accel"].as_f64().unwrap_or(f64::NAN),
+                    row.peak_drift_m,
+                    row.peak_abs_accel_m_per_s2,
+                    row.peak_force_n,
+                    100.0 * row.nrmse_drift,
+                    100.0 * row.nrmse_abs_accel,
                 );
                 rows.push(row);
             }
@@ -267,34 +270,34 @@ impl PassiveConfig {
                 let _ = writeln!(text, "  note: {note}");
             }
             self.record_outputs(&folder, choice, &runs)?;
-            records.push(json!({
-                "record": choice.name,
-                "scale": choice.scale,
-                "dt_s": self.dt_s,
-                "runs": rows,
-                "cfb_vs_maxwell_ideal_nsd_max_relative_drift_difference": coincide_drift,
-                "cfb_vs_maxwell_ideal_nsd_max_relative_force_difference": coincide_force,
-                "cfb_vs_maxwell_exact_discretisation_max_relative_drift_difference": exact_drift,
-                "template_vs_ideal_nsd_nrmse_drift": template_vs_ideal,
-                "template_peak_drift_m": template_peak,
-                "template_tangent_stiffness_at_peak_n_per_m": tangent_at_peak,
-                "template_first_passes_departure_drift_s": first_departure_s,
-                "template_passes_force_departure_drift": passes_force_departure,
-            }));
+            records.push(PassiveRecord {
+                record: choice.name.clone(),
+                scale: choice.scale,
+                dt_s: self.dt_s,
+                runs: rows,
+                cfb_vs_maxwell_ideal_nsd_max_relative_drift_difference: coincide_drift,
+                cfb_vs_maxwell_ideal_nsd_max_relative_force_difference: coincide_force,
+                cfb_vs_maxwell_exact_discretisation_max_relative_drift_difference: exact_drift,
+                template_vs_ideal_nsd_nrmse_drift: template_vs_ideal,
+                template_peak_drift_m: template_peak,
+                template_tangent_stiffness_at_peak_n_per_m: tangent_at_peak,
+                template_first_passes_departure_drift_s: first_departure_s,
+                template_passes_force_departure_drift: passes_force_departure,
+            });
         }
-        let summary = json!({
-            "scenario": <Passive as Study>::NAME,
-            "structure": self.structure,
-            "mass_kg": sdof.mass_kg,
-            "stiffness_n_per_m": k,
-            "loss_factor": self.loss_factor,
-            "network": params,
-            "template_slope_at_origin_n_per_m": template_slope,
-            "departure_fraction": self.departure_fraction,
-            "template_departure_drift_m": departure,
-            "template_force_departure_drift_m": force_departure,
-            "records": records,
-        });
+        let summary = PassiveSummary {
+            scenario: <Passive as Study>::NAME,
+            structure: self.structure.clone(),
+            mass_kg: sdof.mass_kg,
+            stiffness_n_per_m: k,
+            loss_factor: self.loss_factor,
+            network: params,
+            template_slope_at_origin_n_per_m: template_slope,
+            departure_fraction: self.departure_fraction,
+            template_departure_drift_m: departure,
+            template_force_departure_drift_m: force_departure,
+            records,
+        };
         Ok(Report { text, summary })
     }
 }
@@ -320,9 +323,9 @@ impl Study for Passive {
     const DESCRIPTION: &'static str = "the Maxwell element plus negative stiffness (ideal and curved template) against CFB and ideal RILD on an SDOF";
 
     type Scenario = PassiveConfig;
-    type Outcome = SdofOutcome;
+    type Outcome = SdofOutcome<PassiveSummary>;
 
-    fn run(scenario: &PassiveConfig, ctx: &Context<'_>) -> Result<SdofOutcome, StudyError> {
+    fn run(scenario: &PassiveConfig, ctx: &Context<'_>) -> Result<SdofOutcome<PassiveSummary>, StudyError> {
         super::run(scenario, ctx, PassiveConfig::run_into)
     }
 }

@@ -112,6 +112,39 @@ fn counts<'a>(rows: impl Iterator<Item = &'a (Claim, f64)>) -> [usize; 5] {
     n
 }
 
+/// One section per study: its figures and a row per claim beside our number.
+fn study_sections(s: &mut String, rows: &[(Claim, f64)], full: &Measured) {
+    for (study, title, command) in STUDIES {
+        let _ = writeln!(s, "<a id=\"{study}\"></a>\n## {title}\n");
+        let _ = writeln!(s, "`{command}`\n");
+        for f in full.figures.iter().filter(|f| f.study == *study && f.source.is_file()) {
+            let _ = writeln!(s, "![{}](figures/{})\n\n*{}*\n", f.caption, f.name, f.caption);
+        }
+        let _ = writeln!(
+            s,
+            "| the source says | source | ours | difference | verdict | why |\n|---|---|---|---|---|---|"
+        );
+        for (c, v) in rows.iter().filter(|(c, _)| c.study() == *study) {
+            let unit = full.numbers.get(&c.id).map_or("", |n| n.unit.as_str());
+            let u = if unit == "-" || unit.is_empty() { String::new() } else { format!(" {unit}") };
+            let ours = if v.is_nan() { "—".to_owned() } else { format!("{}{u}", fmt(*v)) };
+            let b = band(c.expect);
+            let why = if b.is_empty() { c.note.to_owned() } else { format!("{}; {b}", c.note) };
+            let _ = writeln!(
+                s,
+                "| {} ({}) | {} | {ours} | {} | {} | {} |",
+                cell(&c.statement),
+                cell(c.citation),
+                cell(&source_column(c.expect, unit)),
+                difference(c.expect, *v),
+                c.verdict(*v).word(),
+                cell(&why),
+            );
+        }
+        s.push('\n');
+    }
+}
+
 /// The whole report: tables from `full`, or from `quick` when the report was made with
 /// `--quick` (`full: None`), which the report then says.
 pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
@@ -173,35 +206,7 @@ pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
         total[0], total[1], total[2], total[3], total[4]
     );
 
-    for (study, title, command) in STUDIES {
-        let _ = writeln!(s, "<a id=\"{study}\"></a>\n## {title}\n");
-        let _ = writeln!(s, "`{command}`\n");
-        for f in full.figures.iter().filter(|f| f.study == *study && f.source.is_file()) {
-            let _ = writeln!(s, "![{}](figures/{})\n\n*{}*\n", f.caption, f.name, f.caption);
-        }
-        let _ = writeln!(
-            s,
-            "| the source says | source | ours | difference | verdict | why |\n|---|---|---|---|---|---|"
-        );
-        for (c, v) in rows.iter().filter(|(c, _)| c.study() == *study) {
-            let unit = full.numbers.get(&c.id).map_or("", |n| n.unit.as_str());
-            let u = if unit == "-" || unit.is_empty() { String::new() } else { format!(" {unit}") };
-            let ours = if v.is_nan() { "—".to_owned() } else { format!("{}{u}", fmt(*v)) };
-            let b = band(c.expect);
-            let why = if b.is_empty() { c.note.to_owned() } else { format!("{}; {b}", c.note) };
-            let _ = writeln!(
-                s,
-                "| {} ({}) | {} | {ours} | {} | {} | {} |",
-                cell(&c.statement),
-                cell(c.citation),
-                cell(&source_column(c.expect, unit)),
-                difference(c.expect, *v),
-                c.verdict(*v).word(),
-                cell(&why),
-            );
-        }
-        s.push('\n');
-    }
+    study_sections(&mut s, &rows, full);
     s.push_str(super::figures::VERIFY);
     let _ = writeln!(s, "\n<a id=\"settings\"></a>\n## Settings, quick mode and the check\n");
     let _ = writeln!(

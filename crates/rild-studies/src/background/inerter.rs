@@ -370,6 +370,43 @@ impl InerterConfig {
             self.band_hz.0, self.band_hz.1
         );
 
+        self.stiffness_figure(out_dir, k, &[&net, &nsd_net], cfb)?;
+        let rows = self.record_runs(&sdof, cfb, [&net, &nsd_net], &mut text)?;
+        let summary = InerterSummary {
+            band_hz: self.band_hz,
+            fit_rms_relative_error: rms,
+            fit_with_nsd_rms_relative_error: nsd_rms,
+            in_band: InBand {
+                cfb_worst_magnitude_error: cfb_mag,
+                cfb_worst_phase_error_deg: cfb_phase,
+                cfb_worst_storage_over_eta_k: cfb_storage,
+                inerter_nsd_worst_magnitude_error: nsd_mag,
+                inerter_nsd_worst_phase_error_deg: nsd_phase,
+                inerter_nsd_worst_storage_over_eta_k: nsd_storage,
+                inerter_worst_magnitude_error: net_mag,
+                inerter_worst_phase_error_deg: net_phase,
+                inerter_worst_storage_over_eta_k: net_storage,
+            },
+            loss_factor: self.loss_factor,
+            network: net,
+            network_with_nsd: nsd_net,
+            runs: rows,
+            scenario: <InerterRild as Study>::NAME,
+            structure: self.structure.clone(),
+        };
+        Ok(Report { text, summary })
+    }
+
+    /// Modulus and phase of the fitted networks, CFB and ideal RILD over the plot band.
+    fn stiffness_figure(
+        &self,
+        out_dir: &Path,
+        k: f64,
+        nets: &[&Network; 2],
+        cfb: ElementKind,
+    ) -> Result<(), StudyError> {
+        let eta_k = self.loss_factor * k;
+        let (net, nsd_net) = (nets[0], nets[1]);
         let (plo, phi) = self.plot_band_hz;
         crate::positive("plot_band_hz.0", plo)?;
         let freqs: Vec<f64> = (0..600).map(|i| plo + (phi - plo) * f64::from(i) / 599.0).collect();
@@ -403,8 +440,18 @@ impl InerterConfig {
                     x_range: None,
                 },
             ],
-        )?;
+        )
+    }
 
+    /// The SDOF under each record with ideal RILD (the reference), CFB and both networks.
+    fn record_runs(
+        &self,
+        sdof: &Sdof,
+        cfb: ElementKind,
+        nets: [&Network; 2],
+        text: &mut String,
+    ) -> Result<Vec<InerterRun>, StudyError> {
+        let (net, nsd_net) = (nets[0], nets[1]);
         let _ = writeln!(
             text,
             "\n{:<34} {:<10} {:>10} {:>12} {:>10} {:>10} {:>10}",
@@ -415,14 +462,14 @@ impl InerterConfig {
             let record = load_record(choice, &format!("records[{i}]"), Some(self.dt_s))?;
             let ag = &record.acceleration_m_per_s2;
             let reference = frequency_response(
-                &sdof,
+                sdof,
                 &[ElementKind::Rild { loss_factor: self.loss_factor }],
                 ag,
                 self.dt_s,
             )?;
-            let cfb_run = frequency_response(&sdof, &[cfb], ag, self.dt_s)?;
-            let net_run = frequency_response(&sdof, &net.elements(), ag, self.dt_s)?;
-            let nsd_run = frequency_response(&sdof, &nsd_net.elements(), ag, self.dt_s)?;
+            let cfb_run = frequency_response(sdof, &[cfb], ag, self.dt_s)?;
+            let net_run = frequency_response(sdof, &net.elements(), ag, self.dt_s)?;
+            let nsd_run = frequency_response(sdof, &nsd_net.elements(), ag, self.dt_s)?;
             for (name, run) in [
                 ("noncausal", &reference),
                 ("cfb", &cfb_run),
@@ -453,29 +500,7 @@ impl InerterConfig {
                 rows.push(row);
             }
         }
-        let summary = InerterSummary {
-            band_hz: self.band_hz,
-            fit_rms_relative_error: rms,
-            fit_with_nsd_rms_relative_error: nsd_rms,
-            in_band: InBand {
-                cfb_worst_magnitude_error: cfb_mag,
-                cfb_worst_phase_error_deg: cfb_phase,
-                cfb_worst_storage_over_eta_k: cfb_storage,
-                inerter_nsd_worst_magnitude_error: nsd_mag,
-                inerter_nsd_worst_phase_error_deg: nsd_phase,
-                inerter_nsd_worst_storage_over_eta_k: nsd_storage,
-                inerter_worst_magnitude_error: net_mag,
-                inerter_worst_phase_error_deg: net_phase,
-                inerter_worst_storage_over_eta_k: net_storage,
-            },
-            loss_factor: self.loss_factor,
-            network: net,
-            network_with_nsd: nsd_net,
-            runs: rows,
-            scenario: <InerterRild as Study>::NAME,
-            structure: self.structure.clone(),
-        };
-        Ok(Report { text, summary })
+        Ok(rows)
     }
 }
 

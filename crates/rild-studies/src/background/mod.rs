@@ -261,11 +261,15 @@ pub(crate) fn assert_keys_sorted<T: Serialize>(value: &T) {
     fn no_empty_array(v: &serde_json::Value, at: &str) {
         match v {
             serde_json::Value::Object(map) => {
-                map.iter().for_each(|(k, v)| no_empty_array(v, &format!("{at}/{k}")))
+                for (k, v) in map {
+                    no_empty_array(v, &format!("{at}/{k}"));
+                }
             }
             serde_json::Value::Array(items) => {
                 assert!(!items.is_empty(), "empty array at {at}: give it an element to check");
-                items.iter().for_each(|v| no_empty_array(v, &format!("{at}/0")));
+                for v in items {
+                    no_empty_array(v, &format!("{at}/0"));
+                }
             }
             _ => {}
         }

@@ -351,48 +351,35 @@ impl NonlinearIsolationConfig {
                         / row.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2,
                 );
                 if i == 0 {
-                    kept.push((isolator, cfb_run, adaptive_run, visc_cfb));
+                    kept.push((*isolator, cfb_run, adaptive_run, visc_cfb));
                 }
                 rows.push(row);
             }
         }
         text.push_str("(a ratio: peak absolute acceleration of the RILD law over that of the viscous dashpot with the same peak drift; below 1 the RILD advantage holds)\n");
-        let mut wins = Vec::new();
-        for isolator in ISOLATORS {
-            let mine: Vec<&IsolationRun> = rows.iter().filter(|r| r.isolator == isolator).collect();
-            let cfb_wins = mine
-                .iter()
-                .filter(|r| r.cfb_peak_abs_accel_m_per_s2 < r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2)
-                .count();
-            let ad_wins = mine
-                .iter()
-                .filter(|r| {
-                    r.adaptive_peak_abs_accel_m_per_s2 < r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2
-                })
-                .count();
-            let mean = |f: &dyn Fn(&IsolationRun) -> f64| {
-                mine.iter().map(|r| f(r)).sum::<f64>() / mine.len().max(1) as f64
-            };
-            let cfb_mean =
-                mean(&|r| r.cfb_peak_abs_accel_m_per_s2 / r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2);
-            let ad_mean = mean(&|r| {
-                r.adaptive_peak_abs_accel_m_per_s2 / r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2
-            });
-            let _ = writeln!(
-                text,
-                "{isolator:<18}: CFB lower than viscous on {cfb_wins}/{} records (mean ratio {cfb_mean:.3}); adaptive on {ad_wins}/{} (mean ratio {ad_mean:.3})",
-                mine.len(),
-                mine.len()
-            );
-            wins.push(IsolatorVerdict {
-                adaptive_mean_accel_ratio: ad_mean,
-                adaptive_wins: ad_wins,
-                cfb_mean_accel_ratio: cfb_mean,
-                cfb_wins,
-                isolator,
-                records: mine.len(),
-            });
-        }
+        let wins = verdicts(&rows, &mut text);
+        self.figures(out_dir, &rows, &kept)?;
+        let summary = NonlinearIsolationSummary {
+            bilinear: self.bilinear,
+            dt_s: self.dt_s,
+            friction_pendulum: self.friction_pendulum,
+            loss_factor: self.loss_factor,
+            reference_drift_m: self.reference_drift_m,
+            runs: rows,
+            scenario: <NonlinearIsolation as Study>::NAME,
+            structure: self.structure.clone(),
+            verdict: wins,
+        };
+        Ok(Report { text, summary })
+    }
+
+    /// The peak-acceleration bars and the first record's drift and loop figure.
+    fn figures(
+        &self,
+        out_dir: &Path,
+        rows: &[IsolationRun],
+        kept: &[(&str, SdofRun, SdofRun, SdofRun)],
+    ) -> Result<(), StudyError> {
         let panels: Vec<BarPanel> = ISOLATORS
             .iter()
             .map(|isolator| {
@@ -451,18 +438,7 @@ impl NonlinearIsolationConfig {
             }
             write_figure(out_dir, "first_record", &charts)?;
         }
-        let summary = NonlinearIsolationSummary {
-            bilinear: self.bilinear,
-            dt_s: self.dt_s,
-            friction_pendulum: self.friction_pendulum,
-            loss_factor: self.loss_factor,
-            reference_drift_m: self.reference_drift_m,
-            runs: rows,
-            scenario: <NonlinearIsolation as Study>::NAME,
-            structure: self.structure.clone(),
-            verdict: wins,
-        };
-        Ok(Report { text, summary })
+        Ok(())
     }
 }
 
@@ -492,6 +468,47 @@ impl Study for NonlinearIsolation {
     ) -> Result<SdofOutcome<NonlinearIsolationSummary>, StudyError> {
         super::run(scenario, ctx, NonlinearIsolationConfig::run_into)
     }
+}
+
+/// How each isolator fared over the records, each printed as it is made.
+fn verdicts(rows: &[IsolationRun], text: &mut String) -> Vec<IsolatorVerdict> {
+    let mut wins = Vec::new();
+    for isolator in ISOLATORS {
+        let mine: Vec<&IsolationRun> = rows.iter().filter(|r| r.isolator == isolator).collect();
+        let cfb_wins = mine
+            .iter()
+            .filter(|r| r.cfb_peak_abs_accel_m_per_s2 < r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2)
+            .count();
+        let ad_wins = mine
+            .iter()
+            .filter(|r| {
+                r.adaptive_peak_abs_accel_m_per_s2 < r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2
+            })
+            .count();
+        let mean = |f: &dyn Fn(&IsolationRun) -> f64| {
+            mine.iter().map(|r| f(r)).sum::<f64>() / mine.len().max(1) as f64
+        };
+        let cfb_mean =
+            mean(&|r| r.cfb_peak_abs_accel_m_per_s2 / r.viscous_at_cfb_drift_peak_abs_accel_m_per_s2);
+        let ad_mean = mean(&|r| {
+            r.adaptive_peak_abs_accel_m_per_s2 / r.viscous_at_adaptive_drift_peak_abs_accel_m_per_s2
+        });
+        let _ = writeln!(
+            text,
+            "{isolator:<18}: CFB lower than viscous on {cfb_wins}/{} records (mean ratio {cfb_mean:.3}); adaptive on {ad_wins}/{} (mean ratio {ad_mean:.3})",
+            mine.len(),
+            mine.len()
+        );
+        wins.push(IsolatorVerdict {
+            adaptive_mean_accel_ratio: ad_mean,
+            adaptive_wins: ad_wins,
+            cfb_mean_accel_ratio: cfb_mean,
+            cfb_wins,
+            isolator,
+            records: mine.len(),
+        });
+    }
+    wins
 }
 
 /// A record name short enough for a bar label.

@@ -72,7 +72,7 @@ impl CausalModelsConfig {
             },
         );
         let at_natural_frequency = self.moduli(out_dir, &s, &mut text)?;
-        let sdof_transfer_peaks = self.sdof_transfer(out_dir, &s, &mut text)?;
+        let sdof_transfer_peaks = sdof_transfer(out_dir, &s, &mut text)?;
         let record = self.record_responses(out_dir, &s, &mut text)?;
         let cfb_sines = self.cfb_sines(out_dir, &s, &mut text)?;
         let preceded_displacement = self.preceded_displacement(out_dir, &s, &mut text)?;
@@ -168,61 +168,6 @@ impl CausalModelsConfig {
             ],
         )?;
         Ok(at_wn)
-    }
-
-    /// The SDOF's displacement, acceleration and force transfer functions: their peaks, and
-    /// the figure.
-    fn sdof_transfer(
-        &self,
-        out_dir: &Path,
-        s: &Setting,
-        text: &mut String,
-    ) -> Result<Vec<TransferPeak>, StudyError> {
-        let (mut tf_d, mut tf_a, mut tf_f) = (Vec::new(), Vec::new(), Vec::new());
-        for kind in &s.kinds {
-            let [d, a, f] = sdof_transfer_magnitudes(&s.sdof, *kind, &s.omegas)?;
-            tf_d.push(d);
-            tf_a.push(a);
-            tf_f.push(f);
-        }
-        let _ = writeln!(
-            text,
-            "\n{:<10} {:>16} {:>12} {:>14} {:>14}",
-            "model", "max |H_d| s²", "at f Hz", "max |H_a|", "max |H_f|/m"
-        );
-        let mut peaks = Vec::new();
-        for i in 0..5 {
-            let (j, hd) =
-                tf_d[i].iter().enumerate().fold((0, 0.0), |b, (j, &v)| if v > b.1 { (j, v) } else { b });
-            let row = TransferPeak {
-                at_hz: s.freqs[j],
-                model: MODELS[i],
-                peak_abs_accel_transfer: peak(&tf_a[i]),
-                peak_displacement_transfer_s2: hd,
-                peak_force_transfer_over_mass: peak(&tf_f[i]),
-            };
-            let _ = writeln!(
-                text,
-                "{:<10} {hd:>16.5} {:>12.4} {:>14.4} {:>14.4}",
-                row.model, row.at_hz, row.peak_abs_accel_transfer, row.peak_force_transfer_over_mass
-            );
-            peaks.push(row);
-        }
-        let freqs = &s.freqs;
-        write_figure(
-            out_dir,
-            "sdof_transfer",
-            &[
-                chart("SDOF displacement transfer function", "|x / ẍ_g| (s²)", model_series(freqs, &tf_d)),
-                chart(
-                    "SDOF absolute-acceleration transfer function",
-                    "|ẍ_abs / ẍ_g|",
-                    model_series(freqs, &tf_a),
-                ),
-                chart("SDOF damping-force transfer function", "|F / (m ẍ_g)|", model_series(freqs, &tf_f)),
-            ],
-        )?;
-        Ok(peaks)
     }
 
     /// Time histories and loops of the five models under the record (each exact through
@@ -493,6 +438,56 @@ impl CausalModelsConfig {
             scale: pre.record.scale,
         })
     }
+}
+
+/// The SDOF's displacement, acceleration and force transfer functions: their peaks, and
+/// the figure.
+fn sdof_transfer(out_dir: &Path, s: &Setting, text: &mut String) -> Result<Vec<TransferPeak>, StudyError> {
+    let (mut tf_d, mut tf_a, mut tf_f) = (Vec::new(), Vec::new(), Vec::new());
+    for kind in &s.kinds {
+        let [d, a, f] = sdof_transfer_magnitudes(&s.sdof, *kind, &s.omegas)?;
+        tf_d.push(d);
+        tf_a.push(a);
+        tf_f.push(f);
+    }
+    let _ = writeln!(
+        text,
+        "\n{:<10} {:>16} {:>12} {:>14} {:>14}",
+        "model", "max |H_d| s²", "at f Hz", "max |H_a|", "max |H_f|/m"
+    );
+    let mut peaks = Vec::new();
+    for i in 0..5 {
+        let (j, hd) =
+            tf_d[i].iter().enumerate().fold((0, 0.0), |b, (j, &v)| if v > b.1 { (j, v) } else { b });
+        let row = TransferPeak {
+            at_hz: s.freqs[j],
+            model: MODELS[i],
+            peak_abs_accel_transfer: peak(&tf_a[i]),
+            peak_displacement_transfer_s2: hd,
+            peak_force_transfer_over_mass: peak(&tf_f[i]),
+        };
+        let _ = writeln!(
+            text,
+            "{:<10} {hd:>16.5} {:>12.4} {:>14.4} {:>14.4}",
+            row.model, row.at_hz, row.peak_abs_accel_transfer, row.peak_force_transfer_over_mass
+        );
+        peaks.push(row);
+    }
+    let freqs = &s.freqs;
+    write_figure(
+        out_dir,
+        "sdof_transfer",
+        &[
+            chart("SDOF displacement transfer function", "|x / ẍ_g| (s²)", model_series(freqs, &tf_d)),
+            chart(
+                "SDOF absolute-acceleration transfer function",
+                "|ẍ_abs / ẍ_g|",
+                model_series(freqs, &tf_a),
+            ),
+            chart("SDOF damping-force transfer function", "|F / (m ẍ_g)|", model_series(freqs, &tf_f)),
+        ],
+    )?;
+    Ok(peaks)
 }
 
 /// One time-history panel, a series per model.

@@ -18,6 +18,9 @@ use rild_study_kit::Study;
 use rild_study_kit::outputs::write_csv;
 use rild_study_kit::plot::{Chart, Series};
 
+/// A prescribed sine, its displacement and the three element forces over one cycle.
+type SineCycle = (SineInput, Vec<f64>, [Vec<f64>; 3]);
+
 /// Viscous (`ζ`) and RILD (`η`) elements of the SDOF comparisons, and the viscous coefficient.
 #[derive(Clone, Copy)]
 struct SdofDampers {
@@ -180,11 +183,7 @@ impl DampingTypesConfig {
         Ok(rows)
     }
 
-    fn loop_figure(
-        &self,
-        out_dir: &Path,
-        cycles: &[(SineInput, Vec<f64>, [Vec<f64>; 3])],
-    ) -> Result<(), StudyError> {
+    fn loop_figure(&self, out_dir: &Path, cycles: &[SineCycle]) -> Result<(), StudyError> {
         let cal = &self.elements;
         let labels = [
             format!("viscous c = {}", cal.viscous_n_s_per_m),

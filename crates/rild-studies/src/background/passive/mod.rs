@@ -158,6 +158,38 @@ const LABELS: [&str; 5] = [
     "Maxwell (exact disc.) + ideal NSD",
 ];
 
+/// One row per case under one record, against the noncausal reference (`runs[0]`), each
+/// printed as it is made.
+fn case_rows(choice: &RecordChoice, runs: &[SdofRun], text: &mut String) -> Vec<PassiveRun> {
+    let reference = &runs[0];
+    let mut rows = Vec::new();
+    for (name, run) in CASES.iter().zip(runs) {
+        let total = run.total_force_n();
+        let row = PassiveRun {
+            case: name,
+            peak_drift_m: peak(&run.drift_m),
+            peak_abs_accel_m_per_s2: peak(&run.abs_accel_m_per_s2),
+            peak_force_n: peak(&total),
+            nrmse_drift: nrmse(&run.drift_m, &reference.drift_m),
+            nrmse_abs_accel: nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
+            nrmse_force: nrmse(&total, &reference.total_force_n()),
+        };
+        let _ = writeln!(
+            text,
+            "{:<34} {:<24} {:>10.4} {:>10.4} {:>10.1} {:>10.3} {:>10.3}",
+            format!("{} ×{}", choice.name, choice.scale),
+            name,
+            row.peak_drift_m,
+            row.peak_abs_accel_m_per_s2,
+            row.peak_force_n,
+            100.0 * row.nrmse_drift,
+            100.0 * row.nrmse_abs_accel,
+        );
+        rows.push(row);
+    }
+    rows
+}
+
 impl PassiveConfig {
     /// Runs the study (validated), writing its files under `out_dir`.
     fn run_into(&self, out_dir: &Path) -> Result<Report<PassiveSummary>, StudyError> {
@@ -211,34 +243,9 @@ impl PassiveConfig {
             let record = load_record(choice, &format!("records[{i}]"), Some(self.dt_s))?;
             let ag = &record.acceleration_m_per_s2;
             let runs = self.cases(&sdof, &params, ag)?;
-            let reference = &runs[0];
             let folder = out_dir.join(record_folder(&choice.name, choice.scale));
             create_dir(&folder)?;
-            let mut rows = Vec::new();
-            for (name, run) in CASES.iter().zip(&runs) {
-                let total = run.total_force_n();
-                let row = PassiveRun {
-                    case: name,
-                    peak_drift_m: peak(&run.drift_m),
-                    peak_abs_accel_m_per_s2: peak(&run.abs_accel_m_per_s2),
-                    peak_force_n: peak(&total),
-                    nrmse_drift: nrmse(&run.drift_m, &reference.drift_m),
-                    nrmse_abs_accel: nrmse(&run.abs_accel_m_per_s2, &reference.abs_accel_m_per_s2),
-                    nrmse_force: nrmse(&total, &reference.total_force_n()),
-                };
-                let _ = writeln!(
-                    text,
-                    "{:<34} {:<24} {:>10.4} {:>10.4} {:>10.1} {:>10.3} {:>10.3}",
-                    format!("{} ×{}", choice.name, choice.scale),
-                    name,
-                    row.peak_drift_m,
-                    row.peak_abs_accel_m_per_s2,
-                    row.peak_force_n,
-                    100.0 * row.nrmse_drift,
-                    100.0 * row.nrmse_abs_accel,
-                );
-                rows.push(row);
-            }
+            let rows = case_rows(choice, &runs, &mut text);
             let (cfb_run, ideal, template, exact) = (&runs[1], &runs[2], &runs[3], &runs[4]);
             let coincide_drift = relative_max_difference(&ideal.drift_m, &cfb_run.drift_m);
             let coincide_force = relative_max_difference(&ideal.total_force_n(), &cfb_run.total_force_n());

@@ -376,6 +376,10 @@ fn solve_gain(
 }
 
 /// Runs the study (validated), reporting each simulation as a unit of the whole to `observer`.
+#[allow(
+    clippy::too_many_lines,
+    reason = "not yet split (issue 31 item 5): its sections share the progress counter `tick` and the roads"
+)]
 pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, StudyError> {
     let vehicle = Vehicle::load(&s.structure)?;
     let car = vehicle.parameters();

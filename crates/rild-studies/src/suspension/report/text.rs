@@ -113,6 +113,13 @@ impl Report {
             );
             table(&mut t, self.runs.iter().filter(|r| r.input == input && r.speed_kmh == speed));
         }
+        self.robustness_and_kalman_text(s, &mut t);
+        self.adaptive_and_findings_text(s, &mut t);
+        t
+    }
+
+    /// The robustness table and the Kalman comparison.
+    fn robustness_and_kalman_text(&self, s: &SuspensionScenario, t: &mut String) {
         let _ = writeln!(
             t,
             "\nrobustness at {} km/h (m_s scaled, designs fixed at nominal):",
@@ -168,6 +175,10 @@ impl Report {
                 k.nrmse_force_vs_true_states
             );
         }
+    }
+
+    /// The stop-and-go drive and the findings.
+    fn adaptive_and_findings_text(&self, s: &SuspensionScenario, t: &mut String) {
         let a = &self.adaptive;
         let _ = writeln!(
             t,
@@ -182,7 +193,7 @@ impl Report {
             s.adaptive.sampling_range_s,
             s.adaptive.band_hz
         );
-        table(&mut t, a.runs.iter());
+        table(t, a.runs.iter());
         for (name, e) in &a.mean_estimates_hz {
             let _ = writeln!(
                 t,
@@ -201,7 +212,6 @@ impl Report {
                 f.evidence
             );
         }
-        t
     }
 
     /// Writes summary.json, the CSV files, scenario.ron and the figures into `dir`.

@@ -88,17 +88,6 @@ pub fn run(args: &Args) -> crate::Result {
     Ok(())
 }
 
-fn scheme(name: &str) -> crate::Result<rild_structures::Scheme> {
-    use rild_structures::Scheme;
-    Ok(match name {
-        "zoh" => Scheme::Zoh,
-        "cr" => Scheme::Cr,
-        "rk4" => Scheme::Rk4,
-        "newmark" => Scheme::Newmark,
-        other => return Err(format!("unknown integrator `{other}`").into()),
-    })
-}
-
 /// ns per step of the building alone on the same record: the loop's substructure (ZOH with
 /// the interface accelerations) under the ground motion and no device force.
 fn structure_only_ns(
@@ -112,7 +101,7 @@ fn structure_only_ns(
         let mut sub = LinearSubstructure::new(
             &prepared.structure,
             &config.isolation_story,
-            scheme(&config.integrator)?,
+            config.integrator,
             config.dt_s,
         )?;
         let start = std::time::Instant::now();

@@ -1,10 +1,10 @@
-//! The interlocks of the actuator loop ([`crate::hybrid`]), checked after every step. One
-//! ordered list of checks serves two passes: one that only compares (nearly every step trips
-//! nothing), and one that names the first trip when the first pass fails.
+//! The interlocks of the actuator loop ([`crate::hybrid`]), checked after every step: one
+//! ordered [`CheckList`](crate::interlock::CheckList), whose first pass only compares (nearly
+//! every step trips nothing) and whose second names the first trip when the first pass fails.
 
 use rild_devices::Status;
 
-use crate::interlock::{Limit, Limits, Trip};
+use crate::interlock::{CheckList as _, Checks, FlagCheck, Limit, Limits, Trip, ValueCheck};
 
 /// What the actuator loop checks after one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -31,41 +31,17 @@ pub(crate) struct StepSignals {
     pub specimen: Status,
 }
 
-/// One value checked against its limit, as [`Limits::check`] takes it.
-type ValueCheck = (Limit, &'static str, f64, f64);
-
-/// A model's own range flag: raised, the limit it stands for, the signal, the value shown.
-type FlagCheck = (bool, Limit, &'static str, f64);
-
 impl StepSignals {
     /// The first trip in the loop's order, or `None`.
     #[inline]
     pub(crate) fn first_trip(&self, l: &Limits, t: f64) -> Option<Trip> {
-        if self.within(l) { None } else { self.named_trip(l, t) }
+        self.checks(l).first_trip(t)
     }
 
-    /// Whether [`Self::named_trip`] finds nothing: every value passes ([`Limits::passes`]) and
-    /// no flag is raised. One comparison per value and no early exit, for the step that trips
-    /// nothing (nearly all of them).
+    /// The loop's list: the values, then the plant's and specimen's flags.
     #[inline]
-    fn within(&self, l: &Limits) -> bool {
-        let values = self
-            .value_checks(l)
-            .iter()
-            .fold(true, |ok, &(_, _, value, limit)| ok & Limits::passes(value, limit));
-        values && !self.flag_checks().iter().any(|&(raised, ..)| raised)
-    }
-
-    /// The checks one by one, in the order that decides which trip is reported.
-    fn named_trip(&self, l: &Limits, t: f64) -> Option<Trip> {
-        self.value_checks(l)
-            .into_iter()
-            .find_map(|(limit, signal, value, threshold)| Limits::check(limit, signal, value, threshold, t))
-            .or_else(|| {
-                self.flag_checks().into_iter().find_map(|(raised, limit, signal, value)| {
-                    raised.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
-                })
-            })
+    fn checks(&self, l: &Limits) -> Checks<13, 4> {
+        Checks { values: self.value_checks(l), flags: self.flag_checks() }
     }
 
     /// The values and their limits, in the loop's order (`∞`: only non-finite trips).
@@ -153,40 +129,8 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-
-    /// Values around the limits below, and the non-finite ones.
-    fn value() -> impl Strategy<Value = f64> {
-        prop::sample::select(vec![
-            0.0,
-            -0.05,
-            0.099,
-            -0.1,
-            0.1,
-            0.1000001,
-            -2.5,
-            3.0,
-            1e6,
-            -1e300,
-            f64::MAX,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        ])
-    }
-
-    fn limit() -> impl Strategy<Value = f64> {
-        prop::sample::select(vec![0.1, 2.5, 1e6, f64::MAX, f64::INFINITY])
-    }
-
-    fn status() -> impl Strategy<Value = Status> {
-        (any::<bool>(), any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(a, b, c, d)| Status {
-            stroke_exceeded: a,
-            velocity_exceeded: b,
-            force_exceeded: c,
-            command_out_of_range: d,
-            non_finite_input: false,
-        })
-    }
+    use crate::interlock::CheckList;
+    use crate::test_values::{key, limits, status, value};
 
     fn signals() -> impl Strategy<Value = StepSignals> {
         (prop::array::uniform11(value()), status(), status()).prop_map(|(v, plant, specimen)| StepSignals {
@@ -203,16 +147,6 @@ mod tests {
         })
     }
 
-    fn limits() -> impl Strategy<Value = Limits> {
-        prop::array::uniform5(limit()).prop_map(|l| Limits {
-            actuator_stroke_m: l[0],
-            actuator_velocity_m_per_s: l[1],
-            actuator_force_n: l[2],
-            specimen_stroke_m: l[3],
-            divergence_m: l[4],
-        })
-    }
-
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(4096))]
 
@@ -221,10 +155,9 @@ mod tests {
         /// `Limits::check`, and the flags), so `first_trip` is the naming pass's answer.
         #[test]
         fn the_pass_and_the_chain_agree(s in signals(), l in limits()) {
-            prop_assert_eq!(s.within(&l), s.named_trip(&l, 1.0).is_none());
-            // Bits, since a trip on a NaN value is not equal to itself.
-            let key = |t: Option<Trip>| t.map(|t| (t.limit, t.signal, t.value.to_bits(), t.threshold.to_bits()));
-            prop_assert_eq!(key(s.first_trip(&l, 1.0)), key(s.named_trip(&l, 1.0)));
+            let list = s.checks(&l);
+            prop_assert_eq!(list.within(), list.named_trip(1.0).is_none());
+            prop_assert_eq!(key(s.first_trip(&l, 1.0)), key(list.named_trip(1.0)));
         }
     }
 

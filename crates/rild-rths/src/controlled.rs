@@ -18,7 +18,7 @@ use rild_structures::{Element, ForceInput, Integrator, IntegratorConfig, Scheme,
 use crate::RthsError;
 use crate::channel::Channel;
 use crate::element::{ElementOutput, LinkElement, LinkMotion, Reports};
-use crate::interlock::{Limit, Limits, Trip, largest_magnitude};
+use crate::interlock::{CheckList, Checks, Each, Limit, Limits, largest_magnitude};
 
 /// Where an element sits and which force slot of the integrator it drives.
 #[derive(Clone, Copy, Debug)]
@@ -298,58 +298,108 @@ impl<E: LinkElement> ControlledStructure<E> {
         );
     }
 
-    /// The interlocks of the structure and its elements at time `t`: non-finite forces and
-    /// device flags, divergence (`divergence_signal` names the structure), and each device's
-    /// drift against `specimen_stroke_m` and its own stroke flag. Elements are numbered from
-    /// `offset` in the trip.
-    pub(crate) fn check(
-        &self,
+    /// The interlocks of the structure and its elements ([`structure_checks`]); elements are
+    /// numbered from `offset` in the trip. Nothing is collected: each pass walks the elements.
+    #[inline]
+    pub(crate) fn checks<'a>(
+        &'a self,
         limits: &Limits,
         divergence_signal: &'static str,
         offset: usize,
-        t: f64,
-    ) -> Option<Trip> {
+    ) -> impl CheckList + use<'a, E> {
+        let elements = self
+            .elements
+            .iter()
+            .zip(&self.motions)
+            .zip(&self.outputs)
+            .map(|((element, motion), out)| (out.force_n, element.status(), motion.drift_m));
         let worst = largest_magnitude(self.integrator.displacement_m());
-        let model_flag = |flag: bool, limit: Limit, signal: &'static str, value: f64| {
-            flag.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
-        };
-        Limits::check(Limit::Divergence, divergence_signal, worst, limits.divergence_m, t).or_else(|| {
-            self.elements.iter().zip(&self.motions).zip(&self.outputs).enumerate().find_map(
-                |(i, ((element, motion), out))| {
-                    let status: Status = element.status();
-                    let stroke = Limit::DeviceStroke(offset + i);
-                    Limits::check(Limit::NonFinite, "element force", out.force_n, f64::INFINITY, t)
-                        .or_else(|| {
-                            model_flag(
-                                status.non_finite_input,
-                                Limit::NonFinite,
-                                "device model input flag",
-                                f64::NAN,
-                            )
-                        })
-                        .or_else(|| {
-                            Limits::check(
-                                stroke,
-                                "element drift",
-                                motion.drift_m,
-                                limits.specimen_stroke_m,
-                                t,
-                            )
-                        })
-                        .or_else(|| {
-                            model_flag(
-                                status.stroke_exceeded,
-                                stroke,
-                                "device model stroke flag",
-                                motion.drift_m,
-                            )
-                        })
-                },
-            )
-        })
+        structure_checks(divergence_signal, worst, limits, offset, elements)
     }
+}
+
+/// A structure's list: its largest displacement `worst` against `divergence_m`
+/// (`divergence_signal` names the structure), then per element, from `offset` in element
+/// order, each `(force, device flags, drift)` of `elements`: the force non-finite, the device
+/// model's input flag, the drift against `specimen_stroke_m` (as [`Limit::DeviceStroke`]), the
+/// model's stroke flag.
+#[inline]
+pub(crate) fn structure_checks<I>(
+    divergence_signal: &'static str,
+    worst: f64,
+    limits: &Limits,
+    offset: usize,
+    elements: I,
+) -> impl CheckList + use<I>
+where
+    I: Iterator<Item = (f64, Status, f64)> + Clone,
+{
+    let stroke_m = limits.specimen_stroke_m;
+    let divergence =
+        Checks { values: [(Limit::Divergence, divergence_signal, worst, limits.divergence_m)], flags: [] };
+    let per_element = elements.enumerate().map(move |(i, (force_n, status, drift_m))| {
+        let stroke = Limit::DeviceStroke(offset + i);
+        (
+            Checks {
+                values: [(Limit::NonFinite, "element force", force_n, f64::INFINITY)],
+                flags: [(status.non_finite_input, Limit::NonFinite, "device model input flag", f64::NAN)],
+            },
+            Checks {
+                values: [(stroke, "element drift", drift_m, stroke_m)],
+                flags: [(status.stroke_exceeded, stroke, "device model stroke flag", drift_m)],
+            },
+        )
+    });
+    (divergence, Each(per_element))
 }
 
 fn component(e: &dyn std::fmt::Display) -> RthsError {
     RthsError::Component { component: "controlled structure", message: e.to_string() }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::interlock::Trip;
+    use crate::test_values::{key, limits, status, value};
+
+    /// The `or_else` chain this list replaced, kept as the reference for the order and the
+    /// messages of its trips.
+    fn chain(worst: f64, l: &Limits, offset: usize, elements: &[(f64, Status, f64)], t: f64) -> Option<Trip> {
+        let flag = |raised: bool, limit: Limit, signal: &'static str, value: f64| {
+            raised.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
+        };
+        Limits::check(Limit::Divergence, "structure displacement", worst, l.divergence_m, t).or_else(|| {
+            elements.iter().enumerate().find_map(|(i, &(force, status, drift))| {
+                let stroke = Limit::DeviceStroke(offset + i);
+                Limits::check(Limit::NonFinite, "element force", force, f64::INFINITY, t)
+                    .or_else(|| {
+                        flag(status.non_finite_input, Limit::NonFinite, "device model input flag", f64::NAN)
+                    })
+                    .or_else(|| Limits::check(stroke, "element drift", drift, l.specimen_stroke_m, t))
+                    .or_else(|| flag(status.stroke_exceeded, stroke, "device model stroke flag", drift))
+            })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(4096))]
+
+        /// For any number of elements, the comparison pass agrees with the naming one, and the
+        /// list trips as the chain it replaced did: same limit, element, signal and value.
+        #[test]
+        fn the_pass_the_list_and_the_chain_agree(
+            worst in value(),
+            l in limits(),
+            offset in 0_usize..3,
+            elements in prop::collection::vec((value(), status(), value()), 0..5),
+        ) {
+            let list = structure_checks("structure displacement", worst, &l, offset, elements.iter().copied());
+            prop_assert_eq!(list.within(), list.named_trip(1.0).is_none());
+            prop_assert_eq!(key(list.first_trip(1.0)), key(list.named_trip(1.0)));
+            prop_assert_eq!(key(list.first_trip(1.0)), key(chain(worst, &l, offset, &elements, 1.0)));
+        }
+    }
 }

@@ -216,6 +216,126 @@ impl Limits {
     }
 }
 
+/// One value checked against its limit, as [`Limits::check`] takes it: the limit, the signal,
+/// its value, and the limit's magnitude (`∞`: only a non-finite value trips).
+pub type ValueCheck = (Limit, &'static str, f64, f64);
+
+/// A model's own range flag: raised, the limit it stands for, the signal, the value shown.
+pub type FlagCheck = (bool, Limit, &'static str, f64);
+
+/// An ordered list of interlock checks, checked in two passes: [`Self::within`] only compares
+/// (nearly every step trips nothing), and [`Self::named_trip`] goes through the checks in order
+/// and names the first trip, only when the first pass fails. Every loop writes its interlocks
+/// as one of these: [`Checks`] blocks, in sequence as pairs, [`Option`]s for a part a loop may
+/// lack and [`Each`] for a variable number of elements, so the order that decides which trip
+/// is reported is written once and both passes follow it.
+///
+/// ```
+/// use rild_rths::interlock::{CheckList, Checks, Each, Limit};
+/// let drift = [0.01, 0.05, -0.2];
+/// let per_element = drift.iter().enumerate().map(|(i, &d)| Checks {
+///     values: [(Limit::DeviceStroke(i), "element drift", d, 0.1)],
+///     flags: [],
+/// });
+/// let ground = Checks { values: [(Limit::NonFinite, "ground acceleration", 0.3, f64::INFINITY)], flags: [] };
+/// let list = (ground, Each(per_element));
+/// assert!(!list.within());
+/// assert_eq!(list.first_trip(1.5).unwrap().limit, Limit::DeviceStroke(2));
+/// ```
+pub trait CheckList {
+    /// Whether [`Self::named_trip`] finds nothing: every value passes ([`Limits::passes`]) and
+    /// no flag is raised. Comparisons only, for the step that trips nothing.
+    fn within(&self) -> bool;
+
+    /// The checks one by one, in the list's order: the first trip at `time_s`, or `None`.
+    fn named_trip(&self, time_s: f64) -> Option<Trip>;
+
+    /// The first trip in the list's order, or `None`: the comparison pass, then the naming
+    /// pass only when it fails.
+    #[inline]
+    fn first_trip(&self, time_s: f64) -> Option<Trip> {
+        if self.within() { None } else { self.named_trip(time_s) }
+    }
+}
+
+/// One block of a [`CheckList`]: its value checks in order, then its flag checks in order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Checks<const V: usize, const F: usize> {
+    /// The values and their limits.
+    pub values: [ValueCheck; V],
+    /// The models' flags, after the values.
+    pub flags: [FlagCheck; F],
+}
+
+impl<const V: usize, const F: usize> CheckList for Checks<V, F> {
+    /// One comparison per value and no early exit over the values.
+    #[inline]
+    fn within(&self) -> bool {
+        let values =
+            self.values.iter().fold(true, |ok, &(_, _, value, limit)| ok & Limits::passes(value, limit));
+        values && !self.flags.iter().any(|&(raised, ..)| raised)
+    }
+
+    fn named_trip(&self, time_s: f64) -> Option<Trip> {
+        self.values
+            .iter()
+            .find_map(|&(limit, signal, value, threshold)| {
+                Limits::check(limit, signal, value, threshold, time_s)
+            })
+            .or_else(|| {
+                self.flags.iter().find_map(|&(raised, limit, signal, value)| {
+                    raised.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s })
+                })
+            })
+    }
+}
+
+/// The first list, then the second.
+impl<A: CheckList, B: CheckList> CheckList for (A, B) {
+    #[inline]
+    fn within(&self) -> bool {
+        self.0.within() & self.1.within()
+    }
+
+    #[inline]
+    fn named_trip(&self, time_s: f64) -> Option<Trip> {
+        self.0.named_trip(time_s).or_else(|| self.1.named_trip(time_s))
+    }
+}
+
+/// A part a loop may lack (no checks when `None`).
+impl<A: CheckList> CheckList for Option<A> {
+    #[inline]
+    fn within(&self) -> bool {
+        self.as_ref().is_none_or(CheckList::within)
+    }
+
+    #[inline]
+    fn named_trip(&self, time_s: f64) -> Option<Trip> {
+        self.as_ref().and_then(|a| a.named_trip(time_s))
+    }
+}
+
+/// The lists of a variable number of parts (a structure's elements), in the iterator's order;
+/// each pass walks a clone of the iterator, so nothing is collected.
+#[derive(Clone, Debug)]
+pub struct Each<I>(pub I);
+
+impl<I> CheckList for Each<I>
+where
+    I: Iterator + Clone,
+    I::Item: CheckList,
+{
+    #[inline]
+    fn within(&self) -> bool {
+        self.0.clone().fold(true, |ok, part| ok & part.within())
+    }
+
+    fn named_trip(&self, time_s: f64) -> Option<Trip> {
+        self.0.clone().find_map(|part| part.named_trip(time_s))
+    }
+}
+
 /// The largest `|x|` of `values`, or NaN when any of them is NaN, so that a state gone NaN in
 /// any DOF trips at that step (a running `max` would pass over a NaN before the last value).
 /// One pass, for the few DOFs of a substructure checked every step.

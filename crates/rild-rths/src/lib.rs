@@ -20,5 +20,8 @@ pub mod sensor;
 pub mod shake_table;
 pub mod substructure;
 pub mod table;
+mod table_checks;
+#[cfg(test)]
+mod test_values;
 
 pub use error::RthsError;

@@ -24,7 +24,7 @@ use crate::channel::Channel;
 use crate::controlled::ControlledStructure;
 use crate::element::LinkElement;
 use crate::fixed_step::FixedStepLoop;
-use crate::interlock::{Limit, Limits, Trip};
+use crate::interlock::{CheckList as _, Checks, Limit, Limits, Trip};
 use crate::recorder::Recorder;
 
 /// The numerical loop; see the module docs for the order within a step.
@@ -95,8 +95,9 @@ impl<E: LinkElement> NumericalLoop<E> {
             &self.row[..written],
         ]);
         self.step += 1;
-        let trip = Limits::check(Limit::NonFinite, "ground acceleration", ag, f64::INFINITY, t)
-            .or_else(|| s.check(&self.limits, "structure displacement", 0, t));
+        let ground =
+            Checks { values: [(Limit::NonFinite, "ground acceleration", ag, f64::INFINITY)], flags: [] };
+        let trip = (ground, s.checks(&self.limits, "structure displacement", 0)).first_trip(t);
         if trip.is_none() {
             s.advance(ag);
         }

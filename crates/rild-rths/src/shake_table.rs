@@ -40,9 +40,10 @@ use crate::channel::Channel;
 use crate::controlled::ControlledStructure;
 use crate::element::LinkElement;
 use crate::fixed_step::FixedStepLoop;
-use crate::interlock::{Limit, Limits, Trip};
+use crate::interlock::{CheckList as _, Limits, Trip};
 use crate::recorder::Recorder;
 use crate::table::{TableInput, TableSystem};
+use crate::table_checks::TableSignals;
 
 /// Where the table's target acceleration comes from.
 #[allow(
@@ -286,6 +287,8 @@ impl<T: TableSystem, E: LinkElement> ShakeTableLoop<T, E> {
         ]);
     }
 
+    /// The table's checks ([`TableSignals::checks`]), then the substructure's and the
+    /// specimen's ([`ControlledStructure::checks`]), in that order.
     fn check(
         &self,
         t: f64,
@@ -295,66 +298,21 @@ impl<T: TableSystem, E: LinkElement> ShakeTableLoop<T, E> {
         command: f64,
         base_shear: f64,
     ) -> Option<Trip> {
-        let l = &self.table_limits;
-        let status = self.table.status();
-        let flag = |raised: bool, limit: Limit, signal: &'static str, value: f64| {
-            raised.then_some(Trip { limit, signal, value, threshold: f64::NAN, time_s: t })
+        let signals = TableSignals {
+            ground_m_per_s2: ag,
+            target_m_per_s2: target,
+            command,
+            base_shear_n: base_shear,
+            table: *table,
+            status: self.table.status(),
         };
-        let finite = |signal: &'static str, value: f64| {
-            Limits::check(Limit::NonFinite, signal, value, f64::INFINITY, t)
-        };
+        let substructure = self
+            .substructure
+            .as_ref()
+            .map(|s| s.structure.checks(&self.limits, "numerical substructure displacement", 0));
         let offset = self.substructure.as_ref().map_or(0, |s| s.structure.element_count());
-        finite("ground acceleration", ag)
-            .or_else(|| finite("table target acceleration", target))
-            .or_else(|| finite("table command", command))
-            .or_else(|| finite("base shear", base_shear))
-            .or_else(|| {
-                Limits::check(Limit::TableStroke, "table displacement", table.displacement_m, l.stroke_m, t)
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::TableVelocity,
-                    "table velocity",
-                    table.velocity_m_per_s,
-                    l.velocity_m_per_s,
-                    t,
-                )
-            })
-            .or_else(|| {
-                Limits::check(
-                    Limit::TableAcceleration,
-                    "table acceleration",
-                    table.acceleration_m_per_s2,
-                    l.acceleration_m_per_s2,
-                    t,
-                )
-            })
-            .or_else(|| flag(status.non_finite_input, Limit::NonFinite, "table model input flag", f64::NAN))
-            .or_else(|| {
-                flag(
-                    status.stroke_exceeded,
-                    Limit::TableStroke,
-                    "table model stroke flag",
-                    table.displacement_m,
-                )
-            })
-            .or_else(|| {
-                flag(
-                    status.velocity_exceeded,
-                    Limit::TableVelocity,
-                    "table model velocity flag",
-                    table.velocity_m_per_s,
-                )
-            })
-            .or_else(|| {
-                flag(status.force_exceeded, Limit::ActuatorForce, "table model force flag", base_shear)
-            })
-            .or_else(|| {
-                self.substructure.as_ref().and_then(|s| {
-                    s.structure.check(&self.limits, "numerical substructure displacement", 0, t)
-                })
-            })
-            .or_else(|| self.specimen.check(&self.limits, "specimen displacement", offset, t))
+        let specimen = self.specimen.checks(&self.limits, "specimen displacement", offset);
+        (signals.checks(&self.table_limits), (substructure, specimen)).first_trip(t)
     }
 }
 

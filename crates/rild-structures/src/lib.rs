@@ -28,4 +28,4 @@ pub use road::{
     ClassBoundary, ISO_8608_BAND_CYCLES_PER_M, ISO_8608_N0_CYCLES_PER_M, NoiseLevel, RoadClass, RoadInput,
     RoadProfile, RoadProfileConfig, Roughness, WhiteNoise, WhiteNoiseConfig,
 };
-pub use time::{ForceInput, Integrator, IntegratorConfig, Scheme, StepInput};
+pub use time::{ForceInput, Integrator, IntegratorConfig, Scheme, StepInput, UnknownScheme};

@@ -51,8 +51,9 @@ pub struct ActuatorRthsConfig {
     pub device_count: usize,
     /// Loop step (s).
     pub dt_s: f64,
-    /// Integration scheme of the numerical substructure: `zoh`, `cr`, `rk4` or `newmark`.
-    pub integrator: String,
+    /// Integration scheme of the numerical substructure: `"zoh"`, `"cr"`, `"rk4"` or
+    /// `"newmark"`.
+    pub integrator: Scheme,
     /// Loss factor `η` of the ideal RILD and of every CFB controller.
     pub loss_factor: f64,
     /// Records run in turn.
@@ -187,19 +188,6 @@ pub fn prepare(config: &ActuatorRthsConfig) -> Result<Prepared, StudyError> {
     Prepared::load(&config.structure, &config.isolation_story, &config.roof_floor)
 }
 
-pub(crate) fn scheme(name: &str) -> Result<Scheme, StudyError> {
-    match name {
-        "zoh" => Ok(Scheme::Zoh),
-        "cr" => Ok(Scheme::Cr),
-        "rk4" => Ok(Scheme::Rk4),
-        "newmark" => Ok(Scheme::Newmark),
-        other => Err(StudyError::Scenario {
-            path: "integrator".into(),
-            message: format!("unknown integrator `{other}`; choose from zoh, cr, rk4, newmark"),
-        }),
-    }
-}
-
 /// The controller of `spec` for one device: `k` is the isolation stiffness over the device
 /// count, so the devices together ask for `ηk_story·x̃`.
 pub fn build_controller(
@@ -304,13 +292,8 @@ pub fn build_substructure(
     config: &ActuatorRthsConfig,
     p: &Prepared,
 ) -> Result<LinearSubstructure, StudyError> {
-    Ok(LinearSubstructure::new(
-        &p.structure,
-        &config.isolation_story,
-        scheme(&config.integrator)?,
-        config.dt_s,
-    )?
-    .with_force_scale(config.device_count as f64))
+    Ok(LinearSubstructure::new(&p.structure, &config.isolation_story, config.integrator, config.dt_s)?
+        .with_force_scale(config.device_count as f64))
 }
 
 /// The specimen side of one controller's loop around `substructure`, which already carries

@@ -25,7 +25,7 @@ fn overrides_reach_nested_fields_and_keep_the_rest() {
     let c = apply(&base, &sets).unwrap();
     assert_eq!(c.tracking_deadband_n, 5000.0);
     assert_eq!(c.adaptive.sampling_range_s, 3.4);
-    assert_eq!(c.integrator, "cr");
+    assert_eq!(c.integrator, rild_structures::Scheme::Cr);
     assert_eq!(c.controllers.len(), 1);
     assert_eq!(c.damper, base.damper);
     assert_eq!(apply(&base, &[]).unwrap(), base);
@@ -52,6 +52,12 @@ fn bad_overrides_name_the_path() {
     );
     let typed = err("dt_s=fast");
     assert!(typed.contains("dt_s") && typed.contains("fast"), "{typed}");
+    let scheme = err("integrator=euler");
+    assert!(
+        scheme.contains("integrator")
+            && scheme.contains("unknown integrator `euler`; choose from zoh, cr, rk4, newmark"),
+        "{scheme}"
+    );
     let leaf = err("dt_s.x=1");
     assert!(leaf.contains("`dt_s` has no fields"), "{leaf}");
     let mut nan = base.clone();
@@ -71,4 +77,19 @@ fn an_unset_optional_field_does_not_stop_an_override() {
     assert_eq!((c.perturbed, c.duration_s), (3, None));
     let c = apply(&base, &[Override::parse("duration_s=2.5").unwrap()]).unwrap();
     assert_eq!(c.duration_s, Some(2.5));
+}
+
+#[test]
+fn an_unknown_integrator_in_a_file_is_refused_naming_the_file_line_and_the_schemes() {
+    let text = std::fs::read_to_string(BaseIsolated::default_scenario()).unwrap();
+    assert!(text.contains("integrator: \"zoh\","));
+    let dir = std::env::temp_dir().join(format!("rild-integrator-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.ron");
+    std::fs::write(&path, text.replace("integrator: \"zoh\",", "integrator: \"euler\",")).unwrap();
+    let err = read_scenario::<ActuatorRthsConfig>(&path).unwrap_err().to_string();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let line = text.lines().position(|l| l.contains("integrator:")).unwrap() + 1;
+    assert!(err.contains("bad.ron") && err.contains(&format!("{line}:")), "{err}");
+    assert!(err.contains("unknown integrator `euler`; choose from zoh, cr, rk4, newmark"), "{err}");
 }

@@ -24,6 +24,7 @@
 mod cr;
 mod newmark;
 mod rk4;
+mod scheme;
 #[cfg(test)]
 mod tests;
 mod zoh;
@@ -35,6 +36,8 @@ use crate::linalg::{dot, mat_vec, to_row_major};
 use crate::modal::mass_solve;
 use crate::{AnalysisError, Element, ElementKind, Structure};
 
+pub use scheme::{Scheme, UnknownScheme};
+
 /// Where an external force acts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ForceInput {
@@ -43,19 +46,6 @@ pub enum ForceInput {
     Link(usize),
     /// A force on DOF `i` in the positive displacement direction.
     Dof(usize),
-}
-
-/// Integration scheme.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Scheme {
-    /// Exact zero-order-hold discretisation (matrix exponential).
-    Zoh,
-    /// Chen–Ricles explicit unconditionally stable algorithm.
-    Cr,
-    /// Classical fourth-order Runge–Kutta.
-    Rk4,
-    /// Newmark average acceleration.
-    Newmark,
 }
 
 /// Input of one step.

@@ -25,7 +25,7 @@ use rild_dsp::Process;
 use rild_rths::RthsError;
 use rild_rths::compensator::{Compensator, CompensatorInput};
 use rild_rths::fixed_step::{FixedStepLoop, Outcome};
-use rild_rths::interlock::{Limit, Limits, Trip};
+use rild_rths::interlock::{CheckList as _, Checks, Limit, Limits, Trip};
 use rild_rths::recorder::Recorder;
 
 use super::problem::{DT_S, Problem};
@@ -130,18 +130,10 @@ impl<C: Compensator> BenchmarkLoop<C> {
             .build(DT_S)
             .map_err(|e| RthsError::Component { component: "benchmark plant", message: e.to_string() })?;
         let s = settings;
-        let l = &s.limits;
-        for (parameter, value) in [
-            ("limits.actuator_stroke_m", l.actuator_stroke_m),
-            ("limits.actuator_velocity_m_per_s", l.actuator_velocity_m_per_s),
-            ("limits.actuator_force_n", l.actuator_force_n),
-            ("limits.specimen_stroke_m", l.specimen_stroke_m),
-            ("limits.divergence_m", l.divergence_m),
-        ] {
-            if !(value > 0.0) {
-                return Err(RthsError::Parameter { parameter, value, reason: "must be positive" });
-            }
-        }
+        s.limits.validate().map_err(|(field, value)| RthsError::Component {
+            component: "benchmark loop settings",
+            message: format!("limits.{field} = {value}: must be positive (inf turns the limit off)"),
+        })?;
         let noise_x =
             BandLimitedWhiteNoise::new(s.displacement_noise_power, s.noise_hold_s, DT_S, s.noise_seed)?;
         let noise_f = BandLimitedWhiteNoise::new(
@@ -186,34 +178,34 @@ impl<C: Compensator> BenchmarkLoop<C> {
     }
 
     /// The interlocks at `t_s` on the plant's `(x_m, ẋ_m, f_e)`, the command `u` and the
-    /// substructure's displacements, in the order a laboratory's controller checks them.
-    fn check(&self, t_s: f64, (x, v, f): (f64, f64, f64), u: f64) -> Option<Trip> {
-        let l = &self.limits;
-        Limits::check(Limit::ActuatorStroke, "specimen displacement x_m", x, l.actuator_stroke_m, t_s)
-            .or_else(|| {
-                Limits::check(
-                    Limit::ActuatorVelocity,
-                    "specimen velocity",
-                    v,
-                    l.actuator_velocity_m_per_s,
-                    t_s,
-                )
-            })
-            .or_else(|| Limits::check(Limit::ActuatorForce, "load-cell force", f, l.actuator_force_n, t_s))
-            .or_else(|| {
-                Limits::check(Limit::SpecimenStroke, "specimen displacement x_m", x, l.specimen_stroke_m, t_s)
-            })
-            .or_else(|| Limits::check(Limit::NonFinite, "actuator command", u, f64::INFINITY, t_s))
-            .or_else(|| {
-                // The largest displacement keeps its sign; a NaN anywhere wins, so it trips.
-                let worst = self
-                    .substructure
-                    .displacement_m()
-                    .iter()
-                    .copied()
-                    .fold(0.0_f64, |m, v| if v.abs() > m.abs() || v.is_nan() { v } else { m });
-                Limits::check(Limit::Divergence, "substructure displacement", worst, l.divergence_m, t_s)
-            })
+    /// substructure's displacements ([`checks`]).
+    fn check(&self, t_s: f64, plant: (f64, f64, f64), u: f64) -> Option<Trip> {
+        // The largest displacement keeps its sign; a NaN anywhere wins, so it trips.
+        let worst = self
+            .substructure
+            .displacement_m()
+            .iter()
+            .copied()
+            .fold(0.0_f64, |m, v| if v.abs() > m.abs() || v.is_nan() { v } else { m });
+        checks(&self.limits, plant, u, worst).first_trip(t_s)
+    }
+}
+
+/// The loop's list, in the order a laboratory's controller checks it: the plant's `(x_m, ẋ_m,
+/// f_e)` against the actuator's stroke, velocity and force and `x_m` against the specimen's
+/// stroke, the command `u` non-finite, and the substructure's largest displacement `worst`
+/// against the divergence bound.
+fn checks(l: &Limits, (x, v, f): (f64, f64, f64), u: f64, worst: f64) -> Checks<6, 0> {
+    Checks {
+        values: [
+            (Limit::ActuatorStroke, "specimen displacement x_m", x, l.actuator_stroke_m),
+            (Limit::ActuatorVelocity, "specimen velocity", v, l.actuator_velocity_m_per_s),
+            (Limit::ActuatorForce, "load-cell force", f, l.actuator_force_n),
+            (Limit::SpecimenStroke, "specimen displacement x_m", x, l.specimen_stroke_m),
+            (Limit::NonFinite, "actuator command", u, f64::INFINITY),
+            (Limit::Divergence, "substructure displacement", worst, l.divergence_m),
+        ],
+        flags: [],
     }
 }
 
@@ -284,4 +276,76 @@ pub fn run<C: Compensator>(
     let mut sim = BenchmarkLoop::new(problem, plant, controller, settings)?;
     sim.run(&problem.ground_m_per_s2, |_| {});
     Ok(sim.into_recording())
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+    use rild_rths::interlock::CheckList;
+
+    use super::*;
+
+    /// The `or_else` chain this list replaced, kept as the reference for the order and the
+    /// messages of its trips.
+    fn chain(l: &Limits, (x, v, f): (f64, f64, f64), u: f64, worst: f64, t: f64) -> Option<Trip> {
+        Limits::check(Limit::ActuatorStroke, "specimen displacement x_m", x, l.actuator_stroke_m, t)
+            .or_else(|| {
+                Limits::check(Limit::ActuatorVelocity, "specimen velocity", v, l.actuator_velocity_m_per_s, t)
+            })
+            .or_else(|| Limits::check(Limit::ActuatorForce, "load-cell force", f, l.actuator_force_n, t))
+            .or_else(|| {
+                Limits::check(Limit::SpecimenStroke, "specimen displacement x_m", x, l.specimen_stroke_m, t)
+            })
+            .or_else(|| Limits::check(Limit::NonFinite, "actuator command", u, f64::INFINITY, t))
+            .or_else(|| {
+                Limits::check(Limit::Divergence, "substructure displacement", worst, l.divergence_m, t)
+            })
+    }
+
+    fn value() -> impl Strategy<Value = f64> {
+        prop::sample::select(vec![
+            0.0,
+            -0.005,
+            0.007,
+            -0.0071,
+            0.3,
+            9000.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ])
+    }
+
+    fn limits() -> impl Strategy<Value = Limits> {
+        let limit = || prop::sample::select(vec![0.007, 0.3, 8900.0, f64::INFINITY]);
+        (limit(), limit(), limit(), limit(), limit()).prop_map(|(a, b, c, d, e)| Limits {
+            actuator_stroke_m: a,
+            actuator_velocity_m_per_s: b,
+            actuator_force_n: c,
+            specimen_stroke_m: d,
+            divergence_m: e,
+        })
+    }
+
+    /// A trip as comparable bits (a trip on a NaN value is not equal to itself).
+    fn key(t: Option<Trip>) -> Option<(Limit, &'static str, u64, u64)> {
+        t.map(|t| (t.limit, t.signal, t.value.to_bits(), t.threshold.to_bits()))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(4096))]
+
+        /// The comparison pass agrees with the naming one, and the list trips as the chain it
+        /// replaced did.
+        #[test]
+        fn the_pass_the_list_and_the_chain_agree(
+            (x, v, f, u, worst) in (value(), value(), value(), value(), value()),
+            l in limits(),
+        ) {
+            let list = checks(&l, (x, v, f), u, worst);
+            prop_assert_eq!(list.within(), list.named_trip(1.0).is_none());
+            prop_assert_eq!(key(list.first_trip(1.0)), key(list.named_trip(1.0)));
+            prop_assert_eq!(key(list.first_trip(1.0)), key(chain(&l, (x, v, f), u, worst, 1.0)));
+        }
+    }
 }

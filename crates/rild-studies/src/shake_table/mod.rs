@@ -20,7 +20,7 @@ use rild_rths::fixed_step::{FixedStepLoop, Pacing};
 use rild_rths::interlock::{Limits, Trip};
 use rild_rths::recorder::Recorder;
 use rild_rths::shake_table::{ShakeTableLoop, TableLimits, TableTarget};
-use rild_structures::{ElementKind, ModelConfig, Structure, StructureFile};
+use rild_structures::{ElementKind, ModelConfig, Scheme, Structure, StructureFile};
 use serde::{Deserialize, Serialize};
 
 use crate::StudyError;
@@ -99,8 +99,9 @@ pub struct ShakeTableRthsConfig {
     pub roof_floor: String,
     /// Loop step (s).
     pub dt_s: f64,
-    /// Integration scheme of specimen and substructure: `zoh`, `cr`, `rk4` or `newmark`.
-    pub integrator: String,
+    /// Integration scheme of specimen and substructure: `"zoh"`, `"cr"`, `"rk4"` or
+    /// `"newmark"`.
+    pub integrator: Scheme,
     /// Loss factors `η` run in turn (each in its own output folder `eta-<η>`).
     pub loss_factors: Vec<f64>,
     /// Records run in turn.
@@ -235,7 +236,7 @@ pub fn build_loop(
     steps: usize,
 ) -> Result<TableLoop, StudyError> {
     let dt = config.dt_s;
-    let scheme = crate::actuator::scheme(&config.integrator)?;
+    let scheme = config.integrator;
     let parts = split(config, p)?;
     let specimen = ControlledStructure::new(
         &parts.specimen,

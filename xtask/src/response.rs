@@ -25,19 +25,6 @@ pub enum MethodArg {
     Time,
 }
 
-/// Time integrator.
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-pub enum IntegratorArg {
-    /// Exact zero-order-hold discretisation.
-    Zoh,
-    /// Chen–Ricles explicit algorithm.
-    Cr,
-    /// Classical Runge–Kutta 4.
-    Rk4,
-    /// Newmark average acceleration.
-    Newmark,
-}
-
 /// Format of the time series.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum FormatArg {
@@ -69,9 +56,9 @@ pub struct Args {
     /// Solution method.
     #[arg(long, value_enum, default_value = "frequency")]
     pub method: MethodArg,
-    /// Integrator for `--method time`.
-    #[arg(long, value_enum, default_value = "zoh")]
-    pub integrator: IntegratorArg,
+    /// Integrator for `--method time`: `zoh`, `cr`, `rk4` or `newmark` (a scenario's names).
+    #[arg(long, default_value = "zoh")]
+    pub integrator: Scheme,
     /// Time step (s): the record is resampled to it by linear interpolation (default: the record's).
     #[arg(long)]
     pub dt: Option<f64>,
@@ -146,7 +133,7 @@ pub fn run(args: &Args) -> crate::Result {
         "scale": args.scale,
         "dt_s": record.dt_s,
         "method": format!("{:?}", args.method).to_lowercase(),
-        "integrator": matches!(args.method, MethodArg::Time).then(|| format!("{:?}", args.integrator).to_lowercase()),
+        "integrator": matches!(args.method, MethodArg::Time).then(|| args.integrator.name()),
         "devices": args.devices,
         "columns": stats,
         "npy_columns": (args.format != FormatArg::Csv).then_some(&header),
@@ -205,7 +192,7 @@ fn time(
     structure: &Structure,
     elements: &[Element],
     record: &GroundMotion,
-    integrator: IntegratorArg,
+    scheme: Scheme,
 ) -> crate::Result<(Vec<Vec<f64>>, Option<f64>)> {
     let n = structure.dof_count();
     let dt = record.dt_s;
@@ -218,12 +205,6 @@ fn time(
             .into());
         }
     }
-    let scheme = match integrator {
-        IntegratorArg::Zoh => Scheme::Zoh,
-        IntegratorArg::Cr => Scheme::Cr,
-        IntegratorArg::Rk4 => Scheme::Rk4,
-        IntegratorArg::Newmark => Scheme::Newmark,
-    };
     // Viscous devices are folded into the integrator's damping; CFB devices are ideal actuators
     // (rild-control's Cfb on their story drift), one step behind the state as in any loop.
     let placed = elements

@@ -4,7 +4,7 @@
 
 use rild_devices::Status;
 
-use crate::interlock::{CheckList as _, Checks, FlagCheck, Limit, Limits, Trip, ValueCheck};
+use crate::interlock::{CheckList as _, Checks, FlagCheck, Lazy, Limit, Limits, Trip, ValueCheck};
 
 /// What the actuator loop checks after one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -35,7 +35,7 @@ impl StepSignals {
     /// The first trip in the loop's order, or `None`.
     #[inline]
     pub(crate) fn first_trip(&self, l: &Limits, t: f64) -> Option<Trip> {
-        self.checks(l).first_trip(t)
+        Lazy(|| self.checks(l)).first_trip(t)
     }
 
     /// The loop's list: the values, then the plant's and specimen's flags.

@@ -290,6 +290,23 @@ impl<const V: usize, const F: usize> CheckList for Checks<V, F> {
     }
 }
 
+/// A list built only when a pass asks for it, by a closure over the signals: a loop whose
+/// naming pass is out of line then keeps the signals where they are instead of storing the
+/// whole list for it (the actuator loop's step, where that would cost a store per entry).
+#[derive(Clone, Copy, Debug)]
+pub struct Lazy<B>(pub B);
+
+impl<B: Fn() -> L, L: CheckList> CheckList for Lazy<B> {
+    #[inline]
+    fn within(&self) -> bool {
+        (self.0)().within()
+    }
+
+    fn named_trip(&self, time_s: f64) -> Option<Trip> {
+        (self.0)().named_trip(time_s)
+    }
+}
+
 /// The first list, then the second.
 impl<A: CheckList, B: CheckList> CheckList for (A, B) {
     #[inline]

@@ -43,6 +43,7 @@ use crate::fixed_step::FixedStepLoop;
 use crate::interlock::{CheckList as _, Limits, Trip};
 use crate::recorder::Recorder;
 use crate::table::{TableInput, TableSystem};
+pub use crate::table_checks::TableLimits;
 use crate::table_checks::TableSignals;
 
 /// Where the table's target acceleration comes from.
@@ -57,27 +58,6 @@ pub enum TableTarget<E> {
     /// substructure (built by [`ControlledStructure::with_interface`]), which carries the
     /// specimen's base shear.
     Substructure(ControlledStructure<E>),
-}
-
-/// Table limits (magnitudes; `f64::INFINITY` is off).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct TableLimits {
-    /// Table stroke (m).
-    pub stroke_m: f64,
-    /// Table velocity (m/s).
-    pub velocity_m_per_s: f64,
-    /// Table acceleration (m/s²).
-    pub acceleration_m_per_s2: f64,
-}
-
-impl TableLimits {
-    /// Every limit off.
-    pub const OFF: Self = Self {
-        stroke_m: f64::INFINITY,
-        velocity_m_per_s: f64::INFINITY,
-        acceleration_m_per_s2: f64::INFINITY,
-    };
 }
 
 /// The numerical substructure and its interface DOF.

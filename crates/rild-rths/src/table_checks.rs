@@ -1,11 +1,31 @@
-//! The interlocks of the shake-table loop's own signals ([`crate::shake_table`]), checked after
+//! The shake-table loop's own limits and the interlocks of its signals ([`crate::shake_table`]), checked after
 //! every step before those of its structures ([`crate::controlled`]): one block of the loop's
 //! [`CheckList`](crate::interlock::CheckList).
 
 use rild_devices::{PlantOutput, Status};
 
 use crate::interlock::{Checks, Limit};
-use crate::shake_table::TableLimits;
+
+/// Table limits (magnitudes; `f64::INFINITY` is off).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableLimits {
+    /// Table stroke (m).
+    pub stroke_m: f64,
+    /// Table velocity (m/s).
+    pub velocity_m_per_s: f64,
+    /// Table acceleration (m/s²).
+    pub acceleration_m_per_s2: f64,
+}
+
+impl TableLimits {
+    /// Every limit off.
+    pub const OFF: Self = Self {
+        stroke_m: f64::INFINITY,
+        velocity_m_per_s: f64::INFINITY,
+        acceleration_m_per_s2: f64::INFINITY,
+    };
+}
 
 /// What the shake-table loop checks of the table after one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -369,3 +369,46 @@ fn stepped_closed_loop_delay_ms(f: f64) -> f64 {
     let lag = (lag + PI).rem_euclid(2.0 * PI) - PI;
     lag / w * 1e3
 }
+
+/// Issue 32 (f): the stability count names every failed pair by case and controller and keeps
+/// the sample controller and the legacy RLS compensator apart from ours.
+#[test]
+fn stopped_runs_are_counted_by_role_and_named_by_case_and_controller() {
+    use rild_studies::benchmark::{BenchmarkSummary, CaseResult, ControllerRole};
+    let row = |case: usize, kind: ControllerKind, stops: &[&str]| CaseResult {
+        case,
+        controller: kind.name().to_owned(),
+        role: kind.role(),
+        runs: 21,
+        stopped_runs: stops.len(),
+        nominal: rild_studies::benchmark::Criteria::from_values([0.0; 9]),
+        perturbed: None,
+        all_stable: stops.is_empty(),
+        stops: stops.iter().map(|s| (*s).to_owned()).collect(),
+        description: String::new(),
+    };
+    assert_eq!(ControllerKind::Sample.role(), ControllerRole::Sample);
+    assert_eq!(ControllerKind::Adaptive.role(), ControllerRole::Legacy);
+    let summary = BenchmarkSummary {
+        cases: vec![
+            row(1, ControllerKind::Sample, &[]),
+            row(1, ControllerKind::Adaptive, &["nominal: velocity", "perturbed 2: velocity"]),
+            row(1, ControllerKind::ModelBased, &[]),
+            row(2, ControllerKind::Polynomial, &["perturbed 7: stroke"]),
+        ],
+    };
+    assert_eq!(summary.stopped_runs(ControllerRole::Ours), (1, 42));
+    assert_eq!(summary.stopped_runs(ControllerRole::Legacy), (2, 21));
+    assert_eq!(summary.stopped_runs(ControllerRole::Sample), (0, 21));
+    let failures = summary.failures();
+    let named: Vec<(usize, &str, usize, &str)> =
+        failures.iter().map(|f| (f.case, f.controller.as_str(), f.stopped_runs, f.first.as_str())).collect();
+    assert_eq!(named, [(1, "adaptive", 2, "nominal: velocity"), (2, "poly3", 1, "perturbed 7: stroke")]);
+    let text = summary.stability_text();
+    assert!(
+        text.contains("our compensators: 41 of 42 runs completed; stopped: case 2 poly3 (1 of 21)"),
+        "{text}"
+    );
+    assert!(text.contains("the sample controller: 21 of 21 runs completed\n"), "{text}");
+    assert!(text.contains("case 1 adaptive (2 of 21)"), "{text}");
+}

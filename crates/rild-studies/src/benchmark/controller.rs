@@ -301,7 +301,31 @@ pub const MODEL_BASED_KP: f64 = 0.2;
 /// of the corrections of `c₀` (the static gain varies ±0.7 % over the uncertainty), `c₁`, `c₂`.
 pub const ADAPTIVE_FF: (f64, f64, f64, f64, [f64; 3]) = (2e-4, 1.0, 2e-5, 1e-3, [0.02, 0.3, 0.5]);
 
+/// What a benchmark controller stands for in the comparison: the stability count of our
+/// compensators leaves the other two out and names them apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerRole {
+    /// The benchmark's own sample controller (the yardstick, not ours).
+    Sample,
+    /// The legacy RLS compensator of docs/rths.md §4 (`adaptive`), kept for comparison.
+    Legacy,
+    /// The project's compensators.
+    Ours,
+}
+
 impl ControllerKind {
+    /// Which group of the comparison the controller belongs to.
+    pub fn role(self) -> ControllerRole {
+        match self {
+            Self::Sample => ControllerRole::Sample,
+            Self::Adaptive => ControllerRole::Legacy,
+            Self::FeedForwardPi | Self::ModelBased | Self::AdaptiveFeedForward | Self::Polynomial => {
+                ControllerRole::Ours
+            }
+        }
+    }
+
     /// Every controller, the sample first.
     pub const ALL: [Self; 6] = [
         Self::Sample,

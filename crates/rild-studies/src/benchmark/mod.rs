@@ -40,11 +40,11 @@ pub mod study;
 pub mod substructure;
 
 pub use cases::{BuildingCase, Partition, el_centro};
-pub use controller::{BenchmarkController, ControllerKind, FeedForwardPi, SampleController};
+pub use controller::{BenchmarkController, ControllerKind, ControllerRole, FeedForwardPi, SampleController};
 pub use criteria::Criteria;
 pub use problem::DT_S;
 pub use problem::Problem;
 pub use recording::Recording;
-pub use report::{BenchmarkSummary, CaseResult, Spread, Sweep, SweepOptions, TrackingFloor, sweep};
+pub use report::{BenchmarkSummary, CaseResult, Failure, Spread, Sweep, SweepOptions, TrackingFloor, sweep};
 pub use simulation::{BENCHMARK_LIMITS, BenchmarkLoop, LoopSettings};
 pub use study::{Benchmark, BenchmarkOutcome, BenchmarkScenario};

@@ -10,7 +10,7 @@ use rild_structures::GroundMotion;
 use rild_study_kit::Observer;
 
 use super::cases::BuildingCase;
-use super::controller::ControllerKind;
+use super::controller::{ControllerKind, ControllerRole};
 use super::criteria::Criteria;
 use super::problem::DT_S;
 use super::problem::Problem;
@@ -93,6 +93,12 @@ pub struct CaseResult {
     pub case: usize,
     /// Controller name.
     pub controller: String,
+    /// Whether it is the sample controller, the legacy RLS compensator or one of ours.
+    pub role: ControllerRole,
+    /// Runs of the pair: the nominal plant and every perturbed one.
+    pub runs: usize,
+    /// Runs an interlock stopped.
+    pub stopped_runs: usize,
     /// J1–J9 with the nominal plant.
     pub nominal: Criteria,
     /// Spread over the perturbed plants (`null` when none ran).
@@ -112,6 +118,77 @@ pub struct CaseResult {
 pub struct BenchmarkSummary {
     /// One row per case and controller, case-major.
     pub cases: Vec<CaseResult>,
+}
+
+/// A case × controller pair with at least one run stopped by an interlock.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Failure {
+    /// Case number.
+    pub case: usize,
+    /// Controller name.
+    pub controller: String,
+    /// Its role in the comparison.
+    pub role: ControllerRole,
+    /// Runs stopped, of `runs`.
+    pub stopped_runs: usize,
+    /// Runs of the pair.
+    pub runs: usize,
+    /// The first stop (`"nominal: …"`, `"perturbed 3: …"`).
+    pub first: String,
+}
+
+impl BenchmarkSummary {
+    /// Every pair with a stopped run, case-major, named by case and controller.
+    pub fn failures(&self) -> Vec<Failure> {
+        self.cases
+            .iter()
+            .filter(|r| r.stopped_runs > 0)
+            .map(|r| Failure {
+                case: r.case,
+                controller: r.controller.clone(),
+                role: r.role,
+                stopped_runs: r.stopped_runs,
+                runs: r.runs,
+                first: r.stops.first().cloned().unwrap_or_default(),
+            })
+            .collect()
+    }
+
+    /// `(stopped, total)` runs of the controllers of `role`, over every case.
+    pub fn stopped_runs(&self, role: ControllerRole) -> (usize, usize) {
+        self.cases
+            .iter()
+            .filter(|r| r.role == role)
+            .fold((0, 0), |(s, t), r| (s + r.stopped_runs, t + r.runs))
+    }
+
+    /// One line per role: how many of its runs completed, and which pairs stopped.
+    pub fn stability_text(&self) -> String {
+        let mut s = String::new();
+        for (role, what) in [
+            (ControllerRole::Ours, "our compensators"),
+            (ControllerRole::Sample, "the sample controller"),
+            (ControllerRole::Legacy, "the legacy RLS compensator (adaptive)"),
+        ] {
+            let (stopped, total) = self.stopped_runs(role);
+            if total == 0 {
+                continue;
+            }
+            let _ = write!(s, "{what}: {} of {total} runs completed", total - stopped);
+            let failed: Vec<String> = self
+                .failures()
+                .into_iter()
+                .filter(|f| f.role == role)
+                .map(|f| format!("case {} {} ({} of {})", f.case, f.controller, f.stopped_runs, f.runs))
+                .collect();
+            if failed.is_empty() {
+                let _ = writeln!(s);
+            } else {
+                let _ = writeln!(s, "; stopped: {}", failed.join(", "));
+            }
+        }
+        s
+    }
 }
 
 /// The nominal-plant recordings kept for figures and CSV.
@@ -241,6 +318,9 @@ pub fn sweep(
             out.summary.cases.push(CaseResult {
                 case: number,
                 controller: kind.name().to_owned(),
+                role: kind.role(),
+                runs: 1 + plants.len(),
+                stopped_runs: stops.len(),
                 nominal: problem.criteria(&nominal),
                 perturbed: Spread::of(&perturbed),
                 all_stable: stops.is_empty(),

@@ -185,6 +185,23 @@ fn summary_json(options: &SweepOptions, sweep: &Sweep) -> serde_json::Value {
             "perfect_tracking": sweep.floors,
             "stops": sweep.summary.cases.iter().flat_map(|r| r.stops.iter().map(move |s| format!("case {} {}: {s}", r.case, r.controller))).collect::<Vec<_>>(),
         },
+        "stability": stability_json(&sweep.summary),
+    })
+}
+
+/// Stopped runs by role (our compensators, the sample controller, the legacy RLS compensator)
+/// and every pair that stopped, named by case and controller.
+fn stability_json(summary: &super::report::BenchmarkSummary) -> serde_json::Value {
+    use super::controller::ControllerRole;
+    let role = |r: ControllerRole| {
+        let (stopped, runs) = summary.stopped_runs(r);
+        serde_json::json!({ "stopped_runs": stopped, "runs": runs })
+    };
+    serde_json::json!({
+        "ours": role(ControllerRole::Ours),
+        "sample": role(ControllerRole::Sample),
+        "legacy": role(ControllerRole::Legacy),
+        "failures": summary.failures(),
     })
 }
 
@@ -235,6 +252,7 @@ fn text(
     t.push_str(
         "\n(\"perfect\": the specimen follows the target exactly, no noise; its J4–J9 are what a perfect transfer system reaches: partitioning and held force on the nominal plant, plus, on perturbed plants, the specimen k_e, c_e differing from the nominal ones the reference assumes)\n",
     );
+    let _ = write!(t, "\nstability (runs not stopped by an interlock):\n{}", sweep.summary.stability_text());
     let total_runs = sweep.summary.cases.len() * (options.perturbed + 1);
     let _ = write!(t, "\n{total_runs} runs in {elapsed_s:.1} s");
     t

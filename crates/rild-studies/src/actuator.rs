@@ -119,6 +119,7 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
         return Err(StudyError::parameter("device_count", config.device_count as f64, "must be 1 to 1000"));
     }
     validate_records(&config.records)?;
+    ControllerSpec::validate_warm_up_variants(&config.controllers)?;
     for c in &config.controllers {
         if let ControllerSpec::CfbAt { name, frequency_hz } = c {
             positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;
@@ -169,6 +170,16 @@ pub fn validate_records(records: &[RecordChoice]) -> Result<(), StudyError> {
         }
         if let Some(d) = r.scale_to_reference_drift_m {
             positive(&format!("records[{i}].scale_to_reference_drift_m"), d)?;
+        }
+        if let Some(f) = r.scale_to_reference_force_n {
+            positive(&format!("records[{i}].scale_to_reference_force_n"), f)?;
+            if r.scale_to_reference_drift_m.is_some() {
+                return Err(StudyError::parameter(
+                    format!("records[{i}].scale_to_reference_force_n"),
+                    f,
+                    "give either scale_to_reference_drift_m or scale_to_reference_force_n, not both",
+                ));
+            }
         }
         if let Some((a, b)) = r.window_s
             && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)

@@ -1,7 +1,7 @@
 //! Configuration pieces the building experiments share: controllers, tracking law,
 //! adaptive-estimator settings, compensator and sensors.
 
-use rild_control::{AdaptiveCfbConfig, CfbConfig, FrequencyEstimator, Measurement};
+use rild_control::{AdaptiveCfbConfig, CfbConfig, FrequencyEstimator, Measurement, WarmUp};
 use rild_devices::LabSensorConfig;
 use rild_dsp::Process as _;
 use rild_rths::compensator::{
@@ -56,6 +56,16 @@ pub enum ControllerSpec {
         /// The controller whose desired force is applied.
         of: Box<ControllerSpec>,
     },
+    /// An adaptive controller `of` under another warm-up setting than the scenario's
+    /// `adaptive.warm_up` (to compare the settings side by side).
+    WithWarmUp {
+        /// Name in the tables and on the command line (`adaptive-vd-hold`).
+        name: String,
+        /// The adaptive controller (`adaptive_vd`, `adaptive_ad`, `adaptive_resonator`).
+        of: Box<ControllerSpec>,
+        /// Its warm-up setting.
+        warm_up: WarmUp,
+    },
 }
 
 impl ControllerSpec {
@@ -75,7 +85,8 @@ impl ControllerSpec {
             Self::Cfb => "cfb",
             Self::CfbAt { name, .. }
             | Self::ViscousMatched { name, .. }
-            | Self::SemiActiveBound { name, .. } => name,
+            | Self::SemiActiveBound { name, .. }
+            | Self::WithWarmUp { name, .. } => name,
             Self::AdaptiveVd => "adaptive-vd",
             Self::AdaptiveAd => "adaptive-ad",
             Self::AdaptiveResonator => "adaptive-res",
@@ -87,7 +98,7 @@ impl ControllerSpec {
     /// Whether the controller estimates the response frequency (an adaptive CFB).
     pub fn is_adaptive(&self) -> bool {
         match self {
-            Self::SemiActiveBound { of, .. } => of.is_adaptive(),
+            Self::SemiActiveBound { of, .. } | Self::WithWarmUp { of, .. } => of.is_adaptive(),
             other => matches!(other, Self::AdaptiveVd | Self::AdaptiveAd | Self::AdaptiveResonator),
         }
     }
@@ -95,17 +106,47 @@ impl ControllerSpec {
     /// Whether the controller asks for a force (every one but the passive settings).
     pub fn has_desired_force(&self) -> bool {
         match self {
-            Self::SemiActiveBound { of, .. } => of.has_desired_force(),
+            Self::SemiActiveBound { of, .. } | Self::WithWarmUp { of, .. } => of.has_desired_force(),
             other => !matches!(other, Self::PassiveOn | Self::PassiveOff | Self::ViscousMatched { .. }),
         }
     }
 
-    /// The controller that computes the desired force (itself, or the one a bound applies).
+    /// The controller that computes the desired force (itself, or the one a bound applies or a
+    /// warm-up variant sets).
     pub fn controller(&self) -> &Self {
         match self {
-            Self::SemiActiveBound { of, .. } => of.controller(),
+            Self::SemiActiveBound { of, .. } | Self::WithWarmUp { of, .. } => of.controller(),
             other => other,
         }
+    }
+
+    /// The warm-up setting this controller overrides the scenario's with, if any (through a
+    /// bound of a warm-up variant, too).
+    pub fn warm_up_override(&self) -> Option<WarmUp> {
+        match self {
+            Self::WithWarmUp { warm_up, .. } => Some(*warm_up),
+            Self::SemiActiveBound { of, .. } => of.warm_up_override(),
+            _ => None,
+        }
+    }
+
+    /// Checks that every warm-up variant in `controllers` sets an adaptive controller of its own
+    /// (not a bound, a fixed CFB or another variant); errors name the entry.
+    pub fn validate_warm_up_variants(controllers: &[Self]) -> Result<(), StudyError> {
+        for c in controllers {
+            if let Self::WithWarmUp { name, of, .. } = c
+                && !matches!(**of, Self::AdaptiveVd | Self::AdaptiveAd | Self::AdaptiveResonator)
+            {
+                return Err(StudyError::Scenario {
+                    path: format!("controllers.with_warm_up({name}).of").into(),
+                    message: format!(
+                        "`{}` is not an adaptive controller (adaptive_vd, adaptive_ad or adaptive_resonator)",
+                        of.name()
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Finds a command-line name among `configured` (the scenario's own list, which may hold
@@ -207,6 +248,18 @@ pub struct AdaptiveSettings {
     pub max_frequency_hz: f64,
     /// RMS displacement over the window below which the nominal frequency is used (m).
     pub min_rms_displacement_m: f64,
+    /// What the estimators compute before their window is full (default
+    /// [`default_warm_up`]: a zero-filled window; docs/theory.md §7 says why).
+    #[serde(default = "default_warm_up")]
+    pub warm_up: WarmUp,
+}
+
+/// The studies' warm-up when a scenario names none: a moving window whose delay line starts at
+/// zero ([`WarmUp::ZeroFilled`]), as a block-diagram implementation of the source's
+/// estimators (§9.2–§9.3) computes; `rild_control`'s own default stays
+/// [`WarmUp::HoldNominal`].
+pub const fn default_warm_up() -> WarmUp {
+    WarmUp::ZeroFilled
 }
 
 /// What every controller is built from: the scenario's step, `η`, tunings and adaptive
@@ -253,7 +306,7 @@ impl ControllerSettings<'_> {
                 max_frequency_hz: a.max_frequency_hz,
                 min_rms_displacement_m: a.min_rms_displacement_m,
                 clip_to_dissipative: false,
-                warm_up: rild_control::WarmUp::HoldNominal,
+                warm_up: spec.warm_up_override().unwrap_or(a.warm_up),
             };
             Ok(AnyController::Adaptive(Box::new(c.build(dt).map_err(err)?)))
         };
@@ -266,7 +319,8 @@ impl ControllerSettings<'_> {
             ControllerSpec::PassiveOn
             | ControllerSpec::PassiveOff
             | ControllerSpec::ViscousMatched { .. }
-            | ControllerSpec::SemiActiveBound { .. } => Ok(AnyController::Passive),
+            | ControllerSpec::SemiActiveBound { .. }
+            | ControllerSpec::WithWarmUp { .. } => Ok(AnyController::Passive),
         }
     }
 

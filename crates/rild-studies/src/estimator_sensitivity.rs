@@ -52,6 +52,10 @@ pub struct EstimatorSensitivityConfig {
     pub max_frequency_hz: f64,
     /// RMS drift over the window below which the nominal frequency is used (m).
     pub min_rms_displacement_m: f64,
+    /// What the estimators compute before their window is full (default: a zero-filled
+    /// window; docs/theory.md §7).
+    #[serde(default = "crate::config::default_warm_up")]
+    pub warm_up: rild_control::WarmUp,
 }
 
 /// Largest window the study accepts (samples): 1000 Hz × 8 s.
@@ -78,6 +82,12 @@ pub struct Cell {
     pub mean_bias_hz: f64,
     /// Mean |estimate − ridge| over that share (Hz).
     pub mean_abs_deviation_hz: f64,
+    /// Mean estimate − energy-weighted scalogram frequency over the strong motion (Hz).
+    pub weighted_mean_bias_hz: f64,
+    /// Mean |estimate − weighted frequency| over the strong motion (Hz): the grading metric.
+    pub weighted_mean_abs_deviation_hz: f64,
+    /// The estimate's lag behind the weighted frequency over the strong motion (s).
+    pub lag_s: f64,
 }
 
 /// What a run produced.
@@ -190,7 +200,7 @@ fn run_into(
     let ground =
         rild_study_kit::records::load_ground_motion(&config.record.name, config.record.scale, config.dt_s)?;
     let [x, v, a] = response(&structure, link, &ground, config.dt_s)?;
-    let ridge = cwt_ridge(&x, config.dt_s)?;
+    let ridge = cwt_ridge(&x, config.dt_s, Some(&ground))?;
 
     let mut cells = Vec::new();
     let mut traces = Vec::new();
@@ -209,7 +219,7 @@ fn run_into(
                 max_frequency_hz: config.max_frequency_hz,
                 min_rms_displacement_m: config.min_rms_displacement_m,
                 clip_to_dissipative: false,
-                warm_up: rild_control::WarmUp::HoldNominal,
+                warm_up: config.warm_up,
             };
             let mut controller =
                 c.build::<f64, CAPACITY>(config.dt_s).map_err(|source| StudyError::Control {
@@ -230,6 +240,9 @@ fn run_into(
                 active_share: t.active_share,
                 mean_bias_hz: t.mean_bias_hz,
                 mean_abs_deviation_hz: t.mean_abs_deviation_hz,
+                weighted_mean_bias_hz: t.weighted_mean_bias_hz,
+                weighted_mean_abs_deviation_hz: t.weighted_mean_abs_deviation_hz,
+                lag_s: t.lag_s,
             });
             row.push(estimate.iter().step_by(ridge.decimation).map(|w| w / std::f64::consts::TAU).collect());
         }
@@ -294,18 +307,24 @@ pub fn table(summary: &Summary) -> String {
         1.0 / summary.fundamental_frequency_hz,
         summary.fundamental_frequency_hz
     );
-    out.push_str("rate_hz  range_s  estimator   active   bias_hz  |dev|_hz\n");
+    out.push_str(
+        "(bias and |dev| against the CWT ridge over the record; w-bias, w-|dev| and lag against the energy-weighted scalogram frequency over the strong motion)\n",
+    );
+    out.push_str("rate_hz  range_s  estimator   active   bias_hz  |dev|_hz  w-bias_hz  w-|dev|_hz  lag_s\n");
     for c in &summary.cells {
         // Writing to a String cannot fail.
         let _ = writeln!(
             out,
-            "{:>7}  {:>7.3}  {:<9}  {:>6.3}  {:>+8.4}  {:>8.4}",
+            "{:>7}  {:>7.3}  {:<9}  {:>6.3}  {:>+8.4}  {:>8.4}  {:>+9.4}  {:>10.4}  {:>5.2}",
             c.sampling_rate_hz,
             c.sampling_range_s,
             c.estimator,
             c.active_share,
             c.mean_bias_hz,
-            c.mean_abs_deviation_hz
+            c.mean_abs_deviation_hz,
+            c.weighted_mean_bias_hz,
+            c.weighted_mean_abs_deviation_hz,
+            c.lag_s
         );
     }
     out

@@ -213,8 +213,10 @@ fn frequency(f: &FigureSet<'_>) -> Result<(), StudyError> {
             lines.push((format!("{} offline on noncausal", c.controller.name()), on_grid(w), true));
         }
     }
-    let mut series =
-        vec![Series { label: "CWT ridge (noncausal drift)".into(), x: &t, y: &ridge.hz, dashed: false }];
+    let mut series = vec![
+        Series { label: "CWT ridge (noncausal drift)".into(), x: &t, y: &ridge.hz, dashed: false },
+        Series { label: "energy-weighted CWT frequency".into(), x: &t, y: &ridge.weighted_hz, dashed: false },
+    ];
     series.extend(lines.iter().map(|(label, y, dashed)| Series {
         label: label.clone(),
         x: &t,
@@ -224,7 +226,7 @@ fn frequency(f: &FigureSet<'_>) -> Result<(), StudyError> {
     f.write(
         "frequency.svg",
         &render(&[Chart {
-            title: "response frequency: estimates against the CWT ridge".into(),
+            title: "response frequency: estimates against the CWT ridge and weighted frequency".into(),
             x_label: "time (s)".into(),
             y_label: "frequency (Hz)".into(),
             series,

@@ -131,14 +131,75 @@ pub struct Ridge {
     pub hz: Vec<f64>,
     /// The scalogram `|W|` on the same grid (for the figure).
     pub scalogram: rild_dsp::offline::Scalogram,
+    /// The energy-weighted scalogram frequency at each grid point (Hz,
+    /// [`weighted_frequency_hz`]): what the estimates are graded against.
+    pub weighted_hz: Vec<f64>,
+    /// Grid points of the strong motion, the 5–95 % Arias-intensity span of the ground motion
+    /// (the whole grid when no ground motion is given).
+    pub strong_motion: (usize, usize),
+}
+
+/// Morlet centre frequency `ω₀` of the CWT the ridge and the weighted frequency come from.
+const MORLET_OMEGA0: f64 = 6.0;
+
+/// Per sample of `scalogram`, the energy-weighted scalogram frequency (Hz): the `|W|²`-weighted
+/// mean scale `s̄ = Σ s_k|W_k|²Δs_k / Σ |W_k|²Δs_k` over the analysis rows, returned as
+/// `ω₀/(2π s̄)`. For a tone `|W|²` is exactly a Gaussian in `s` centred on the tone's scale, so
+/// the result is the tone's frequency whatever the grid (once it spans the Gaussian); for a
+/// mixture it is the power-weighted mean in scale. NaN where the column has no energy.
+pub fn weighted_frequency_hz(scalogram: &rild_dsp::offline::Scalogram, omega0: f64) -> Vec<f64> {
+    let f = &scalogram.frequency_hz;
+    let scale: Vec<f64> = f.iter().map(|fk| omega0 / (TAU * fk)).collect();
+    // Δs_k by central differences on the (decreasing) scale grid.
+    let width: Vec<f64> = (0..scale.len())
+        .map(|k| {
+            let lo = scale[k.saturating_sub(1)];
+            let hi = scale[(k + 1).min(scale.len() - 1)];
+            0.5 * (lo - hi).abs()
+        })
+        .collect();
+    (0..scalogram.samples)
+        .map(|n| {
+            let (mut num, mut den) = (0.0, 0.0);
+            for (k, (s, ds)) in scale.iter().zip(&width).enumerate() {
+                let w = scalogram.at(k, n).unwrap_or(0.0);
+                let e = w * w * ds;
+                num += s * e;
+                den += e;
+            }
+            if den > 0.0 { omega0 / (TAU * num / den) } else { f64::NAN }
+        })
+        .collect()
+}
+
+/// First and last sample of the span between `lo` and `hi` (fractions, 0.05 and 0.95) of the
+/// Arias intensity `∫a² dt` of `ground` (the constant factor π/2g cancels in the fractions).
+pub fn arias_span(ground: &[f64], lo: f64, hi: f64) -> (usize, usize) {
+    let total: f64 = ground.iter().map(|a| a * a).sum();
+    if !(total > 0.0) {
+        return (0, ground.len().saturating_sub(1));
+    }
+    let (mut cumulative, mut first, mut last) = (0.0, None, ground.len().saturating_sub(1));
+    for (i, a) in ground.iter().enumerate() {
+        cumulative += a * a;
+        if first.is_none() && cumulative >= lo * total {
+            first = Some(i);
+        }
+        if cumulative >= hi * total {
+            last = i;
+            break;
+        }
+    }
+    (first.unwrap_or(0), last)
 }
 
 /// Frequency grid of the ridge search (Hz): below the slowest isolation mode to above the
 /// substructures' first modes.
 const RIDGE_BAND_HZ: (f64, f64, usize) = (0.1, 2.0, 80);
 
-/// The ridge and scalogram of `drift_m` sampled at `dt_s`.
-pub fn cwt_ridge(drift_m: &[f64], dt_s: f64) -> Result<Ridge, StudyError> {
+/// The ridge, scalogram and weighted frequency of `drift_m` sampled at `dt_s`, with the strong
+/// motion of `ground_m_per_s2` (same step; `None`: the whole record).
+pub fn cwt_ridge(drift_m: &[f64], dt_s: f64, ground_m_per_s2: Option<&[f64]>) -> Result<Ridge, StudyError> {
     let err = |source| StudyError::Signal { context: "CWT of the reference drift", source };
     let decimation = ((0.05 / dt_s).round() as usize).max(1);
     let coarse: Vec<f64> = drift_m.iter().step_by(decimation).copied().collect();
@@ -149,13 +210,19 @@ pub fn cwt_ridge(drift_m: &[f64], dt_s: f64) -> Result<Ridge, StudyError> {
         coarse.len(),
         coarse_dt,
         frequencies,
-        6.0,
+        MORLET_OMEGA0,
         rild_structures::fft_friendly_length(2 * coarse.len()),
     )
     .map_err(err)?;
     let hz = cwt.ridge_hz(&coarse).map_err(err)?;
     let scalogram = cwt.scalogram(&coarse).map_err(err)?;
-    Ok(Ridge { decimation, dt_s: coarse_dt, hz, scalogram })
+    let weighted_hz = weighted_frequency_hz(&scalogram, MORLET_OMEGA0);
+    let last = hz.len().saturating_sub(1);
+    let strong_motion = ground_m_per_s2.map_or((0, last), |g| {
+        let (a, b) = arias_span(g, 0.05, 0.95);
+        ((a / decimation).min(last), (b / decimation).min(last))
+    });
+    Ok(Ridge { decimation, dt_s: coarse_dt, hz, scalogram, weighted_hz, strong_motion })
 }
 
 /// Mean bias and mean |deviation| (Hz) of an estimate (rad/s, loop rate) from the ridge over
@@ -177,8 +244,44 @@ fn deviation_from_ridge(estimate_rad_s: &[f64], ridge: &Ridge, nominal_hz: f64) 
     (active as f64 / points.max(1) as f64, bias / active as f64, abs / active as f64)
 }
 
+/// Mean bias and mean |deviation| (Hz) of an estimate (rad/s, loop rate) from the weighted
+/// scalogram frequency over the strong motion, where the estimate is adaptive, and the
+/// estimate's lag behind it (s; the cross-correlation delay of the estimate against the
+/// weighted frequency over the strong motion, mean removed, searched within ±8 s).
+fn deviation_from_weighted(estimate_rad_s: &[f64], ridge: &Ridge, nominal_hz: f64) -> (f64, f64, f64) {
+    let (a, b) = ridge.strong_motion;
+    let grid: Vec<f64> = estimate_rad_s.iter().step_by(ridge.decimation).map(|w| w / TAU).collect();
+    let end = (b + 1).min(grid.len()).min(ridge.weighted_hz.len());
+    if a >= end {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    let (mut bias, mut abs, mut active) = (0.0, 0.0, 0usize);
+    for (f, r) in grid[a..end].iter().zip(&ridge.weighted_hz[a..end]) {
+        if f.is_finite() && r.is_finite() && (f - nominal_hz).abs() > 1e-9 * nominal_hz {
+            bias += f - r;
+            abs += (f - r).abs();
+            active += 1;
+        }
+    }
+    let (bias, abs) =
+        if active == 0 { (f64::NAN, f64::NAN) } else { (bias / active as f64, abs / active as f64) };
+    let centred = |y: &[f64]| {
+        let m = y.iter().sum::<f64>() / y.len() as f64;
+        y.iter().map(|v| if v.is_finite() { v - m } else { 0.0 }).collect::<Vec<_>>()
+    };
+    let (reference, estimate) = (centred(&ridge.weighted_hz[a..end]), centred(&grid[a..end]));
+    let max_lag = ((8.0 / ridge.dt_s) as usize).min(end - a).saturating_sub(3);
+    let lag = if max_lag >= 1 {
+        rild_dsp::cross_correlation_delay(&reference, &estimate, ridge.dt_s, max_lag)
+            .map_or(f64::NAN, |d| d.delay_s)
+    } else {
+        f64::NAN
+    };
+    (bias, abs, lag)
+}
+
 /// How a closed-loop estimate and the same estimator run offline on the reference follow the
-/// ridge.
+/// ridge and the weighted scalogram frequency.
 pub fn frequency_tracking(
     closed_loop_rad_s: &[f64],
     offline_rad_s: &[f64],
@@ -189,11 +292,76 @@ pub fn frequency_tracking(
         deviation_from_ridge(closed_loop_rad_s, ridge, nominal_hz);
     let (_, offline_mean_bias_hz, offline_mean_abs_deviation_hz) =
         deviation_from_ridge(offline_rad_s, ridge, nominal_hz);
+    let (weighted_mean_bias_hz, weighted_mean_abs_deviation_hz, lag_s) =
+        deviation_from_weighted(closed_loop_rad_s, ridge, nominal_hz);
+    let (offline_weighted_mean_bias_hz, offline_weighted_mean_abs_deviation_hz, offline_lag_s) =
+        deviation_from_weighted(offline_rad_s, ridge, nominal_hz);
+    let (a, b) = ridge.strong_motion;
     FrequencyTracking {
+        strong_motion_s: (a as f64 * ridge.dt_s, b as f64 * ridge.dt_s),
+        weighted_mean_bias_hz,
+        weighted_mean_abs_deviation_hz,
+        lag_s,
+        offline_weighted_mean_bias_hz,
+        offline_weighted_mean_abs_deviation_hz,
+        offline_lag_s,
         active_share,
         mean_bias_hz,
         mean_abs_deviation_hz,
         offline_mean_bias_hz,
         offline_mean_abs_deviation_hz,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 32 (b): on a frequency-modulated tone (0.5 ± 0.1 Hz, period 100 s) the
+    /// energy-weighted scalogram frequency follows the known instantaneous frequency within 1 %
+    /// away from the record ends (cone of influence): the CWT's time resolution, about 2.7 s at
+    /// 0.5 Hz, smooths a 100 s modulation by about 1.4 %, 0.3 % of the frequency. An estimate
+    /// that reports the instantaneous frequency 2 s late shows a 2 s lag.
+    #[test]
+    fn the_weighted_frequency_follows_a_modulated_tone_and_a_late_estimate_shows_its_lag() {
+        let dt = 0.0005;
+        let (centre, swing, period, duration) = (0.5, 0.1, 100.0, 200.0);
+        let n = (duration / dt) as usize;
+        let instantaneous = |t: f64| centre + swing * (TAU * t / period).sin();
+        let phase = |t: f64| TAU * (centre * t - swing * period / TAU * (TAU * t / period).cos());
+        let drift: Vec<f64> = (0..n).map(|i| phase(i as f64 * dt).sin()).collect();
+        let ground: Vec<f64> = vec![1.0; n];
+        let ridge = cwt_ridge(&drift, dt, Some(&ground)).unwrap();
+        // A constant ground motion has its 5–95 % Arias span at 5 % and 95 % of the record.
+        let (a, b) = ridge.strong_motion;
+        assert!((a as f64 * ridge.dt_s - 10.0).abs() < 0.1 && (b as f64 * ridge.dt_s - 190.0).abs() < 0.1);
+        let mut worst: f64 = 0.0;
+        for (i, f) in ridge.weighted_hz.iter().enumerate() {
+            let t = i as f64 * ridge.dt_s;
+            if (15.0..duration - 15.0).contains(&t) {
+                worst = worst.max((f / instantaneous(t) - 1.0).abs());
+            }
+        }
+        assert!(worst < 0.01, "worst relative error {worst}");
+        let late: Vec<f64> = (0..n).map(|i| TAU * instantaneous(i as f64 * dt - 2.0)).collect();
+        let t = frequency_tracking(&late, &late, &ridge, 0.25);
+        assert!((t.lag_s - 2.0).abs() < 0.1, "lag {} s", t.lag_s);
+        assert!(t.weighted_mean_abs_deviation_hz > 0.004, "{}", t.weighted_mean_abs_deviation_hz);
+        // On time, the estimate agrees with the weighted frequency and shows no lag.
+        let on_time: Vec<f64> = (0..n).map(|i| TAU * instantaneous(i as f64 * dt)).collect();
+        let t = frequency_tracking(&on_time, &on_time, &ridge, 0.25);
+        assert!(t.lag_s.abs() < 0.1, "lag {} s", t.lag_s);
+        assert!(t.weighted_mean_abs_deviation_hz < 0.005, "{}", t.weighted_mean_abs_deviation_hz);
+    }
+
+    #[test]
+    fn the_arias_span_brackets_the_energy() {
+        let mut g = vec![0.0; 100];
+        g[10] = 1.0;
+        g[50] = 3.0;
+        g[90] = 1.0;
+        // Energies 1, 9, 1 of 11: 5 % is reached at 10, 95 % at 90.
+        assert_eq!(arias_span(&g, 0.05, 0.95), (10, 90));
+        assert_eq!(arias_span(&[0.0; 4], 0.05, 0.95), (0, 3));
     }
 }

@@ -72,9 +72,16 @@ pub fn record_of<'a>(config: &'a ActuatorRthsConfig, name: &str) -> Result<&'a R
             config.records.iter().map(|r| r.name.as_str()).collect::<Vec<_>>().join(", ")
         ),
     })?;
-    if found.scale_to_reference_drift_m.is_some() {
+    let found_scale = if found.scale_to_reference_drift_m.is_some() {
+        Some("scale_to_reference_drift_m")
+    } else if found.scale_to_reference_force_n.is_some() {
+        Some("scale_to_reference_force_n")
+    } else {
+        None
+    };
+    if let Some(field) = found_scale {
         return Err(StudyError::Scenario {
-            path: format!("records({name}).scale_to_reference_drift_m").into(),
+            path: format!("records({name}).{field}").into(),
             message: "the site runs without the noncausal reference; give the record a fixed scale"
                 .to_owned(),
         });

@@ -211,7 +211,7 @@ fn run_record<E: Experiment>(
     check_budget(config, p, record, ground.len())?;
     let staged = ctx.output.stage(record_folder(&record.name, scale))?;
     let reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
-    let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s)?;
+    let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let fault_windows = config.fault_windows()?;
     let runs = run_cases(config, p, &loaded, &fault_windows, ctx)?;
@@ -448,25 +448,28 @@ fn check_budget<E: Experiment>(
 }
 
 /// The record resampled to the loop step and scaled: by its `scale`, or by the scale that
-/// makes the reference's peak interface drift `scale_to_reference_drift_m`.
+/// makes the reference's peak interface drift `scale_to_reference_drift_m` or its peak
+/// interface force `scale_to_reference_force_n` (the reference is linear: target / peak at
+/// scale 1, exact).
 fn load_scaled<E: Experiment>(
     config: &E,
     record: &RecordChoice,
     reference: &ReferenceSpec<'_>,
 ) -> Result<(Vec<f64>, f64, Vec<String>), StudyError> {
     let dt_s = config.shared().dt_s;
-    let scale = match record.scale_to_reference_drift_m {
+    let target = match (record.scale_to_reference_drift_m, record.scale_to_reference_force_n) {
+        (Some(d), _) => Some(("records.scale_to_reference_drift_m", d, Signal::Drift(reference.link))),
+        (None, Some(f)) => Some(("records.scale_to_reference_force_n", f, Signal::DeviceForce)),
+        (None, None) => None,
+    };
+    let scale = match target {
         None => record.scale,
-        Some(target) => {
+        Some((field, target, signal)) => {
             let unit = config.ground_motion(load_ground_motion(&record.name, 1.0, dt_s)?)?;
-            let drift = noncausal(reference, &unit, dt_s)?;
-            let peak = rild_dsp::peak(drift.get(Signal::Drift(reference.link))).unwrap_or(0.0);
+            let response = noncausal(reference, &unit, dt_s)?;
+            let peak = rild_dsp::peak(response.get(signal)).unwrap_or(0.0);
             if !(peak > 0.0) {
-                return Err(StudyError::parameter(
-                    "records.scale_to_reference_drift_m",
-                    target,
-                    "the record produces no drift to scale",
-                ));
+                return Err(StudyError::parameter(field, target, "the record produces no response to scale"));
             }
             target / peak
         }
@@ -485,9 +488,10 @@ fn header<E: Experiment>(
     samples: usize,
     summary: &Summary,
 ) -> Result<String, StudyError> {
-    let scaled_by = match record.scale_to_reference_drift_m {
-        Some(d) => format!(" (scale found: noncausal peak isolation drift {d} m)"),
-        None => String::new(),
+    let scaled_by = match (record.scale_to_reference_drift_m, record.scale_to_reference_force_n) {
+        (Some(d), _) => format!(" (scale found: noncausal peak isolation drift {d} m)"),
+        (None, Some(f)) => format!(" (scale found: noncausal peak interface force {} MN)", f / 1e6),
+        (None, None) => String::new(),
     };
     let note = record.note.as_ref().map_or(String::new(), |n| format!("\nnote: {n}"));
     Ok(format!(

@@ -114,6 +114,23 @@ pub struct FrequencyTracking {
     pub offline_mean_bias_hz: f64,
     /// Mean |offline estimate − ridge| (Hz).
     pub offline_mean_abs_deviation_hz: f64,
+    /// The strong motion (s): the 5–95 % Arias-intensity span of the ground motion, over which
+    /// the weighted-frequency numbers below are taken.
+    pub strong_motion_s: (f64, f64),
+    /// Mean of estimate − energy-weighted scalogram frequency over the strong motion (Hz),
+    /// where the estimate is adaptive (`crate::metrics::weighted_frequency_hz`).
+    pub weighted_mean_bias_hz: f64,
+    /// Mean |estimate − weighted frequency| over the strong motion (Hz): the grading metric.
+    pub weighted_mean_abs_deviation_hz: f64,
+    /// The estimate's lag behind the weighted frequency (s): cross-correlation delay over the
+    /// strong motion, means removed (positive: the estimate is late).
+    pub lag_s: f64,
+    /// The same three for the estimator fed the noncausal response offline.
+    pub offline_weighted_mean_bias_hz: f64,
+    /// Offline mean |estimate − weighted frequency| (Hz).
+    pub offline_weighted_mean_abs_deviation_hz: f64,
+    /// Offline lag (s).
+    pub offline_lag_s: f64,
 }
 
 /// The whole `summary.json` for one record.

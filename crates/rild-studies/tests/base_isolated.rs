@@ -246,3 +246,56 @@ fn tracking_settings_are_selected_and_checked() {
     let e = actuator::validate(&bound_of_passive).unwrap_err().to_string();
     assert!(e.contains("bound-of-passive") && e.contains("passive-on"), "{e}");
 }
+
+fn hachinohe(scale: f64, seconds: f64, dt: f64) -> Vec<f64> {
+    let mut ag = rild_study_kit::records::load_ground_motion("hachinohe-ns", scale, dt).unwrap();
+    ag.truncate((seconds / dt) as usize);
+    ag
+}
+
+fn desired_force(c: &BaseIsolatedConfig, name: &str, ag: &[f64]) -> Vec<f64> {
+    let spec = ControllerName::parse(name, &c.controllers).unwrap();
+    let (outcome, r) = run(c, &spec, ag);
+    assert_eq!(outcome, Outcome::Completed, "{name}");
+    r.column(rild_rths::channel::Channel::DesiredForce).unwrap()
+}
+
+/// Issue 32 (a): the warm-up is a scenario setting (zero-filled window by default), and the
+/// shipped scenario runs the adaptive laws under the other two settings beside it. Over the
+/// first 3 s of 50 % Hachinohe (the 4 s window not yet full) holding the nominal frequency asks
+/// for exactly fixed CFB's force; the zero-filled and growing windows estimate and differ.
+#[test]
+fn the_warm_up_setting_decides_what_the_adaptive_laws_ask_for_before_the_window_fills() {
+    let c = config();
+    assert_eq!(c.adaptive.warm_up, rild_control::WarmUp::ZeroFilled);
+    for (name, warm_up) in [
+        ("adaptive-vd-hold", rild_control::WarmUp::HoldNominal),
+        ("adaptive-ad-hold", rild_control::WarmUp::HoldNominal),
+        ("adaptive-vd-grow", rild_control::WarmUp::GrowWindow),
+        ("adaptive-ad-grow", rild_control::WarmUp::GrowWindow),
+    ] {
+        let spec = ControllerName::parse(name, &c.controllers).unwrap();
+        assert_eq!(spec.warm_up_override(), Some(warm_up), "{name}");
+        assert!(spec.is_adaptive(), "{name}");
+    }
+    let ag = hachinohe(0.5, 3.0, c.dt_s);
+    let cfb = desired_force(&c, "cfb", &ag);
+    let hold = desired_force(&c, "adaptive-vd-hold", &ag);
+    assert!(cfb.iter().any(|f| f.abs() > 1e3), "the run asks for force");
+    assert!(cfb.iter().zip(&hold).all(|(a, b)| a.to_bits() == b.to_bits()), "hold-nominal is CFB");
+    let largest_gap = |other: &[f64]| cfb.iter().zip(other).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let peak = rild_dsp::peak(&cfb).unwrap();
+    for name in ["adaptive-vd", "adaptive-vd-grow", "adaptive-ad"] {
+        let gap = largest_gap(&desired_force(&c, name, &ag));
+        assert!(gap > 0.05 * peak, "{name}: {gap} N of {peak} N");
+    }
+    // A warm-up variant must set an adaptive law of its own.
+    let mut bad = c.clone();
+    bad.controllers.push(ControllerName::WithWarmUp {
+        name: "cfb-hold".into(),
+        of: Box::new(ControllerName::Cfb),
+        warm_up: rild_control::WarmUp::HoldNominal,
+    });
+    let err = actuator::validate(&bad).unwrap_err().to_string();
+    assert!(err.contains("with_warm_up(cfb-hold)"), "{err}");
+}

@@ -226,6 +226,7 @@ fn the_summary_lists_each_fault_and_every_case_the_steps_it_acted_on() {
         name: name.clone(),
         scale: 0.3,
         scale_to_reference_drift_m: None,
+        scale_to_reference_force_n: None,
         note: None,
         window_s: None,
     }];

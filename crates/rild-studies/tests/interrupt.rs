@@ -45,6 +45,7 @@ fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_mark
         name: "kobe-jma-ns".into(),
         scale: 0.3,
         scale_to_reference_drift_m: None,
+        scale_to_reference_force_n: None,
         note: None,
         window_s: None,
     }];

@@ -87,6 +87,7 @@ fn a_loop_step_that_would_fill_memory_is_refused_before_the_reference_and_nothin
         name: "kobe-jma-ns".into(),
         scale: 0.3,
         scale_to_reference_drift_m: None,
+        scale_to_reference_force_n: None,
         note: None,
         window_s: None,
     }];

@@ -20,6 +20,7 @@ fn a_short_run_writes_summary_csv_and_figures_in_the_shared_schema() {
         name: path.display().to_string(),
         scale: 0.3,
         scale_to_reference_drift_m: None,
+        scale_to_reference_force_n: None,
         note: Some("the first 10 s of Kobe".into()),
         window_s: Some((2.0, 6.0)),
     }];

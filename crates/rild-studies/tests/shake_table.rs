@@ -26,6 +26,7 @@ fn record(path: &std::path::Path, scale: f64) -> RecordChoice {
         name: path.display().to_string(),
         scale,
         scale_to_reference_drift_m: None,
+        scale_to_reference_force_n: None,
         note: None,
         window_s: None,
     }

@@ -16,12 +16,17 @@ pub struct RecordChoice {
     /// Record name (`hachinohe-ns`, …) or path to a record file.
     pub name: String,
     /// Amplitude scale (e.g. 0.5 for "50% Hachinohe"); replaced by the scale found when
-    /// `scale_to_reference_drift_m` is set.
+    /// `scale_to_reference_drift_m` or `scale_to_reference_force_n` is set.
     pub scale: f64,
     /// Scale the record so that the noncausal reference's peak interface drift is this (m).
     /// The reference is linear in the input, so the scale is exact: target / drift at scale 1.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scale_to_reference_drift_m: Option<f64>,
+    /// Scale the record so that the noncausal reference's peak interface force (the ideal RILD
+    /// force `ηk·x̃`, all devices together) is this (N); exact for the same reason. Excludes
+    /// `scale_to_reference_drift_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale_to_reference_force_n: Option<f64>,
     /// A line printed with the record's results and kept in `summary.json` (e.g. that the
     /// record stands in for another).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -229,6 +229,7 @@ impl Edits {
             name: name.to_owned(),
             scale,
             scale_to_reference_drift_m: None,
+            scale_to_reference_force_n: None,
             note: None,
             window_s: None,
         }

@@ -198,7 +198,7 @@ impl NonlinearIsolationConfig {
             max_frequency_hz: a.max_frequency_hz,
             min_rms_displacement_m: a.min_rms_displacement_m,
             clip_to_dissipative: false,
-            warm_up: rild_control::WarmUp::HoldNominal,
+            warm_up: a.warm_up,
         };
         let controller = c
             .build::<f64, ADAPTIVE_WINDOW_CAPACITY>(self.dt_s)

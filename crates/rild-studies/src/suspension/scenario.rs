@@ -146,6 +146,10 @@ pub struct AdaptiveDriveSettings {
     pub band_hz: (f64, f64),
     /// Below this RMS deflection (m) over the window the nominal frequency is used.
     pub min_rms_deflection_m: f64,
+    /// What the estimator computes before its window is full (default: a zero-filled window,
+    /// as in the building studies; docs/theory.md §7).
+    #[serde(default = "crate::config::default_warm_up")]
+    pub warm_up: rild_control::WarmUp,
 }
 
 impl AdaptiveDriveSettings {
@@ -170,7 +174,7 @@ impl AdaptiveDriveSettings {
             max_frequency_hz: self.band_hz.1,
             min_rms_displacement_m: self.min_rms_deflection_m / deflection_per_coordinate.abs(),
             clip_to_dissipative: false,
-            warm_up: rild_control::WarmUp::HoldNominal,
+            warm_up: self.warm_up,
         }
     }
 }

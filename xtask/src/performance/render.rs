@@ -21,22 +21,45 @@ pub struct Output {
 /// ns per step of one loop over its repetitions.
 pub struct LoopTime {
     pub name: String,
+    /// Per step, from the wall time of each run.
     pub median_ns: f64,
     pub min_ns: f64,
     pub max_ns: f64,
+    /// Per step, the median of the thread's on-CPU time of each run (when every run has one).
+    pub cpu_median_ns: Option<f64>,
+}
+
+/// One timed run over the whole record: wall time and the thread's on-CPU time.
+#[derive(Clone, Copy)]
+pub struct RunTime {
+    pub wall: Duration,
+    pub cpu: Option<Duration>,
+}
+
+fn median_per_step(runs: impl Iterator<Item = Duration>, steps: usize) -> Vec<f64> {
+    let mut ns: Vec<f64> = runs.map(|d| d.as_secs_f64() * 1e9 / steps.max(1) as f64).collect();
+    ns.sort_by(f64::total_cmp);
+    ns
 }
 
 impl LoopTime {
-    /// From the wall time of each run over `steps` steps.
-    pub fn of(name: &str, runs: &[Duration], steps: usize) -> Self {
-        let mut ns: Vec<f64> = runs.iter().map(|d| d.as_secs_f64() * 1e9 / steps.max(1) as f64).collect();
-        ns.sort_by(f64::total_cmp);
+    /// From the times of each run over `steps` steps.
+    pub fn of(name: &str, runs: &[RunTime], steps: usize) -> Self {
+        let wall = median_per_step(runs.iter().map(|r| r.wall), steps);
+        let cpu: Option<Vec<Duration>> = runs.iter().map(|r| r.cpu).collect();
+        let cpu = cpu.map(|c| median_per_step(c.into_iter(), steps));
         Self {
             name: name.to_owned(),
-            median_ns: ns.get(ns.len() / 2).copied().unwrap_or(f64::NAN),
-            min_ns: ns.first().copied().unwrap_or(f64::NAN),
-            max_ns: ns.last().copied().unwrap_or(f64::NAN),
+            median_ns: wall.get(wall.len() / 2).copied().unwrap_or(f64::NAN),
+            min_ns: wall.first().copied().unwrap_or(f64::NAN),
+            max_ns: wall.last().copied().unwrap_or(f64::NAN),
+            cpu_median_ns: cpu.and_then(|c| c.get(c.len() / 2).copied()),
         }
+    }
+
+    /// The time a step costs: on-CPU when known, wall otherwise.
+    fn per_step_ns(&self) -> f64 {
+        self.cpu_median_ns.unwrap_or(self.median_ns)
     }
 }
 
@@ -212,8 +235,12 @@ fn steps(out: &mut String, s: &Steps) {
          recorder and the interlocks. Each loop is built outside the timing (construction allocates,\n\
          a step does not) and run over the whole record {} times; the building alone is the loop's\n\
          own substructure under the same record with no device force. Timed in this process by\n\
-         `cargo xtask performance` on the library's loops, as `cargo xtask bench [--controller NAME]` times them.\n\n\
-         | loop | median | min | max | × real time | target ≤ {} |\n|---|---|---|---|---|---|\n",
+         `cargo xtask performance` on the library's loops, as `cargo xtask bench [--controller NAME]` times them.\n\
+         Per step: the median on-CPU time of the timing thread (`/proc/thread-self/schedstat`; what a\n\
+         loaded machine inflates least, and what the real-time factor and the target use) and the\n\
+         wall time's median, min and max.\n\n\
+         | loop | on CPU | wall median | wall min | wall max | × real time | target ≤ {} |\n\
+         |---|---|---|---|---|---|---|\n",
         s.record,
         s.scale,
         count(s.step_count as f64),
@@ -221,27 +248,30 @@ fn steps(out: &mut String, s: &Steps) {
         s.repetitions,
         time(STEP_TARGET_NS),
     );
+    let cpu = |l: &LoopTime| l.cpu_median_ns.map_or_else(|| "not reported".to_owned(), time);
     for l in &s.loops {
         let _ = writeln!(
             out,
-            "| full step, {} | {} | {} | {} | {:.0} | {} |",
+            "| full step, {} | {} | {} | {} | {} | {:.0} | {} |",
             l.name,
+            cpu(l),
             time(l.median_ns),
             time(l.min_ns),
             time(l.max_ns),
-            s.dt_s * 1e9 / l.median_ns,
-            verdict(l.median_ns, STEP_TARGET_NS)
+            s.dt_s * 1e9 / l.per_step_ns(),
+            verdict(l.per_step_ns(), STEP_TARGET_NS)
         );
     }
     let b = &s.building;
     let _ = writeln!(
         out,
-        "| {} | {} | {} | {} | {:.0} | |",
+        "| {} | {} | {} | {} | {} | {:.0} | |",
         b.name,
+        cpu(b),
         time(b.median_ns),
         time(b.min_ns),
         time(b.max_ns),
-        s.dt_s * 1e9 / b.median_ns
+        s.dt_s * 1e9 / b.per_step_ns()
     );
 }
 

@@ -1,6 +1,8 @@
 //! The full RTHS step and the building alone, timed in this process on the library's loops:
 //! the base-isolated scenario as committed, 30 % Kobe, each loop built outside the timing
-//! (construction allocates, a step does not) and run over the whole record.
+//! (construction allocates, a step does not) and run over the whole record. Each run is timed
+//! twice: wall time, and the time this thread was on a CPU (`/proc/thread-self/schedstat`, in
+//! nanoseconds), which a loaded machine inflates far less than the wall time.
 
 use std::time::{Duration, Instant};
 
@@ -13,7 +15,7 @@ use rild_studies::config::ControllerSpec;
 use rild_study_kit::records::load_ground_motion;
 use rild_study_kit::{Study as _, read_scenario};
 
-use super::render::{LoopTime, Steps};
+use super::render::{LoopTime, RunTime, Steps};
 
 /// The record and scale of `cargo xtask bench`'s defaults.
 pub const RECORD: &str = "kobe-jma-ns";
@@ -67,10 +69,21 @@ pub fn measure(repetitions: usize) -> crate::Result<Steps> {
     })
 }
 
-/// Runs `f` once, out of line so the timed region is the call alone.
+/// Runs `f` once, out of line so the timed region is the call alone: its value, wall time and
+/// on-CPU time (when the kernel reports it).
 #[inline(never)]
-fn timed<T>(f: impl FnOnce() -> T) -> (T, Duration) {
+fn timed<T>(f: impl FnOnce() -> T) -> (T, RunTime) {
+    let cpu_start = thread_cpu_ns();
     let start = Instant::now();
     let value = f();
-    (value, start.elapsed())
+    let wall = start.elapsed();
+    let cpu =
+        thread_cpu_ns().zip(cpu_start).map(|(end, start)| Duration::from_nanos(end.saturating_sub(start)));
+    (value, RunTime { wall, cpu })
+}
+
+/// The time this thread has spent on a CPU: the first field of `/proc/thread-self/schedstat`.
+fn thread_cpu_ns() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    stat.split_whitespace().next()?.parse().ok()
 }

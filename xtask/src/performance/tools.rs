@@ -58,7 +58,7 @@ pub fn callgrind(setting: &Setting) -> crate::Result<Measured<Instructions>> {
     let (building, _, building_command) =
         callgrind_run(setting, "xtask::bench::structure_only_run", &building_file)?;
     let mut annotate = Command::new("callgrind_annotate");
-    annotate.args(["--inclusive=yes", "--threshold=100"]).arg(&full_file);
+    annotate.args(["--inclusive=yes", "--threshold=100", "--auto=no"]).arg(&full_file);
     let annotate_command = child::describe(&annotate);
     let listing = child::run(annotate, 5 * MINUTE)?.stdout;
     let valgrind = child::run(
@@ -83,24 +83,45 @@ pub fn callgrind(setting: &Setting) -> crate::Result<Measured<Instructions>> {
     }))
 }
 
-/// The functions below the collected one in `callgrind_annotate --inclusive=yes` output, with
-/// their inclusive cost, from 1 % of `total` up: lines `1,234 (12.3%)  file:function [object]`;
-/// the collected function and its callers cost all of `total` and are left out.
+/// The functions below the collected one in `callgrind_annotate --inclusive=yes --auto=no`
+/// output, with their inclusive cost, from 1 % of `total` up: lines
+/// `1,234 (12.3%)  file:function [object]`. Only rows naming an object are a function's own
+/// total (rows without one are code of another file inlined into it), so those are kept, one
+/// per function (the largest); the collected function and its callers cost all of `total` and
+/// are left out. The table ends at the first blank line after it starts.
 pub fn inclusive_costs(listing: &str, total: u64) -> Vec<(String, u64)> {
-    let mut rows: Vec<(String, u64)> = listing
-        .lines()
-        .filter_map(|line| {
-            let (count, rest) = line.trim_start().split_once(' ')?;
-            let cost: u64 = count.replace(',', "").parse().ok()?;
-            let (_, located) = rest.trim_start().split_once(")  ")?;
-            let (_, function) = located.split_once(':')?;
-            let function = function.rsplit_once(" [").map_or(function, |(f, _)| f);
-            Some((shorten(function.trim()), cost))
-        })
-        .filter(|&(_, cost)| cost < total && cost * 100 >= total)
-        .collect();
-    rows.dedup();
+    let mut rows: Vec<(String, u64)> = Vec::new();
+    let mut in_table = false;
+    for line in listing.lines() {
+        let Some(row) = function_row(line) else {
+            if in_table && line.trim().is_empty() {
+                break;
+            }
+            continue;
+        };
+        in_table = true;
+        let (function, cost) = row;
+        if cost >= total || cost * 100 < total {
+            continue;
+        }
+        match rows.iter_mut().find(|(f, _)| *f == function) {
+            Some(seen) => seen.1 = seen.1.max(cost),
+            None => rows.push((function, cost)),
+        }
+    }
+    rows.sort_by(|a, b| b.1.cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
     rows
+}
+
+/// One `cost (percent)  file:function [object]` row: the shortened function and its cost;
+/// `None` for headers, totals and rows without an object.
+fn function_row(line: &str) -> Option<(String, u64)> {
+    let (count, rest) = line.trim_start().split_once(' ')?;
+    let cost: u64 = count.replace(',', "").parse().ok()?;
+    let (_, located) = rest.trim_start().split_once(")  ")?;
+    let (located, _object) = located.trim_end().strip_suffix(']')?.rsplit_once(" [")?;
+    let (_, function) = located.split_once(':')?;
+    Some((shorten(function.trim()), cost))
 }
 
 /// A function's name without the generic arguments of its types (`Foo<A, B<C>>` → `Foo`),
@@ -301,10 +322,19 @@ mod tests {
 Ir                  file:function
 --------------------------------------------------------------------------------
 1,000,000 (100.0%)  ???:main [/x/xtask]
-1,000,000 (100.0%)  ???:xtask::bench::full_run [/x/xtask]
-  731,000 (73.10%)  ???:<rild_rths::substructure::LinearSubstructure as rild_dsp::Process<rild_rths::hybrid::SubstructureInput, rild_rths::hybrid::SubstructureOutput>>::process [/x/xtask]
+1,000,000 (100.0%)  /x/bench.rs:xtask::bench::full_run [/x/xtask]
+  990,000 (99.00%)  /x/fixed_step.rs:xtask::bench::full_run
+  731,000 (73.10%)  /x/substructure.rs:<rild_rths::substructure::LinearSubstructure as rild_dsp::Process<rild_rths::hybrid::SubstructureInput, rild_rths::hybrid::SubstructureOutput>>::process [/x/xtask]
+  200,000 (20.00%)  /x/linalg.rs:<rild_rths::substructure::LinearSubstructure as rild_dsp::Process<A>>::process
    76,000 ( 7.60%)  ./s_tanh.c:tanh [/usr/lib/libm.so.6]
+   80,000 ( 8.00%)  /x/zoh.rs:rild_structures::time::Integrator::step [/x/xtask]
+   90,000 ( 9.00%)  /x/mod.rs:rild_structures::time::Integrator::step [/x/xtask]
     9,000 ( 0.90%)  ???:core::fmt::write [/x/xtask]
+
+--------------------------------------------------------------------------------
+-- Auto-annotated source: /x/hybrid.rs
+--------------------------------------------------------------------------------
+  500,000 (50.00%)  :MAX) [x]
 ";
         assert_eq!(
             inclusive_costs(listing, 1_000_000),
@@ -313,6 +343,7 @@ Ir                  file:function
                     "<rild_rths::substructure::LinearSubstructure as rild_dsp::Process>::process".to_owned(),
                     731_000
                 ),
+                ("rild_structures::time::Integrator::step".to_owned(), 90_000),
                 ("tanh".to_owned(), 76_000),
             ]
         );

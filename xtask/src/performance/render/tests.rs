@@ -23,7 +23,12 @@ fn output(command: &str, text: &str) -> Measured<Output> {
 }
 
 fn page() -> Page {
-    let ms = |ms: &[u64]| ms.iter().map(|&m| Duration::from_millis(m)).collect::<Vec<_>>();
+    // Wall times in ms; the thread was on a CPU for 9/10 of each.
+    let ms = |ms: &[u64]| {
+        ms.iter()
+            .map(|&m| RunTime { wall: Duration::from_millis(m), cpu: Some(Duration::from_micros(900 * m)) })
+            .collect::<Vec<_>>()
+    };
     Page {
         header: header(),
         steps: Measured::Done(Steps {
@@ -32,7 +37,7 @@ fn page() -> Page {
             step_count: 300_000,
             dt_s: 0.0005,
             repetitions: 3,
-            // 60, 57 and 66 ms over 300 000 steps: 200, 190 and 220 ns per step.
+            // 60, 57 and 66 ms over 300 000 steps: 200, 190 and 220 ns per step, 180 ns median on CPU.
             loops: vec![LoopTime::of("adaptive-vd", &ms(&[60, 57, 66]), 300_000)],
             building: LoopTime::of("the building alone", &ms(&[15, 15, 15]), 300_000),
         }),
@@ -109,8 +114,8 @@ fn the_header_names_host_date_load_toolchain_and_commit() {
 fn the_numbers_are_rendered_with_their_targets() {
     let text = render(&page());
     for line in [
-        "| full step, adaptive-vd | 200.0 ns | 190.0 ns | 220.0 ns | 2500 | **missed** |",
-        "| the building alone | 50.0 ns | 50.0 ns | 50.0 ns | 10000 | |",
+        "| full step, adaptive-vd | 180.0 ns | 200.0 ns | 190.0 ns | 220.0 ns | 2778 | **missed** |",
+        "| the building alone | 45.0 ns | 50.0 ns | 50.0 ns | 50.0 ns | 11111 | |",
         "| full step (adaptive-vd, `xtask::bench::full_run`) | 1 973 |",
         "| difference: the step outside a building of its own | 1 242 |",
         "| `tanh` | 76 |",

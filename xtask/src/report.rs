@@ -56,12 +56,25 @@ pub fn run(args: &Args) -> crate::Result {
         }
         let differences = report::compare(reference, &recomputed);
         crate::print_out(&format!("timings: {}\n", timings(&recomputed)))?;
-        if differences.is_empty() {
+        let problems = report::check_rendered(&args.docs, &committed)?;
+        if !problems.is_empty() {
+            let mut text = format!("{} problems with the committed report:\n", problems.len());
+            for p in &problems {
+                let _ = writeln!(text, "  {p}");
+            }
+            crate::print_out(&text)?;
+        }
+        if differences.is_empty() && problems.is_empty() {
             return crate::print_out(&format!(
-                "report check passed: {} numbers ({mode:?} settings) match {}\n",
+                "report check passed: {} numbers ({mode:?} settings) match {}; {} verdicts and {} as rendered\n",
                 reference.len(),
-                path.display()
+                path.display(),
+                committed.verdicts.len(),
+                args.docs.join("validation.md").display()
             ));
+        }
+        if differences.is_empty() {
+            return Err(format!("{} problems with the committed report", problems.len()).into());
         }
         let mut text = format!(
             "{} of {} numbers differ from {} ({mode:?} settings):\n{:<24} {:<58} {:>14} {:>14} {:>10}\n",

@@ -1,38 +1,34 @@
 //! The row type of the report: a statement, where the source makes it, and how our number is
-//! judged against it ([`Expect`], [`Claim::verdict`]).
+//! read under one band of the table ([`Grade`], [`Claim::verdict`]).
 
 use super::Verdict;
+use super::bands::{Band, Test, grade};
 
-/// What the source's statement asks of our number.
+/// Which part of a study's section a row belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// A statement of the source about a result.
+    Source,
+    /// A design or calibration the source fixes; the row checks that ours follows it.
+    Setting,
+    /// A statement of an external reference (the RTHS benchmark's paper), not of the source.
+    External,
+    /// Our own finding: computed and shown, with no verdict against the source.
+    Own,
+}
+
+/// How a row's number is judged.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Expect {
-    /// `|ours − value| ≤ tolerance`: reproduced; `≤ partly`: partly.
-    Near {
-        /// The source's value.
-        value: f64,
-        /// Tolerance of "reproduced".
-        tolerance: f64,
-        /// Tolerance of "partly".
-        partly: f64,
-    },
-    /// `ours > bound`: reproduced; `ours > partly` (a weaker bound): partly.
-    Above {
-        /// The bound the statement sets.
-        bound: f64,
-        /// The weaker bound of "partly".
-        partly: f64,
-    },
-    /// `ours < bound`: reproduced; `ours < partly`: partly.
-    Below {
-        /// The bound the statement sets.
-        bound: f64,
-        /// The weaker bound of "partly".
-        partly: f64,
-    },
+pub enum Grade {
+    /// Read by `Test` under `Band` of the table.
+    Band(Band, Test),
     /// The statement needs what this program does not have; our nearest number is shown.
     Unsupported,
-    /// Our number, with no statement of the source to compare it with.
-    Reported,
+    /// Shown without a verdict (our own findings).
+    Shown,
+    /// Graded like `Band`, once the number exists: it comes from the studies' defects
+    /// branch of issue 32 (part 2); until then the row says it waits.
+    Waiting(Band, Test),
 }
 
 /// One row of the report.
@@ -40,14 +36,16 @@ pub enum Expect {
 pub struct Claim {
     /// Id of our number (see `Measured::numbers`).
     pub id: String,
-    /// The source's statement, in our words.
+    /// The statement, in our words.
     pub statement: String,
-    /// Where the source says it.
+    /// Where the source says it: chapter or section, figure, table or equation, page, lines.
     pub citation: &'static str,
     /// How our number is judged.
-    pub expect: Expect,
-    /// Why this tolerance, or what the row means.
+    pub grade: Grade,
+    /// What the row means, and for a row not reproduced, why.
     pub note: &'static str,
+    /// Where the row goes.
+    pub part: Part,
 }
 
 impl Claim {
@@ -56,53 +54,94 @@ impl Claim {
         self.id.split('/').next().unwrap_or(&self.id)
     }
 
-    /// The verdict for our number `ours`.
+    /// The verdict for our number `ours` (NaN when the study did not compute it).
     pub fn verdict(&self, ours: f64) -> Verdict {
-        let graded = |ok: bool, partly: bool| {
-            if ok {
-                Verdict::Reproduced
-            } else if partly {
-                Verdict::Partly
-            } else {
-                Verdict::Not
-            }
-        };
-        match self.expect {
-            Expect::Unsupported => Verdict::Unsupported,
-            Expect::Reported => Verdict::Reported,
-            _ if !ours.is_finite() => Verdict::Not,
-            Expect::Near { value, tolerance, partly } => {
-                graded((ours - value).abs() <= tolerance, (ours - value).abs() <= partly)
-            }
-            Expect::Above { bound, partly } => graded(ours > bound, ours > partly),
-            Expect::Below { bound, partly } => graded(ours < bound, ours < partly),
+        match self.grade {
+            Grade::Unsupported => Verdict::Unsupported,
+            Grade::Shown => Verdict::Reported,
+            Grade::Waiting(..) if ours.is_nan() => Verdict::Waiting,
+            Grade::Band(band, test) | Grade::Waiting(band, test) => grade(band, test, ours),
+        }
+    }
+
+    /// The band and test, when the row is graded.
+    pub fn band(&self) -> Option<(Band, Test)> {
+        match self.grade {
+            Grade::Band(b, t) | Grade::Waiting(b, t) => Some((b, t)),
+            Grade::Unsupported | Grade::Shown => None,
         }
     }
 }
 
-pub(super) fn row(
+/// A statement of the source, graded by `band` reading `test`.
+pub(super) fn src(
     id: impl Into<String>,
     statement: impl Into<String>,
     citation: &'static str,
-    expect: Expect,
+    (band, test): (Band, Test),
     note: &'static str,
 ) -> Claim {
-    Claim { id: id.into(), statement: statement.into(), citation, expect, note }
+    Claim {
+        id: id.into(),
+        statement: statement.into(),
+        citation,
+        grade: Grade::Band(band, test),
+        note,
+        part: Part::Source,
+    }
 }
 
-pub(super) const fn near(value: f64, tolerance: f64, partly: f64) -> Expect {
-    Expect::Near { value, tolerance, partly }
+/// A design or calibration the source fixes.
+pub(super) fn setting(
+    id: impl Into<String>,
+    statement: impl Into<String>,
+    citation: &'static str,
+    bt: (Band, Test),
+    note: &'static str,
+) -> Claim {
+    Claim { part: Part::Setting, ..src(id, statement, citation, bt, note) }
 }
 
-pub(super) const fn above(bound: f64, partly: f64) -> Expect {
-    Expect::Above { bound, partly }
+/// A statement of the external reference of the RTHS benchmark.
+pub(super) fn external(
+    id: impl Into<String>,
+    statement: impl Into<String>,
+    citation: &'static str,
+    grade: Grade,
+    note: &'static str,
+) -> Claim {
+    Claim { id: id.into(), statement: statement.into(), citation, grade, note, part: Part::External }
 }
 
-pub(super) const fn below(bound: f64, partly: f64) -> Expect {
-    Expect::Below { bound, partly }
+/// A statement of the source whose number comes from the defects branch.
+pub(super) fn waiting(
+    id: impl Into<String>,
+    statement: impl Into<String>,
+    citation: &'static str,
+    (band, test): (Band, Test),
+    note: &'static str,
+) -> Claim {
+    Claim { grade: Grade::Waiting(band, test), ..src(id, statement, citation, (band, test), note) }
 }
 
-/// A relative tolerance band around `value`.
-pub(super) fn near_rel(value: f64, relative: f64, partly: f64) -> Expect {
-    near(value, relative * value.abs(), partly * value.abs())
+/// A statement the source makes that needs what this program does not have.
+pub(super) fn unsupported(
+    id: impl Into<String>,
+    statement: impl Into<String>,
+    citation: &'static str,
+    note: &'static str,
+) -> Claim {
+    Claim {
+        id: id.into(),
+        statement: statement.into(),
+        citation,
+        grade: Grade::Unsupported,
+        note,
+        part: Part::Source,
+    }
+}
+
+/// Our own finding: what we computed, with why the source does not state it.
+pub(super) fn own(id: impl Into<String>, what: impl Into<String>, note: &'static str) -> Claim {
+    Claim { id: id.into(), statement: what.into(), citation: "", grade: Grade::Shown, note, part: Part::Own }
 }

@@ -8,11 +8,22 @@ use rild_study_kit::StudyError;
 
 /// Most points kept per polyline in a committed figure: the studies draw up to 12 000 per
 /// force–drift loop, which is more than a reader on GitHub can see and makes files of megabytes.
-const MAX_POLYLINE_POINTS: usize = 3000;
+/// 2000 points on a panel under 500 px wide is four per pixel column, still more than the eye
+/// resolves; the full settings draw more controllers per figure than the quick ones.
+const MAX_POLYLINE_POINTS: usize = 2000;
 /// The committed figures together must stay below this (bytes).
 pub(super) const BUDGET_BYTES: usize = 3_000_000;
 
-/// Keeps every k-th point of each `points="…"` list longer than the limit (and its last).
+/// Drops each point equal to the one before it: the studies print coordinates to 0.1 px, so
+/// slow stretches of a history repeat the same pair many times and nothing drawn changes.
+fn without_repeats<'a>(pairs: &[&'a str]) -> Vec<&'a str> {
+    let mut out = pairs.to_vec();
+    out.dedup();
+    out
+}
+
+/// Drops repeated points of each `points="…"` list, then keeps every k-th point of a list still
+/// longer than the limit (and its last).
 fn thin(svg: &str) -> String {
     let mut out = String::with_capacity(svg.len());
     let mut rest = svg;
@@ -23,7 +34,8 @@ fn thin(svg: &str) -> String {
             rest = tail;
             break;
         };
-        let pairs: Vec<&str> = tail[..end].split_whitespace().collect();
+        let all: Vec<&str> = tail[..end].split_whitespace().collect();
+        let pairs = without_repeats(&all);
         if pairs.len() > MAX_POLYLINE_POINTS {
             let stride = pairs.len().div_ceil(MAX_POLYLINE_POINTS);
             let mut kept: Vec<&str> = pairs.iter().step_by(stride).copied().collect();
@@ -34,7 +46,7 @@ fn thin(svg: &str) -> String {
             }
             out.push_str(&kept.join(" "));
         } else {
-            out.push_str(&tail[..end]);
+            out.push_str(&pairs.join(" "));
         }
         rest = &tail[end..];
     }
@@ -131,5 +143,11 @@ mod tests {
         assert!(kept <= MAX_POLYLINE_POINTS + 1, "{kept}");
         assert!(out.contains("0,0 ") && out.contains("9999,0\""));
         assert!(out.ends_with(r#"<b points="5,5"/>"#));
+    }
+
+    #[test]
+    fn repeated_points_go_and_each_line_keeps_its_ends() {
+        let svg = r#"<polyline points="1,1 1,1 1,1 2,2 2,2 3,3 3,3"/>"#;
+        assert_eq!(thin(svg), r#"<polyline points="1,1 2,2 3,3"/>"#);
     }
 }

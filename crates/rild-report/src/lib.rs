@@ -10,19 +10,22 @@
 //! both and writes the full numbers into the tables and both sets into the JSON; `--check`
 //! recomputes the quick set (or, with `--full`, the full one) and compares number by number.
 
+pub mod bands;
 mod claim;
 pub mod claims;
 mod figures;
 mod markdown;
 mod measure;
+mod measure_car;
 mod measure_other;
+mod measure_sdof;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-pub use claim::{Claim, Expect};
+pub use claim::{Claim, Grade, Part};
 pub use claims::claims;
 pub use markdown::render;
 use rild_study_kit::StudyError;
@@ -173,8 +176,10 @@ pub enum Verdict {
     Not,
     /// The source's statement needs what this program does not have (a record, a figure).
     Unsupported,
-    /// No statement of the source to compare with (beyond the source, or our own number).
+    /// No verdict: our own finding, or a number the source states nothing about.
     Reported,
+    /// The row's number comes from the other branch of issue 32 and does not exist yet.
+    Waiting,
 }
 
 impl Verdict {
@@ -185,7 +190,8 @@ impl Verdict {
             Self::Partly => "partly",
             Self::Not => "not",
             Self::Unsupported => "not supported",
-            Self::Reported => "no claim",
+            Self::Reported => "shown",
+            Self::Waiting => "waiting",
         }
     }
 }
@@ -205,6 +211,24 @@ pub struct Committed {
     pub full: BTreeMap<String, Number>,
     /// Every number under the quick settings.
     pub quick: BTreeMap<String, Number>,
+    /// The verdict of every graded row of the tables, by id: `--check` fails when the committed
+    /// numbers, read by the current bands, give another.
+    #[serde(default)]
+    pub verdicts: BTreeMap<String, Verdict>,
+    /// The figures the report keeps, as the report names and captions them.
+    #[serde(default)]
+    pub figures: Vec<FigureRef>,
+}
+
+/// A kept figure as the committed report refers to it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FigureRef {
+    /// Its name under `docs/figures/`.
+    pub name: String,
+    /// Caption in the report.
+    pub caption: String,
+    /// Study section it belongs to.
+    pub study: String,
 }
 
 impl Committed {
@@ -217,7 +241,39 @@ impl Committed {
             quick_shortenings: quick_shortenings(),
             full: full.map(|f| f.numbers.clone()).unwrap_or_default(),
             quick: quick.numbers.clone(),
+            verdicts: verdicts(full.unwrap_or(quick)),
+            figures: full
+                .unwrap_or(quick)
+                .figures
+                .iter()
+                .map(|f| FigureRef {
+                    name: f.name.clone(),
+                    caption: f.caption.clone(),
+                    study: f.study.clone(),
+                })
+                .collect(),
         }
+    }
+
+    /// The two measurements these numbers stand for, the figures pointing into `figures_dir`.
+    pub fn measured(&self, figures_dir: &Path) -> (Option<Measured>, Measured) {
+        let figures: Vec<Figure> = self
+            .figures
+            .iter()
+            .map(|f| Figure {
+                source: figures_dir.join(&f.name),
+                name: f.name.clone(),
+                caption: f.caption.clone(),
+                study: f.study.clone(),
+            })
+            .collect();
+        let of = |numbers: &BTreeMap<String, Number>| Measured {
+            numbers: numbers.clone(),
+            figures: figures.clone(),
+            seconds: Vec::new(),
+        };
+        let full = (self.tables == Mode::Full).then(|| of(&self.full));
+        (full, of(&self.quick))
     }
 
     /// Reads `path`.
@@ -233,6 +289,56 @@ impl Committed {
             source: std::io::Error::new(std::io::ErrorKind::InvalidData, e.to_string()),
         })
     }
+}
+
+/// The verdict of every graded row on `tables`' numbers.
+pub fn verdicts(tables: &Measured) -> BTreeMap<String, Verdict> {
+    claims()
+        .into_iter()
+        .filter(|c| c.band().is_some())
+        .map(|c| {
+            let v = c.verdict(tables.value(&c.id));
+            (c.id, v)
+        })
+        .collect()
+}
+
+/// What `--check` finds wrong with the committed report besides its numbers: each verdict the
+/// current bands give the committed numbers that differs from the committed verdict, and a
+/// `validation.md` that differs from what the committed numbers render.
+///
+/// # Errors
+///
+/// `validation.md` cannot be read.
+pub fn check_rendered(docs_dir: &Path, committed: &Committed) -> Result<Vec<String>, StudyError> {
+    let (full, quick) = committed.measured(&docs_dir.join("figures"));
+    let tables = full.as_ref().unwrap_or(&quick);
+    let now = verdicts(tables);
+    let mut problems = Vec::new();
+    let ids: std::collections::BTreeSet<&String> = now.keys().chain(committed.verdicts.keys()).collect();
+    for id in ids {
+        let (was, is) = (committed.verdicts.get(id), now.get(id));
+        if was != is {
+            let word = |v: Option<&Verdict>| v.map_or("(no row)", |v| v.word());
+            problems.push(format!("verdict of {id}: committed {}, now {}", word(was), word(is)));
+        }
+    }
+    let path = docs_dir.join("validation.md");
+    let text =
+        std::fs::read_to_string(&path).map_err(|source| StudyError::Io { path: path.clone(), source })?;
+    let rendered = render(full.as_ref(), &quick);
+    if text != rendered {
+        let line = text
+            .lines()
+            .zip(rendered.lines())
+            .position(|(a, b)| a != b)
+            .map_or_else(|| text.lines().count().min(rendered.lines().count()) + 1, |i| i + 1);
+        problems.push(format!(
+            "{} differs from what the committed numbers render (first at line {line}); rerun `cargo xtask report`",
+            path.display()
+        ));
+    }
+    Ok(problems)
 }
 
 /// A number that differs between the committed report and a recomputation.
@@ -299,6 +405,9 @@ pub fn write(docs_dir: &Path, full: Option<&Measured>, quick: &Measured) -> Resu
     // A study that did not write a figure the report names loses only that figure.
     let kept: Vec<Figure> = tables.figures.iter().filter(|f| f.source.is_file()).cloned().collect();
     let mut written = figures::copy(&kept, &figures_dir)?;
+    let with_kept = |m: &Measured| Measured { figures: kept.clone(), ..m.clone() };
+    let (full, quick) = (full.map(with_kept), with_kept(quick));
+    let (full, quick) = (full.as_ref(), &quick);
     let committed = Committed::new(full, quick);
     let json = docs_dir.join("validation.json");
     rild_study_kit::outputs::write_json(&json, &committed)?;
@@ -334,6 +443,28 @@ mod tests {
             compare(&committed, &measured(&[("a/x", 1.0), ("a/y", 2.0), ("b/z", f64::NAN), ("b/gone", 3.0)]))
                 .is_empty()
         );
+    }
+
+    #[test]
+    fn a_changed_band_or_text_fails_the_check() {
+        let dir = std::env::temp_dir().join(format!("rild-report-check-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let quick =
+            measured(&[("modal/base-isolated-5story/f1", 0.2503), ("passive/template_slope", -4900.0)]);
+        let mut committed = Committed::new(None, &quick);
+        std::fs::write(dir.join("validation.md"), render(None, &quick)).unwrap();
+        assert!(check_rendered(&dir, &committed).unwrap().is_empty());
+        // A verdict committed under another band.
+        committed.verdicts.insert("modal/base-isolated-5story/f1".to_owned(), Verdict::Partly);
+        let problems = check_rendered(&dir, &committed).unwrap();
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(problems[0].contains("modal/base-isolated-5story/f1"));
+        // A hand edit of the report.
+        committed.verdicts = verdicts(&quick);
+        std::fs::write(dir.join("validation.md"), render(None, &quick).replace("reproduced", "partly"))
+            .unwrap();
+        assert_eq!(check_rendered(&dir, &committed).unwrap().len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

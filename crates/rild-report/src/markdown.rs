@@ -3,7 +3,8 @@
 
 use std::fmt::Write as _;
 
-use super::{CHECK_ABSOLUTE, CHECK_RELATIVE, Claim, Expect, Measured, Verdict, claims, quick_shortenings};
+use super::bands::{BANDS, RULES, asks, code, fmt};
+use super::{CHECK_ABSOLUTE, CHECK_RELATIVE, Claim, Measured, Part, Verdict, claims, quick_shortenings};
 
 /// Studies in report order, with their heading and the command that runs them alone.
 pub(super) const STUDIES: &[(&str, &str, &str)] = &[
@@ -43,66 +44,22 @@ pub(super) const STUDIES: &[(&str, &str, &str)] = &[
     ),
 ];
 
-const VERDICTS: [Verdict; 5] =
-    [Verdict::Reproduced, Verdict::Partly, Verdict::Not, Verdict::Unsupported, Verdict::Reported];
-
-/// Four significant digits, plain where that reads well.
-pub(super) fn fmt(v: f64) -> String {
-    if !v.is_finite() {
-        return if v.is_nan() { "—".to_owned() } else { format!("{v}") };
-    }
-    if v == 0.0 {
-        return "0".to_owned();
-    }
-    let a = v.abs();
-    if (1e-3..1e5).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.digits$}")
-    } else {
-        format!("{v:.3e}")
-    }
-}
-
-fn source_column(e: Expect, unit: &str) -> String {
-    let u = if unit == "-" || unit.is_empty() { String::new() } else { format!(" {unit}") };
-    match e {
-        Expect::Near { value, tolerance, .. } => format!("{} ± {}{u}", fmt(value), fmt(tolerance)),
-        Expect::Above { bound, .. } => format!("> {}{u}", fmt(bound)),
-        Expect::Below { bound, .. } => format!("< {}{u}", fmt(bound)),
-        Expect::Unsupported | Expect::Reported => "—".to_owned(),
-    }
-}
-
-fn difference(e: Expect, ours: f64) -> String {
-    match e {
-        Expect::Near { value, .. } => fmt(ours - value),
-        Expect::Above { bound, .. } | Expect::Below { bound, .. } => fmt(ours - bound),
-        Expect::Unsupported | Expect::Reported => "—".to_owned(),
-    }
-}
-
-fn band(e: Expect) -> String {
-    match e {
-        Expect::Near { tolerance, partly, .. } => {
-            format!("reproduced within ±{}, partly within ±{}", fmt(tolerance), fmt(partly))
-        }
-        Expect::Above { bound, partly } => {
-            format!("reproduced above {}, partly above {}", fmt(bound), fmt(partly))
-        }
-        Expect::Below { bound, partly } => {
-            format!("reproduced below {}, partly below {}", fmt(bound), fmt(partly))
-        }
-        Expect::Unsupported | Expect::Reported => String::new(),
-    }
-}
+const VERDICTS: [Verdict; 6] = [
+    Verdict::Reproduced,
+    Verdict::Partly,
+    Verdict::Not,
+    Verdict::Unsupported,
+    Verdict::Waiting,
+    Verdict::Reported,
+];
 
 fn cell(text: &str) -> String {
     text.replace('|', "\\|")
 }
 
 /// The verdict counts of a set of rows.
-fn counts<'a>(rows: impl Iterator<Item = &'a (Claim, f64)>) -> [usize; 5] {
-    let mut n = [0; 5];
+fn counts<'a>(rows: impl Iterator<Item = &'a (Claim, f64)>) -> [usize; 6] {
+    let mut n = [0; 6];
     for (c, v) in rows {
         let verdict = c.verdict(*v);
         if let Some(i) = VERDICTS.iter().position(|x| *x == verdict) {
@@ -112,47 +69,119 @@ fn counts<'a>(rows: impl Iterator<Item = &'a (Claim, f64)>) -> [usize; 5] {
     n
 }
 
-/// One section per study: its figures and a row per claim beside our number.
-fn study_sections(s: &mut String, rows: &[(Claim, f64)], full: &Measured) {
+fn with_unit(v: f64, unit: &str) -> String {
+    if v.is_nan() {
+        return "—".to_owned();
+    }
+    let u = if unit == "-" || unit.is_empty() { String::new() } else { format!(" {unit}") };
+    format!("{}{u}", fmt(v))
+}
+
+/// The band table and the quantity rules, at the top of the report.
+fn band_table(s: &mut String) {
+    let _ = writeln!(s, "<a id=\"bands\"></a>\n## Tolerance bands\n");
+    let _ = writeln!(
+        s,
+        "One band per qualifying word of the source, fixed from the wording before any number was \
+         read and defined once (`crates/rild-report/src/bands.rs`); every row names its band. \
+         Reproduced inside the band, partly inside the bracket, not outside both.\n"
+    );
+    let _ = writeln!(s, "| band | the source's words | reproduced [partly] | why |\n|---|---|---|---|");
+    for d in &BANDS {
+        let _ =
+            writeln!(s, "| {} | {} | {} | {} |", code(d.band), cell(d.words), cell(d.reading), cell(d.why));
+    }
+    let _ = writeln!(s, "\n| rule | how the number is taken |\n|---|---|");
+    for (code, text) in RULES {
+        let _ = writeln!(s, "| {code} | {} |", cell(text));
+    }
+    s.push('\n');
+}
+
+/// One study's graded rows (the source's, or the benchmark paper's).
+fn graded_table(s: &mut String, rows: &[&(Claim, f64)], tables: &Measured) {
+    let _ = writeln!(
+        s,
+        "| the statement (our words) | where | band | asks | ours | verdict | why |\n|---|---|---|---|---|---|---|"
+    );
+    for (c, v) in rows {
+        let unit = tables.numbers.get(&c.id).map_or("", |n| n.unit.as_str());
+        let (band, asked) = c.band().map_or_else(
+            || ("—".to_owned(), "—".to_owned()),
+            |(b, t)| {
+                (
+                    format!(
+                        "[{}](#bands) {}",
+                        code(b),
+                        if c.part == Part::Setting { "(setting)" } else { "" }
+                    ),
+                    asks(b, t),
+                )
+            },
+        );
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            cell(&c.statement),
+            cell(c.citation),
+            band.trim_end(),
+            cell(&asked),
+            with_unit(*v, unit),
+            c.verdict(*v).word(),
+            cell(c.note),
+        );
+    }
+    s.push('\n');
+}
+
+/// One section per study: its figures, the graded rows, then our own findings.
+fn study_sections(s: &mut String, rows: &[(Claim, f64)], tables: &Measured) {
     for (study, title, command) in STUDIES {
         let _ = writeln!(s, "<a id=\"{study}\"></a>\n## {title}\n");
         let _ = writeln!(s, "`{command}`\n");
-        for f in full.figures.iter().filter(|f| f.study == *study && f.source.is_file()) {
+        for f in tables.figures.iter().filter(|f| f.study == *study) {
             let _ = writeln!(s, "![{}](figures/{})\n\n*{}*\n", f.caption, f.name, f.caption);
         }
-        let _ = writeln!(
-            s,
-            "| the source says | source | ours | difference | verdict | why |\n|---|---|---|---|---|---|"
-        );
-        for (c, v) in rows.iter().filter(|(c, _)| c.study() == *study) {
-            let unit = full.numbers.get(&c.id).map_or("", |n| n.unit.as_str());
-            let u = if unit == "-" || unit.is_empty() { String::new() } else { format!(" {unit}") };
-            let ours = if v.is_nan() { "—".to_owned() } else { format!("{}{u}", fmt(*v)) };
-            let b = band(c.expect);
-            let why = if b.is_empty() { c.note.to_owned() } else { format!("{}; {b}", c.note) };
+        let mine: Vec<&(Claim, f64)> = rows.iter().filter(|(c, _)| c.study() == *study).collect();
+        let graded: Vec<&(Claim, f64)> = mine.iter().copied().filter(|(c, _)| c.part != Part::Own).collect();
+        let own: Vec<&(Claim, f64)> = mine.iter().copied().filter(|(c, _)| c.part == Part::Own).collect();
+        if !graded.is_empty() {
+            if graded.iter().any(|(c, _)| c.part == Part::External) {
+                let _ = writeln!(
+                    s,
+                    "### Statements of {}\n\nThese rows grade the benchmark's paper, not the dissertation (which \
+                     never mentions the benchmark).\n",
+                    super::claims::SILVA
+                );
+            } else {
+                let _ = writeln!(s, "### Statements of the source\n");
+            }
+            graded_table(s, &graded, tables);
+        }
+        if !own.is_empty() {
             let _ = writeln!(
                 s,
-                "| {} ({}) | {} | {ours} | {} | {} | {} |",
-                cell(&c.statement),
-                cell(c.citation),
-                cell(&source_column(c.expect, unit)),
-                difference(c.expect, *v),
-                c.verdict(*v).word(),
-                cell(&why),
+                "### Our own findings\n\nComputed and shown; the source does not state these, so they get no \
+                 verdict.\n\n| what | ours | why it is ours |\n|---|---|---|"
             );
+            for (c, v) in own {
+                let unit = tables.numbers.get(&c.id).map_or("", |n| n.unit.as_str());
+                let _ =
+                    writeln!(s, "| {} | {} | {} |", cell(&c.statement), with_unit(*v, unit), cell(c.note));
+            }
+            s.push('\n');
         }
-        s.push('\n');
     }
 }
 
 /// The whole report: tables from `full`, or from `quick` when the report was made with
 /// `--quick` (`full: None`), which the report then says.
 pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
-    let full = full_settings.unwrap_or(quick);
+    let tables = full_settings.unwrap_or(quick);
     let rows: Vec<(Claim, f64)> = claims()
         .into_iter()
         .map(|c| {
-            let v = full.value(&c.id);
+            let v = tables.value(&c.id);
             (c, v)
         })
         .collect();
@@ -161,22 +190,27 @@ pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
     let _ = writeln!(
         s,
         "Generated by `cargo xtask report` from the studies as shipped; do not edit by hand. \
-         `cargo xtask report --check` (run by `.ci/run`) recomputes the numbers and fails if any \
-         differs from [validation.json](validation.json) by more than its tolerance (below).\n"
+         `cargo xtask report --check` (run by `.ci/run`) recomputes the quick numbers and fails if any \
+         differs from [validation.json](validation.json) by more than its tolerance, if this file differs \
+         from the one the committed numbers render, or if a verdict differs from the committed one \
+         (so a band cannot change silently).\n"
     );
     let _ = writeln!(
         s,
-        "Each row puts a statement of the source work (in our words, with where it is made) beside \
-         the number this program computes. The verdict is computed from the number and the row's \
-         bands: **reproduced** inside the tolerance the row states, **partly** inside its wider band, \
-         **not** outside both; **not supported** where the statement needs something this program \
-         does not have (a record that is not public, a quantity the report does not extract); \
-         **no claim** where the source states nothing to compare with (our own numbers, the studies \
-         beyond the source). \"Difference\" is ours minus the source's value, or minus the bound. \
-         The tolerances are ours: the source's statements are mostly qualitative (\"about\", \
-         \"larger\", \"close\"), and each row says how we read it.\n"
+        "Each row puts a statement of the source (the 2018 dissertation on rate-independent linear \
+         damping), in our words and cited by section, figure, table or equation, page and line of the \
+         plain text (`l.`), beside the number this program computes. Its band comes from the source's \
+         qualifying word through [one table](#bands). Verdicts: **reproduced** inside the band, \
+         **partly** inside its wider bracket, **not** outside both; **not supported** where the \
+         statement needs what this program does not have (a record that is not public); **waiting** \
+         where the number comes from the studies' fixes of issue 32 that are not merged yet. Rows the \
+         source does not state are **our own findings**, shown per study without a verdict. A row that \
+         is not reproduced says why: a model difference with the number that shows it, or an open \
+         defect.\n"
     );
-    if full_settings.is_none() {
+    if full_settings.is_some() {
+        let _ = writeln!(s, "**These tables show the full settings** (the scenario files as shipped).\n");
+    } else {
         let _ = writeln!(
             s,
             "**These tables were made with `cargo xtask report --quick`**: the shortened settings \
@@ -188,44 +222,54 @@ pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
     let _ = writeln!(s, "## Summary\n");
     let _ = writeln!(
         s,
-        "| study | reproduced | partly | not | not supported | no claim |\n|---|---|---|---|---|---|"
+        "Graded rows by verdict, and our own findings (no verdict).\n\n\
+         | study | reproduced | partly | not | not supported | waiting | own findings |\n|---|---|---|---|---|---|---|"
     );
-    let mut total = [0; 5];
+    let mut total = [0; 6];
     for (study, title, _) in STUDIES {
         let n = counts(rows.iter().filter(|(c, _)| c.study() == *study));
-        for i in 0..5 {
+        for i in 0..6 {
             total[i] += n[i];
         }
-        let anchor = study.to_owned();
-        let _ =
-            writeln!(s, "| [{title}](#{anchor}) | {} | {} | {} | {} | {} |", n[0], n[1], n[2], n[3], n[4]);
+        let _ = writeln!(
+            s,
+            "| [{title}](#{study}) | {} | {} | {} | {} | {} | {} |",
+            n[0], n[1], n[2], n[3], n[4], n[5]
+        );
     }
     let _ = writeln!(
         s,
-        "| **all** | **{}** | **{}** | **{}** | **{}** | **{}** |\n",
-        total[0], total[1], total[2], total[3], total[4]
+        "| **all** | **{}** | **{}** | **{}** | **{}** | **{}** | **{}** |\n",
+        total[0], total[1], total[2], total[3], total[4], total[5]
     );
-
-    study_sections(&mut s, &rows, full);
+    band_table(&mut s);
+    study_sections(&mut s, &rows, tables);
     s.push_str(super::figures::VERIFY);
+    settings(&mut s, full_settings, quick);
+    s
+}
+
+fn settings(s: &mut String, full_settings: Option<&Measured>, quick: &Measured) {
     let _ = writeln!(s, "\n<a id=\"settings\"></a>\n## Settings, quick mode and the check\n");
     let _ = writeln!(
         s,
         "The full settings are the scenario files as shipped. CI cannot afford \
          every full run, so the report also computes every number under the quick settings, which \
          differ only as listed here; [validation.json](validation.json) keeps both sets (`full`, \
-         `quick`). `cargo xtask report --check` recomputes the quick set and `--check --full` the \
-         full one, and each fails, listing study, quantity, committed and recomputed value and \
-         tolerance, when a number differs by more than max({CHECK_RELATIVE:e}·|committed|, \
-         {CHECK_ABSOLUTE:e}) in its own unit, or when a number appears or disappears. The runs are \
-         seeded, so the tolerance only absorbs rounding differences between machines.\n"
+         `quick`) and the verdicts of the tables. `cargo xtask report --check` recomputes the quick set \
+         and `--check --full` the full one, and each fails, listing study, quantity, committed and \
+         recomputed value and tolerance, when a number differs by more than \
+         max({CHECK_RELATIVE:e}·|committed|, {CHECK_ABSOLUTE:e}) in its own unit, or when a number \
+         appears or disappears; it also renders this file from the committed numbers and fails when \
+         the text or a verdict differs. The runs are seeded, so the tolerance only absorbs rounding \
+         differences between machines.\n"
     );
     for sh in quick_shortenings() {
         let _ = writeln!(s, "- `{}`: {}", sh.study, sh.change);
     }
-    if full_settings.is_none() {
-        return s;
-    }
+    let Some(full) = full_settings else {
+        return;
+    };
     let changed: Vec<(&String, f64, f64)> = quick
         .numbers
         .iter()
@@ -237,7 +281,7 @@ pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
         .collect();
     let _ = writeln!(
         s,
-        "\nNumbers of the rows above that the quick settings change ({} of {}):\n",
+        "\nNumbers that the quick settings change ({} of {}):\n",
         changed.len(),
         quick.numbers.len()
     );
@@ -247,5 +291,4 @@ pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
             let _ = writeln!(s, "| `{id}` | {} | {} |", fmt(*f), fmt(*q));
         }
     }
-    s
 }

@@ -79,8 +79,8 @@ fn modal(m: &mut Measured) -> Result<(), StudyError> {
     for (name, count) in [
         ("base-isolated-5story", 3),
         ("base-isolated-5story-printed", 3),
-        ("inter-story-isolated-14story", 1),
-        ("inter-story-prototype-10dof", 1),
+        ("inter-story-isolated-14story", 6),
+        ("inter-story-prototype-10dof", 5),
         ("isolated-specimen-sdof", 1),
         ("damping-comparison-sdof", 1),
         ("quarter-car", 2),
@@ -109,6 +109,11 @@ pub(super) fn run_study<S: Study>(config: &S::Scenario, dir: &Path) -> Result<S:
     let output = Output::new(dir.join(S::NAME));
     let options = RunOptions { figures: true, paced: None };
     run_typed::<S>(config, &Context { observer: &Quiet, output: &output, options: &options })
+}
+
+/// Runs study `S` on its own scenario file.
+pub(super) fn run_default<S: Study>(dir: &Path) -> Result<S::Outcome, StudyError> {
+    run_study::<S>(&read_scenario(&S::default_scenario())?, dir)
 }
 
 fn only(config: &mut impl Experiment, names: &[&str]) -> Result<(), StudyError> {
@@ -156,6 +161,15 @@ fn put_runs(
         );
         m.put(&id("peak_force_n"), &format!("{c}: peak damper force"), "N", x.peak_force_n);
         m.put(&id("nrmse_drift"), &format!("{c}: drift NRMSE against ideal RILD"), "-", x.nrmse_drift);
+        m.put(&id("nrmse_force"), &format!("{c}: force NRMSE against ideal RILD"), "-", x.nrmse_force);
+        if let Some(t) = x.force_tracking_nrmse {
+            m.put(
+                &id("force_tracking_nrmse"),
+                &format!("{c}: measured against desired force, NRMSE"),
+                "-",
+                t,
+            );
+        }
         m.put(&id("loop_skew"), &format!("{c}: loop skew (force–drift slope / ηk)"), "-", x.loop_skew);
         if let Some(f) = x.frequency_tracking {
             m.put(
@@ -237,6 +251,23 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
             peak_ratio(m, &p, Peak::Accel, (law, law), ("cfb", "cfb", "CFB"));
             peak_ratio(m, &p, Peak::Drift, (law, law), ("passive-on", "passive_on", "passive-on"));
             peak_ratio(m, &p, Peak::Accel, (law, law), ("passive-on", "passive_on", "passive-on"));
+            peak_ratio(m, &p, Peak::Drift, (law, law), ("noncausal", "ideal", "ideal RILD"));
+            peak_ratio(m, &p, Peak::Force, ("passive-on", "passive-on"), (law, law, law));
+            let v = |c: &str, q: &str| m.value(&format!("{p}/{c}/{q}"));
+            let skew = v(law, "loop_skew").abs() / v("cfb", "loop_skew").abs();
+            let nrmse = v(law, "nrmse_drift") / v("cfb", "nrmse_drift");
+            m.put(
+                &format!("{p}/{law}/abs_skew_over_cfb"),
+                &format!("|{law} loop skew| / |CFB's|"),
+                "-",
+                skew,
+            );
+            m.put(
+                &format!("{p}/{law}/nrmse_drift_over_cfb"),
+                &format!("{law} / CFB drift NRMSE"),
+                "-",
+                nrmse,
+            );
         }
         if rec == "kobe" {
             m.figure(
@@ -285,6 +316,7 @@ fn inter_story(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyErro
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad"])?;
         for law in ["adaptive-vd", "adaptive-ad"] {
             peak_ratio(m, &p, Peak::Drift, (law, law), ("cfb", "cfb", "CFB"));
+            peak_ratio(m, &p, Peak::Accel, (law, law), ("cfb", "cfb", "CFB"));
             peak_ratio(m, &p, Peak::Drift, ("cfb", "CFB"), (law, law, law));
         }
         if rec == "long-period" {
@@ -313,6 +345,7 @@ fn specimen(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyError> 
             peak_ratio(m, &p, Peak::Force, (law, law), ("passive-on", "passive_on", "passive-on"));
             peak_ratio(m, &p, Peak::Force, (law, law), ("passive-off", "passive_off", "passive-off"));
         }
+        peak_ratio(m, &p, Peak::Force, ("cfb", "CFB"), ("noncausal", "ideal", "ideal RILD"));
         if rec == "eta-0.6/kobe" {
             m.figure(
                 name,
@@ -322,6 +355,21 @@ fn specimen(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyError> 
             );
         }
     }
+    let v = |r: &str, q: &str| m.value(&format!("{name}/eta-0.6/{r}/cfb/{q}"));
+    let accel = v("kobe", "accel_over_ideal") - v("hachinohe", "accel_over_ideal");
+    let force = v("kobe", "nrmse_force") - v("hachinohe", "nrmse_force");
+    m.put(
+        &format!("{name}/eta-0.6/cfb_accel_ratio_kobe_minus_hachinohe"),
+        "CFB / ideal peak acceleration, Kobe minus Hachinohe",
+        "-",
+        accel,
+    );
+    m.put(
+        &format!("{name}/eta-0.6/cfb_force_nrmse_kobe_minus_hachinohe"),
+        "CFB force NRMSE, Kobe minus Hachinohe",
+        "-",
+        force,
+    );
     for eta in ["eta-0.4", "eta-0.6"] {
         let n = |r: &str| m.value(&format!("{name}/{eta}/{r}/cfb/nrmse_drift"));
         let d = n("kobe") - n("hachinohe");
@@ -343,8 +391,34 @@ fn shake_table_inter_story(dir: &Path, m: &mut Measured) -> Result<(), StudyErro
     for r in &results {
         let rec = short_record(&r.summary.record).to_owned();
         let p = format!("{name}/{rec}");
-        put_runs(m, &p, r, &["noncausal", "cfb", "viscous"])?;
+        put_runs(
+            m,
+            &p,
+            r,
+            &["noncausal", "cfb", "cfb-superstructure", "viscous", "passive-on", "passive-off"],
+        )?;
         peak_ratio(m, &p, Peak::Accel, ("cfb", "CFB"), ("viscous", "viscous", "equal-drift viscous damper"));
+        peak_ratio(m, &p, Peak::Force, ("cfb", "CFB"), ("viscous", "viscous", "equal-drift viscous damper"));
+        for peak in [Peak::Drift, Peak::Accel, Peak::Force] {
+            peak_ratio(m, &p, peak, ("cfb", "CFB"), ("noncausal", "ideal", "ideal RILD"));
+            peak_ratio(m, &p, peak, ("cfb", "CFB"), ("passive-on", "passive_on", "passive-on"));
+        }
+        peak_ratio(m, &p, Peak::Drift, ("cfb", "CFB"), ("passive-off", "passive_off", "passive-off"));
+        peak_ratio(
+            m,
+            &p,
+            Peak::Drift,
+            ("cfb-superstructure", "CFB at 0.25 Hz"),
+            ("noncausal", "ideal", "ideal RILD"),
+        );
+        let skew = |c: &str| m.value(&format!("{p}/{c}/loop_skew"));
+        let d = skew("cfb-superstructure") - skew("cfb");
+        m.put(
+            &format!("{p}/cfb-superstructure/skew_minus_cfb"),
+            "loop skew of CFB at the superstructure's frequency minus at the substructure's",
+            "-",
+            d,
+        );
         peak_ratio(m, &p, Peak::Drift, ("cfb", "CFB"), ("viscous", "viscous", "the matched viscous damper"));
         if let Some(c) = run_of(r, "viscous")?.calibrated.as_ref() {
             m.put(

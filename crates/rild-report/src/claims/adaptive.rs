@@ -1,0 +1,280 @@
+//! Rows of chapter 9: the 5-story base-isolated RTHS (§9.4–9.5.2), the 14-story inter-story
+//! RTHS (§9.5.1.2) and the estimator study (§9.3).
+
+use crate::bands::Band::{B3, B4, B5, B6, B7, B8, B9, B10, B12, B13};
+use crate::bands::Dir::{Down, Up};
+use crate::bands::Test::{Compare, Deviation, Difference, InPhase, Nrmse, Ratio, Skew};
+use crate::claim::{Claim, own, setting, src, unsupported, waiting};
+
+const LAWS: [&str; 2] = ["adaptive-vd", "adaptive-ad"];
+
+/// The Q4 deviation comes from the defects branch of issue 32 (item b); until then our
+/// argmax-ridge deviation is shown as an own finding.
+const Q4_WAITS: &str = "Q4 (energy-weighted scalogram frequency over the 5–95 % Arias window, relative): the number comes with issue 32 item (b); the argmax-ridge deviation over the whole record is shown below as our own finding";
+
+#[allow(clippy::too_many_lines, reason = "one table")]
+pub(super) fn base_isolated(c: &mut Vec<Claim>) {
+    const H: &str = "§9.5.1.1, Fig. 9.9 (p. 125), l.3211–3234";
+    const HF: &str = "§9.5.1.1, Fig. 9.10 (p. 125), l.3218–3224";
+    const K: &str = "§9.5.1.1, Figs. 9.11–9.12 (p. 126), l.3238–3259";
+    const SUM: &str = "§9.5.1.1, l.3261–3265; §11.4, l.3777–3781";
+    const PASSIVE: &str = "§9.5.2, Fig. 9.17 (p. 133), l.3338–3351";
+    const ALL: &str = "ch. 9 intro, l.2814–2816; §11.4, l.3781";
+    let b = |q: &str| format!("base-isolated/{q}");
+    c.push(src(b("hachinohe/cfb/loop_skew"), "50 % Hachinohe: fixed CFB's loop is positively skewed against the noncausal one (response above f_n)", H, (B9, Skew(Up)), "Q3"));
+    c.push(src(
+        b("hachinohe/cfb_accel_over_ideal"),
+        "… and the slight stiffening raises its acceleration above ideal RILD's",
+        H,
+        (B9, Compare(Up)),
+        "Q1",
+    ));
+    c.push(src(
+        b("kobe/cfb/loop_skew"),
+        "30 % Kobe: fixed CFB's loop is skewed (positively) again",
+        K,
+        (B9, Skew(Up)),
+        "Q3",
+    ));
+    c.push(src(
+        b("cfb_skew_kobe_minus_hachinohe"),
+        "… even more than under Hachinohe",
+        K,
+        (B9, Difference(Up)),
+        "rule Δ on the skew",
+    ));
+    c.push(src(
+        b("kobe/cfb_accel_over_ideal"),
+        "30 % Kobe: fixed CFB has high acceleration peaks against ideal RILD",
+        K,
+        (B9, Compare(Up)),
+        "Q1",
+    ));
+    c.push(src(b("cfb_accel_ratio_kobe_minus_hachinohe"), "the adaptive laws' benefit is clearer under Kobe: CFB's acceleration excess over ideal is larger there", K, (B9, Difference(Up)), "implied rather than stated: the source says the benefit is \"even clearer\" and CFB's peaks \"high\"; rule Δ"));
+    for law in LAWS {
+        let q = |rec: &str, what: &str| b(&format!("{rec}/{law}/{what}"));
+        c.push(src(q("hachinohe", "drift_over_cfb"), format!("50 % Hachinohe: fixed CFB's drift peak is slightly higher than {law}'s"), H, (B8, Compare(Down)), "adaptive / CFB; sensitive to the estimator's warm-up: under 50 % Hachinohe the peaks fall at about 4.1 s, just as a 4 s hold of the nominal frequency ends (issue 32 item a, the other branch's warm-up setting)"));
+        c.push(src(
+            q("hachinohe", "accel_over_cfb"),
+            format!("… and its acceleration peak too"),
+            H,
+            (B8, Compare(Down)),
+            "as above",
+        ));
+        c.push(src(
+            q("hachinohe", "abs_skew_over_cfb"),
+            format!("50 % Hachinohe: {law} is more in phase with noncausal RILD than fixed CFB"),
+            H,
+            (B9, Compare(Down)),
+            "|skew| of the law / |skew| of CFB (Q3)",
+        ));
+        c.push(waiting(q("hachinohe", "scalogram_deviation"), format!("50 % Hachinohe: {law} estimates the response frequency very well against the CWT of the noncausal drift"), HF, (B4, Deviation), Q4_WAITS));
+        c.push(src(
+            q("kobe", "accel_over_cfb"),
+            format!("30 % Kobe: {law} has lower acceleration peaks than fixed CFB"),
+            K,
+            (B9, Compare(Down)),
+            "Q1",
+        ));
+        c.push(src(
+            q("kobe", "drift_over_cfb"),
+            format!("30 % Kobe: {law} suppresses the drift better than fixed CFB"),
+            SUM,
+            (B9, Compare(Down)),
+            "the Kobe paragraph speaks of acceleration; drift is in the chapter's summaries",
+        ));
+        c.push(src(
+            q("kobe", "abs_skew_over_cfb"),
+            format!("30 % Kobe: {law}'s loop is closer to ideal than CFB's"),
+            "§11.4, l.3778–3779",
+            (B9, Compare(Down)),
+            "|skew| ratio; general statement of the conclusions",
+        ));
+        c.push(waiting(q("kobe", "scalogram_deviation"), format!("30 % Kobe: {law}'s estimate almost equals the CWT's frequency, above all in the strong motion"), K, (B4, Deviation), Q4_WAITS));
+        for rec in ["hachinohe", "kobe"] {
+            c.push(src(
+                q(rec, "nrmse_drift_over_cfb"),
+                format!("{rec}: {law} mimics ideal RILD better than fixed CFB"),
+                SUM,
+                (B9, Compare(Down)),
+                "drift NRMSE against ideal, law / CFB",
+            ));
+            c.push(src(
+                q(rec, "drift_over_ideal"),
+                format!("{rec}: {law}'s RTHS drift compares well with the noncausal simulation"),
+                ALL,
+                (B5, Ratio(1.0)),
+                "Q1",
+            ));
+            c.push(src(q(rec, "nrmse_drift"), format!("{rec}: … (whole history)"), ALL, (B5, Nrmse), "Q2"));
+        }
+        c.push(src(
+            q("kobe", "drift_over_passive_on"),
+            format!("30 % Kobe: {law} suppresses the drift as effectively as passive-on (0.7 A)"),
+            PASSIVE,
+            (B7, Compare(Down)),
+            "one-sided",
+        ));
+        c.push(src(
+            q("kobe", "accel_over_passive_on"),
+            format!("30 % Kobe: … with much lower acceleration"),
+            PASSIVE,
+            (B10, Compare(Down)),
+            "",
+        ));
+        c.push(setting(
+            b(&format!("kobe/passive-on/force_over_{law}")),
+            format!("30 % Kobe: passive-on at 0.7 A gives about the force level of {law}"),
+            "§9.5.2, p. 132, l.3338–3345",
+            (B6, Ratio(1.0)),
+            "the source's choice of 0.7 A",
+        ));
+        for rec in ["hachinohe", "kobe"] {
+            c.push(own(q(rec, "ridge_deviation_hz"), format!("{rec}: {law}'s mean |estimate − argmax CWT ridge| over the whole record, Hz"), "our metric (issue 32 item b): the ridge jumps between bands and the whole record includes the quiet parts; the source reads the bright band during the strong motion"));
+            c.push(own(
+                q(rec, "loop_skew"),
+                format!("{rec}: {law}'s loop skew"),
+                "the source compares the skew with CFB's (graded above); an absolute bound is ours",
+            ));
+        }
+        c.push(own(
+            q("hachinohe", "drift_over_passive_on"),
+            format!("50 % Hachinohe: {law} / passive-on peak drift"),
+            "the source compares with passive-on under 30 % Kobe only (§9.5.2)",
+        ));
+        c.push(own(
+            q("hachinohe", "accel_over_passive_on"),
+            format!("50 % Hachinohe: {law} / passive-on peak acceleration"),
+            "as above",
+        ));
+    }
+    c.push(src(
+        b("kobe/cfb/force_tracking_nrmse"),
+        "30 % Kobe, CFB at 1.57 rad/s: the 200 kN damper's measured force tracks the desired one very well",
+        "§9.4.1, Fig. 9.7 (p. 122), l.3132–3141",
+        (B4, Nrmse),
+        "Q2 on measured against desired force",
+    ));
+}
+
+pub(super) fn inter_story(c: &mut Vec<Claim>) {
+    let p = |q: &str| format!("inter-story/{q}");
+    const H: &str = "§9.5.1.2, Fig. 9.13 (p. 128), l.3285–3298";
+    const HF: &str = "§9.5.1.2, Fig. 9.14 (p. 129), l.3286–3293";
+    const LP: &str = "§9.5.1.2, Fig. 9.15 (p. 130), l.3313–3320";
+    const SAT: &str = "substitute record (Chi-Chi CHY101 N for Sakishima); and an open defect, issue 32 item (c): the case is scaled so that the ideal force peaks near 4.3 MN, above the twenty dampers' 4 MN, so every causal run saturates; the rows measure saturation until the other branch rescales it";
+    for law in LAWS {
+        c.push(src(
+            p(&format!("hachinohe/{law}/drift_over_cfb")),
+            format!("20 % Hachinohe: {law} and fixed CFB perform similarly (drift)"),
+            H,
+            (B6, Ratio(1.0)),
+            "Q1",
+        ));
+        c.push(src(
+            p(&format!("hachinohe/{law}/accel_over_cfb")),
+            "… (acceleration)".to_owned(),
+            H,
+            (B6, Ratio(1.0)),
+            "Q1",
+        ));
+        c.push(waiting(
+            p(&format!("hachinohe/{law}/scalogram_deviation")),
+            format!("20 % Hachinohe: {law}'s dominant frequency matches the CWT well"),
+            HF,
+            (B5, Deviation),
+            Q4_WAITS,
+        ));
+        c.push(own(
+            p(&format!("hachinohe/{law}/ridge_deviation_hz")),
+            format!("20 % Hachinohe: {law}'s mean |estimate − argmax ridge|, whole record, Hz"),
+            "our metric (issue 32 items b and g)",
+        ));
+        c.push(src(
+            p(&format!("long-period/cfb/drift_over_{law}")),
+            format!("long-period record: fixed CFB's drift is much higher than {law}'s"),
+            LP,
+            (B10, Compare(Up)),
+            SAT,
+        ));
+        c.push(src(
+            p(&format!("long-period/{law}/loop_skew")),
+            format!("long-period record: {law}'s loop is in phase, matching ideal RILD"),
+            LP,
+            (B13, InPhase { strict: false }),
+            SAT,
+        ));
+    }
+    c.push(src(
+        p("hachinohe/cfb/loop_skew"),
+        "20 % Hachinohe: the superstructure content makes CFB's loop slightly negatively skewed",
+        "§9.5.1.2, l.3293–3298",
+        (B8, Skew(Down)),
+        "Q3",
+    ));
+    c.push(src(
+        p("long-period/cfb/loop_skew"),
+        "long-period record: fixed CFB's loop is negatively skewed (softer, more drift)",
+        LP,
+        (B9, Skew(Down)),
+        SAT,
+    ));
+    c.push(unsupported(
+        p("long-period/noncausal/peak_drift_m"),
+        "75 % Sakishima (2011), a 500 s record shown over 150–300 s",
+        "§9.5.1.2, l.3300–3311",
+        "the record is not public; Chi-Chi CHY101 N stands in, scaled by us (shown: its ideal peak drift, m)",
+    ));
+    for (n, f) in [(1, 0.3), (2, 1.0)] {
+        c.push(waiting(p(&format!("hachinohe/noncausal/scalogram_band{n}_hz")), format!("20 % Hachinohe: the CWT of the noncausal drift has a main band around {f} Hz"), HF, (B3, Ratio(f)), "the number (the time-integrated scalogram energy's two largest peaks) is to come with issue 32 item (b)"));
+    }
+}
+
+pub(super) fn estimators(c: &mut Vec<Claim>) {
+    const RATE: &str = "§9.3.1, Figs. 9.3–9.4 (p. 113–115), l.2985–3003";
+    const RANGE: &str = "§9.3.2, Fig. 9.5 (p. 116), l.3010–3024";
+    const METRIC: &str = "relative to the fundamental frequency; the deviation is still the argmax ridge's over the whole record, which issue 32 item (b) replaces by Q4";
+    for (tag, name) in [("vd", "V-D"), ("ad", "A-D")] {
+        let p = |q: &str| format!("estimator-sensitivity/{tag}/{q}");
+        c.push(src(
+            p("rate_spread_relative"),
+            format!("{name}: above about 30 Hz the sampling rate has no noticeable influence"),
+            RATE,
+            (B12, Deviation),
+            METRIC,
+        ));
+        c.push(src(
+            p("dev_1hz_over_50hz"),
+            format!("{name}: sampling at 1 Hz estimates poorly against 50 Hz"),
+            RATE,
+            (B10, Compare(Up)),
+            "mean |deviation| at 1 Hz / at 50 Hz",
+        ));
+        c.push(src(
+            p("dev_quarter_over_full"),
+            format!("{name}: a T_n/4 window biases the estimate against a T_n window"),
+            RANGE,
+            (B10, Compare(Up)),
+            "mean |deviation| at T_n/4 / at T_n, 250 Hz",
+        ));
+        c.push(src(
+            p("dev_full_relative"),
+            format!("{name}: a T_n window matches the CWT consistently"),
+            RANGE,
+            (B5, Deviation),
+            METRIC,
+        ));
+        c.push(own(
+            p("rate_spread_hz"),
+            format!("{name}: spread of the mean |deviation| over 50–1000 Hz, Hz"),
+            "absolute; the graded row is relative",
+        ));
+        c.push(own(
+            p("dev_1hz_over_250hz"),
+            format!("{name}: mean |deviation| at 1 Hz / at 250 Hz"),
+            "the source compares with 50 Hz (graded above)",
+        ));
+        c.push(own(p("bias_quarter_hz"), format!("{name}: mean bias at T_n/4, Hz"), "our quantity"));
+        c.push(own(p("bias_full_hz"), format!("{name}: mean bias at T_n, Hz"), "our quantity"));
+    }
+}

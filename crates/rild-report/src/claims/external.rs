@@ -1,0 +1,65 @@
+//! The RTHS benchmark's rows, which grade Silva et al. (2020), not the source, and the studies
+//! beyond the source (our own findings only).
+
+use crate::bands::Band::B9;
+use crate::bands::Dir::Down;
+use crate::bands::Test::{Compare, Failures};
+use crate::claim::{Claim, Grade, external, own};
+
+/// The benchmark's paper.
+pub(crate) const SILVA: &str = "Silva et al., \"Benchmark control problem for real-time hybrid simulation\", Mech. Syst. Signal Process. 2020 (docs/rths.md)";
+
+pub(super) fn benchmark(c: &mut Vec<Claim>) {
+    for case in 1..=4 {
+        for j in 1..=9 {
+            c.push(external(
+                format!("benchmark/case{case}/sample/J{j}"),
+                format!("case {case}: the sample controller's J{j} (nominal plant)"),
+                SILVA,
+                Grade::Shown,
+                "the paper's values are not in this project's sources: shown, no verdict",
+            ));
+        }
+        for what in ["J1", "J2", "J4"] {
+            c.push(external(
+                format!("benchmark/case{case}/best_{what}_over_sample"),
+                format!("case {case}: a new compensator should beat the sample controller on {what}"),
+                SILVA,
+                Grade::Band(B9, Compare(Down)),
+                "the problem's goal (\"better\": B9); the best of ours, mean over the perturbed plants",
+            ));
+        }
+        c.push(external(
+            format!("benchmark/case{case}/unstable_controllers"),
+            format!("case {case}: every run stays stable"),
+            SILVA,
+            Grade::Band(B9, Failures),
+            "Q6: controllers with any run stopped by an interlock; the count includes the sample controller and the legacy RLS compensator and does not name the run (issue 32 item f, on the other branch)",
+        ));
+    }
+}
+
+pub(super) fn beyond(c: &mut Vec<Claim>) {
+    let future =
+        "the source names inerter networks only as other work and future study (§11.6.1, l.3847–3858)";
+    c.push(own(
+        "inerter-rild/phase_error_deg",
+        "a spring–dashpot–inerter network approximating RILD: worst phase error, °",
+        future,
+    ));
+    c.push(own("inerter-rild/nsd_phase_error_deg", "… with a free-sign spring, °", future));
+    c.push(own("inerter-rild/cfb_phase_error_deg", "… CFB over the same band, °", future));
+    for iso in ["linear", "bilinear", "friction_pendulum"] {
+        let note = "nonlinear structures are future work in the source (§11.6.2, l.3860–3891); below 1 the RILD advantage holds";
+        c.push(own(
+            format!("nonlinear-isolation/{iso}/cfb_accel_ratio"),
+            format!("{iso} isolator: CFB / equal-drift viscous acceleration"),
+            note,
+        ));
+        c.push(own(
+            format!("nonlinear-isolation/{iso}/adaptive_accel_ratio"),
+            format!("{iso} isolator: adaptive / equal-drift viscous acceleration"),
+            note,
+        ));
+    }
+}

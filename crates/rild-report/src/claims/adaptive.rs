@@ -56,7 +56,7 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
         c.push(src(q("hachinohe", "drift_over_cfb"), format!("50 % Hachinohe: fixed CFB's drift peak is slightly higher than {law}'s"), H, (B8, Compare(Down)), "adaptive / CFB; sensitive to the estimator's warm-up: under 50 % Hachinohe the peaks fall at about 4.1 s, just as a 4 s hold of the nominal frequency ends (issue 32 item a, the other branch's warm-up setting)"));
         c.push(src(
             q("hachinohe", "accel_over_cfb"),
-            format!("… and its acceleration peak too"),
+            "… and its acceleration peak too".to_owned(),
             H,
             (B8, Compare(Down)),
             "as above",

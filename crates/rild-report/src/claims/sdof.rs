@@ -293,7 +293,7 @@ pub(super) fn causal_models(c: &mut Vec<Claim>) {
         ));
         c.push(src(
             p(&format!("{model}/force_over_ideal")),
-            format!("… and its force peak"),
+            "… and its force peak".to_owned(),
             F58,
             (B8, Compare(Up)),
             "Q1",

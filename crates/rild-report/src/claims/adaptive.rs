@@ -117,7 +117,7 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
         ));
         c.push(src(
             q("kobe", "accel_over_passive_on"),
-            format!("30 % Kobe: … with much lower acceleration"),
+            "30 % Kobe: … with much lower acceleration".to_owned(),
             PASSIVE,
             (B10, Compare(Down)),
             "",

@@ -226,7 +226,7 @@ impl Committed {
     ///
     /// The file is missing or not the report's JSON.
     pub fn read(path: &Path) -> Result<Self, StudyError> {
-        let text = std::fs::read_to_string(path)
+        let text = rild_structures::input::read_text(path)
             .map_err(|source| StudyError::Io { path: path.to_owned(), source })?;
         serde_json::from_str(&text).map_err(|e| StudyError::Io {
             path: path.to_owned(),

@@ -5,6 +5,7 @@ mod element;
 mod error;
 mod expm;
 mod frequency;
+pub mod input;
 mod linalg;
 mod modal;
 mod model;

@@ -74,7 +74,7 @@ fn format_err(file: &Path, line: usize, message: impl Into<String>) -> RecordErr
 
 /// The file's text, without a UTF-8 byte-order mark (editors on Windows add one).
 fn read_text(path: &Path) -> Result<String, RecordError> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::input::read_text(path)
         .map_err(|source| RecordError::Io { file: path.to_path_buf(), source })?;
     Ok(match text.strip_prefix('\u{feff}') {
         Some(rest) => rest.to_owned(),
@@ -105,7 +105,9 @@ impl GroundMotion {
     /// ```
     pub fn load(name_or_path: &str) -> Result<Self, RecordError> {
         let as_path = Path::new(name_or_path);
-        if as_path.is_file() {
+        // Anything there but a folder (a FIFO, a device, a symbolic link loop) is read as a
+        // file, which refuses it naming what it is.
+        if as_path.is_file() || std::fs::symlink_metadata(as_path).is_ok_and(|m| !m.is_dir()) {
             return Self::read(as_path);
         }
         // A directory, or something that looks like a path (a separator or an extension) but

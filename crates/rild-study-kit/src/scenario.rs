@@ -19,8 +19,8 @@ pub trait Scenario: Serialize + DeserializeOwned + Clone + Send + Sync {
 
 /// Reads a scenario file, naming the file and the parser's line and field on error.
 pub fn read_scenario<T: DeserializeOwned>(path: &Path) -> Result<T, StudyError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|source| StudyError::Io { path: path.to_owned(), source })?;
+    let text = rild_structures::input::read_text(path)
+        .map_err(|source| StudyError::Io { path: path.to_owned(), source })?;
     ron::from_str(&text).map_err(|e| StudyError::Scenario { path: path.to_owned(), message: e.to_string() })
 }
 

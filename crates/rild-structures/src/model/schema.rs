@@ -177,7 +177,7 @@ impl StructureFile {
 
     /// Reads and parses a fixture file.
     pub fn read(path: &Path) -> Result<Self, StructureError> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::input::read_text(path)
             .map_err(|source| StructureError::Io { file: path.to_path_buf(), source })?;
         Self::from_ron(&text, path)
     }

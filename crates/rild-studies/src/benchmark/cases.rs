@@ -139,7 +139,7 @@ impl BuildingCase {
     /// matrix is not used, `C` is rebuilt from the ratios). Cases come back in number order.
     pub fn load_all(path: &Path) -> Result<Vec<Self>, RthsError> {
         let scenario = |message: String| RthsError::Scenario { path: path.to_owned(), message };
-        let text = std::fs::read_to_string(path).map_err(|e| scenario(e.to_string()))?;
+        let text = rild_structures::input::read_text(path).map_err(|e| scenario(e.to_string()))?;
         let file: CasesFile = serde_json::from_str(&text).map_err(|e| scenario(e.to_string()))?;
         let mut cases = Vec::with_capacity(file.cases.len());
         for (key, entry) in &file.cases {

@@ -85,6 +85,8 @@ pub struct Args {
 
 /// Runs the response and writes the outputs.
 pub fn run(args: &Args) -> crate::Result {
+    // Before any work: `--out` must be a new path or a folder an earlier run wrote.
+    rild_study_kit::staging::check_destination(&args.out)?;
     let structure = Structure::load(&args.structure)?;
     if !args.scale.is_finite() {
         return Err(format!("--scale must be finite, got {}", args.scale).into());
@@ -256,4 +258,67 @@ fn time(
         })
         .collect::<crate::Result<_>>()?;
     Ok((columns, stopped_at_s))
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        response: super::Args,
+    }
+
+    fn response(out: &std::path::Path) -> String {
+        let out = out.to_string_lossy().into_owned();
+        let args = ["response", "base-isolated-5story", "--record", "kobe-jma-ns", "--scale", "0.3"];
+        let cli =
+            Cli::try_parse_from(args.into_iter().chain(["--device", "rild:story=0:eta=0.6", "--out", &out]))
+                .unwrap();
+        super::run(&cli.response).err().map(|e| e.to_string()).unwrap_or_default()
+    }
+
+    #[test]
+    fn an_out_that_is_a_file_a_fifo_a_link_or_a_foreign_folder_is_refused_and_left_as_it_was() {
+        // Before: `--out /dev/null` moved the device aside and put a folder in its place.
+        let dir = std::env::temp_dir().join(format!("rild-xtask-response-out-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("notes.txt");
+        std::fs::write(&file, "keep me\n").unwrap();
+        let fifo = dir.join("fifo");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        let link = dir.join("link");
+        std::os::unix::fs::symlink(&file, &link).unwrap();
+        let foreign = dir.join("foreign");
+        std::fs::create_dir(&foreign).unwrap();
+        std::fs::write(foreign.join("data.csv"), "1,2\n").unwrap();
+        for (path, kind) in [
+            (&file, "a regular file"),
+            (&fifo, "FIFO"),
+            (&link, "a symbolic link"),
+            (&foreign, "did not write"),
+        ] {
+            let before = std::fs::symlink_metadata(path).unwrap().file_type();
+            let err = response(path);
+            assert!(err.contains(&path.display().to_string()) && err.contains(kind), "{err}");
+            assert_eq!(std::fs::symlink_metadata(path).unwrap().file_type(), before);
+        }
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me\n");
+        assert_eq!(std::fs::read_to_string(foreign.join("data.csv")).unwrap(), "1,2\n");
+        assert_eq!(std::fs::read_dir(&foreign).unwrap().count(), 1);
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["fifo", "foreign", "link", "notes.txt"], "nothing staged or moved aside");
+        // A new path is written, with the marker, and a second run replaces it.
+        let out = dir.join("out");
+        assert_eq!(response(&out), "");
+        assert_eq!(response(&out), "");
+        assert!(out.join("summary.json").is_file() && out.join(rild_study_kit::staging::MARKER).is_file());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

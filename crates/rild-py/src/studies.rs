@@ -30,7 +30,7 @@ impl Scratch {
             std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let dir = std::env::temp_dir().join(format!("rild-py-{}-{nanos}-{n}", std::process::id()));
-        std::fs::create_dir_all(&dir).map_err(|e| err(format!("cannot create {}: {e}", dir.display())))?;
+        rild_study_kit::staging::claim_folder(&dir).map_err(|e| study_err(&e))?;
         Ok(Self(dir))
     }
 }

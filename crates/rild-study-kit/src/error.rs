@@ -109,6 +109,15 @@ pub enum StudyError {
         #[source]
         source: std::io::Error,
     },
+    /// An output path this program may not write: it exists and is not a folder an earlier run
+    /// wrote (no marker file), or two cases of one run would write the same folder.
+    #[error("output {path}: {message}")]
+    Output {
+        /// The path.
+        path: PathBuf,
+        /// What it is and why it is refused.
+        message: String,
+    },
 }
 
 impl From<rild_rths::RthsError> for StudyError {

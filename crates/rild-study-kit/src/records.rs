@@ -38,6 +38,31 @@ pub fn record_folder(name: &str, scale: f64) -> String {
     format!("{stem}-{}pct", (scale * 100.0).round())
 }
 
+/// Refuses records that would write the same output folder ([`record_folder`]): a record
+/// listed twice, or two scales that round to the same percent, naming both entries of `field`.
+/// A record scaled to a reference drift is keyed by its target (its scale is found later; the
+/// output's own check refuses a collision then).
+pub fn check_unique_folders(records: &[RecordChoice], field: &str) -> Result<(), StudyError> {
+    let mut seen: Vec<String> = Vec::with_capacity(records.len());
+    for (i, r) in records.iter().enumerate() {
+        let key = match r.scale_to_reference_drift_m {
+            Some(drift) => format!("{} scaled to a reference drift of {drift} m", r.name),
+            None => record_folder(&r.name, r.scale),
+        };
+        if let Some(j) = seen.iter().position(|k| *k == key) {
+            return Err(StudyError::Scenario {
+                path: format!("{field}[{i}]").into(),
+                message: format!(
+                    "record `{}` at scale {} writes the same output folder `{key}` as {field}[{j}] (`{}` at scale {}); list each record and scale once",
+                    r.name, r.scale, records[j].name, records[j].scale
+                ),
+            });
+        }
+        seen.push(key);
+    }
+    Ok(())
+}
+
 /// Peak ground acceleration above which a scaled record is flagged (m/s², about 5 g; the
 /// largest recorded are near 30 m/s²).
 pub const SUSPICIOUS_PGA_M_PER_S2: f64 = 50.0;
@@ -95,4 +120,27 @@ pub fn load_record(
         record = record.resampled(dt).map_err(err)?;
     }
     Ok(record)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn records_that_share_an_output_folder_are_refused_by_name() {
+        let r = |name: &str, scale: f64| crate::Edits::record(name, scale);
+        assert!(check_unique_folders(&[r("kobe-jma-ns", 0.3), r("kobe-jma-ns", 0.5)], "records").is_ok());
+        let twice = check_unique_folders(&[r("kobe-jma-ns", 0.3), r("kobe-jma-ns", 0.3)], "records")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            twice.contains("records[1]")
+                && twice.contains("records[0]")
+                && twice.contains("kobe-jma-ns-30pct"),
+            "{twice}"
+        );
+        let rounded =
+            check_unique_folders(&[r("a/kobe.txt", 0.301), r("kobe", 0.304)], "records").unwrap_err();
+        assert!(rounded.to_string().contains("kobe-30pct"), "{rounded}");
+    }
 }

@@ -103,6 +103,7 @@ pub fn run_typed<S: Study>(scenario: &S::Scenario, ctx: &Context<'_>) -> Result<
         });
     }
     scenario.validate()?;
+    ctx.output.claim()?;
     S::run(scenario, ctx)
 }
 

@@ -146,15 +146,27 @@ pub struct RunOptions {
 /// Where a study writes: a root folder below which every folder is staged
 /// ([`StagedDir`]: written under a hidden sibling and renamed into place when complete), the
 /// only way a study's files reach the disk.
+///
+/// Each folder is staged at most once per run: two cases that would write the same folder (a
+/// record listed twice, two scales that round to the same percent) are refused by name
+/// instead of the second replacing the first.
 #[derive(Clone, Debug)]
 pub struct Output {
     root: PathBuf,
+    staged: std::sync::Arc<std::sync::Mutex<std::collections::BTreeSet<PathBuf>>>,
 }
 
 impl Output {
     /// Outputs below `root`.
     pub fn new(root: impl Into<PathBuf>) -> Self {
-        Self { root: root.into() }
+        Self { root: root.into(), staged: std::sync::Arc::default() }
+    }
+
+    /// Creates the root with the marker file, or accepts it when an earlier run wrote it;
+    /// refuses anything else there ([`crate::staging::check_destination`]). Called before
+    /// anything runs.
+    pub fn claim(&self) -> Result<(), StudyError> {
+        crate::staging::claim_folder(&self.root)
     }
 
     /// The root folder.
@@ -165,17 +177,23 @@ impl Output {
     /// Stages the folder `relative` below the root (the root itself when empty).
     pub fn stage(&self, relative: impl AsRef<Path>) -> Result<StagedDir, StudyError> {
         let relative = relative.as_ref();
-        if relative.as_os_str().is_empty() {
-            StagedDir::create(&self.root)
-        } else {
-            StagedDir::create(&self.root.join(relative))
+        let destination =
+            if relative.as_os_str().is_empty() { self.root.clone() } else { self.root.join(relative) };
+        let fresh = self.staged.lock().map_or(true, |mut set| set.insert(destination.clone()));
+        if !fresh {
+            return Err(StudyError::Output {
+                path: destination,
+                message: "two cases of this run would write this folder (a record listed twice, or scales that round to the same percent); make each case's record or scale distinct".into(),
+            });
         }
+        StagedDir::create(&destination)
     }
 
-    /// Outputs below `relative` (a variant's subfolder).
+    /// Outputs below `relative` (a variant's subfolder), sharing this root's record of the
+    /// folders staged.
     #[must_use]
     pub fn child(&self, relative: impl AsRef<Path>) -> Self {
-        Self { root: self.root.join(relative) }
+        Self { root: self.root.join(relative), staged: std::sync::Arc::clone(&self.staged) }
     }
 
     /// Fails, naming the folder, when nothing can be written below the root: checked before

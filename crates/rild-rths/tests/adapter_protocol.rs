@@ -29,6 +29,9 @@ enum Fault {
     Stiffness(f64),
     /// Stop answering at this step.
     SilentAt(usize),
+    /// Send this step's reply one byte every 0.4 s (each read makes progress, the step does
+    /// not), stopping early once the client sends anything.
+    TrickleAt(usize),
 }
 
 /// What the stand-in saw: per OpenSees step the applied `q` (upper node) and the control
@@ -38,6 +41,8 @@ struct Seen {
     applied_n: Vec<f64>,
     control_force_n: Vec<f64>,
     died: bool,
+    /// Bytes of the trickled reply sent.
+    trickled_bytes: usize,
 }
 
 fn read_doubles(s: &mut TcpStream, n: usize) -> Option<Vec<f64>> {
@@ -88,6 +93,26 @@ fn stand_in(
                 {
                     s.write_all(&bytes[..n]).unwrap();
                     return seen;
+                }
+                if fault == Fault::TrickleAt(step) {
+                    s.set_read_timeout(Some(Duration::from_millis(400))).unwrap();
+                    for b in &bytes {
+                        if s.write_all(std::slice::from_ref(b)).is_err() {
+                            break;
+                        }
+                        seen.trickled_bytes += 1;
+                        // Waits 0.4 s unless the client speaks (the termination) first.
+                        if s.peek(&mut [0u8; 1]).is_ok() {
+                            break;
+                        }
+                    }
+                    s.set_read_timeout(None).unwrap();
+                    if seen.trickled_bytes < bytes.len() {
+                        while let Some(msg) = read_doubles(&mut s, size) {
+                            seen.died |= msg[0] == 99.0;
+                        }
+                        return seen;
+                    }
                 }
                 s.write_all(&bytes).unwrap();
                 let Some(next) = read_doubles(&mut s, size) else { return seen };
@@ -312,6 +337,38 @@ fn a_silent_opensees_times_out() {
     let (sub, _, _) = run(LinkNodes::One, 1000.0, Fault::SilentAt(4), 10);
     let err = sub.error().expect("an error");
     assert!(matches!(err, AdapterError::Timeout { step: 3, .. }), "{err}");
+}
+
+#[test]
+fn a_reply_trickled_a_byte_at_a_time_trips_the_step_timeout_and_opensees_is_told_to_stop() {
+    // 24 bytes at 0.4 s each would take 9.6 s: every read makes progress, the step does not
+    // end within its 1 s.
+    let (sub, seen, targets) = run(LinkNodes::One, 1000.0, Fault::TrickleAt(4), 10);
+    let err = sub.error().expect("an error");
+    assert!(matches!(err, AdapterError::Timeout { step: 3, .. }), "{err}");
+    assert!(err.to_string().contains("step timeout of 1 s"), "{err}");
+    assert!(seen.trickled_bytes < 24, "the step ended before the reply: {}", seen.trickled_bytes);
+    assert!(seen.died, "the termination message went to the element");
+    assert!(targets[2..].iter().all(|x| x.is_nan()));
+}
+
+#[test]
+fn timeouts_too_large_for_a_duration_are_refused_not_a_panic() {
+    for value in [1e300, f64::INFINITY, f64::NAN, -1.0, 0.0, 1.0e6 + 1.0] {
+        for field in ["connect_timeout_s", "step_timeout_s"] {
+            let mut s = settings(1, LinkNodes::One, 1000.0);
+            if field == "step_timeout_s" {
+                s.step_timeout_s = value;
+            } else {
+                s.connect_timeout_s = value;
+            }
+            let err = AdapterClient::connect(&s).unwrap_err().to_string();
+            assert!(err.contains(field), "{value}: {err}");
+        }
+    }
+    let mut s = settings(1, LinkNodes::One, 1000.0);
+    s.step_timeout_s = 1.0e6;
+    assert!(s.validate().is_ok());
 }
 
 #[test]

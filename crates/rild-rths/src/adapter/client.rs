@@ -16,7 +16,20 @@ const FORCE_CHECK_RELATIVE: f64 = 1e-9;
 /// Absolute part of that tolerance (N).
 const FORCE_CHECK_ABSOLUTE_N: f64 = 1e-6;
 
+/// How far past its deadline a step may run, as a fraction of the step timeout: the socket's
+/// read timeout is lowered to the time left only when that is this much shorter than the
+/// timeout in force, so that an ordinary step makes no extra system call.
+const DEADLINE_SLACK: f64 = 0.1;
+
+/// Sets a stream's read timeout (the socket's own for a `TcpStream`).
+type SetReadTimeout<S> = fn(&S, Duration) -> std::io::Result<()>;
+
 /// A connected client. `S` is the stream (a `TcpStream` in use; any `Read + Write` in tests).
+///
+/// The step timeout bounds a whole step, not each read: every exchange has a deadline, checked
+/// after each read and write, and a `TcpStream`'s read timeout is lowered to the time left, so
+/// a peer that trickles its reply a byte at a time trips the step within
+/// `(1 + DEADLINE_SLACK)` times the timeout.
 #[derive(Debug)]
 pub struct AdapterClient<S> {
     stream: S,
@@ -25,6 +38,11 @@ pub struct AdapterClient<S> {
     stiffness_n_per_m: f64,
     data_size: usize,
     step_timeout_s: f64,
+    step_timeout: Duration,
+    /// The end of the current step; `None` when too far off to represent.
+    deadline: Option<Instant>,
+    set_read_timeout: Option<SetReadTimeout<S>>,
+    read_timeout: Duration,
     /// Last acquired basic displacements (m): `[u]` or `[u_i, u_j]`.
     basic_m: [f64; 2],
     /// Force OpenSees reported for the last step (N, resisting, upper node).
@@ -77,7 +95,9 @@ impl AdapterClient<TcpStream> {
         let timeout = Some(Duration::from_secs_f64(settings.step_timeout_s));
         stream.set_read_timeout(timeout).map_err(io)?;
         stream.set_write_timeout(timeout).map_err(io)?;
-        Self::new(stream, settings)
+        let mut client = Self::new(stream, settings)?;
+        client.set_read_timeout = Some(|s, d| s.set_read_timeout(Some(d)));
+        Ok(client)
     }
 
     /// Closes both directions (what OpenSees sees as the end of the connection).
@@ -101,6 +121,11 @@ impl<S: Read + Write> AdapterClient<S> {
             stiffness_n_per_m: settings.stiffness_n_per_m,
             data_size,
             step_timeout_s: settings.step_timeout_s,
+            // In range: the settings were validated (at most `MAX_TIMEOUT_S`).
+            step_timeout: Duration::from_secs_f64(settings.step_timeout_s),
+            deadline: None,
+            set_read_timeout: None,
+            read_timeout: Duration::from_secs_f64(settings.step_timeout_s),
             basic_m: [0.0; 2],
             applied_force_n: 0.0,
             exchanges: 0,
@@ -136,6 +161,7 @@ impl<S: Read + Write> AdapterClient<S> {
     /// for the force, and reads the reply: the deformation at the end of the step (m).
     pub fn exchange(&mut self, force_n: f64) -> Result<f64, AdapterError> {
         let step = self.exchanges + 1;
+        self.deadline = Instant::now().checked_add(self.step_timeout);
         let control = self.send_trial(force_n, step)?;
         self.send_action(action::GET_FORCE, step, "sending the force request")?;
         self.read_reply(step)?;
@@ -173,6 +199,7 @@ impl<S: Read + Write> AdapterClient<S> {
     /// OpenFresco's clients do; an OpenSees that runs on reads it and stops.
     pub fn finish(&mut self, force_n: f64) -> Result<(), AdapterError> {
         let step = self.exchanges + 1;
+        self.deadline = Instant::now().checked_add(self.step_timeout);
         self.send_trial(force_n, step)?;
         self.exchanges = step;
         self.die();
@@ -226,7 +253,39 @@ impl<S: Read + Write> AdapterClient<S> {
     fn write_message(&mut self, step: usize, during: &'static str) -> Result<(), AdapterError> {
         let len = self.data_size * 8;
         wire::encode(&self.message[..self.data_size], self.order, &mut self.bytes[..len]);
-        self.stream.write_all(&self.bytes[..len]).map_err(|source| self.classify(step, during, source))
+        self.stream.write_all(&self.bytes[..len]).map_err(|source| self.classify(step, during, source))?;
+        self.check_deadline(step, during).map(|_| ())
+    }
+
+    /// The time left of the step, or the timeout error once it is past.
+    fn check_deadline(&self, step: usize, during: &'static str) -> Result<Duration, AdapterError> {
+        let Some(deadline) = self.deadline else { return Ok(self.step_timeout) };
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(AdapterError::Timeout { step, during, timeout_s: self.step_timeout_s });
+        }
+        Ok(left)
+    }
+
+    /// Bounds the next read by the time left of the step: lowers the stream's read timeout when
+    /// the time left is markedly shorter, and restores the full timeout at a later step.
+    fn bound_next_read(&mut self, step: usize) -> Result<(), AdapterError> {
+        let left = self.check_deadline(step, "reading the reply")?;
+        let Some(set) = self.set_read_timeout else { return Ok(()) };
+        let wanted = if left + self.step_timeout.mul_f64(DEADLINE_SLACK) < self.read_timeout {
+            left
+        } else if left > self.read_timeout {
+            self.step_timeout
+        } else {
+            return Ok(());
+        };
+        set(&self.stream, wanted).map_err(|source| AdapterError::Io {
+            step,
+            during: "setting the read timeout",
+            source,
+        })?;
+        self.read_timeout = wanted;
+        Ok(())
     }
 
     /// Reads one reply of `dataSize` doubles into `message`.
@@ -234,6 +293,7 @@ impl<S: Read + Write> AdapterClient<S> {
         let len = self.data_size * 8;
         let mut filled = 0;
         while filled < len {
+            self.bound_next_read(step)?;
             match self.stream.read(&mut self.bytes[filled..len]) {
                 Ok(0) => {
                     return Err(AdapterError::Closed { step, received_bytes: filled, expected_bytes: len });

@@ -78,7 +78,8 @@ pub struct AdapterSettings {
     pub byte_order: ByteOrder,
     /// How long to keep trying to connect (s): OpenSees listens only once its analysis starts.
     pub connect_timeout_s: f64,
-    /// Longest wait for one read or write (s); a step that takes longer stops the run.
+    /// Longest a step's exchange may take (s), all its reads and writes together; a step that
+    /// takes longer stops the run (and the element is told to stop).
     pub step_timeout_s: f64,
     /// How the link's velocity and acceleration are derived.
     #[serde(default)]
@@ -100,6 +101,10 @@ impl Default for AdapterSettings {
     }
 }
 
+/// Longest timeout the settings take (s): a bound that keeps every conversion to a
+/// `Duration` and every deadline `Instant + timeout` in range.
+pub const MAX_TIMEOUT_S: f64 = 1e6;
+
 impl AdapterSettings {
     /// Checks the values before anything connects.
     pub fn validate(&self) -> Result<(), AdapterError> {
@@ -115,8 +120,18 @@ impl AdapterSettings {
             self.stiffness_n_per_m,
             "must be finite and positive (the adapter's -stif)",
         )?;
-        positive("connect_timeout_s", self.connect_timeout_s, "must be finite and positive")?;
-        positive("step_timeout_s", self.step_timeout_s, "must be finite and positive")?;
+        for (field, value) in
+            [("connect_timeout_s", self.connect_timeout_s), ("step_timeout_s", self.step_timeout_s)]
+        {
+            positive(field, value, "must be finite and positive")?;
+            if value > MAX_TIMEOUT_S {
+                return Err(AdapterError::Settings {
+                    field,
+                    value,
+                    reason: "must be at most 1e6 s (11.6 days)",
+                });
+            }
+        }
         if self.port == 0 {
             return Err(AdapterError::Settings {
                 field: "port",
@@ -174,8 +189,8 @@ pub enum AdapterError {
         /// The socket error.
         source: std::io::Error,
     },
-    /// A read or write took longer than the step timeout.
-    #[error("step {step}: no progress for {timeout_s} s while {during}")]
+    /// The step's exchange took longer than the step timeout.
+    #[error("step {step}: the exchange took longer than the step timeout of {timeout_s} s (while {during})")]
     Timeout {
         /// The step.
         step: usize,

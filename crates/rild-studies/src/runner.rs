@@ -153,6 +153,9 @@ pub fn run<E: Experiment>(
 ) -> Result<BuildingOutcome, StudyError> {
     // Writable before anything is simulated: a folder that cannot be created fails here.
     ctx.output.check_writable()?;
+    for (_, variant) in config.variants() {
+        rild_study_kit::records::check_unique_folders(variant.shared().records, "records")?;
+    }
     let p = config.prepare()?;
     let description = describe(config, &p)?;
     if !description.is_empty() {

@@ -170,6 +170,10 @@ fn scenario_validation_names_the_field() {
     assert!(bad.validate().unwrap_err().to_string().contains("dt_s"));
     let bad = SuspensionScenario { speeds_kmh: vec![100.0, f64::NAN], ..s.clone() };
     assert!(bad.validate().unwrap_err().to_string().contains("speeds_kmh[1]"));
+    let mut bad = s.clone();
+    bad.criterion.iterations = 4_000_000_000;
+    let err = bad.validate().unwrap_err().to_string();
+    assert!(err.contains("criterion.iterations = 4000000000") && err.contains("at most 2100"), "{err}");
     let mut bad = s;
     bad.transmissibility.segment_samples = 4;
     assert!(bad.validate().unwrap_err().to_string().contains("transmissibility.segment_samples"));

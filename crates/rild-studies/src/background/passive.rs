@@ -304,6 +304,7 @@ impl Scenario for PassiveConfig {
         crate::positive("loss_factor", self.loss_factor)?;
         crate::positive("dt_s", self.dt_s)?;
         crate::positive("departure_fraction", self.departure_fraction)?;
+        rild_study_kit::records::check_unique_folders(&self.records, "records")?;
         if let Some(f) = self.filter_frequency_hz {
             crate::positive("filter_frequency_hz", f)?;
         }

@@ -175,6 +175,11 @@ impl AdaptiveDriveSettings {
     }
 }
 
+/// Most bisection steps `criterion.iterations` takes: halving a bracket of at most f64::MAX
+/// reaches adjacent floats within some 2100 steps (2¹⁰²⁴ down to 2⁻¹⁰⁷⁴); more would only
+/// repeat the same simulation.
+pub const MAX_BISECTION_STEPS: usize = 2100;
+
 fn count_at_least(name: &str, value: usize, min: usize) -> Result<(), StudyError> {
     if value >= min {
         Ok(())
@@ -233,6 +238,13 @@ impl Scenario for SuspensionScenario {
         }
         positive("criterion.max_damping_n_s_per_m", self.criterion.max_damping_n_s_per_m)?;
         count_at_least("criterion.iterations", self.criterion.iterations, 1)?;
+        if self.criterion.iterations > MAX_BISECTION_STEPS {
+            return Err(StudyError::parameter(
+                "criterion.iterations",
+                self.criterion.iterations as f64,
+                format!("must be at most {MAX_BISECTION_STEPS} (no f64 bracket shrinks further)"),
+            ));
+        }
         positive("robustness.speed_kmh", self.robustness.speed_kmh)?;
         if self.robustness.sprung_mass_factors.is_empty() {
             return Err(StudyError::parameter("robustness.sprung_mass_factors", 0.0, "must not be empty"));

@@ -57,6 +57,8 @@ pub fn run_sweep(
     options: &SweepOptions,
     observer: &dyn Observer,
 ) -> Result<SweepReport, StudyError> {
+    spec.check_size()?;
+    Output::new(&options.out_dir).claim()?;
     let planned = spec.expand();
     let runs_dir = options.out_dir.join("runs");
     create_dir(&runs_dir)?;
@@ -106,7 +108,7 @@ fn row_path(runs_dir: &Path, p: &PlannedRun) -> PathBuf {
 
 /// A finished run's row, or `None` when it has none (or an unreadable one: run it again).
 fn read_row(path: &Path) -> Option<Row> {
-    let text = std::fs::read_to_string(path).ok()?;
+    let text = rild_structures::input::read_text(path).ok()?;
     let Value::Array(cells) = serde_json::from_str(&text).ok()? else { return None };
     cells
         .into_iter()
@@ -200,11 +202,14 @@ mod tests {
         let planned = spec.expand();
         // Run 0 "done" with a row no study would write: resuming must keep it, not rerun it.
         // Run 2 has an unreadable row (a crash mid-write by another tool): it runs again.
+        // As a killed earlier sweep leaves them: every folder claimed (the marker) by rild.
+        let claim = |d: &Path| rild_study_kit::staging::claim_folder(d).unwrap();
+        claim(&dir);
         let done = dir.join("runs").join(&planned[0].id);
-        std::fs::create_dir_all(&done).unwrap();
+        claim(&done);
         std::fs::write(done.join("row.json"), r#"[["id", "kept"], ["peak_drift_m", 123.0]]"#).unwrap();
         let torn = dir.join("runs").join(&planned[2].id);
-        std::fs::create_dir_all(&torn).unwrap();
+        claim(&torn);
         std::fs::write(torn.join("row.json"), "[[\"id\", ").unwrap();
         let options = SweepOptions { out_dir: dir.clone(), keep_timeseries: false };
         let report = run_sweep(&spec, &options, &Quiet).unwrap();
@@ -216,6 +221,13 @@ mod tests {
         assert!(report.failed[0].1.contains("no-such-record"), "{}", report.failed[0].1);
         let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
         assert_eq!(csv, "index,id,peak_drift_m\n0,kept,123\n");
+        // A sweep's folder that rild did not write is refused before any run.
+        let foreign = dir.join("foreign");
+        std::fs::create_dir_all(foreign.join("runs")).unwrap();
+        let options = SweepOptions { out_dir: foreign.clone(), keep_timeseries: false };
+        let err = run_sweep(&spec, &options, &Quiet).unwrap_err().to_string();
+        assert!(err.contains("did not write"), "{err}");
+        assert_eq!(std::fs::read_dir(&foreign).unwrap().count(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

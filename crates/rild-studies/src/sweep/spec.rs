@@ -13,6 +13,11 @@ use rild_study_kit::overrides::Override;
 
 use crate::REGISTRY;
 
+/// Memory counted per run when a sweep is sized: its [`PlannedRun`] with its strings (about
+/// 300 bytes), and its row of some 40 named JSON cells in memory and in the tables (about
+/// 3.5 kB), rounded up.
+pub const BYTES_PER_RUN: u128 = 4096;
+
 /// A sweep file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -84,7 +89,7 @@ pub struct PlannedRun {
 impl SweepSpec {
     /// Reads a sweep file; a relative `scenario` is resolved against the file's folder.
     pub fn read(path: &Path) -> Result<Self, StudyError> {
-        let text = std::fs::read_to_string(path)
+        let text = rild_structures::input::read_text(path)
             .map_err(|source| StudyError::Io { path: path.to_owned(), source })?;
         let mut spec = Self::parse(&text, path)?;
         if let Some(s) = &spec.scenario
@@ -107,6 +112,7 @@ impl SweepSpec {
             let sweepable: Vec<&str> = REGISTRY.iter().filter(|e| e.sweeps).map(|e| e.name).collect();
             return Err(bad(format!("study `{}` is not one of {}", spec.study, sweepable.join(", "))));
         }
+        spec.check_size().map_err(|e| bad(e.to_string()))?;
         let runs = spec.expand();
         if runs.is_empty() {
             return Err(bad("the sweep has no runs: give a grid with no empty axis, or runs".into()));
@@ -132,7 +138,51 @@ impl SweepSpec {
                 Override::parse(s).map_err(|e| bad(format!("{at}: set: {e}")))?;
             }
         }
+        let mut first_of: std::collections::HashMap<&str, &PlannedRun> = std::collections::HashMap::new();
+        for p in &runs {
+            if let Some(first) = first_of.insert(p.id.as_str(), p) {
+                let (a, b) = (&first.run, &p.run);
+                return Err(bad(format!(
+                    "runs {} ({} × {} · {}) and {} ({} × {} · {}) are the same run (id {}): list each run once",
+                    first.index,
+                    a.record,
+                    a.scale,
+                    a.controller,
+                    p.index,
+                    b.record,
+                    b.scale,
+                    b.controller,
+                    p.id
+                )));
+            }
+        }
         Ok(spec)
+    }
+
+    /// The number of runs the sweep expands to (saturating), counted without expanding.
+    pub fn run_count(&self) -> u128 {
+        let grid = self.grid.as_ref().map_or(0, |g| {
+            [
+                g.records.len(),
+                g.scales.len(),
+                g.loss_factors.len().max(1),
+                g.controllers.len(),
+                g.sets.len().max(1),
+            ]
+            .iter()
+            .fold(1u128, |n, &axis| n.saturating_mul(axis as u128))
+        });
+        grid.saturating_add(self.runs.len() as u128)
+    }
+
+    /// Refuses a sweep whose runs would not fit the memory budget, before expanding it: each
+    /// run is counted at [`BYTES_PER_RUN`] (its planned run, its row and its table cells).
+    pub fn check_size(&self) -> Result<(), StudyError> {
+        let runs = self.run_count();
+        rild_structures::budget::check(runs.saturating_mul(BYTES_PER_RUN), || {
+            format!("a sweep of {runs} runs (at {BYTES_PER_RUN} bytes each)")
+        })
+        .map_err(|e| StudyError::Scenario { path: "sweep".into(), message: e.to_string() })
     }
 
     /// Every run, grid first (records outermost, then scales, loss factors, controllers and
@@ -260,5 +310,43 @@ mod tests {
         assert!(set.contains("oops") && set.contains("path=value"), "{set}");
         let field = err(r#"(study: "base-isolated", grids: None)"#);
         assert!(field.contains("grids"), "{field}");
+        let twice = err(
+            r#"(study: "base-isolated", grid: (records: ["kobe-jma-ns"], scales: [0.3], controllers: ["cfb"]), runs: [(record: "kobe-jma-ns", scale: 0.3, controller: "cfb")])"#,
+        );
+        assert!(
+            twice.contains("runs 0 (") && twice.contains("and 1 (") && twice.contains("same run"),
+            "{twice}"
+        );
+    }
+
+    #[test]
+    fn a_grid_too_large_for_the_budget_is_refused_before_it_is_expanded() {
+        // 10⁹ and 10⁷ runs from a short file: 10 records × 10 scales × … (the axes repeat
+        // values, so the duplicate check would refuse them too, but only after expanding).
+        let grid = |axis: usize, axes: usize| {
+            let values = |v: &str| vec![v; axis].join(", ");
+            let mut g = format!(
+                r#"(study: "base-isolated", grid: (records: [{}], scales: [{}], controllers: [{}]"#,
+                values(r#""kobe-jma-ns""#),
+                values("0.3"),
+                values(r#""cfb""#)
+            );
+            if axes > 3 {
+                g += &format!(", loss_factors: [{}], sets: [{}]", values("0.5"), values("[]"));
+            }
+            g + "))"
+        };
+        for (text, runs) in [(grid(63, 5), 63u128.pow(5)), (grid(216, 3), 216u128.pow(3))] {
+            let spec: SweepSpec = ron::Options::default()
+                .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+                .from_str(&text)
+                .unwrap();
+            assert_eq!(spec.run_count(), runs);
+            let err = SweepSpec::parse(&text, Path::new("big.ron")).unwrap_err().to_string();
+            assert!(
+                err.contains(&format!("a sweep of {runs} runs")) && err.contains("memory budget"),
+                "{err}"
+            );
+        }
     }
 }

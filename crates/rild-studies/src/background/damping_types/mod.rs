@@ -625,6 +625,7 @@ impl Scenario for DampingTypesConfig {
         crate::positive("elements.rild_eta_k_n_per_m", cal.rild_eta_k_n_per_m)?;
         crate::positive("elements.coulomb_force_n", cal.coulomb_force_n)?;
         crate::positive("dt_s", self.dt_s)?;
+        rild_study_kit::records::check_unique_folders(&self.records, "records")?;
         if !(f_lo >= 0.0 && f_hi > f_lo && f_hi.is_finite()) || self.frequency_points < 2 {
             return Err(StudyError::parameter(
                 "frequency_band_hz.1",

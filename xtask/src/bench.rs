@@ -32,14 +32,30 @@ pub struct Args {
     json: bool,
 }
 
+/// Most repetitions `--repetitions` takes: each runs the whole record (about 0.1 s to 1 s), so
+/// this is hours; more is a typo, not a benchmark.
+pub const MAX_REPETITIONS: usize = 10_000;
+
+/// The repetitions to run (at least one), refusing a count above [`MAX_REPETITIONS`] before
+/// anything is allocated for it.
+fn repetitions(asked: usize) -> crate::Result<usize> {
+    if asked > MAX_REPETITIONS {
+        return Err(
+            format!("--repetitions {asked}: at most {MAX_REPETITIONS} (each runs the whole record)").into()
+        );
+    }
+    Ok(asked.max(1))
+}
+
 /// Runs the benchmark.
 pub fn run(args: &Args) -> crate::Result {
+    let repetitions = repetitions(args.repetitions)?;
     let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario())?;
     let name = ControllerSpec::parse(&args.controller, &config.controllers)?;
     let prepared = actuator::prepare(&config)?;
     let ag = load_ground_motion(&args.record, args.scale, config.dt_s)?;
-    let mut per_step_ns = Vec::with_capacity(args.repetitions);
-    for _ in 0..args.repetitions.max(1) {
+    let mut per_step_ns = Vec::with_capacity(repetitions);
+    for _ in 0..repetitions {
         // Built outside the timed region: construction allocates, the loop does not.
         let mut sim = actuator::build_loop(&config, &prepared, &name, ag.len())?;
         let start = std::time::Instant::now();
@@ -53,7 +69,7 @@ pub fn run(args: &Args) -> crate::Result {
     }
     per_step_ns.sort_by(f64::total_cmp);
     let median = per_step_ns[per_step_ns.len() / 2];
-    let structure_only = structure_only_ns(&config, &prepared, &ag, args.repetitions)?;
+    let structure_only = structure_only_ns(&config, &prepared, &ag, repetitions)?;
     let real_time_factor = config.dt_s * 1e9 / median;
     let report = serde_json::json!({
         "scenario": "base-isolated",
@@ -108,7 +124,7 @@ fn structure_only_ns(
     repetitions: usize,
 ) -> crate::Result<f64> {
     let mut per_step_ns = Vec::with_capacity(repetitions);
-    for _ in 0..repetitions.max(1) {
+    for _ in 0..repetitions {
         let mut sub = LinearSubstructure::new(
             &prepared.structure,
             &config.isolation_story,
@@ -140,5 +156,16 @@ fn structure_only_run(sub: &mut LinearSubstructure, ag: &[f64]) {
             ground_acceleration_m_per_s2: *a,
             specimen_force_n: std::hint::black_box(0.0),
         }));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_repetition_count_past_the_bound_is_refused_not_allocated() {
+        let err = super::repetitions(usize::MAX).unwrap_err().to_string();
+        assert!(err.contains("18446744073709551615") && err.contains("at most 10000"), "{err}");
+        assert_eq!(super::repetitions(0).unwrap(), 1);
+        assert_eq!(super::repetitions(super::MAX_REPETITIONS).unwrap(), super::MAX_REPETITIONS);
     }
 }

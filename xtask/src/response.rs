@@ -273,9 +273,13 @@ mod tests {
     fn response(out: &std::path::Path) -> String {
         let out = out.to_string_lossy().into_owned();
         let args = ["response", "base-isolated-5story", "--record", "kobe-jma-ns", "--scale", "0.3"];
-        let cli =
-            Cli::try_parse_from(args.into_iter().chain(["--device", "rild:story=0:eta=0.6", "--out", &out]))
-                .unwrap();
+        let cli = Cli::try_parse_from(args.into_iter().chain([
+            "--device",
+            "rild:story=0:eta=0.6",
+            "--out",
+            out.as_str(),
+        ]))
+        .unwrap();
         super::run(&cli.response).err().map(|e| e.to_string()).unwrap_or_default()
     }
 

@@ -332,7 +332,11 @@ mod tests {
                 values(r#""cfb""#)
             );
             if axes > 3 {
-                g += &format!(", loss_factors: [{}], sets: [{}]", values("0.5"), values("[]"));
+                g.push_str(", loss_factors: [");
+                g.push_str(&values("0.5"));
+                g.push_str("], sets: [");
+                g.push_str(&values("[]"));
+                g.push(']');
             }
             g + "))"
         };

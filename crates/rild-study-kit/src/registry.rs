@@ -103,8 +103,14 @@ pub fn run_typed<S: Study>(scenario: &S::Scenario, ctx: &Context<'_>) -> Result<
         });
     }
     scenario.validate()?;
-    ctx.output.claim()?;
-    S::run(scenario, ctx)
+    let claimed = ctx.output.claim()?;
+    let outcome = S::run(scenario, ctx);
+    if outcome.is_err() {
+        // A run refused inside `run` (a check that needs the loaded structure) leaves no empty
+        // output folder behind.
+        claimed.undo_if_unused(ctx.output.root());
+    }
+    outcome
 }
 
 /// The entry called `name`, or an error listing every name of `registry`.

@@ -77,17 +77,47 @@ pub fn check_destination(path: &Path) -> Result<(), StudyError> {
     Err(StudyError::Output { path: path.to_owned(), message: what })
 }
 
+/// What [`claim_folder`] did to the path, so that a run failing before it writes anything can
+/// undo exactly that ([`Claimed::undo_if_unused`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Claimed {
+    /// A folder this program wrote earlier, left as it was.
+    Existing,
+    /// A new folder, with the marker.
+    Created,
+    /// An empty folder that got the marker.
+    Marked,
+}
+
+impl Claimed {
+    /// Removes what the claim added to `path` (the marker, and the folder when the claim
+    /// created it) when nothing else was written there since: a run refused after the claim
+    /// leaves the path as it found it.
+    pub fn undo_if_unused(self, path: &Path) {
+        if self == Self::Existing || !is_marked(path) {
+            return;
+        }
+        let only_marker = std::fs::read_dir(path)
+            .is_ok_and(|entries| entries.filter_map(Result::ok).all(|e| e.file_name() == MARKER));
+        if only_marker && std::fs::remove_file(path.join(MARKER)).is_ok() && self == Self::Created {
+            let _ = std::fs::remove_dir(path);
+        }
+    }
+}
+
 /// Creates the folder `path` for outputs, with the marker, unless it already is one this
 /// program wrote (then it is left as it is); an empty folder gets the marker; refuses anything
 /// else there ([`check_destination`]).
-pub fn claim_folder(path: &Path) -> Result<(), StudyError> {
+pub fn claim_folder(path: &Path) -> Result<Claimed, StudyError> {
     check_destination(path)?;
     if is_marked(path) {
-        return Ok(());
+        return Ok(Claimed::Existing);
     }
+    let claimed = if std::fs::symlink_metadata(path).is_ok() { Claimed::Marked } else { Claimed::Created };
     std::fs::create_dir_all(path).map_err(io(path))?;
     let marker = path.join(MARKER);
-    std::fs::write(&marker, MARKER_TEXT).map_err(io(&marker))
+    std::fs::write(&marker, MARKER_TEXT).map_err(io(&marker))?;
+    Ok(claimed)
 }
 
 /// The process id and the destination's name of a staging sibling `.<name>.partial-<pid>`
@@ -363,6 +393,19 @@ mod tests {
         // A character device (what `--out /dev/null` names) is refused the same way.
         let err = check_destination(Path::new("/dev/null")).unwrap_err().to_string();
         assert!(err.contains("/dev/null") && err.contains("character device"), "{err}");
+        // A claim undone before anything was written leaves the path as it found it.
+        let fresh = root.join("fresh");
+        claim_folder(&fresh).unwrap().undo_if_unused(&fresh);
+        assert!(!fresh.exists());
+        let user_empty = root.join("user-empty");
+        std::fs::create_dir(&user_empty).unwrap();
+        claim_folder(&user_empty).unwrap().undo_if_unused(&user_empty);
+        assert!(user_empty.is_dir() && listing(&user_empty).is_empty());
+        let used = root.join("used");
+        let claimed = claim_folder(&used).unwrap();
+        std::fs::write(used.join("summary.json"), "{}").unwrap();
+        claimed.undo_if_unused(&used);
+        assert_eq!(listing(&used), [MARKER, "summary.json"]);
         // An empty folder (a fresh temporary one) is taken over; a folder this program wrote
         // is replaced.
         let empty = root.join("empty");

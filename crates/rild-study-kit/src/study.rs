@@ -165,7 +165,7 @@ impl Output {
     /// Creates the root with the marker file, or accepts it when an earlier run wrote it;
     /// refuses anything else there ([`crate::staging::check_destination`]). Called before
     /// anything runs.
-    pub fn claim(&self) -> Result<(), StudyError> {
+    pub fn claim(&self) -> Result<crate::staging::Claimed, StudyError> {
         crate::staging::claim_folder(&self.root)
     }
 

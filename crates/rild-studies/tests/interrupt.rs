@@ -119,10 +119,16 @@ fn an_interrupted_parallel_run_keeps_every_case_beside_the_complete_one_and_mark
     common::run::<BaseIsolated>(&config, &options, &Quiet).unwrap();
     assert!(!folder.join("marker").exists());
     assert!(!out_dir.exists());
-    let names: Vec<String> = std::fs::read_dir(dir.join("out"))
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("out"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(names, [folder.file_name().unwrap().to_string_lossy().into_owned()], "no staging left");
+    names.sort();
+    // The root's marker (the root is a folder this program wrote) and the record's folder.
+    let expected = [
+        rild_study_kit::staging::MARKER.to_owned(),
+        folder.file_name().unwrap().to_string_lossy().into_owned(),
+    ];
+    assert_eq!(names, expected, "no staging left");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -258,11 +258,10 @@ pub fn accepts(band: Band, test: Test) -> bool {
         Test::Zero => band == Band::B1,
         Test::Compare(_) => matches!(band, Band::B7 | Band::B8 | Band::B9 | Band::B10),
         Test::Skew(_) => matches!(band, Band::B8 | Band::B9),
-        Test::Difference(_) => band == Band::B9,
+        Test::Difference(_) | Test::Failures => band == Band::B9,
         Test::InPhase { .. } => band == Band::B13,
         Test::Rank(_) => band == Band::B11,
         Test::Mac => band == Band::B14,
-        Test::Failures => band == Band::B9,
     }
 }
 

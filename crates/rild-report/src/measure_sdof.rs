@@ -95,6 +95,7 @@ pub(super) fn passive(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
     Ok(())
 }
 
+#[allow(clippy::too_many_lines, reason = "one list of the study's numbers, in the order of its rows")]
 pub(super) fn damping_types(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
     let s = run_default::<DampingTypes>(dir)?.summary;
     let study = "damping-types";
@@ -236,6 +237,7 @@ pub(super) fn damping_types(dir: &Path, m: &mut Measured) -> Result<(), StudyErr
     Ok(())
 }
 
+#[allow(clippy::too_many_lines, reason = "one list of the study's numbers, in the order of its rows")]
 pub(super) fn causal_models(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
     let s = run_default::<CausalModels>(dir)?.summary;
     let study = "causal-models";

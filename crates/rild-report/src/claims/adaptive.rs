@@ -158,11 +158,11 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
 }
 
 pub(super) fn inter_story(c: &mut Vec<Claim>) {
-    let p = |q: &str| format!("inter-story/{q}");
     const H: &str = "§9.5.1.2, Fig. 9.13 (p. 128), l.3285–3298";
     const HF: &str = "§9.5.1.2, Fig. 9.14 (p. 129), l.3286–3293";
     const LP: &str = "§9.5.1.2, Fig. 9.15 (p. 130), l.3313–3320";
     const SAT: &str = "substitute record (Chi-Chi CHY101 N for Sakishima); and an open defect, issue 32 item (c): the case is scaled so that the ideal force peaks near 4.3 MN, above the twenty dampers' 4 MN, so every causal run saturates; the rows measure saturation until the other branch rescales it";
+    let p = |q: &str| format!("inter-story/{q}");
     for law in LAWS {
         c.push(src(
             p(&format!("hachinohe/{law}/drift_over_cfb")),

@@ -13,6 +13,9 @@ fn printed(value: f64, decimals: i32) -> crate::bands::Test {
 
 #[allow(clippy::too_many_lines, reason = "one table of printed values")]
 pub(super) fn modal(c: &mut Vec<Claim>) {
+    const IFB: &str = "§9.4, p. 117–119, l.3080–3088";
+    const WHOLE: &str = "§9.4, p. 119, l.3088–3091";
+    const PROTO: &str = "§7.1.2, p. 68–69, l.2063–2077";
     const FIVE: &str = "§9.4, p. 117, l.3046–3050";
     for (n, (f, z)) in
         [(0.25, 4.97), (3.16, 3.17), (5.94, 5.07)].into_iter().enumerate().map(|(j, v)| (j + 1, v))
@@ -37,7 +40,6 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
         "mode-1 damping of Table 9.1's damping column as printed (p. 118, l.3057–3067), %",
         "the source does not notice that its printed column gives about 1.7 %, not 4.97 %; we ship both variants",
     ));
-    const IFB: &str = "§9.4, p. 117–119, l.3080–3088";
     c.push(src(
         "modal/14story-superstructure/f1",
         "14-story superstructure alone, fixed base: 4.81 Hz",
@@ -80,7 +82,6 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
         (B2, printed(3.0, 0)),
         "a choice of the source",
     ));
-    const WHOLE: &str = "§9.4, p. 119, l.3088–3091";
     let whole =
         [(0.29, 5.0, 0), (1.05, 3.9, 1), (2.93, 9.64, 2), (4.95, 16.0, 0), (6.92, 5.63, 2), (7.26, 22.4, 1)];
     for (j, (f, z, zd)) in whole.into_iter().enumerate() {
@@ -115,7 +116,6 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
         "an input of our fixture",
     ));
     c.push(setting("modal/damping-comparison-sdof/f1", "the chapter-4 SDOF: 5 t at 0.25 Hz", "§4.2, l.1272–1274", (B2, printed(0.25, 2)), "the source's printed ηk = 4910 N/m and c = 3134 N·s/m imply 0.2494 Hz; our fixture is exactly 0.25 Hz"));
-    const PROTO: &str = "§7.1.2, p. 68–69, l.2063–2077";
     for (j, (f, z, zd)) in
         [(0.24, 2.23, 2), (0.83, 2.80, 2), (2.32, 7.74, 2), (3.88, 12.9, 1), (5.49, 18.1, 1)]
             .into_iter()
@@ -145,11 +145,12 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
     c.push(own("modal/quarter-car/f2", "quarter car: wheel-hop frequency, Hz", "as above"));
 }
 
+#[allow(clippy::too_many_lines, reason = "one table of the chapter's statements")]
 pub(super) fn specimen(c: &mut Vec<Claim>) {
-    let p = |q: &str| format!("shake-table-specimen/{q}");
     const H: &str = "§6.2.1, Fig. 6.4 (p. 62), l.1928–1938";
     const K: &str = "§6.2.1, Fig. 6.5 (p. 63), l.1942–1961";
     const LOOPS: &str = "§6.2.2, Fig. 6.6 (p. 65), l.1969–1977";
+    let p = |q: &str| format!("shake-table-specimen/{q}");
     c.push(src(
         p("eta-0.6/hachinohe/cfb/drift_over_ideal"),
         "50 % Hachinohe: the causal (CFB) displacement agrees very well with the noncausal one (peaks)",
@@ -276,10 +277,10 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
 
 pub(super) fn shake_table_inter_story(c: &mut Vec<Claim>) {
     for rec in ["kobe", "northridge"] {
-        let p = |q: &str| format!("shake-table-inter-story/{rec}/{q}");
         const RTHS: &str = "§7.4.1, Figs. 7.4–7.5 (p. 75–76), l.2190–2196";
         const VISC: &str = "§7.4.4, Figs. 7.9–7.10 (p. 81–82), l.2271–2293";
         const PASSIVE: &str = "§7.4.3, Figs. 7.7–7.8 (p. 78–79), l.2253–2263";
+        let p = |q: &str| format!("shake-table-inter-story/{rec}/{q}");
         c.push(src(
             p("cfb/drift_over_ideal"),
             format!("{rec}: the RTHS 10th-story drift matches the noncausal one very well (peaks)"),
@@ -370,9 +371,9 @@ pub(super) fn shake_table_inter_story(c: &mut Vec<Claim>) {
 }
 
 pub(super) fn calibration(c: &mut Vec<Claim>) {
-    let p = |q: &str| format!("prototype-calibration/{q}");
     const SCALE: &str = "§7.2, p. 70, l.2097–2112";
     const FIG: &str = "§7.2, Fig. 7.3 (p. 71), l.2119–2139";
+    let p = |q: &str| format!("prototype-calibration/{q}");
     c.push(setting(
         p("rild_worst_drift_relative_error"),
         "every record scaled so that ideal RILD (η = 0.4) gives 0.3 m isolation drift",

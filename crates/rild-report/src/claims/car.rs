@@ -12,11 +12,12 @@ const TR: &str = "the H1 estimates of the white-noise runs for every law (like w
 
 #[allow(clippy::too_many_lines, reason = "one table")]
 pub(super) fn suspension(c: &mut Vec<Claim>) {
-    let s = |q: &str| format!("suspension/{q}");
     const WN: &str = "§8.3.1, Fig. 8.4 (p. 90), l.2481–2492";
     const FIG87: &str = "§8.4.1, Fig. 8.7 (p. 96), l.2575–2597";
     const FIG88: &str = "§8.4.1, Fig. 8.8 (p. 98), l.2614–2625";
     const FIG89: &str = "§8.4.2, Fig. 8.9 (p. 100), l.2639–2647";
+    const ROB: &str = "§8.4.3, Figs. 8.12–8.13 (p. 104–105), l.2777–2789";
+    let s = |q: &str| format!("suspension/{q}");
     c.push(src(s("white-noise/mcfb_force_nrmse_over_cfb"), "white noise: MCFB follows the noncausal force clearly better than CFB", WN, (B10, Compare(Down)), "force NRMSE against ideal, MCFB / CFB; \"clearly\" is B10 by the table (the inventory's proposal had B9)"));
     c.push(src(
         s("white-noise/cfb_force_deflection_correlation"),
@@ -248,7 +249,6 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         c.push(src(s(&format!("road-{v}/mcfb_deflection_rank")), format!("{v} km/h: MCFB has the lowest suspension deflection"), cite, (B11, Rank(Down)), "peak, MCFB / the lower of skyhook and groundhook; the source's bar values are not comparable (its road realisation and level differ)"));
     }
     // Robustness, Figs. 8.12–8.13.
-    const ROB: &str = "§8.4.3, Figs. 8.12–8.13 (p. 104–105), l.2777–2789";
     c.push(src(
         s("robustness/mcfb_deflection_not_lowest"),
         "as m_s varies from 0.25 to 2 times nominal, MCFB keeps the suspension deflection lowest",

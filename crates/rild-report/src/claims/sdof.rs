@@ -11,8 +11,8 @@ use crate::claim::{Claim, own, setting, src, unsupported};
 const NETWORK: &str = "printed to three digits; a model difference, not a failed check: the source's values follow from ηk = 4910 N/m and ω_n = 1.567 rad/s (0.2494 Hz), our fixture is exactly 0.25 Hz (ηk = 4935 N/m), and 2ηk, 2ηk/ω_n and −ηk on it are 0.5 % larger";
 
 pub(super) fn passive(c: &mut Vec<Claim>) {
-    let p = |q: &str| format!("passive/{q}");
     const NET: &str = "§10.4, p. 139, l.3518–3523";
+    let p = |q: &str| format!("passive/{q}");
     c.push(src(
         p("maxwell_stiffness_n_per_m"),
         "CFB at 1.57 rad/s is a Maxwell element of 9.82 kN/m …",
@@ -117,10 +117,10 @@ pub(super) fn passive(c: &mut Vec<Claim>) {
 
 #[allow(clippy::too_many_lines, reason = "one table")]
 pub(super) fn damping_types(c: &mut Vec<Claim>) {
-    let p = |q: &str| format!("damping-types/{q}");
     const F42: &str = "§4.1, Fig. 4.2 (p. 30), l.1227–1242";
     const F43: &str = "§4.2, Fig. 4.3 (p. 32), l.1279–1285";
     const F46: &str = "§4.3, Figs. 4.6–4.7 (p. 35–36), l.1334–1344";
+    let p = |q: &str| format!("damping-types/{q}");
     c.push(src(
         p("crossover_hz"),
         "the viscous coefficient gives RILD's force per displacement at the natural frequency",
@@ -222,9 +222,9 @@ pub(super) fn damping_types(c: &mut Vec<Claim>) {
 }
 
 pub(super) fn causal_models(c: &mut Vec<Claim>) {
-    let p = |q: &str| format!("causal-models/{q}");
     const AT_WN: &str = "§5.3, Figs. 5.3–5.4 (p. 47–48), l.1615–1643, 1658–1674";
     const F58: &str = "§5.3.2, Figs. 5.8–5.9 (p. 52–53), l.1711–1742";
+    let p = |q: &str| format!("causal-models/{q}");
     c.push(src(
         p("biot1_epsilon_rad_s"),
         "Biot 1's ε = 0.611 rad/s gives the ideal damping-force magnitude at ω_n",

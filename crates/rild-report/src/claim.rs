@@ -26,9 +26,6 @@ pub enum Grade {
     Unsupported,
     /// Shown without a verdict (our own findings).
     Shown,
-    /// Graded like `Band`, once the number exists: it comes from the studies' defects
-    /// branch of issue 32 (part 2); until then the row says it waits.
-    Waiting(Band, Test),
 }
 
 /// One row of the report.
@@ -59,15 +56,14 @@ impl Claim {
         match self.grade {
             Grade::Unsupported => Verdict::Unsupported,
             Grade::Shown => Verdict::Reported,
-            Grade::Waiting(..) if ours.is_nan() => Verdict::Waiting,
-            Grade::Band(band, test) | Grade::Waiting(band, test) => grade(band, test, ours),
+            Grade::Band(band, test) => grade(band, test, ours),
         }
     }
 
     /// The band and test, when the row is graded.
     pub fn band(&self) -> Option<(Band, Test)> {
         match self.grade {
-            Grade::Band(b, t) | Grade::Waiting(b, t) => Some((b, t)),
+            Grade::Band(b, t) => Some((b, t)),
             Grade::Unsupported | Grade::Shown => None,
         }
     }
@@ -111,17 +107,6 @@ pub(super) fn external(
     note: &'static str,
 ) -> Claim {
     Claim { id: id.into(), statement: statement.into(), citation, grade, note, part: Part::External }
-}
-
-/// A statement of the source whose number comes from the defects branch.
-pub(super) fn waiting(
-    id: impl Into<String>,
-    statement: impl Into<String>,
-    citation: &'static str,
-    (band, test): (Band, Test),
-    note: &'static str,
-) -> Claim {
-    Claim { grade: Grade::Waiting(band, test), ..src(id, statement, citation, (band, test), note) }
 }
 
 /// A statement the source makes that needs what this program does not have.

@@ -178,8 +178,6 @@ pub enum Verdict {
     Unsupported,
     /// No verdict: our own finding, or a number the source states nothing about.
     Reported,
-    /// The row's number comes from the other branch of issue 32 and does not exist yet.
-    Waiting,
 }
 
 impl Verdict {
@@ -191,7 +189,6 @@ impl Verdict {
             Self::Not => "not",
             Self::Unsupported => "not supported",
             Self::Reported => "shown",
-            Self::Waiting => "waiting",
         }
     }
 }

@@ -44,22 +44,16 @@ pub(super) const STUDIES: &[(&str, &str, &str)] = &[
     ),
 ];
 
-const VERDICTS: [Verdict; 6] = [
-    Verdict::Reproduced,
-    Verdict::Partly,
-    Verdict::Not,
-    Verdict::Unsupported,
-    Verdict::Waiting,
-    Verdict::Reported,
-];
+const VERDICTS: [Verdict; 5] =
+    [Verdict::Reproduced, Verdict::Partly, Verdict::Not, Verdict::Unsupported, Verdict::Reported];
 
 fn cell(text: &str) -> String {
     text.replace('|', "\\|")
 }
 
 /// The verdict counts of a set of rows.
-fn counts<'a>(rows: impl Iterator<Item = &'a (Claim, f64)>) -> [usize; 6] {
-    let mut n = [0; 6];
+fn counts<'a>(rows: impl Iterator<Item = &'a (Claim, f64)>) -> [usize; 5] {
+    let mut n = [0; 5];
     for (c, v) in rows {
         let verdict = c.verdict(*v);
         if let Some(i) = VERDICTS.iter().position(|x| *x == verdict) {
@@ -202,9 +196,7 @@ pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
          plain text (`l.`), beside the number this program computes. Its band comes from the source's \
          qualifying word through [one table](#bands). Verdicts: **reproduced** inside the band, \
          **partly** inside its wider bracket, **not** outside both; **not supported** where the \
-         statement needs what this program does not have (a record that is not public); **waiting** \
-         where the number comes from the studies' fixes of issue 32 that are not merged yet. Rows the \
-         source does not state are **our own findings**, shown per study without a verdict. A row that \
+         statement needs what this program does not have (a record that is not public). Rows the source does not state are **our own findings**, shown per study without a verdict. A row that \
          is not reproduced says why: a model difference with the number that shows it, or an open \
          defect.\n"
     );
@@ -223,24 +215,20 @@ pub fn render(full_settings: Option<&Measured>, quick: &Measured) -> String {
     let _ = writeln!(
         s,
         "Graded rows by verdict, and our own findings (no verdict).\n\n\
-         | study | reproduced | partly | not | not supported | waiting | own findings |\n|---|---|---|---|---|---|---|"
+         | study | reproduced | partly | not | not supported | own findings |\n|---|---|---|---|---|---|"
     );
-    let mut total = [0; 6];
+    let mut total = [0; 5];
     for (study, title, _) in STUDIES {
         let n = counts(rows.iter().filter(|(c, _)| c.study() == *study));
-        for i in 0..6 {
+        for i in 0..5 {
             total[i] += n[i];
         }
-        let _ = writeln!(
-            s,
-            "| [{title}](#{study}) | {} | {} | {} | {} | {} | {} |",
-            n[0], n[1], n[2], n[3], n[4], n[5]
-        );
+        let _ = writeln!(s, "| [{title}](#{study}) | {} | {} | {} | {} | {} |", n[0], n[1], n[2], n[3], n[4]);
     }
     let _ = writeln!(
         s,
-        "| **all** | **{}** | **{}** | **{}** | **{}** | **{}** | **{}** |\n",
-        total[0], total[1], total[2], total[3], total[4], total[5]
+        "| **all** | **{}** | **{}** | **{}** | **{}** | **{}** |\n",
+        total[0], total[1], total[2], total[3], total[4]
     );
     band_table(&mut s);
     study_sections(&mut s, &rows, tables);

@@ -22,11 +22,11 @@ use super::{Measured, Mode, Progress};
 pub(super) const SHORTENINGS: &[(&str, &str)] = &[
     (
         "base-isolated",
-        "only the controllers the rows read (cfb, adaptive-vd, adaptive-ad, passive-on); the semi-active bounds and passive-off are not run",
+        "only the controllers the rows read (cfb, adaptive-vd, adaptive-ad, passive-on and the four warm-up variants adaptive-{vd,ad}-{hold,grow}); the semi-active bounds and passive-off are not run",
     ),
     (
         "inter-story",
-        "the 300 s Tohoku record is not run, and only cfb, adaptive-vd and adaptive-ad (the controllers the rows read)",
+        "the 300 s Tohoku record is not run, and only cfb, adaptive-vd, adaptive-ad and their semi-active bounds (the controllers the rows read)",
     ),
     (
         "shake-table-specimen",
@@ -179,6 +179,38 @@ fn put_runs(
                 f.mean_abs_deviation_hz,
             );
             m.put(&id("ridge_bias_hz"), &format!("{c}: mean estimate − CWT ridge"), "Hz", f.mean_bias_hz);
+            let (from, to) = f.strong_motion_s;
+            let window = format!("over the strong motion {from:.1}–{to:.1} s");
+            m.put(
+                &id("weighted_deviation_hz"),
+                &format!("{c}: mean |estimate − energy-weighted scalogram frequency| {window}"),
+                "Hz",
+                f.weighted_mean_abs_deviation_hz,
+            );
+            m.put(
+                &id("scalogram_deviation"),
+                &format!("{c}: the same over the mean weighted frequency, {:.3} Hz (Q4)", f.weighted_mean_hz),
+                "-",
+                f.weighted_mean_abs_deviation_hz / f.weighted_mean_hz,
+            );
+            m.put(
+                &id("weighted_bias_hz"),
+                &format!("{c}: mean estimate − weighted scalogram frequency {window}"),
+                "Hz",
+                f.weighted_mean_bias_hz,
+            );
+            m.put(
+                &id("lag_s"),
+                &format!("{c}: the estimate's lag behind the weighted frequency {window}"),
+                "s",
+                f.lag_s,
+            );
+            m.put(
+                &id("offline_scalogram_deviation"),
+                &format!("{c}'s estimator fed the ideal response offline: Q4 deviation"),
+                "-",
+                f.offline_weighted_mean_abs_deviation_hz / f.weighted_mean_hz,
+            );
         }
     }
     Ok(())
@@ -228,10 +260,18 @@ fn ratio(m: &mut Measured, id: &str, quantity: &str, a: &str, b: &str) {
     m.put(id, quantity, "-", v);
 }
 
+/// The base-isolated scenario's adaptive laws under the other two warm-up settings (issue 32
+/// item a), run in the quick report too: the Hachinohe peaks fall where the window fills.
+pub(crate) const WARM_UP_VARIANTS: [&str; 4] =
+    ["adaptive-vd-hold", "adaptive-ad-hold", "adaptive-vd-grow", "adaptive-ad-grow"];
+
 fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
     let mut config: <BaseIsolated as Study>::Scenario = read_scenario(&BaseIsolated::default_scenario())?;
+    let warm_up_variants = WARM_UP_VARIANTS;
     if mode == Mode::Quick {
-        only(&mut config, &["cfb", "adaptive-vd", "adaptive-ad", "passive-on"])?;
+        let mut names = vec!["cfb", "adaptive-vd", "adaptive-ad", "passive-on"];
+        names.extend(warm_up_variants);
+        only(&mut config, &names)?;
     }
     let results = run_study::<BaseIsolated>(&config, dir)?.results;
     let name = BaseIsolated::NAME;
@@ -239,6 +279,11 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
         let rec = short_record(&r.summary.record).to_owned();
         let p = format!("{name}/{rec}");
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad", "passive-on"])?;
+        put_runs(m, &p, r, &warm_up_variants)?;
+        for variant in warm_up_variants {
+            peak_ratio(m, &p, Peak::Drift, (variant, variant), ("cfb", "cfb", "CFB"));
+            peak_ratio(m, &p, Peak::Accel, (variant, variant), ("cfb", "cfb", "CFB"));
+        }
         ratio(
             m,
             &format!("{p}/cfb_accel_over_ideal"),
@@ -302,7 +347,17 @@ fn inter_story(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyErro
     let mut config: <InterStory as Study>::Scenario = read_scenario(&InterStory::default_scenario())?;
     if mode == Mode::Quick {
         config.records.retain(|r| !r.name.starts_with("tohoku"));
-        only(&mut config, &["cfb", "adaptive-vd", "adaptive-ad"])?;
+        only(
+            &mut config,
+            &[
+                "cfb",
+                "adaptive-vd",
+                "adaptive-ad",
+                "semi-active-bound-cfb",
+                "semi-active-bound-vd",
+                "semi-active-bound-ad",
+            ],
+        )?;
     }
     let results = run_study::<InterStory>(&config, dir)?.results;
     let name = InterStory::NAME;
@@ -314,6 +369,26 @@ fn inter_story(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyErro
         }
         let p = format!("{name}/{rec}");
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad"])?;
+        for (bound, of) in [
+            ("semi-active-bound-cfb", "cfb"),
+            ("semi-active-bound-vd", "adaptive-vd"),
+            ("semi-active-bound-ad", "adaptive-ad"),
+        ] {
+            put_runs(m, &p, r, &[bound])?;
+            peak_ratio(m, &p, Peak::Drift, (bound, bound), ("noncausal", "ideal", "ideal RILD"));
+            peak_ratio(m, &p, Peak::Drift, (of, of), (bound, "bound", bound));
+        }
+        for (n, hz) in r.summary.scalogram_bands_hz.iter().enumerate() {
+            m.put(
+                &format!("{p}/noncausal/scalogram_band{}_hz", n + 1),
+                &format!(
+                    "ideal RILD drift: band {} of the time-integrated scalogram energy (ascending)",
+                    n + 1
+                ),
+                "Hz",
+                *hz,
+            );
+        }
         for law in ["adaptive-vd", "adaptive-ad"] {
             peak_ratio(m, &p, Peak::Drift, (law, law), ("cfb", "cfb", "CFB"));
             peak_ratio(m, &p, Peak::Accel, (law, law), ("cfb", "cfb", "CFB"));

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use rild_studies::background::inerter::InerterRild;
 use rild_studies::background::nonlinear_isolation::NonlinearIsolation;
-use rild_studies::benchmark::controller::ControllerKind;
+use rild_studies::benchmark::controller::{ControllerKind, ControllerRole};
 use rild_studies::benchmark::{Benchmark, BenchmarkScenario};
 use rild_studies::estimator_sensitivity::{self, EstimatorSensitivity};
 use rild_studies::prototype_calibration::PrototypeCalibration;
@@ -84,12 +84,25 @@ fn benchmark(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyError>
                 mean(best, j) / mean(sample, j),
             );
         }
-        let unstable = rows.iter().filter(|r| !r.all_stable).count();
+        // Graded on our compensators only: the sample controller is the yardstick and the
+        // legacy RLS compensator is kept for comparison, not offered.
+        let ours: Vec<_> = rows.iter().filter(|r| r.role == ControllerRole::Ours).collect();
+        let unstable = ours.iter().filter(|r| !r.all_stable).count();
+        let stopped: Vec<&str> =
+            ours.iter().filter(|r| !r.all_stable).map(|r| r.controller.as_str()).collect();
+        let named = if stopped.is_empty() { String::new() } else { format!(" ({})", stopped.join(", ")) };
         m.put(
             &format!("benchmark/case{case}/unstable_controllers"),
-            &format!("case {case}: controllers with a run stopped by an interlock"),
+            &format!("case {case}: our compensators with a run stopped by an interlock{named}"),
             "count",
             unstable as f64,
+        );
+        let others = rows.iter().filter(|r| r.role != ControllerRole::Ours && !r.all_stable).count();
+        m.put(
+            &format!("benchmark/case{case}/unstable_reference_controllers"),
+            &format!("case {case}: the sample controller and the legacy RLS compensator with a run stopped"),
+            "count",
+            others as f64,
         );
     }
     Ok(())
@@ -245,7 +258,7 @@ fn estimators(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
     for (est, tag) in [("V-D", "vd"), ("A-D", "ad")] {
         let spread = [50.0, 250.0, 1000.0]
             .iter()
-            .map(|r| cell(est, *r, tn).map(|c| c.mean_abs_deviation_hz))
+            .map(|r| cell(est, *r, tn).map(|c| c.weighted_mean_abs_deviation_hz))
             .collect::<Result<Vec<_>, _>>()?;
         let (lo, hi) =
             spread.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
@@ -262,9 +275,9 @@ fn estimators(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
             "-",
             (hi - lo) / f1,
         );
-        let at1 = cell(est, 1.0, tn)?.mean_abs_deviation_hz;
-        let at50 = cell(est, 50.0, tn)?.mean_abs_deviation_hz;
-        let at250 = cell(est, 250.0, tn)?.mean_abs_deviation_hz;
+        let at1 = cell(est, 1.0, tn)?.weighted_mean_abs_deviation_hz;
+        let at50 = cell(est, 50.0, tn)?.weighted_mean_abs_deviation_hz;
+        let at250 = cell(est, 250.0, tn)?.weighted_mean_abs_deviation_hz;
         m.put(
             &format!("{name}/{tag}/dev_1hz_over_50hz"),
             &format!("{est}: mean |deviation| at 1 Hz / at 50 Hz"),
@@ -277,7 +290,7 @@ fn estimators(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
             "-",
             at250 / f1,
         );
-        let at_quarter = cell(est, 250.0, tn / 4.0)?.mean_abs_deviation_hz;
+        let at_quarter = cell(est, 250.0, tn / 4.0)?.weighted_mean_abs_deviation_hz;
         m.put(
             &format!("{name}/{tag}/dev_quarter_over_full"),
             &format!("{est}: mean |deviation| at T_n/4 / at T_n, 250 Hz"),
@@ -295,13 +308,13 @@ fn estimators(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
             &format!("{name}/{tag}/bias_quarter_hz"),
             &format!("{est}: mean bias at T_n/4, 250 Hz"),
             "Hz",
-            quarter.mean_bias_hz,
+            quarter.weighted_mean_bias_hz,
         );
         m.put(
             &format!("{name}/{tag}/bias_full_hz"),
             &format!("{est}: mean bias at T_n, 250 Hz"),
             "Hz",
-            cell(est, 250.0, tn)?.mean_bias_hz,
+            cell(est, 250.0, tn)?.weighted_mean_bias_hz,
         );
     }
     {

@@ -2,7 +2,8 @@
 //! (docs/studies.md). The uncontrolled building is integrated under one record at the loop
 //! rate; each estimator only observes the isolation drift (with its exact relative velocity
 //! and acceleration from the integrator) at each (sampling rate, sampling range) setting of
-//! the grid, and its estimate is judged against the CWT ridge of the same drift.
+//! the grid, and its estimate is judged against the CWT ridge of the same drift and against its
+//! energy-weighted scalogram frequency over the strong motion.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -275,7 +276,15 @@ fn figure(
         .iter()
         .zip(traces)
         .map(|(g, row)| {
-            let mut series = vec![Series { label: "CWT ridge".into(), x: &time, y: &ridge.hz, dashed: true }];
+            let mut series = vec![
+                Series { label: "CWT ridge".into(), x: &time, y: &ridge.hz, dashed: true },
+                Series {
+                    label: "weighted CWT frequency".into(),
+                    x: &time,
+                    y: &ridge.weighted_hz,
+                    dashed: true,
+                },
+            ];
             for ((_, label), y) in ESTIMATORS.iter().zip(row) {
                 series.push(Series { label: (*label).into(), x: &time, y, dashed: false });
             }

@@ -200,7 +200,13 @@ fn frequency(f: &FigureSet<'_>) -> Result<(), StudyError> {
             lines.push((format!("{name} ω_f"), vec![*frequency_hz; t.len()], true));
         }
     }
-    let adaptive: Vec<&CaseSignals> = f.cases.iter().filter(|c| c.controller.is_adaptive()).collect();
+    // The warm-up variants get a panel of their own: beside the default laws and their
+    // offline runs they would double the legend and hide the comparison.
+    let (variants, adaptive): (Vec<&CaseSignals>, Vec<&CaseSignals>) = f
+        .cases
+        .iter()
+        .filter(|c| c.controller.is_adaptive())
+        .partition(|c| c.controller.warm_up_override().is_some());
     for c in &adaptive {
         lines.push((
             c.controller.name().to_owned(),
@@ -213,26 +219,56 @@ fn frequency(f: &FigureSet<'_>) -> Result<(), StudyError> {
             lines.push((format!("{} offline on noncausal", c.controller.name()), on_grid(w), true));
         }
     }
-    let mut series = vec![
-        Series { label: "CWT ridge (noncausal drift)".into(), x: &t, y: &ridge.hz, dashed: false },
-        Series { label: "energy-weighted CWT frequency".into(), x: &t, y: &ridge.weighted_hz, dashed: false },
-    ];
+    let variant_lines: Vec<(String, Vec<f64>)> = variants
+        .iter()
+        .map(|c| (c.controller.name().to_owned(), on_grid(c.signals.get(Signal::FrequencyEstimate))))
+        .collect();
+    let references = || {
+        vec![
+            Series { label: "CWT ridge (noncausal drift)".into(), x: &t, y: &ridge.hz, dashed: false },
+            Series {
+                label: "energy-weighted CWT frequency".into(),
+                x: &t,
+                y: &ridge.weighted_hz,
+                dashed: false,
+            },
+        ]
+    };
+    let mut series = references();
     series.extend(lines.iter().map(|(label, y, dashed)| Series {
         label: label.clone(),
         x: &t,
         y,
         dashed: *dashed,
     }));
-    f.write(
-        "frequency.svg",
-        &render(&[Chart {
-            title: "response frequency: estimates against the CWT ridge and weighted frequency".into(),
+    // The strong motion and 30 s after it: the quiet rest shows only the nominal fallback.
+    let end = t.last().copied().unwrap_or(0.0);
+    let shown = (ridge.strong_motion.1 as f64 * ridge.dt_s + 30.0).min(end);
+    let x_range = (shown < end).then_some((0.0, shown));
+    let mut charts = vec![Chart {
+        title: "response frequency: estimates against the CWT ridge and weighted frequency".into(),
+        x_label: "time (s)".into(),
+        y_label: "frequency (Hz)".into(),
+        series,
+        x_range,
+    }];
+    if !variant_lines.is_empty() {
+        let mut series = references();
+        series.extend(variant_lines.iter().map(|(label, y)| Series {
+            label: label.clone(),
+            x: &t,
+            y,
+            dashed: false,
+        }));
+        charts.push(Chart {
+            title: "the same laws under the hold and grow warm-up settings".into(),
             x_label: "time (s)".into(),
             y_label: "frequency (Hz)".into(),
             series,
-            x_range: None,
-        }]),
-    )
+            x_range,
+        });
+    }
+    f.write("frequency.svg", &render(&charts))
 }
 
 fn scalogram(f: &FigureSet<'_>) -> Result<(), StudyError> {

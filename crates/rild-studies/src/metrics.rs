@@ -142,11 +142,19 @@ pub struct Ridge {
 /// Morlet centre frequency `ω₀` of the CWT the ridge and the weighted frequency come from.
 const MORLET_OMEGA0: f64 = 6.0;
 
-/// Per sample of `scalogram`, the energy-weighted scalogram frequency (Hz): the `|W|²`-weighted
-/// mean scale `s̄ = Σ s_k|W_k|²Δs_k / Σ |W_k|²Δs_k` over the analysis rows, returned as
-/// `ω₀/(2π s̄)`. For a tone `|W|²` is exactly a Gaussian in `s` centred on the tone's scale, so
-/// the result is the tone's frequency whatever the grid (once it spans the Gaussian); for a
-/// mixture it is the power-weighted mean in scale. NaN where the column has no energy.
+/// Per sample of `scalogram`, the energy-weighted scalogram frequency (Hz): the mean frequency
+/// under the transform's energy density. For the `1/s`-normalised transform, Parseval's energy
+/// density over scale is `|W|²/s` (per `ds`), and the frequency of scale `s` is `ω₀/(2πs)`, so
+/// the mean is `κ/(2π) · Σ(|W_k|²/s_k²)Δs_k / Σ(|W_k|²/s_k)Δs_k`, where `κ` ([`morlet_kappa`])
+/// removes the wavelet's own spread: a tone `A cos(Ωt)` gives `Ω/2π` exactly (once the grid spans
+/// its bump), and a mixture of tones the power-weighted mean `Σ A_i²f_i / Σ A_i²` of their
+/// frequencies, since each tone's share of the density is `A_i²` whatever its frequency. NaN
+/// where the column has no energy.
+///
+/// (A first version averaged the scale under `|W|²ds`, which is exact for a tone too but weights
+/// a tone by `A²/Ω` and then averages `1/Ω`: for equal tones at 0.25 and 0.75 Hz it gives 0.30 Hz
+/// where their power-weighted mean is 0.50 Hz. Under 30 % Kobe it put the base-isolated
+/// building's strong-motion frequency at 0.30 Hz while the scalogram's energy spans 0.25–1 Hz.)
 pub fn weighted_frequency_hz(scalogram: &rild_dsp::offline::Scalogram, omega0: f64) -> Vec<f64> {
     let f = &scalogram.frequency_hz;
     let scale: Vec<f64> = f.iter().map(|fk| omega0 / (TAU * fk)).collect();
@@ -158,18 +166,43 @@ pub fn weighted_frequency_hz(scalogram: &rild_dsp::offline::Scalogram, omega0: f
             0.5 * (lo - hi).abs()
         })
         .collect();
+    let kappa = morlet_kappa(omega0);
     (0..scalogram.samples)
         .map(|n| {
             let (mut num, mut den) = (0.0, 0.0);
             for (k, (s, ds)) in scale.iter().zip(&width).enumerate() {
                 let w = scalogram.at(k, n).unwrap_or(0.0);
-                let e = w * w * ds;
-                num += s * e;
+                let e = w * w * ds / s;
+                num += e / s;
                 den += e;
             }
-            if den > 0.0 { omega0 / (TAU * num / den) } else { f64::NAN }
+            if den > 0.0 { kappa / TAU * num / den } else { f64::NAN }
         })
         .collect()
+}
+
+/// `κ = ∫e^{−(u−ω₀)²}u⁻¹du / ∫e^{−(u−ω₀)²}u⁻²du` (`u = sΩ`, over the Gaussian's bump: at
+/// `u → 0`, frequencies far above any grid, the second integral diverges), the factor that makes
+/// [`weighted_frequency_hz`] exact for a tone; 5.8256 for `ω₀ = 6`. Simpson's rule over
+/// `[max(ω₀ − 6, 0.5), ω₀ + 6]`; outside it the Gaussian is below e⁻³⁰ for `ω₀ ≥ 6`.
+pub fn morlet_kappa(omega0: f64) -> f64 {
+    let (lo, hi, steps) = ((omega0 - 6.0).max(0.5), omega0 + 6.0, 4000usize);
+    let h = (hi - lo) / steps as f64;
+    let (mut first, mut second) = (0.0, 0.0);
+    for i in 0..=steps {
+        let u = lo + i as f64 * h;
+        let weight = if i == 0 || i == steps {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let g = (-(u - omega0).powi(2)).exp();
+        first += weight * g / u;
+        second += weight * g / (u * u);
+    }
+    first / second
 }
 
 /// First and last sample of the span between `lo` and `hi` (fractions, 0.05 and 0.95) of the
@@ -244,6 +277,32 @@ fn deviation_from_ridge(estimate_rad_s: &[f64], ridge: &Ridge, nominal_hz: f64) 
     (active as f64 / points.max(1) as f64, bias / active as f64, abs / active as f64)
 }
 
+/// The frequencies (Hz, ascending) of the `count` largest local maxima over frequency of the
+/// scalogram energy integrated over time, `e_k = Σₙ|W_kn|²`, each refined by a parabola through
+/// its neighbours in log frequency: the main bands a reader sees in the scalogram. Maxima at
+/// the grid's ends are not counted (they are where a band lies outside the grid).
+pub fn scalogram_bands_hz(scalogram: &rild_dsp::offline::Scalogram, count: usize) -> Vec<f64> {
+    let f = &scalogram.frequency_hz;
+    let energy: Vec<f64> = (0..f.len())
+        .map(|k| (0..scalogram.samples).map(|n| scalogram.at(k, n).unwrap_or(0.0).powi(2)).sum())
+        .collect();
+    let mut peaks: Vec<(f64, f64)> = (1..f.len().saturating_sub(1))
+        .filter(|&k| energy[k] > energy[k - 1] && energy[k] >= energy[k + 1])
+        .map(|k| {
+            let (a, b, c) = (energy[k - 1], energy[k], energy[k + 1]);
+            let curvature = a - 2.0 * b + c;
+            let shift = if curvature < 0.0 { 0.5 * (a - c) / curvature } else { 0.0 };
+            let (lo, hi) = (f[k - 1].ln(), f[k + 1].ln());
+            let at = f[k].ln() + shift * 0.5 * (hi - lo);
+            (b, at.exp())
+        })
+        .collect();
+    peaks.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let mut bands: Vec<f64> = peaks.into_iter().take(count).map(|(_, hz)| hz).collect();
+    bands.sort_by(f64::total_cmp);
+    bands
+}
+
 /// Mean bias and mean |deviation| (Hz) of an estimate (rad/s, loop rate) from the weighted
 /// scalogram frequency over the strong motion, where the estimate is adaptive, and the
 /// estimate's lag behind it (s; the cross-correlation delay of the estimate against the
@@ -297,8 +356,13 @@ pub fn frequency_tracking(
     let (offline_weighted_mean_bias_hz, offline_weighted_mean_abs_deviation_hz, offline_lag_s) =
         deviation_from_weighted(offline_rad_s, ridge, nominal_hz);
     let (a, b) = ridge.strong_motion;
+    let window = ridge.weighted_hz.get(a..=b.min(ridge.weighted_hz.len().saturating_sub(1))).unwrap_or(&[]);
+    let finite: Vec<f64> = window.iter().copied().filter(|f| f.is_finite()).collect();
+    let weighted_mean_hz =
+        if finite.is_empty() { f64::NAN } else { finite.iter().sum::<f64>() / finite.len() as f64 };
     FrequencyTracking {
         strong_motion_s: (a as f64 * ridge.dt_s, b as f64 * ridge.dt_s),
+        weighted_mean_hz,
         weighted_mean_bias_hz,
         weighted_mean_abs_deviation_hz,
         lag_s,
@@ -352,6 +416,58 @@ mod tests {
         let t = frequency_tracking(&on_time, &on_time, &ridge, 0.25);
         assert!(t.lag_s.abs() < 0.1, "lag {} s", t.lag_s);
         assert!(t.weighted_mean_abs_deviation_hz < 0.005, "{}", t.weighted_mean_abs_deviation_hz);
+    }
+
+    /// Two tones of amplitudes 1 and 0.6 at 0.3 and 1.0 Hz (the inter-story building's two
+    /// bands, §9.5.1.2): the two bands are found within the grid's resolution (80 log-spaced
+    /// rows over 0.1–2 Hz, 3.9 % apart; the parabola brings it under 1 %), in ascending order.
+    /// Two tones of amplitudes 1 and 0.6 at 0.3 and 1.0 Hz: the weighted frequency is their
+    /// power-weighted mean, (0.3 + 0.36·1.0)/1.36 = 0.485 Hz, within 2 % away from the ends
+    /// (the cross terms of the two bumps beat in time; their overlap at 0.3 and 1.0 Hz is small).
+    #[test]
+    fn the_weighted_frequency_of_two_tones_is_their_power_weighted_mean() {
+        let dt = 0.01;
+        let n = (300.0 / dt) as usize;
+        let drift: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                (TAU * 0.3 * t).sin() + 0.6 * (TAU * 1.0 * t).sin()
+            })
+            .collect();
+        let ridge = cwt_ridge(&drift, dt, None).unwrap();
+        let inner: Vec<f64> = ridge
+            .weighted_hz
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| (30.0..270.0).contains(&(*i as f64 * ridge.dt_s)))
+            .map(|(_, f)| *f)
+            .collect();
+        let mean = inner.iter().sum::<f64>() / inner.len() as f64;
+        let expected = (0.3 + 0.36 * 1.0) / 1.36;
+        assert!((mean / expected - 1.0).abs() < 0.02, "{mean} against {expected}");
+        // κ(6) by an independent quadrature (mpmath.quad, tanh-sinh, over [0.5, 12]): 5.8256015.
+        assert!((morlet_kappa(6.0) - 5.825_602).abs() < 1e-5, "{}", morlet_kappa(6.0));
+    }
+
+    #[test]
+    fn the_scalogram_bands_of_two_tones_are_their_frequencies() {
+        let dt = 0.01;
+        let n = (300.0 / dt) as usize;
+        let drift: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                (TAU * 0.3 * t).sin() + 0.6 * (TAU * 1.0 * t).sin()
+            })
+            .collect();
+        let ridge = cwt_ridge(&drift, dt, None).unwrap();
+        let bands = scalogram_bands_hz(&ridge.scalogram, 2);
+        assert_eq!(bands.len(), 2, "{bands:?}");
+        assert!((bands[0] / 0.3 - 1.0).abs() < 0.01, "{bands:?}");
+        assert!((bands[1] / 1.0 - 1.0).abs() < 0.01, "{bands:?}");
+        // One tone: its band is the largest.
+        let one: Vec<f64> = (0..n).map(|i| (TAU * 0.5 * i as f64 * dt).sin()).collect();
+        let bands = scalogram_bands_hz(&cwt_ridge(&one, dt, None).unwrap().scalogram, 1);
+        assert!(bands.len() == 1 && (bands[0] / 0.5 - 1.0).abs() < 0.01, "{bands:?}");
     }
 
     #[test]

@@ -366,6 +366,7 @@ fn summary_of<E: Experiment>(
             .map(|(label, w)| format!("{label}: steps {}..{}", w.first, w.end))
             .collect(),
         stopped_at_s,
+        scalogram_bands_hz: crate::metrics::scalogram_bands_hz(&loaded.ridge.scalogram, 2),
         warnings: loaded.warnings.clone(),
     }
 }

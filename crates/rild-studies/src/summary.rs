@@ -122,6 +122,9 @@ pub struct FrequencyTracking {
     pub weighted_mean_bias_hz: f64,
     /// Mean |estimate − weighted frequency| over the strong motion (Hz): the grading metric.
     pub weighted_mean_abs_deviation_hz: f64,
+    /// Mean weighted scalogram frequency over the strong motion (Hz): what the deviation is
+    /// relative to.
+    pub weighted_mean_hz: f64,
     /// The estimate's lag behind the weighted frequency (s): cross-correlation delay over the
     /// strong motion, means removed (positive: the estimate is late).
     pub lag_s: f64,
@@ -162,6 +165,11 @@ pub struct Summary {
     /// 4000..5000"`); each row's `faults` says how many of them its case ran through.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<String>,
+    /// The main frequency bands of the noncausal reference's drift (Hz, ascending): the two
+    /// largest peaks over frequency of its scalogram energy `Σₙ|W|²` integrated over the
+    /// record (`crate::metrics::scalogram_bands_hz`); empty where no scalogram is taken.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub scalogram_bands_hz: Vec<f64>,
     /// Inputs that are legal but suspicious (also printed on stderr).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,

@@ -4,13 +4,12 @@
 use crate::bands::Band::{B3, B4, B5, B6, B7, B8, B9, B10, B12, B13};
 use crate::bands::Dir::{Down, Up};
 use crate::bands::Test::{Compare, Deviation, Difference, InPhase, Nrmse, Ratio, Skew};
-use crate::claim::{Claim, own, setting, src, unsupported, waiting};
+use crate::claim::{Claim, own, setting, src, unsupported};
 
 const LAWS: [&str; 2] = ["adaptive-vd", "adaptive-ad"];
 
-/// The Q4 deviation comes from the defects branch of issue 32 (item b); until then our
-/// argmax-ridge deviation is shown as an own finding.
-const Q4_WAITS: &str = "Q4 (energy-weighted scalogram frequency over the 5–95 % Arias window, relative): the number comes with issue 32 item (b); the argmax-ridge deviation over the whole record is shown below as our own finding";
+/// How the frequency-tracking rows are read.
+const Q4: &str = "Q4: mean |estimate − energy-weighted scalogram frequency| over the 5–95 % Arias window of the ground motion, over the mean weighted frequency there; the argmax-ridge deviation over the whole record is shown below as our own finding";
 
 #[allow(clippy::too_many_lines, reason = "one table")]
 pub(super) fn base_isolated(c: &mut Vec<Claim>) {
@@ -53,7 +52,7 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
     c.push(src(b("cfb_accel_ratio_kobe_minus_hachinohe"), "the adaptive laws' benefit is clearer under Kobe: CFB's acceleration excess over ideal is larger there", K, (B9, Difference(Up)), "implied rather than stated: the source says the benefit is \"even clearer\" and CFB's peaks \"high\"; rule Δ"));
     for law in LAWS {
         let q = |rec: &str, what: &str| b(&format!("{rec}/{law}/{what}"));
-        c.push(src(q("hachinohe", "drift_over_cfb"), format!("50 % Hachinohe: fixed CFB's drift peak is slightly higher than {law}'s"), H, (B8, Compare(Down)), "adaptive / CFB; sensitive to the estimator's warm-up: under 50 % Hachinohe the peaks fall at about 4.1 s, just as a 4 s hold of the nominal frequency ends (issue 32 item a, the other branch's warm-up setting)"));
+        c.push(src(q("hachinohe", "drift_over_cfb"), format!("50 % Hachinohe: fixed CFB's drift peak is slightly higher than {law}'s"), H, (B8, Compare(Down)), "adaptive / CFB, the estimators' window zero-filled until it is full (our reading of §9.3.3; docs/theory.md §7); the peaks fall at about 4.1 s, just as the window fills, and the hold and grow rows among our findings show the other two settings: none makes the adaptive peak lower"));
         c.push(src(
             q("hachinohe", "accel_over_cfb"),
             "… and its acceleration peak too".to_owned(),
@@ -68,7 +67,7 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
             (B9, Compare(Down)),
             "|skew| of the law / |skew| of CFB (Q3)",
         ));
-        c.push(waiting(q("hachinohe", "scalogram_deviation"), format!("50 % Hachinohe: {law} estimates the response frequency very well against the CWT of the noncausal drift"), HF, (B4, Deviation), Q4_WAITS));
+        c.push(src(q("hachinohe", "scalogram_deviation"), format!("50 % Hachinohe: {law} estimates the response frequency very well against the CWT of the noncausal drift"), HF, (B4, Deviation), Q4));
         c.push(src(
             q("kobe", "accel_over_cfb"),
             format!("30 % Kobe: {law} has lower acceleration peaks than fixed CFB"),
@@ -90,7 +89,7 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
             (B9, Compare(Down)),
             "|skew| ratio; general statement of the conclusions",
         ));
-        c.push(waiting(q("kobe", "scalogram_deviation"), format!("30 % Kobe: {law}'s estimate almost equals the CWT's frequency, above all in the strong motion"), K, (B4, Deviation), Q4_WAITS));
+        c.push(src(q("kobe", "scalogram_deviation"), format!("30 % Kobe: {law}'s estimate almost equals the CWT's frequency, above all in the strong motion"), K, (B4, Deviation), "Q4; V-D and A-D return the response's RMS frequency (docs/theory.md §7), which Kobe's broadband strong motion (scalogram energy over 0.25–1 Hz) pulls above the energy-weighted mean; the offline row among our findings feeds the same estimator the ideal response"));
         for rec in ["hachinohe", "kobe"] {
             c.push(src(
                 q(rec, "nrmse_drift_over_cfb"),
@@ -130,6 +129,26 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
             "the source's choice of 0.7 A",
         ));
         for rec in ["hachinohe", "kobe"] {
+            c.push(own(
+                q(rec, "lag_s"),
+                format!("{rec}: {law}'s lag behind the weighted scalogram frequency, s"),
+                "Q4 shows the lag without a verdict",
+            ));
+            c.push(own(q(rec, "offline_scalogram_deviation"), format!("{rec}: {law}'s estimator fed the ideal response offline, Q4 deviation"), "what the estimator gives without the loop: the part of the deviation the estimator itself makes"));
+            for warm_up in ["hold", "grow"] {
+                let variant = format!("{law}-{warm_up}");
+                let how = if warm_up == "hold" {
+                    "holding the nominal frequency until its window is full"
+                } else {
+                    "growing its window from the first sample"
+                };
+                c.push(own(b(&format!("{rec}/{variant}/drift_over_cfb")), format!("{rec}: {law} {how} (not the default zero-filled window): drift peak / CFB's"), "issue 32 item a: the warm-up setting the source does not state; the default row above is graded"));
+                c.push(own(
+                    b(&format!("{rec}/{variant}/accel_over_cfb")),
+                    format!("{rec}: … acceleration peak / CFB's"),
+                    "as above",
+                ));
+            }
             c.push(own(q(rec, "ridge_deviation_hz"), format!("{rec}: {law}'s mean |estimate − argmax CWT ridge| over the whole record, Hz"), "our metric (issue 32 item b): the ridge jumps between bands and the whole record includes the quiet parts; the source reads the bright band during the strong motion"));
             c.push(own(
                 q(rec, "loop_skew"),
@@ -161,7 +180,7 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
     const H: &str = "§9.5.1.2, Fig. 9.13 (p. 128), l.3285–3298";
     const HF: &str = "§9.5.1.2, Fig. 9.14 (p. 129), l.3286–3293";
     const LP: &str = "§9.5.1.2, Fig. 9.15 (p. 130), l.3313–3320";
-    const SAT: &str = "substitute record (Chi-Chi CHY101 N for Sakishima); and an open defect, issue 32 item (c): the case is scaled so that the ideal force peaks near 4.3 MN, above the twenty dampers' 4 MN, so every causal run saturates; the rows measure saturation until the other branch rescales it";
+    const SAT: &str = "substitute record (Chi-Chi CHY101 N for Sakishima), scaled so that ideal RILD's peak force across story 10 is 80 % of the twenty dampers' 4 MN (3.2 MN), so the rows measure control, not saturation";
     let p = |q: &str| format!("inter-story/{q}");
     for law in LAWS {
         c.push(src(
@@ -178,12 +197,17 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
             (B6, Ratio(1.0)),
             "Q1",
         ));
-        c.push(waiting(
+        c.push(src(
             p(&format!("hachinohe/{law}/scalogram_deviation")),
             format!("20 % Hachinohe: {law}'s dominant frequency matches the CWT well"),
             HF,
             (B5, Deviation),
-            Q4_WAITS,
+            Q4,
+        ));
+        c.push(own(
+            p(&format!("hachinohe/{law}/lag_s")),
+            format!("20 % Hachinohe: {law}'s lag behind the weighted scalogram frequency, s"),
+            "Q4 shows the lag without a verdict",
         ));
         c.push(own(
             p(&format!("hachinohe/{law}/ridge_deviation_hz")),
@@ -219,6 +243,20 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
         (B9, Skew(Down)),
         SAT,
     ));
+    for rec in ["hachinohe", "long-period"] {
+        for (bound, of) in [
+            ("semi-active-bound-cfb", "cfb"),
+            ("semi-active-bound-vd", "adaptive-vd"),
+            ("semi-active-bound-ad", "adaptive-ad"),
+        ] {
+            c.push(own(p(&format!("{rec}/{bound}/drift_over_ideal")), format!("{rec}: {of}'s desired force applied without lag, clipped to what the dampers can give (semi-active bound): peak drift / ideal RILD's"), "issue 32 item c: the best any tracking law can do with this force; the gap to 1 is the damper's passivity and capacity"));
+            c.push(own(
+                p(&format!("{rec}/{of}/drift_over_bound")),
+                format!("{rec}: {of}'s RTHS peak drift / its semi-active bound's"),
+                "the gap to 1 is the tracking's (lag, residual force)",
+            ));
+        }
+    }
     c.push(unsupported(
         p("long-period/noncausal/peak_drift_m"),
         "75 % Sakishima (2011), a 500 s record shown over 150–300 s",
@@ -226,14 +264,14 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
         "the record is not public; Chi-Chi CHY101 N stands in, scaled by us (shown: its ideal peak drift, m)",
     ));
     for (n, f) in [(1, 0.3), (2, 1.0)] {
-        c.push(waiting(p(&format!("hachinohe/noncausal/scalogram_band{n}_hz")), format!("20 % Hachinohe: the CWT of the noncausal drift has a main band around {f} Hz"), HF, (B3, Ratio(f)), "the number (the time-integrated scalogram energy's two largest peaks) is to come with issue 32 item (b)"));
+        c.push(src(p(&format!("hachinohe/noncausal/scalogram_band{n}_hz")), format!("20 % Hachinohe: the CWT of the noncausal drift has a main band around {f} Hz"), HF, (B3, Ratio(f)), "the two largest peaks over frequency of the scalogram energy integrated over the record, ascending"));
     }
 }
 
 pub(super) fn estimators(c: &mut Vec<Claim>) {
     const RATE: &str = "§9.3.1, Figs. 9.3–9.4 (p. 113–115), l.2985–3003";
     const RANGE: &str = "§9.3.2, Fig. 9.5 (p. 116), l.3010–3024";
-    const METRIC: &str = "relative to the fundamental frequency; the deviation is still the argmax ridge's over the whole record, which issue 32 item (b) replaces by Q4";
+    const METRIC: &str = "Q4's deviation (from the energy-weighted scalogram frequency over the 5–95 % Arias window), here relative to the fundamental frequency, the one frequency every cell shares";
     for (tag, name) in [("vd", "V-D"), ("ad", "A-D")] {
         let p = |q: &str| format!("estimator-sensitivity/{tag}/{q}");
         c.push(src(

@@ -34,7 +34,12 @@ pub(super) fn benchmark(c: &mut Vec<Claim>) {
             format!("case {case}: every run stays stable"),
             SILVA,
             Grade::Band(B9, Failures),
-            "Q6: controllers with any run stopped by an interlock; the count includes the sample controller and the legacy RLS compensator and does not name the run (issue 32 item f, on the other branch)",
+            "Q6: our compensators with any run stopped by an interlock, named in the quantity; the sample controller and the legacy RLS compensator are counted in the next row, not graded",
+        ));
+        c.push(own(
+            format!("benchmark/case{case}/unstable_reference_controllers"),
+            format!("case {case}: the sample controller and the legacy RLS compensator with a run stopped"),
+            "not ours, so not graded; named in the study's own table",
         ));
     }
 }

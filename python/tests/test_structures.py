@@ -55,6 +55,14 @@ def test_noncausal_rild_is_a_quarter_turn_ahead_of_the_drift():
     x, f = out["drift"][0], out["device_force"][0]
     slope = np.dot(x - x.mean(), f - f.mean()) / np.dot(x - x.mean(), x - x.mean())
     assert abs(slope) < 0.01 * 0.6 * k0
+    # A zero slope alone is met by no force at all: the force must also be ηk·x̃ with
+    # x̃ = −H{x} (docs/theory.md §1), H the imaginary part of scipy's analytic signal, here
+    # formed independently of rild. Zero-padding differs, so the two agree to a few per cent
+    # near the ends only; over the record, correlation ≥ 0.99 and equal RMS to 2 %.
+    signal = pytest.importorskip("scipy.signal")
+    expected = -0.6 * k0 * np.imag(signal.hilbert(x, N=4 * len(x)))[: len(x)]
+    assert np.corrcoef(f, expected)[0, 1] > 0.99
+    assert abs(np.std(f) / np.std(expected) - 1.0) < 0.02
 
 
 def test_records_load_parse_and_resample():

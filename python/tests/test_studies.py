@@ -42,9 +42,18 @@ def test_timeseries_come_back_as_a_frame_or_arrays(tmp_path):
 
 
 def test_overrides_reach_the_scenario_and_bad_ones_are_refused():
-    (r,) = rild.run("base-isolated", **{**ARGS, "overrides": {"dt_s": 0.001, "tracking_deadband_n": 5000}},
-                    timeseries=False)
+    overrides = {"dt_s": 0.002, "loss_factor": 0.4, "passive_on_current_a": 1.1}
+    (r,) = rild.run("base-isolated", **{**ARGS, "overrides": overrides}, timeseries=False)
     assert r.timeseries is None
+    # Each value reaches the scenario the run used (its settings in summary.json) ...
+    settings = r.summary["settings"]
+    assert r.summary["dt_s"] == 0.002
+    assert (settings["loss_factor"], settings["passive_on_current_a"]) == (0.4, 1.1)
+    # ... and acts: the CFB's force is ηk·x̃, so η = 0.4 instead of the scenario's 0.6 lowers
+    # the desired force and with it the damper's (not in proportion: the drift grows).
+    (base,) = rild.run("base-isolated", **{**ARGS, "overrides": {"dt_s": 0.002}}, timeseries=False)
+    assert base.summary["settings"]["loss_factor"] == 0.6
+    assert r.row("cfb")["peak_force_n"] < 0.85 * base.row("cfb")["peak_force_n"]
     with pytest.raises(rild.RildError, match="no field `no_such_field`"):
         rild.run("base-isolated", {"no_such_field": 1}, **{k: v for k, v in ARGS.items() if k != "overrides"})
     with pytest.raises(rild.RildError, match="unknown study"):

@@ -160,15 +160,29 @@ impl ElementKind {
                 })
             }
         };
+        // A loss factor is of order one (the source's dampers stay below 2); far beyond it the
+        // element's complex stiffness dwarfs the structure's and the frequency-domain solve
+        // fails on an overflowing pivot, which would name a frequency instead of `η`.
+        let loss = |loss_factor: f64| {
+            check("loss_factor", loss_factor, false)?;
+            if loss_factor > MAX_LOSS_FACTOR {
+                return Err(AnalysisError::Parameter {
+                    parameter: "loss_factor",
+                    value: loss_factor,
+                    reason: "must be at most 100 (a damper's loss factor is of order 1)",
+                });
+            }
+            Ok(())
+        };
         match *self {
             Self::Viscous { damping_n_s_per_m } => check("damping_n_s_per_m", damping_n_s_per_m, false),
-            Self::Rild { loss_factor } => check("loss_factor", loss_factor, false),
+            Self::Rild { loss_factor } => loss(loss_factor),
             Self::Biot { loss_factor, epsilon_rad_s } | Self::Makris { loss_factor, epsilon_rad_s } => {
-                check("loss_factor", loss_factor, false)?;
+                loss(loss_factor)?;
                 check("epsilon_rad_s", epsilon_rad_s, true)
             }
             Self::Cfb { loss_factor, filter_frequency_rad_s } => {
-                check("loss_factor", loss_factor, false)?;
+                loss(loss_factor)?;
                 check("filter_frequency_rad_s", filter_frequency_rad_s, true)
             }
             Self::Spring { stiffness_n_per_m } => {
@@ -190,6 +204,9 @@ impl ElementKind {
         }
     }
 }
+
+/// Largest loss factor an element accepts.
+pub const MAX_LOSS_FACTOR: f64 = 100.0;
 
 impl Element {
     /// Places `kind` across the link labelled `story` of `structure`, validating parameters.
@@ -296,6 +313,18 @@ pub fn biot1_epsilon_rad_s(natural_frequency_rad_s: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_absurd_loss_factor_is_refused_naming_eta_not_a_frequency() {
+        let s = crate::Structure::load("base-isolated-5story").unwrap();
+        for spec in
+            ["rild:story=0:eta=1e300", "cfb:story=0:eta=101:freq_hz=0.25", "biot:story=0:eta=1e9:eps=1"]
+        {
+            let e = Element::parse(&s, spec).unwrap_err().to_string();
+            assert!(e.contains("loss_factor") && e.contains("at most 100"), "{spec}: {e}");
+        }
+        assert!(Element::parse(&s, "rild:story=0:eta=100").is_ok());
+    }
 
     #[test]
     fn biot1_identity_holds() {

@@ -251,7 +251,15 @@ impl GroundMotion {
         let mut samples = Vec::with_capacity(npts);
         for (i, line) in lines.iter().enumerate().skip(4) {
             for token in line.split_whitespace() {
-                samples.push(parse_num(file, i + 1, token, "acceleration (g)")? * G0_M_PER_S2);
+                let a = parse_num(file, i + 1, token, "acceleration (g)")? * G0_M_PER_S2;
+                if !a.is_finite() {
+                    return Err(format_err(
+                        file,
+                        i + 1,
+                        format!("acceleration (g): `{token}` overflows when converted to m/s²"),
+                    ));
+                }
+                samples.push(a);
             }
         }
         if samples.len() != npts {
@@ -294,6 +302,13 @@ impl GroundMotion {
         })?;
         let scale = parse_num(file, ln, num, "Scale Factor numerator")?
             / parse_num(file, ln, den, "Scale Factor denominator")?;
+        if !(scale.is_finite() && scale != 0.0) {
+            return Err(format_err(
+                file,
+                ln,
+                format!("Scale Factor: `{num}(gal)/{den}` is {scale}; it must be finite and non-zero"),
+            ));
+        }
         if freq <= 0.0 {
             return Err(format_err(file, 0, format!("Sampling Freq(Hz) must be positive, got {freq}")));
         }
@@ -306,7 +321,15 @@ impl GroundMotion {
                 let c = token
                     .parse::<i64>()
                     .map_err(|_| format_err(file, i + 1, format!("count: `{token}` is not an integer")))?;
-                gal.push(c as f64 * scale);
+                let g = c as f64 * scale;
+                if !g.is_finite() {
+                    return Err(format_err(
+                        file,
+                        i + 1,
+                        format!("count `{token}` times the Scale Factor {scale} overflows"),
+                    ));
+                }
+                gal.push(g);
             }
         }
         let expected = (freq * duration).round() as usize;

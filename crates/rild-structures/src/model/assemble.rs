@@ -88,12 +88,18 @@ impl ShearBuildingConfig {
         let mut links = Vec::with_capacity(self.stories.len());
         let mut labels = Vec::with_capacity(self.stories.len());
         for (i, row) in self.stories.iter().enumerate() {
-            let m = v.positive(&format!("model.stories[{i}].mass"), row.mass)? * mu;
-            let k = v.positive(&format!("model.stories[{i}].stiffness"), row.stiffness)? * ku;
-            let mut c = v.non_negative(&format!("model.stories[{i}].damping"), row.damping)? * cu;
+            let (mass, stiffness, damping) = (
+                format!("model.stories[{i}].mass"),
+                format!("model.stories[{i}].stiffness"),
+                format!("model.stories[{i}].damping"),
+            );
+            let m = v.representable(&mass, v.positive(&mass, row.mass)? * mu)?;
+            let k = v.representable(&stiffness, v.positive(&stiffness, row.stiffness)? * ku)?;
+            let mut c = v.non_negative(&damping, row.damping)? * cu;
             if let Some(&s) = self.damping_scale.get(i) {
                 c *= v.non_negative(&format!("model.damping_scale[{i}]"), s)?;
             }
+            let c = v.representable(&damping, c)?;
             let label = self.first_floor.saturating_add(i64::try_from(i).unwrap_or(i64::MAX)).to_string();
             masses.push(m);
             links.push((label.clone(), k, c));

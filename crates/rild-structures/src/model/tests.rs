@@ -52,6 +52,15 @@ fn errors_name_file_field_and_value() {
         "1 entries",
     );
     check_invalid(&BUILDING.replace("mass: 2,", "mass: inf,"), "model.stories[0].mass", "inf");
+    // Units or values whose SI magnitude the modal analysis cannot carry: named where they
+    // are read, in exponent form, not as a Cholesky pivot later.
+    check_invalid(&BUILDING.replace("\"1e3 kg\"", "\"1e300 kg\""), "model.stories[0].mass", "2e300");
+    check_invalid(
+        &BUILDING.replace("stiffness: 3,", "stiffness: 1e-40,"),
+        "model.stories[0].stiffness",
+        "1e-40",
+    );
+    check_invalid(&BUILDING.replace("\"kN/m\"", "\"1e200 MN/m\""), "model.stories[0].stiffness", "3e206");
 }
 
 #[test]

@@ -26,7 +26,7 @@ impl Validator<'_> {
         } else if value <= 0.0 {
             Err(self.err(field, &value, "must be positive"))
         } else {
-            Ok(value)
+            self.representable(field, value)
         }
     }
 
@@ -36,12 +36,33 @@ impl Validator<'_> {
         } else if value < 0.0 {
             Err(self.err(field, &value, "must not be negative"))
         } else {
-            Ok(value)
+            self.representable(field, value)
         }
     }
 
     pub(super) fn finite(&self, field: &str, value: f64) -> Result<f64, StructureError> {
-        if value.is_finite() { Ok(value) } else { Err(self.err(field, &value, "must be finite")) }
+        if value.is_finite() {
+            self.representable(field, value)
+        } else {
+            Err(self.err(field, &value, "must be finite"))
+        }
+    }
+
+    /// Refuses a non-zero magnitude outside [`MAGNITUDE_RANGE`], printed in exponent form:
+    /// the modal analysis multiplies masses and stiffnesses (and their square roots), so a
+    /// structure whose values or units overflow there would end in the solver's symptom
+    /// (a Cholesky pivot, no convergence, damping ratios of inf) instead of its field.
+    pub(super) fn representable(&self, field: &str, value: f64) -> Result<f64, StructureError> {
+        let (lo, hi) = MAGNITUDE_RANGE;
+        if value == 0.0 || (lo..=hi).contains(&value.abs()) {
+            Ok(value)
+        } else {
+            Err(self.err(
+                field,
+                &format!("{value:e}"),
+                &format!("must lie within {lo:e} to {hi:e} in magnitude (SI units, after the unit factor)"),
+            ))
+        }
     }
 
     /// Parses `"[factor] base"` against a table of base units and SI factors.
@@ -74,6 +95,11 @@ impl Validator<'_> {
             .ok_or_else(|| self.err(field, &format!("{text:?}"), &accepted()))
     }
 }
+
+/// The magnitudes a structure's masses, stiffnesses and damping may have in SI units: far
+/// beyond any structure or specimen (a gram to a mountain's mass), and far enough inside
+/// `f64` that their products and square roots in the modal analysis stay finite and normal.
+pub(super) const MAGNITUDE_RANGE: (f64, f64) = (1e-30, 1e30);
 
 // Base units of the story-table columns and their SI factors.
 pub(super) const MASS_UNITS: &[(&str, f64)] = &[("kg", 1.0), ("t", 1e3)];

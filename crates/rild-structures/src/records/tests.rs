@@ -54,6 +54,9 @@ fn at2_reads_both_header_layouts_and_rejects_malformed_files() {
     let (line, m) =
         format_error(GroundMotion::parse_at2(&AT2.replace("-.2500000E-02", "-.25OOE-02"), file()));
     assert!(line == 6 && m.contains("-.25OOE-02"), "{m}");
+    // Finite in g, infinite in m/s²: refused at its line, not later as a NaN sample.
+    let (line, m) = format_error(GroundMotion::parse_at2(&AT2.replace(".1000000E-01", "1.0E+308"), file()));
+    assert!(line == 5 && m.contains("1.0E+308") && m.contains("overflows"), "{line} {m}");
     let (line, _) =
         format_error(GroundMotion::parse_at2(&AT2.replace("UNITS OF G", "UNITS OF CM/S2"), file()));
     assert_eq!(line, 3);
@@ -110,6 +113,18 @@ fn knet_reads_counts_removes_mean_and_rejects_malformed_files() {
         file(),
     ));
     assert!(m.contains("fast"), "{m}");
+    // Values that parse but are not usable are refused where they are read, with the line.
+    for (scale, shown) in [("3920(gal)/0", "is inf"), ("0(gal)/6182761", "is 0"), ("0(gal)/0", "is NaN")] {
+        let text = KNET.replace("3920(gal)/6182761", scale);
+        let (line, m) = format_error(GroundMotion::parse_knet(&text, file()));
+        assert!(line == 14 && m.contains("Scale Factor") && m.contains(shown), "{scale}: line {line}: {m}");
+    }
+    let text = KNET.replace("3920(gal)/6182761", "1e300(gal)/1e-10");
+    let (line, m) = format_error(GroundMotion::parse_knet(&text, file()));
+    assert!(line == 14 && m.contains("Scale Factor"), "line {line}: {m}");
+    let text = KNET.replace("3920(gal)/6182761", "1e300(gal)/1").replace("-32244", "900000000000000000");
+    let (line, m) = format_error(GroundMotion::parse_knet(&text, file()));
+    assert!(line == 18 && m.contains("900000000000000000") && m.contains("overflows"), "line {line}: {m}");
 }
 
 #[test]

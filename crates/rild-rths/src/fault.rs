@@ -63,6 +63,7 @@ pub enum Fault {
         /// Start (s).
         start_s: f64,
         /// Length (s); `inf` to the end.
+        #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
         duration_s: f64,
     },
     /// The command of each step in the window is computed too late: the actuator keeps the
@@ -71,6 +72,7 @@ pub enum Fault {
         /// Start (s).
         start_s: f64,
         /// Length (s); `inf` to the end.
+        #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
         duration_s: f64,
     },
     /// The actuator command is clipped to `±limit_m`.
@@ -80,6 +82,7 @@ pub enum Fault {
         /// Start (s).
         start_s: f64,
         /// Length (s); `inf` to the end.
+        #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
         duration_s: f64,
     },
     /// The damper's coil is open: its command is zero whatever the law asks.
@@ -87,6 +90,7 @@ pub enum Fault {
         /// Start (s).
         start_s: f64,
         /// Length (s); `inf` to the end.
+        #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
         duration_s: f64,
     },
 }

@@ -143,16 +143,21 @@ impl fmt::Display for Trip {
 #[serde(deny_unknown_fields)]
 pub struct Limits {
     /// Actuator stroke (m, magnitude).
+    #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
     pub actuator_stroke_m: f64,
     /// Actuator velocity (m/s, magnitude).
+    #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
     pub actuator_velocity_m_per_s: f64,
     /// Actuator force (N, magnitude).
+    #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
     pub actuator_force_n: f64,
     /// Specimen stroke (m, magnitude). The numerical and shake-table loops apply it to the
     /// drift of every device element (as [`Limit::DeviceStroke`]).
+    #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
     pub specimen_stroke_m: f64,
     /// Bound on any numerical-substructure displacement (m) beyond which the loop is declared
     /// divergent.
+    #[serde(deserialize_with = "crate::inf_or_number::deserialize")]
     pub divergence_m: f64,
 }
 

@@ -11,6 +11,7 @@ mod error;
 pub mod fault;
 pub mod fixed_step;
 pub mod hybrid;
+pub mod inf_or_number;
 pub mod interlock;
 pub mod interrupt;
 pub mod latency;

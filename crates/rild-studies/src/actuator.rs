@@ -114,7 +114,16 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
     )?;
     positive("loss_factor", config.loss_factor)?;
     positive("passive_on_current_a", config.passive_on_current_a)?;
+    if config.passive_on_current_a > config.damper.max_current_a {
+        // The coil driver would clip it silently while summary.json recorded the asked value.
+        return Err(StudyError::parameter(
+            "passive_on_current_a",
+            config.passive_on_current_a,
+            format!("exceeds the damper's damper.max_current_a = {} A", config.damper.max_current_a),
+        ));
+    }
     positive("cfb_frequency_hz", config.cfb_frequency_hz)?;
+    positive("nominal_frequency_hz", config.nominal_frequency_hz)?;
     if !(1..=MAX_DEVICES).contains(&config.device_count) {
         return Err(StudyError::parameter("device_count", config.device_count as f64, "must be 1 to 1000"));
     }
@@ -140,13 +149,7 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
             });
         }
     }
-    if config.tracking.law == TrackingLawChoice::LagAware {
-        config
-            .tracking
-            .lag_aware(damper_model(&config.damper))
-            .build::<f64>(config.dt_s)
-            .map_err(|source| StudyError::Control { component: "tracking (lag_aware)".into(), source })?;
-    }
+    validate_every_part(config)?;
     for fault in &config.faults {
         fault.window(config.dt_s)?;
     }
@@ -156,6 +159,36 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
     config.limits.validate().map_err(|(field, value)| {
         StudyError::parameter(format!("limits.{field}"), value, "must be positive (inf turns the limit off)")
     })
+}
+
+/// Builds once every part a run may build, whichever controllers and tracking law this run
+/// uses, so that a bad value in a part this run leaves out (the adaptive settings when only
+/// `cfb` runs, the over-driven law's deadband under the lag-aware law) is refused by name
+/// now rather than in a later run, or never.
+fn validate_every_part(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
+    let dt = config.dt_s;
+    let control = |component: &str| {
+        let component = component.to_owned();
+        move |source| StudyError::Control { component, source }
+    };
+    // The stiffness does not come from the scenario; any positive one checks the rest.
+    controller_settings(config).build(&ControllerSpec::AdaptiveVd, 1.0).map_err(|e| match e {
+        StudyError::Control { source, .. } => StudyError::Control { component: "adaptive".into(), source },
+        other => other,
+    })?;
+    config.tracking.lag_aware(damper_model(&config.damper)).build::<f64>(dt).map_err(control("tracking"))?;
+    OverdrivenClippedConfig {
+        coil_resistance_ohm: config.damper.coil_resistance_ohm,
+        coil_inductance_h: config.damper.coil_inductance_h,
+        max_voltage_v: config.damper.driver_max_voltage_v,
+        max_current_a: config.damper.max_current_a,
+        deadband_n: config.tracking_deadband_n,
+    }
+    .build::<f64>(dt)
+    .map_err(|source| StudyError::Control { component: "tracking_deadband_n".into(), source })?;
+    config.damper.build(dt).map_err(|source| StudyError::Device { component: "damper", source })?;
+    config.compensator.build(dt)?;
+    Ok(())
 }
 
 /// Checks the records of a scenario: at least one, positive scales, valid windows.

@@ -2,6 +2,7 @@
 
 mod common;
 
+use rild_rths::channel::Channel;
 use rild_rths::fixed_step::FixedStepLoop as _;
 use rild_rths::hybrid::Outcome;
 use rild_rths::interlock::Limit;
@@ -86,21 +87,62 @@ fn trip_of(outcome: Outcome) -> rild_rths::interlock::Trip {
 fn each_limit_trips_with_its_name_value_and_time() {
     type Tweak = fn(&mut BaseIsolatedConfig);
     let ag = kobe(0.6, 20.0, 0.0005);
-    let cases: [(&str, Tweak, Limit); 4] = [
-        ("specimen stroke", |c| c.limits.specimen_stroke_m = 0.02, Limit::SpecimenStroke),
-        ("actuator stroke", |c| c.limits.actuator_stroke_m = 0.015, Limit::ActuatorStroke),
-        ("actuator velocity", |c| c.limits.actuator_velocity_m_per_s = 0.02, Limit::ActuatorVelocity),
-        ("actuator force", |c| c.limits.actuator_force_n = 30e3, Limit::ActuatorForce),
+    // Each limit with the value it is set to and the recorded signal it watches.
+    let cases: [(&str, Tweak, f64, Limit, Channel); 4] = [
+        (
+            "specimen stroke",
+            |c| c.limits.specimen_stroke_m = 0.02,
+            0.02,
+            Limit::SpecimenStroke,
+            Channel::InterfaceDisplacement,
+        ),
+        (
+            "actuator stroke",
+            |c| c.limits.actuator_stroke_m = 0.015,
+            0.015,
+            Limit::ActuatorStroke,
+            Channel::InterfaceDisplacement,
+        ),
+        (
+            "actuator velocity",
+            |c| c.limits.actuator_velocity_m_per_s = 0.02,
+            0.02,
+            Limit::ActuatorVelocity,
+            Channel::InterfaceVelocity,
+        ),
+        (
+            "actuator force",
+            |c| c.limits.actuator_force_n = 30e3,
+            30e3,
+            Limit::ActuatorForce,
+            Channel::SpecimenForce,
+        ),
     ];
-    for (label, tweak, limit) in cases {
+    for (label, tweak, threshold, limit, channel) in cases {
         let mut c = config();
         tweak(&mut c);
         let (outcome, r) = run(&c, &ControllerName::PassiveOn, &ag);
         let trip = trip_of(outcome);
         assert_eq!(trip.limit, limit, "{label}: {trip}");
-        let text = trip.to_string();
-        assert!(text.contains(label) && text.contains("t = "), "{text}");
         assert!(!r.is_empty() && r.len() < ag.len());
+        // The trip is the first recorded sample beyond the limit, and it says which, when
+        // and by how much: the recorder's last row is the tripping step.
+        let signal = r.column(channel).unwrap();
+        let (last, before) = signal.split_last().unwrap();
+        assert_eq!(trip.threshold, threshold, "{label}: {trip}");
+        assert_eq!(trip.value.to_bits(), last.to_bits(), "{label}: {trip} vs recorded {last}");
+        assert!(trip.value.abs() > threshold, "{label}: {trip}");
+        assert!(before.iter().all(|v| v.abs() <= threshold), "{label}: an earlier sample is beyond");
+        assert_eq!(trip.time_s, (r.len() - 1) as f64 * c.dt_s, "{label}: {trip}");
+        let text = trip.to_string();
+        for part in [
+            label.to_owned(),
+            format!("±{threshold}"),
+            format!("{:.6}", trip.value),
+            format!("t = {:.4} s", trip.time_s),
+        ] {
+            assert!(text.contains(&part), "{part} in {text}");
+        }
     }
     let mut c = config();
     let mut bad = ag.clone();
@@ -122,7 +164,7 @@ fn bad_scenario_values_are_refused_naming_field_and_value() {
         figures: false,
         paced: None,
     };
-    let cases: [(&str, Spoil, &str); 10] = [
+    let cases: [(&str, Spoil, &str); 14] = [
         ("dt-zero", |c| c.dt_s = 0.0, "dt_s = 0"),
         ("dt-long", |c| c.dt_s = 0.3, "dt_s = 0.3: must be at most 0.01 s"),
         ("eta", |c| c.loss_factor = -0.5, "loss_factor = -0.5"),
@@ -133,6 +175,30 @@ fn bad_scenario_values_are_refused_naming_field_and_value() {
         ("limit-negative", |c| c.limits.actuator_force_n = -1.0, "limits.actuator_force_n = -1"),
         ("limit-nan", |c| c.limits.divergence_m = f64::NAN, "limits.divergence_m = NaN"),
         ("window", |c| c.records[0].window_s = Some((5.0, 1.0)), "records[0].window_s = 1"),
+        // Clipped by the damper's driver, never silently: refused, naming both values.
+        (
+            "passive-on",
+            |c| c.passive_on_current_a = 1e9,
+            "passive_on_current_a = 1000000000: exceeds the damper's damper.max_current_a = 2.5 A",
+        ),
+        // Parts this run does not build are checked too: only `cfb` runs here.
+        (
+            "unused-adaptive",
+            |c| {
+                c.controllers = vec![ControllerName::Cfb];
+                c.adaptive.sampling_range_s = f64::NAN;
+            },
+            "sampling_range_s",
+        ),
+        (
+            "unused-deadband",
+            |c| {
+                c.tracking.law = rild_studies::config::TrackingLawChoice::LagAware;
+                c.tracking_deadband_n = f64::NAN;
+            },
+            "tracking_deadband_n",
+        ),
+        ("nominal", |c| c.nominal_frequency_hz = f64::NAN, "nominal_frequency_hz = NaN"),
     ];
     for (name, spoil, expect) in cases {
         let mut c = config();

@@ -93,3 +93,39 @@ fn an_unknown_integrator_in_a_file_is_refused_naming_the_file_line_and_the_schem
     assert!(err.contains("bad.ron") && err.contains(&format!("{line}:")), "{err}");
     assert!(err.contains("unknown integrator `euler`; choose from zoh, cr, rk4, newmark"), "{err}");
 }
+
+#[test]
+fn the_documented_inf_of_limits_and_fault_durations_is_accepted_by_set_and_a_sweeps_set() {
+    let mut base = read_config();
+    // A scenario with a fault, so that `faults` is a field `--set` can reach (an empty list is
+    // left out of the scenario's serde form).
+    base.faults = vec![rild_rths::fault::Fault::CoilOpenCircuit { start_s: 2.0, duration_s: 1.0 }];
+    let set = |texts: &[&str]| {
+        let sets: Vec<Override> = texts.iter().map(|s| Override::parse(s).unwrap()).collect();
+        apply(&base, &sets)
+    };
+    // `--set`: the bare word, and "inf" inside a JSON value (JSON has no infinity).
+    let c = set(&[
+        "limits.divergence_m=inf",
+        r#"faults=[{"frame_overrun": {"start_s": 1.0, "duration_s": "inf"}}]"#,
+    ])
+    .unwrap();
+    assert_eq!(c.limits.divergence_m, f64::INFINITY);
+    let rild_rths::fault::Fault::FrameOverrun { duration_s, .. } = c.faults[0] else {
+        panic!("{:?}", c.faults)
+    };
+    assert_eq!(duration_s, f64::INFINITY);
+    rild_studies::actuator::validate(&c).unwrap();
+    // Only `inf` means off: another word is refused naming the path and what is accepted.
+    let e = set(&["limits.divergence_m=off"]).unwrap_err().to_string();
+    assert!(e.contains("limits.divergence_m") && e.contains("a number or `inf`"), "{e}");
+    // A sweep's `set` goes through the same overrides.
+    let spec: rild_studies::sweep::SweepSpec = ron::from_str(
+        r#"(study: "base-isolated", set: ["limits.actuator_force_n=inf"],
+            runs: [(record: "kobe-jma-ns", scale: 0.3, controller: "cfb", set: ["limits.specimen_stroke_m=inf"])])"#,
+    )
+    .unwrap();
+    let edits = spec.edits(&spec.runs[0]).unwrap();
+    let c = apply(&base, &edits.overrides).unwrap();
+    assert_eq!((c.limits.actuator_force_n, c.limits.specimen_stroke_m), (f64::INFINITY, f64::INFINITY));
+}

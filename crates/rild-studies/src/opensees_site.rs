@@ -92,14 +92,16 @@ pub fn ground_motion(config: &ActuatorRthsConfig, record: &str) -> Result<Vec<f6
 /// The site's loop: the building's specimen side around the remote substructure.
 pub type SiteLoop = SpecimenLoop<RemoteSubstructure<std::net::TcpStream>>;
 
-fn build_site(
+/// The site's loop of `spec` around `client`'s connection (a TCP stream when served; any
+/// stream in the tests).
+pub fn build_site<S: std::io::Read + std::io::Write>(
     config: &ActuatorRthsConfig,
     p: &Prepared,
     spec: &ControllerSpec,
-    client: AdapterClient<std::net::TcpStream>,
+    client: AdapterClient<S>,
     rates: InterfaceRates,
     steps: usize,
-) -> Result<SiteLoop, StudyError> {
+) -> Result<SpecimenLoop<RemoteSubstructure<S>>, StudyError> {
     let remote = RemoteSubstructure::new(client, config.dt_s, steps)
         .with_force_scale(config.device_count as f64)
         .with_rates(rates);

@@ -37,9 +37,19 @@ const PROGRESS_REFRESH: Duration = Duration::from_millis(100);
 
 /// The observer one case runs with: it adds the case's progress to the shared count and
 /// drops text (paced cases, the only ones that report text, are run one by one instead).
-struct CaseProgress<'a> {
+/// Public so that the zero-allocation tests can run a loop with the very observer the runner
+/// gives it.
+pub struct CaseProgress<'a> {
     total: &'a AtomicUsize,
     reported: Cell<usize>,
+}
+
+impl<'a> CaseProgress<'a> {
+    /// A case adding its progress to `total`.
+    #[must_use]
+    pub fn new(total: &'a AtomicUsize) -> Self {
+        Self { total, reported: Cell::new(0) }
+    }
 }
 
 impl Observer for CaseProgress<'_> {
@@ -69,7 +79,7 @@ where
     let total = &counter;
     let work = &work;
     let run_item = move |item: &T| {
-        let progress = CaseProgress { total, reported: Cell::new(0) };
+        let progress = CaseProgress::new(total);
         let r = work(item, &progress);
         // The rest of the case (the loop reports every 65 536 samples).
         progress.case_progress(steps_each);

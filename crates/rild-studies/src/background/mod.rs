@@ -204,10 +204,7 @@ pub fn time_response(
     dt_s: f64,
 ) -> Result<SdofRun, StudyError> {
     let count = elements.len();
-    let placed = elements.into_iter().map(|e| (0, e)).collect();
-    let structure = ControlledStructure::new(&sdof.structure, Scheme::Zoh, dt_s, placed)?;
-    let limits = Limits { divergence_m: 100.0, ..Limits::OFF };
-    let mut sim = NumericalLoop::new(structure, limits, ag.len());
+    let mut sim = time_loop(sdof, elements, ag.len(), dt_s)?;
     if let LoopOutcome::Stopped(trip) = sim.run(ag, |_| {}) {
         return Err(StudyError::parameter("time response", trip.time_s, format!("stopped: {trip}")));
     }
@@ -217,6 +214,24 @@ pub fn time_response(
         abs_accel_m_per_s2: column(Channel::AbsoluteAcceleration(0)),
         forces_n: (0..count).map(|i| column(Channel::ElementForce(i))).collect(),
     })
+}
+
+/// The loop [`time_response`] runs, built for `steps` samples: `sdof` with `elements` across
+/// its link, ZOH at `dt_s`, stopped only by a 100 m divergence.
+///
+/// # Errors
+///
+/// The loop refuses the structure.
+pub fn time_loop(
+    sdof: &Sdof,
+    elements: Vec<AnyLink>,
+    steps: usize,
+    dt_s: f64,
+) -> Result<NumericalLoop<AnyLink>, StudyError> {
+    let placed = elements.into_iter().map(|e| (0, e)).collect();
+    let structure = ControlledStructure::new(&sdof.structure, Scheme::Zoh, dt_s, placed)?;
+    let limits = Limits { divergence_m: 100.0, ..Limits::OFF };
+    Ok(NumericalLoop::new(structure, limits, steps))
 }
 
 pub use crate::metrics::peak;

@@ -258,80 +258,123 @@ pub struct CarParameters {
 }
 
 /// Runs `law` on `structure` (a quarter car: DOF 0 sprung, DOF 1 unsprung, link 0 the
-/// suspension) under `road`, ZOH at the record's step.
+/// suspension) under `road`, ZOH at the record's step: [`QuarterCarLoop::new`], `run`, and its
+/// response.
 pub fn simulate(
     structure: &Structure,
     car: &CarParameters,
     road: &RoadRecord,
     law: &mut ForceLaw,
 ) -> Result<Response, StudyError> {
-    let dt = road.dt_s;
-    let mut integrator = IntegratorConfig {
-        scheme: Scheme::Zoh,
-        dt_s: dt,
-        forces: vec![ForceInput::Link(0)],
-        elements: vec![],
-    }
-    .build(structure)
-    .map_err(|source| StudyError::Analysis { context: "quarter-car integrator", source })?;
-    let static_load = (car.sprung_mass_kg + car.unsprung_mass_kg) * GRAVITY_M_PER_S2;
-    let mut out = Response::with_capacity(road.len(), dt, static_load);
-    if law.controller.as_ref().is_some_and(Law::is_adaptive) {
-        out.estimates_hz.reserve_exact(road.len());
-    }
-    let mut held_relative = [0.0; 2];
-    let mut absolute_now = [0.0; 2];
-    let mut absolute_before = [0.0; 2];
-    let mut previous_force = 0.0;
-    for k in 0..road.len() {
-        let (zr, vr, ar) =
-            (road.displacement_m[k], road.velocity_m_per_s[k], road.held_acceleration_m_per_s2[k]);
-        let q = integrator.displacement_m();
-        let qd = integrator.velocity_m_per_s();
-        let (qs, qu, vs, vu) = (q[0], q[1], qd[0], qd[1]);
-        // What an accelerometer reads at t_k: the previous step's force and road acceleration
-        // are still acting.
-        integrator.absolute_acceleration_into(&mut absolute_before);
-        let truth = Measurement {
-            displacement_m: qs - qu,
-            velocity_m_per_s: vs - vu,
-            acceleration_m_per_s2: held_relative[0] - held_relative[1],
-            force_n: previous_force,
-            sprung_displacement_m: qs,
-            unsprung_displacement_m: qu,
-            sprung_velocity_m_per_s: vs + vr,
-            unsprung_velocity_m_per_s: vu + vr,
-            sprung_acceleration_m_per_s2: absolute_before[0],
-        };
-        let (desired, force) = law.step(truth, previous_force);
-        integrator.absolute_acceleration_with_input_into(ar, &[force], &mut absolute_now);
-        out.road_m.push(zr);
-        out.sprung_m.push(qs + zr);
-        out.unsprung_m.push(qu + zr);
-        out.sprung_accel_m_per_s2.push(absolute_now[0]);
-        out.unsprung_accel_m_per_s2.push(absolute_now[1]);
-        out.deflection_m.push(qs - qu);
-        out.deflection_velocity_m_per_s.push(vs - vu);
-        out.force_n.push(force);
-        out.desired_force_n.push(desired);
-        out.tire_force_n.push(car.tire_stiffness_n_per_m * qu + car.tire_damping_n_s_per_m * vu);
-        if let Some(c) = law.controller.as_ref().filter(|c| c.is_adaptive()) {
-            out.estimates_hz.push(c.estimates_hz());
+    let mut run = QuarterCarLoop::new(structure, *car, road, law)?;
+    run.run()?;
+    Ok(run.into_response())
+}
+
+/// The quarter-car loop, built: the integrator and every output series at the road's
+/// length, so that [`QuarterCarLoop::run`] allocates nothing.
+pub struct QuarterCarLoop<'a> {
+    integrator: rild_structures::Integrator,
+    car: CarParameters,
+    road: &'a RoadRecord,
+    law: &'a mut ForceLaw,
+    out: Response,
+}
+
+impl<'a> QuarterCarLoop<'a> {
+    /// Builds the integrator of `structure` and reserves the response of `road`, with room
+    /// for the estimates when `law` is adaptive.
+    pub fn new(
+        structure: &Structure,
+        car: CarParameters,
+        road: &'a RoadRecord,
+        law: &'a mut ForceLaw,
+    ) -> Result<Self, StudyError> {
+        let integrator = IntegratorConfig {
+            scheme: Scheme::Zoh,
+            dt_s: road.dt_s,
+            forces: vec![ForceInput::Link(0)],
+            elements: vec![],
         }
-        if !(force.is_finite() && qs.is_finite()) {
-            return Err(StudyError::parameter(
-                "quarter-car run",
-                k as f64 * dt,
-                "the response became non-finite at this time (s)",
-            ));
+        .build(structure)
+        .map_err(|source| StudyError::Analysis { context: "quarter-car integrator", source })?;
+        let static_load = (car.sprung_mass_kg + car.unsprung_mass_kg) * GRAVITY_M_PER_S2;
+        let mut out = Response::with_capacity(road.len(), road.dt_s, static_load);
+        if law.controller.as_ref().is_some_and(Law::is_adaptive) {
+            out.estimates_hz.reserve_exact(road.len());
         }
-        integrator.process_with_acceleration(
-            StepInput { ground_acceleration_m_per_s2: ar, forces_n: &[force] },
-            &mut held_relative,
-        );
-        previous_force = force;
+        Ok(Self { integrator, car, road, law, out })
     }
-    Ok(out)
+
+    /// Steps the car over the whole road, appending each sample to the response; a response
+    /// that becomes non-finite is an error naming the time.
+    pub fn run(&mut self) -> Result<(), StudyError> {
+        let Self { integrator, car, road, law, out } = self;
+        let dt = road.dt_s;
+        let mut held_relative = [0.0; 2];
+        let mut absolute_now = [0.0; 2];
+        let mut absolute_before = [0.0; 2];
+        let mut previous_force = 0.0;
+        for k in 0..road.len() {
+            let (zr, vr, ar) =
+                (road.displacement_m[k], road.velocity_m_per_s[k], road.held_acceleration_m_per_s2[k]);
+            let q = integrator.displacement_m();
+            let qd = integrator.velocity_m_per_s();
+            let (qs, qu, vs, vu) = (q[0], q[1], qd[0], qd[1]);
+            // What an accelerometer reads at t_k: the previous step's force and road
+            // acceleration are still acting.
+            integrator.absolute_acceleration_into(&mut absolute_before);
+            let truth = Measurement {
+                displacement_m: qs - qu,
+                velocity_m_per_s: vs - vu,
+                acceleration_m_per_s2: held_relative[0] - held_relative[1],
+                force_n: previous_force,
+                sprung_displacement_m: qs,
+                unsprung_displacement_m: qu,
+                sprung_velocity_m_per_s: vs + vr,
+                unsprung_velocity_m_per_s: vu + vr,
+                sprung_acceleration_m_per_s2: absolute_before[0],
+            };
+            let (desired, force) = law.step(truth, previous_force);
+            integrator.absolute_acceleration_with_input_into(ar, &[force], &mut absolute_now);
+            out.road_m.push(zr);
+            out.sprung_m.push(qs + zr);
+            out.unsprung_m.push(qu + zr);
+            out.sprung_accel_m_per_s2.push(absolute_now[0]);
+            out.unsprung_accel_m_per_s2.push(absolute_now[1]);
+            out.deflection_m.push(qs - qu);
+            out.deflection_velocity_m_per_s.push(vs - vu);
+            out.force_n.push(force);
+            out.desired_force_n.push(desired);
+            out.tire_force_n.push(car.tire_stiffness_n_per_m * qu + car.tire_damping_n_s_per_m * vu);
+            if let Some(c) = law.controller.as_ref().filter(|c| c.is_adaptive()) {
+                out.estimates_hz.push(c.estimates_hz());
+            }
+            if !(force.is_finite() && qs.is_finite()) {
+                return Err(StudyError::parameter(
+                    "quarter-car run",
+                    k as f64 * dt,
+                    "the response became non-finite at this time (s)",
+                ));
+            }
+            integrator.process_with_acceleration(
+                StepInput { ground_acceleration_m_per_s2: ar, forces_n: &[force] },
+                &mut held_relative,
+            );
+            previous_force = force;
+        }
+        Ok(())
+    }
+
+    /// The response so far.
+    pub fn response(&self) -> &Response {
+        &self.out
+    }
+
+    /// The response, the loop given up.
+    pub fn into_response(self) -> Response {
+        self.out
+    }
 }
 
 /// Builds a [`Realisation::MrDamper`].

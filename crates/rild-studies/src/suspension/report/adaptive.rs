@@ -11,31 +11,16 @@ use super::super::{Controller, Kind, Vehicle, force_law};
 use super::{AdaptiveDrive, DriveFigure, summarise};
 use crate::StudyError;
 
-pub(super) fn adaptive_drive(
+/// The adaptive CFB and adaptive MCFB of the scenario's `adaptive` settings on `vehicle`, as
+/// the stop-and-go drive runs them.
+pub fn adaptive_force_laws(
     s: &SuspensionScenario,
     vehicle: &Vehicle,
-    tick: &mut dyn FnMut(&str),
-) -> Result<(AdaptiveDrive, DriveFigure), StudyError> {
+) -> Result<[(String, ForceLaw); 2], StudyError> {
     let a = &s.adaptive;
-    let drive: Drive = stop_and_go(a, s.dt_s)?;
-    let road = &drive.road;
-    let car = vehicle.parameters();
-    let tire = (car.tire_stiffness_n_per_m, car.tire_damping_n_s_per_m);
     let eta = s.loss_factor;
     let ks = vehicle.car.suspension_stiffness_n_per_m;
     let [f1, f2] = vehicle.modal_frequencies_hz();
-    let ideal = noncausal_response(&vehicle.structure, tire, eta, road)?;
-    tick("stop-and-go: noncausal");
-    let dec = s.csv_decimation.max(1) * 10;
-    let decimate = |x: &[f64]| x.iter().step_by(dec).copied().collect::<Vec<_>>();
-    let mut figure = vec![
-        ("time_s".to_owned(), (0..road.len()).step_by(dec).map(|k| k as f64 * s.dt_s).collect()),
-        ("speed_kmh".to_owned(), decimate(&drive.speed_kmh)),
-        ("class".to_owned(), decimate(&drive.class_index.iter().map(|i| *i as f64).collect::<Vec<_>>())),
-        ("road_m".to_owned(), decimate(&road.displacement_m)),
-        ("noncausal.deflection_m".to_owned(), decimate(&ideal.deflection_m)),
-    ];
-    let mut runs = vec![summarise("noncausal", "stop-and-go", None, &ideal, Some(&ideal))?];
     let control = |what: &'static str| move |source| StudyError::Control { component: what.into(), source };
     let adaptive_cfb = a
         .controller(eta, ks, f1, 1.0)
@@ -49,6 +34,40 @@ pub(super) fn adaptive_drive(
         s.dt_s,
     )
     .map_err(control("adaptive.mcfb"))?;
+    let adaptive = |law: Law| ForceLaw {
+        controller: Some(law),
+        realisation: Realisation::Ideal,
+        sensing: Sensing::TrueStates,
+    };
+    Ok([
+        ("adaptive-cfb".into(), adaptive(Law::AdaptiveCfb(Box::new(adaptive_cfb)))),
+        ("adaptive-mcfb".into(), adaptive(Law::AdaptiveMcfb(Box::new(adaptive_mcfb)))),
+    ])
+}
+
+pub(super) fn adaptive_drive(
+    s: &SuspensionScenario,
+    vehicle: &Vehicle,
+    tick: &mut dyn FnMut(&str),
+) -> Result<(AdaptiveDrive, DriveFigure), StudyError> {
+    let a = &s.adaptive;
+    let drive: Drive = stop_and_go(a, s.dt_s)?;
+    let road = &drive.road;
+    let car = vehicle.parameters();
+    let tire = (car.tire_stiffness_n_per_m, car.tire_damping_n_s_per_m);
+    let eta = s.loss_factor;
+    let ideal = noncausal_response(&vehicle.structure, tire, eta, road)?;
+    tick("stop-and-go: noncausal");
+    let dec = s.csv_decimation.max(1) * 10;
+    let decimate = |x: &[f64]| x.iter().step_by(dec).copied().collect::<Vec<_>>();
+    let mut figure = vec![
+        ("time_s".to_owned(), (0..road.len()).step_by(dec).map(|k| k as f64 * s.dt_s).collect()),
+        ("speed_kmh".to_owned(), decimate(&drive.speed_kmh)),
+        ("class".to_owned(), decimate(&drive.class_index.iter().map(|i| *i as f64).collect::<Vec<_>>())),
+        ("road_m".to_owned(), decimate(&road.displacement_m)),
+        ("noncausal.deflection_m".to_owned(), decimate(&ideal.deflection_m)),
+    ];
+    let mut runs = vec![summarise("noncausal", "stop-and-go", None, &ideal, Some(&ideal))?];
     let mut laws: Vec<(String, ForceLaw)> = Vec::new();
     for name in ["passive", "cfb", "mcfb"] {
         let kind = match name {
@@ -58,13 +77,7 @@ pub(super) fn adaptive_drive(
         };
         laws.push((name.to_owned(), force_law(s, vehicle, &Controller::new(name, kind, false))?));
     }
-    let adaptive = |law: Law| ForceLaw {
-        controller: Some(law),
-        realisation: Realisation::Ideal,
-        sensing: Sensing::TrueStates,
-    };
-    laws.push(("adaptive-cfb".into(), adaptive(Law::AdaptiveCfb(Box::new(adaptive_cfb)))));
-    laws.push(("adaptive-mcfb".into(), adaptive(Law::AdaptiveMcfb(Box::new(adaptive_mcfb)))));
+    laws.extend(adaptive_force_laws(s, vehicle)?);
     let mut mean_estimates_hz = BTreeMap::new();
     for (name, mut law) in laws {
         let r = simulate(&vehicle.structure, &car, road, &mut law)?;

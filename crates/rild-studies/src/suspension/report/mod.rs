@@ -20,6 +20,7 @@ mod summary;
 mod text;
 
 use adaptive::adaptive_drive;
+pub use adaptive::adaptive_force_laws;
 pub use findings::findings;
 use findings::{inputs, label};
 pub use summary::{Peak, Quantities, RunSummary, TransmissibilityPeaks, summarise};

@@ -47,6 +47,22 @@ fn the_shipped_grid_runs_and_writes_its_outputs() {
         assert!((a.mean_abs_deviation_hz - b.mean_abs_deviation_hz).abs() < 1e-3, "{name}: {a:?} vs {b:?}");
         assert!(a.active_share > 0.5, "{name}: {a:?}");
     }
+    // That agreement holds whatever unit the numbers are in; these do not. Each cell's window
+    // is its grid point's multiple of T_n = 1/f_n, in seconds; a mean |deviation| bounds the
+    // mean bias; and with a window of one period every estimator follows the ridge within half
+    // of f_n on average. The bound is there to catch a unit slip, not to grade the estimators:
+    // an estimate left in rad/s is off by (2π − 1)·f ≈ 5.3 f_n, one divided by 2π twice over
+    // by 0.84 f_n.
+    let f_n = summary.fundamental_frequency_hz;
+    for (i, g) in config.grid.iter().enumerate() {
+        for c in &summary.cells[3 * i..3 * i + 3] {
+            assert_eq!((c.sampling_rate_hz, c.sampling_range_s), (g.sampling_rate_hz, g.range_periods / f_n));
+            assert!(c.mean_bias_hz.abs() <= c.mean_abs_deviation_hz, "{c:?}");
+            if g.range_periods == 1.0 {
+                assert!(c.mean_abs_deviation_hz < 0.5 * f_n, "{c:?} against f_n = {f_n} Hz");
+            }
+        }
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

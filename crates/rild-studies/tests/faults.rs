@@ -87,6 +87,37 @@ fn a_force_sensor_dropout_to_zero_reads_zero() {
     assert!(f[window(&c).end + 10].abs() > 0.0);
 }
 
+/// What the scenario's healthy load cell reads of the specimen force of `r`, step by step:
+/// the loop reads at each step the force the specimen produced at the step before.
+fn healthy_force_readings(r: &Recorder, c: &ActuatorRthsConfig) -> Vec<f64> {
+    use rild_dsp::Process as _;
+    let cell = c.sensors.force.build().unwrap();
+    let mut sensor = rild_rths::sensor::ConditionedSensor::new(cell, 0.0, c.dt_s).unwrap();
+    let specimen = r.column(Channel::SpecimenForce).unwrap();
+    std::iter::once(0.0)
+        .chain(specimen.iter().copied())
+        .take(specimen.len())
+        .map(|f| sensor.process(f))
+        .collect()
+}
+
+#[test]
+fn a_stuck_load_cell_reads_exactly_its_value_over_the_window_and_the_truth_outside() {
+    let (outcome, r, c) = run(vec![sensor(SensorName::Force, SensorFaultKind::Stuck { value: 12e3 })]);
+    assert_eq!(outcome, Outcome::Completed);
+    let measured = r.column(Channel::MeasuredForce).unwrap();
+    let healthy = healthy_force_readings(&r, &c);
+    let w = window(&c);
+    for (i, (m, h)) in measured.iter().zip(&healthy).enumerate() {
+        let expected = if w.contains(&i) { 12e3 } else { *h };
+        assert_eq!(m.to_bits(), expected.to_bits(), "step {i}: read {m}, expected {expected}");
+    }
+    assert!(
+        healthy[w].iter().any(|h| (h - 12e3).abs() > 1e3),
+        "the stuck value is not what the cell would read"
+    );
+}
+
 #[test]
 fn a_stuck_displacement_sensor_degrades_the_run() {
     let (outcome, r, c) = run(vec![sensor(SensorName::Displacement, SensorFaultKind::Stuck { value: 0.0 })]);
@@ -112,6 +143,17 @@ fn a_spike_on_the_load_cell_degrades_the_run() {
     let changed = a[w.clone()].iter().zip(&b[w]).filter(|(x, y)| x != y).count();
     assert!(changed > 0, "a 50 kN spike on the measured force reaches the coil command");
     assert_eq!(a[..(START_S / 0.0005) as usize], b[..(START_S / 0.0005) as usize], "identical before it");
+    // The load cell reads exactly the healthy reading plus 50 kN over the 20 spiked steps,
+    // and exactly the healthy reading elsewhere.
+    let c = config(Vec::new());
+    let measured = r.column(Channel::MeasuredForce).unwrap();
+    let healthy = healthy_force_readings(&r, &c);
+    let first = (START_S / c.dt_s).round() as usize;
+    let spiked = first..first + (0.01 / c.dt_s).round() as usize;
+    for (i, (m, h)) in measured.iter().zip(&healthy).enumerate() {
+        let expected = if spiked.contains(&i) { h + 50e3 } else { *h };
+        assert_eq!(m.to_bits(), expected.to_bits(), "step {i}: read {m}, expected {expected}");
+    }
 }
 
 #[test]

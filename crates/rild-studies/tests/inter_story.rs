@@ -1,11 +1,18 @@
 //! The inter-story study on a short record: the scale that makes the reference drift a target
-//! is found exactly, and the twenty dampers' force is twenty times the specimen's.
+//! is found exactly, and the twenty dampers' force is twenty times the specimen's, both in
+//! what the building feels and in what the study reports.
 
 mod common;
 
-use rild_studies::actuator::ActuatorRthsConfig;
+use rild_dsp::Process as _;
+use rild_rths::channel::Channel;
+use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
+use rild_rths::hybrid::SubstructureInput;
+use rild_rths::substructure::LinearSubstructure;
+use rild_studies::actuator::{self, ActuatorRthsConfig};
 use rild_studies::config::ControllerSpec;
 use rild_studies::inter_story::InterStory;
+use rild_studies::signals::Signal;
 use rild_study_kit::{Quiet, Study as _};
 use rild_study_kit::{RecordChoice, read_scenario};
 
@@ -39,4 +46,51 @@ fn a_record_scaled_to_a_reference_drift_and_twenty_dampers() {
     assert!(off.peak_force_n > 2e5 && off.peak_force_n < 8e5, "{}", off.peak_force_n);
     assert!(off.stopped.is_none());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Replays the building of `config` alone, fed the ground and `scale` times the force the
+/// specimen's load cell read at each step, and returns its interface drift target.
+fn replay(config: &ActuatorRthsConfig, ground: &[f64], measured: &[f64], scale: f64) -> Vec<f64> {
+    let p = actuator::prepare(config).unwrap();
+    let mut building =
+        LinearSubstructure::new(&p.structure, &config.isolation_story, config.integrator, config.dt_s)
+            .unwrap();
+    ground
+        .iter()
+        .zip(measured)
+        .map(|(&ag, &f)| {
+            let input = SubstructureInput { ground_acceleration_m_per_s2: ag, specimen_force_n: scale * f };
+            building.process(input).displacement_m
+        })
+        .collect()
+}
+
+#[test]
+fn the_building_feels_and_the_summary_reports_twenty_dampers() {
+    let mut config: ActuatorRthsConfig = read_scenario(&InterStory::default_scenario()).unwrap();
+    assert_eq!(config.device_count, 20);
+    config.controllers = vec![ControllerSpec::PassiveOff];
+    let p = actuator::prepare(&config).unwrap();
+    let mut ground = rild_study_kit::records::load_ground_motion("hachinohe-ns", 0.2, config.dt_s).unwrap();
+    ground.truncate((6.0 / config.dt_s) as usize);
+    let mut sim = actuator::build_loop(&config, &p, &ControllerSpec::PassiveOff, ground.len()).unwrap();
+    assert_eq!(sim.run(&ground, |_| {}), Outcome::Completed);
+    let recorder = sim.into_recorder();
+    let measured = recorder.column(Channel::MeasuredForce).unwrap();
+    let target = recorder.column(Channel::TargetDisplacement).unwrap();
+    assert!(measured.iter().any(|f| f.abs() > 5e3), "the damper works");
+    // The loop's building is the plain one driven by 20 × the measured force, to the bit (the
+    // scaling is one multiplication either way); one damper's force gives another response.
+    let twenty = replay(&config, &ground, &measured, 20.0);
+    assert!(twenty.iter().zip(&target).all(|(a, b)| a.to_bits() == b.to_bits()), "20 × force fed back");
+    let one = replay(&config, &ground, &measured, 1.0);
+    let gap = one.iter().zip(&target).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(gap > 1e-3 * rild_dsp::peak(&target).unwrap(), "{gap}");
+    // The device force the study reports (its peak goes into summary.json) is twenty times the
+    // specimen's, sample by sample.
+    let specimen = recorder.column(Channel::SpecimenForce).unwrap();
+    let signals = actuator::signals_of(&recorder, &p, config.device_count as f64);
+    let reported = signals.get(Signal::DeviceForce);
+    assert_eq!(reported.len(), specimen.len());
+    assert!(reported.iter().zip(&specimen).all(|(r, f)| *r == 20.0 * f));
 }

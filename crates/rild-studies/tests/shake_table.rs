@@ -92,12 +92,39 @@ fn an_interlock_trip_keeps_the_rows_and_files_and_says_why() {
     let options = common::RunOptions { out_dir: dir.join("out"), figures: true, paced: None };
     let results = common::run::<ShakeTableSpecimen>(&config, &options, &Quiet).unwrap();
     let summary = &results[0].summary;
+    for file in ["summary.json", "timeseries.csv", "scenario.ron", "table-tracking.svg", "drift.svg"] {
+        assert!(results[0].out_dir.join(file).is_file(), "{file}");
+    }
+    // Every row of the untripped reference is kept, and each tripped case's columns hold
+    // exactly its rows up to and including the tripping step, then nothing.
+    let csv = std::fs::read_to_string(results[0].out_dir.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name}"));
+    let samples = {
+        let ground =
+            rild_study_kit::records::load_ground_motion(&path.display().to_string(), 0.3, config.dt_s);
+        config.ground_motion(ground.unwrap()).unwrap().len()
+    };
+    assert_eq!(rows.len(), samples.div_ceil(config.csv_decimation), "the reference runs the whole record");
+    let last_s: f64 = rows.last().unwrap()[column("time_s")].parse().unwrap();
+    assert!(rows.iter().all(|r| !r[column("drift_noncausal_m")].is_empty()));
     for row in &summary.runs[1..] {
         let stopped = row.stopped.as_deref().unwrap_or_default();
         assert!(stopped.contains("table displacement"), "{}: {stopped}", row.controller);
-    }
-    for file in ["summary.json", "timeseries.csv", "scenario.ron", "table-tracking.svg", "drift.svg"] {
-        assert!(results[0].out_dir.join(file).is_file(), "{file}");
+        // "… = <value> m at t = <time> s": beyond the 1 mm stroke, within the record.
+        let number = |after: &str| -> f64 {
+            let rest = &stopped[stopped.rfind(after).unwrap() + after.len()..];
+            rest.split_whitespace().next().unwrap().parse().unwrap()
+        };
+        let (value, trip_s) = (number("= "), number("t = "));
+        assert!(value.abs() > 1e-3 && trip_s > 0.0 && trip_s < last_s, "{stopped}");
+        let drift = column(&format!("drift_{}_m", row.controller.replace('-', "_")));
+        let filled = rows.iter().take_while(|r| !r[drift].is_empty()).count();
+        assert!(rows[filled..].iter().all(|r| r[drift].is_empty()), "{}: a gap", row.controller);
+        let trip_step = (trip_s / config.dt_s).round() as usize;
+        assert_eq!(filled, trip_step / config.csv_decimation + 1, "{}: {stopped}", row.controller);
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

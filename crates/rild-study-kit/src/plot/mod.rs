@@ -528,9 +528,49 @@ mod tests {
 
     #[test]
     fn ticks_are_round_and_cover_the_range() {
-        assert_eq!(ticks(0.0, 1.0, 5), vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]);
-        let t = ticks(-0.37, 0.52, 5);
-        assert!(t.first().unwrap() >= &-0.37 && t.last().unwrap() <= &0.52 && t.len() >= 4);
+        // What a reader sees: the labels, worked out by hand (step 0.2 for 5 ticks over 1).
+        let labels = |t: Vec<f64>| t.into_iter().map(format_tick).collect::<Vec<_>>();
+        assert_eq!(labels(ticks(0.0, 1.0, 5)), ["0", "0.2", "0.4", "0.6", "0.8", "1"]);
+        assert_eq!(labels(ticks(-0.37, 0.52, 5)), ["-0.2", "0", "0.2", "0.4"]);
+        assert_eq!(labels(ticks(0.0, 2.1e6, 4)), ["0", "1.0e6", "2.0e6"]);
+    }
+
+    proptest::proptest! {
+        /// Any range: the ticks lie in it, none is missing at either end, and they are evenly
+        /// spaced by the smallest step of the form 1, 2 or 5 × 10^k that gives at most
+        /// `target` intervals over the range.
+        #[test]
+        fn ticks_are_the_smallest_round_step_over_any_range(
+            lo in -1e6_f64..1e6,
+            width_exp in -6.0_f64..6.0,
+            target in 1_usize..12,
+        ) {
+            let hi = lo + 10f64.powf(width_exp);
+            proptest::prop_assume!(hi > lo);
+            let t = ticks(lo, hi, target);
+            let raw = (hi - lo) / target as f64;
+            let step = {
+                let mag = 10f64.powf(raw.log10().floor());
+                [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * mag).find(|s| *s >= raw * (1.0 - 1e-12)).unwrap()
+            };
+            // `step` is round: its mantissa is 1, 2 or 5 (10 is the next decade's 1).
+            let mantissa = step / 10f64.powf(step.log10().floor());
+            proptest::prop_assert!([1.0, 2.0, 5.0, 10.0].iter().any(|m| (mantissa - m).abs() < 1e-9), "{step}");
+            proptest::prop_assert!(!t.is_empty() || step > hi - lo, "{lo}..{hi}: no tick");
+            // Rounding of `k·step` far from zero (lo up to 1e6 with steps down to 1e-7).
+            let slack = 1e-9 * step + 8.0 * f64::EPSILON * lo.abs().max(hi.abs());
+            for w in t.windows(2) {
+                proptest::prop_assert!(((w[1] - w[0]) - step).abs() < slack, "{t:?}, step {step}");
+            }
+            if let (Some(first), Some(last)) = (t.first(), t.last()) {
+                proptest::prop_assert!(*first >= lo - slack && *last <= hi + slack, "{t:?} in {lo}..{hi}");
+                proptest::prop_assert!(first - step < lo + slack && last + step > hi - slack, "{t:?} misses one");
+                // Each tick is an integer multiple of the step, so its label is round.
+                let q = first / step;
+                proptest::prop_assert!((q - q.round()).abs() < 64.0 * f64::EPSILON * q.abs().max(1.0), "{first}");
+                proptest::prop_assert!(t.len() <= target + 1, "{} ticks for {target}", t.len());
+            }
+        }
     }
 
     #[test]

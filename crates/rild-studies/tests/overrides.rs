@@ -119,6 +119,18 @@ fn the_documented_inf_of_limits_and_fault_durations_is_accepted_by_set_and_a_swe
     // Only `inf` means off: another word is refused naming the path and what is accepted.
     let e = set(&["limits.divergence_m=off"]).unwrap_err().to_string();
     assert!(e.contains("limits.divergence_m") && e.contains("a number or `inf`"), "{e}");
+    // A scenario that already holds the documented inf takes further overrides and keeps it;
+    // an infinity where none is documented is still refused, naming its path.
+    let mut off = base.clone();
+    off.limits.actuator_stroke_m = f64::INFINITY;
+    off.faults = vec![rild_rths::fault::Fault::CoilOpenCircuit { start_s: 2.0, duration_s: f64::INFINITY }];
+    let c = apply(&off, &[Override::parse("dt_s=0.001").unwrap()]).unwrap();
+    assert_eq!((c.dt_s, c.limits.actuator_stroke_m), (0.001, f64::INFINITY));
+    assert_eq!(c.faults, off.faults);
+    let mut wrong = base.clone();
+    wrong.cfb_frequency_hz = f64::INFINITY;
+    let e = apply(&wrong, &[Override::parse("dt_s=0.001").unwrap()]).unwrap_err().to_string();
+    assert!(e.contains("cfb_frequency_hz") && e.contains("not a finite number"), "{e}");
     // A sweep's `set` goes through the same overrides.
     let spec: rild_studies::sweep::SweepSpec = ron::from_str(
         r#"(study: "base-isolated", set: ["limits.actuator_force_n=inf"],

@@ -49,8 +49,10 @@ fn bad(text: &str, message: impl std::fmt::Display) -> StudyError {
 
 /// Applies `overrides` in order to `config`. Unknown paths are refused with the fields that
 /// exist at that level; a value of the wrong type is refused naming the path.
-/// The scenario passes through JSON, which has no NaN or infinity: a scenario holding one
-/// is refused here (the scenario's own validation would refuse it anyway); an unset optional
+/// The scenario passes through JSON, which has no NaN or infinity: an infinity of the
+/// scenario (a limit or a fault duration that is off) is carried as the word `inf`, which
+/// those fields read back; a NaN, or an infinity in a field that does not take the word, is
+/// refused here (the scenario's own validation would refuse it anyway); an unset optional
 /// field (`None`) passes.
 pub fn apply<T: Serialize + DeserializeOwned + Clone>(
     config: &T,
@@ -60,14 +62,7 @@ pub fn apply<T: Serialize + DeserializeOwned + Clone>(
         return Ok(config.clone());
     }
     let mut tree = serde_json::to_value(config).map_err(|e| bad("scenario", e))?;
-    // JSON writes a non-finite number as `null`, as it writes `None`: only a tree that does
-    // not read back holds one, and the failed read names its path.
-    if let Err(e) = serde_path_to_error::deserialize::<_, T>(tree.clone()) {
-        return Err(bad(
-            &e.path().to_string(),
-            "is not a finite number (NaN or infinity), which `--set` cannot carry; fix it in the scenario first",
-        ));
-    }
+    restore_infinities::<T>(config, &mut tree)?;
     let mut applied = config.clone();
     for o in overrides {
         let mut node = &mut tree;
@@ -96,4 +91,75 @@ pub fn apply<T: Serialize + DeserializeOwned + Clone>(
             .map_err(|e| bad(&format!("{}={}", o.path, o.value), e.to_string()))?;
     }
     Ok(applied)
+}
+
+/// JSON writes a non-finite number as `null`, as it writes `None`, so a tree holding one does
+/// not read back, and the failed read names its path. Each such `null` that is `inf` in the
+/// scenario's RON form becomes the word `inf`; anything else is refused naming the path.
+fn restore_infinities<T: Serialize + DeserializeOwned>(
+    config: &T,
+    tree: &mut serde_json::Value,
+) -> Result<(), StudyError> {
+    let refuse = |path: &str| {
+        bad(
+            path,
+            "is not a finite number (NaN or infinity), which `--set` cannot carry; fix it in the scenario first",
+        )
+    };
+    let Err(mut error) = serde_path_to_error::deserialize::<_, T>(tree.clone()) else { return Ok(()) };
+    let text = ron::to_string(config).map_err(|e| bad("scenario", e))?;
+    let ron_tree: ron::Value = ron::from_str(&text).map_err(|_| refuse(&error.path().to_string()))?;
+    // One pass per restored field; a field restored twice did not take the word.
+    let mut restored = Vec::new();
+    loop {
+        let path = error.path().to_string();
+        if restored.contains(&path) {
+            return Err(refuse(&path));
+        }
+        let (Some(json), Some(ron::Value::Number(n))) = walk(tree, &ron_tree, error.path()) else {
+            return Err(refuse(&path));
+        };
+        if !(json.is_null() && n.into_f64() == f64::INFINITY) {
+            return Err(refuse(&path));
+        }
+        *json = serde_json::Value::String("inf".to_owned());
+        restored.push(path);
+        let Err(next) = serde_path_to_error::deserialize::<_, T>(tree.clone()) else { return Ok(()) };
+        error = next;
+    }
+}
+
+/// The JSON and the RON node at `path` (RON's values drop enum variant names, so a variant
+/// step only descends in the JSON tree).
+fn walk<'a, 'b>(
+    json: &'a mut serde_json::Value,
+    ron: &'b ron::Value,
+    path: &serde_path_to_error::Path,
+) -> (Option<&'a mut serde_json::Value>, Option<&'b ron::Value>) {
+    use serde_path_to_error::Segment;
+    let (mut json, mut ron) = (Some(json), Some(ron));
+    for segment in path {
+        while let Some(ron::Value::Option(Some(inner))) = ron {
+            ron = Some(inner);
+        }
+        (json, ron) = match segment {
+            Segment::Map { key } => (
+                json.and_then(|j| j.get_mut(key)),
+                match ron {
+                    Some(ron::Value::Map(m)) => m.get(&ron::Value::String(key.clone())),
+                    _ => None,
+                },
+            ),
+            Segment::Seq { index } => (
+                json.and_then(|j| j.get_mut(*index)),
+                match ron {
+                    Some(ron::Value::Seq(s)) => s.get(*index),
+                    _ => None,
+                },
+            ),
+            Segment::Enum { variant } => (json.and_then(|j| j.get_mut(variant)), ron),
+            Segment::Unknown => (None, None),
+        };
+    }
+    (json, ron)
 }

@@ -254,9 +254,13 @@ impl Element {
                 )));
             }
         };
-        for (key, _) in &fields {
+        for (i, (key, _)) in fields.iter().enumerate() {
             if !expected.contains(key) {
                 return Err(bad(format!("unexpected field `{key}`; `{kind}` takes {}", expected.join(", "))));
+            }
+            // A second value would be silently ignored.
+            if fields[..i].iter().any(|(k, _)| k == key) {
+                return Err(bad(format!("field `{key}` is given twice")));
             }
         }
         let get =

@@ -161,7 +161,22 @@ pub fn measure(mode: Mode, work_dir: &Path, progress: Progress<'_>) -> Result<Me
     let mut m = Measured::default();
     measure::all(mode, &dir, &mut m, progress)?;
     measure_other::all(mode, &dir, &mut m, progress)?;
+    let missing = unmeasured(&m);
+    if !missing.is_empty() {
+        // A row whose id no study computes would show NaN and grade "not" without a word.
+        return Err(StudyError::parameter(
+            "claims",
+            missing.len() as f64,
+            format!("rows whose number no study computes: {}", missing.join(", ")),
+        ));
+    }
     Ok(m)
+}
+
+/// The ids of the rows that `tables` has no number for (a misspelt id, or a study that stopped
+/// computing it).
+pub fn unmeasured(tables: &Measured) -> Vec<String> {
+    claims().into_iter().filter(|c| !tables.numbers.contains_key(&c.id)).map(|c| c.id).collect()
 }
 
 /// A row's verdict, computed from our number and the row's expectation.
@@ -462,6 +477,21 @@ mod tests {
             .unwrap();
         assert_eq!(check_rendered(&dir, &committed).unwrap().len(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Every row's number is in the committed report: an id that no study computes (a typo, a
+    /// renamed quantity) would otherwise render as NaN and grade "not" silently.
+    #[test]
+    fn every_row_has_a_number_in_the_committed_report() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/validation.json");
+        let committed = Committed::read(&path).unwrap();
+        let (_, quick) = committed.measured(Path::new("figures"));
+        assert_eq!(unmeasured(&quick), Vec::<String>::new());
+        // One row's number removed is found, by its id.
+        let mut less = quick.clone();
+        let id = claims().into_iter().next().unwrap().id;
+        less.numbers.remove(&id);
+        assert_eq!(unmeasured(&less), vec![id]);
     }
 
     #[test]

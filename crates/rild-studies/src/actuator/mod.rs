@@ -1,0 +1,501 @@
+//! The actuator-RTHS experiment that the building studies share (docs/studies.md §1–2): a
+//! linear building as the numerical substructure, `device_count` identical 200 kN MR dampers
+//! across one story of which one is the physical specimen on a simulated servo-hydraulic
+//! actuator (its measured force times `device_count` is fed back), a controller and the
+//! over-driven / back-driven tracking law, compared with ideal noncausal RILD across the same
+//! story. A study of this kind is a scenario file plus the few lines that name it
+//! ([`crate::base_isolated`], [`crate::inter_story`]).
+
+use rild_control::{
+    CommandUnit, ConstantCommandConfig, DesiredForceCommand, MrDamperModel, OverdrivenClippedConfig,
+};
+use rild_devices::{
+    CoilDrive, LabSensor, LabSensorConfig, LargeMrDamper, LargeMrDamperConfig, ServoActuator,
+    ServoActuatorConfig,
+};
+use rild_rths::components::{AnyCompensator, AnyController, AnyTrackingLaw};
+use rild_rths::fault::{Fault, FaultyDevice, FaultyPlant, FaultySensor, SensorName};
+use rild_rths::fixed_step::Pacing;
+use rild_rths::hybrid::{Components, HybridSimulation, MotionSource, NumericalSubstructure, Sensors};
+use rild_rths::interlock::Limits;
+use rild_rths::sensor::ConditionedSensor;
+use rild_rths::substructure::LinearSubstructure;
+use rild_structures::{FloorPeaks, Scheme};
+use serde::{Deserialize, Serialize};
+
+use rild_study_kit::{Observer, RecordChoice, Scenario};
+
+use crate::StudyError;
+use crate::case::{CaseOutcome, Prepared};
+use crate::config::{
+    AdaptiveSettings, CompensatorChoice, ControllerSettings, ControllerSpec, SensorSettings,
+    TrackingLawChoice, TrackingSettings,
+};
+use crate::experiment::{Experiment, Shared, SharedMut, drive};
+use crate::figures::FigureSet;
+use crate::signals::{Signal, Signals};
+
+mod validate;
+pub use validate::{validate, validate_records};
+
+/// The scenario file of an actuator-RTHS building study. Units are in the field names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorRthsConfig {
+    /// Structure fixture name or path.
+    pub structure: String,
+    /// Label of the isolation story (the dampers' story).
+    pub isolation_story: String,
+    /// Label of the roof DOF (for the roof-acceleration figure).
+    pub roof_floor: String,
+    /// Identical dampers in parallel across the isolation story; one is the specimen and its
+    /// measured force is multiplied by this.
+    #[serde(default = "one")]
+    pub device_count: usize,
+    /// Loop step (s).
+    pub dt_s: f64,
+    /// Integration scheme of the numerical substructure: `"zoh"`, `"cr"`, `"rk4"` or
+    /// `"newmark"`.
+    pub integrator: Scheme,
+    /// Loss factor `η` of the ideal RILD and of every CFB controller.
+    pub loss_factor: f64,
+    /// Records run in turn.
+    pub records: Vec<RecordChoice>,
+    /// Controllers compared with the noncausal reference.
+    pub controllers: Vec<ControllerSpec>,
+    /// Fixed CFB tuning frequency (Hz).
+    pub cfb_frequency_hz: f64,
+    /// Nominal frequency of the adaptive controllers (Hz), used until the window fills.
+    pub nominal_frequency_hz: f64,
+    /// Adaptive estimator settings.
+    pub adaptive: AdaptiveSettings,
+    /// Where the controllers' velocity and acceleration come from: `structure` (sensors on
+    /// the building, here the numerical substructure) or `specimen` (the actuator).
+    pub controller_motion: MotionSource,
+    /// Coil current of passive-on (A).
+    pub passive_on_current_a: f64,
+    /// Deadband of the over-driven / back-driven clipped law (N).
+    pub tracking_deadband_n: f64,
+    /// The force-tracking law (default: the over-driven / back-driven clipped law).
+    #[serde(default)]
+    pub tracking: TrackingSettings,
+    /// The 200 kN MR damper.
+    pub damper: LargeMrDamperConfig,
+    /// The actuator driving it.
+    pub actuator: ServoActuatorConfig,
+    /// Delay and dynamics compensation.
+    pub compensator: CompensatorChoice,
+    /// Sensors.
+    pub sensors: SensorSettings,
+    /// Safety interlocks.
+    pub limits: Limits,
+    /// Every how many loop samples a row goes into `timeseries.csv` and the figures
+    /// (1 = full rate); the metrics always use every sample.
+    pub csv_decimation: usize,
+    /// Faults injected into every case (sensor dropout, stuck, spike or NaN; frame overrun;
+    /// actuator saturation; coil open circuit); `summary.json` lists each with the steps it
+    /// acted on.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<Fault>,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// Loads the structure and resolves the labels.
+pub fn prepare(config: &ActuatorRthsConfig) -> Result<Prepared, StudyError> {
+    Prepared::load(&config.structure, &config.isolation_story, &config.roof_floor)
+}
+
+/// The controller of `spec` for one device: `k` is the isolation stiffness over the device
+/// count, so the devices together ask for `ηk_story·x̃`.
+pub fn build_controller(
+    config: &ActuatorRthsConfig,
+    spec: &ControllerSpec,
+    k: f64,
+) -> Result<AnyController, StudyError> {
+    controller_settings(config).build(spec, k)
+}
+
+pub(super) fn controller_settings(config: &ActuatorRthsConfig) -> ControllerSettings<'_> {
+    ControllerSettings {
+        dt_s: config.dt_s,
+        loss_factor: config.loss_factor,
+        cfb_frequency_hz: config.cfb_frequency_hz,
+        nominal_frequency_hz: config.nominal_frequency_hz,
+        adaptive: &config.adaptive,
+    }
+}
+
+/// The force model the lag-aware law inverts: the scenario's own damper.
+pub fn damper_model(d: &LargeMrDamperConfig) -> MrDamperModel {
+    MrDamperModel {
+        coil_resistance_ohm: d.coil_resistance_ohm,
+        coil_inductance_h: d.coil_inductance_h,
+        max_voltage_v: d.driver_max_voltage_v,
+        max_current_a: d.max_current_a,
+        field_time_constant_s: d.field_time_constant_s,
+        saturation_current_a: d.saturation_current_a,
+        yield_force_off_n: d.yield_force_off_n,
+        yield_force_on_n: d.yield_force_on_n,
+        viscous_damping_off_n_s_per_m: d.viscous_damping_off_n_s_per_m,
+        viscous_damping_on_n_s_per_m: d.viscous_damping_on_n_s_per_m,
+        yield_velocity_m_per_s: d.yield_velocity_m_per_s,
+    }
+}
+
+/// The overdriven-and-clipped tracking law's settings from the scenario's damper and driver.
+pub(super) fn overdriven_clipped(config: &ActuatorRthsConfig) -> OverdrivenClippedConfig {
+    OverdrivenClippedConfig {
+        coil_resistance_ohm: config.damper.coil_resistance_ohm,
+        coil_inductance_h: config.damper.coil_inductance_h,
+        max_voltage_v: config.damper.driver_max_voltage_v,
+        max_current_a: config.damper.max_current_a,
+        deadband_n: config.tracking_deadband_n,
+    }
+}
+
+/// The tracking law of `spec` for `damper` (a constant command for the passive cases).
+fn build_law(
+    config: &ActuatorRthsConfig,
+    spec: &ControllerSpec,
+    damper: &LargeMrDamper,
+) -> Result<AnyTrackingLaw, StudyError> {
+    let dt = config.dt_s;
+    let err = |source| StudyError::Control { component: "tracking law".into(), source };
+    // The damper is driven by a voltage-limited coil driver; passive-on holds its current
+    // with the steady holding voltage R·i.
+    let constant = |current_a: f64| -> Result<AnyTrackingLaw, StudyError> {
+        let c =
+            ConstantCommandConfig { command: damper.holding_voltage_v(current_a), unit: CommandUnit::Volts };
+        Ok(AnyTrackingLaw::Constant(c.build(dt).map_err(err)?))
+    };
+    match spec {
+        ControllerSpec::PassiveOn => constant(config.passive_on_current_a),
+        ControllerSpec::PassiveOff => constant(0.0),
+        ControllerSpec::SemiActiveBound { .. } => Ok(AnyTrackingLaw::DesiredForce(DesiredForceCommand)),
+        _ if config.tracking.law == TrackingLawChoice::LagAware => Ok(AnyTrackingLaw::LagAware(
+            config.tracking.lag_aware(damper_model(&config.damper)).build(dt).map_err(err)?,
+        )),
+        _ => Ok(AnyTrackingLaw::Overdriven(overdriven_clipped(config).build(dt).map_err(err)?)),
+    }
+}
+
+/// The loop type of an actuator-RTHS building study.
+pub type ActuatorLoop = SpecimenLoop<LinearSubstructure>;
+
+/// The specimen side of the actuator RTHS (controller, tracking law, compensator, servo
+/// actuator, 200 kN damper, lab sensors) around the numerical substructure `N`.
+pub type SpecimenLoop<N> = HybridSimulation<
+    N,
+    AnyController,
+    AnyTrackingLaw,
+    AnyCompensator,
+    FaultyPlant<ServoActuator>,
+    FaultyDevice<LargeMrDamper>,
+    FaultySensor<ConditionedSensor<LabSensor>>,
+>;
+
+/// Builds the hybrid simulation of one controller for `steps` samples.
+pub fn build_loop(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+    spec: &ControllerSpec,
+    steps: usize,
+) -> Result<ActuatorLoop, StudyError> {
+    build_specimen_loop(config, p, spec, build_substructure(config, p)?, p.structure.dof_labels(), steps)
+}
+
+/// The building as [`build_loop`] integrates it: the scenario's integrator and step, the
+/// specimen across the isolation story, the force of all `device_count` dampers.
+pub fn build_substructure(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+) -> Result<LinearSubstructure, StudyError> {
+    Ok(LinearSubstructure::new(&p.structure, &config.isolation_story, config.integrator, config.dt_s)?
+        .with_force_scale(config.device_count as f64))
+}
+
+/// The specimen side of one controller's loop around `substructure`, which already carries
+/// the force of all `device_count` dampers; `dof_labels` name its DOFs in the recorder. The
+/// building's own loop ([`build_loop`]) and the OpenSees site share it.
+pub fn build_specimen_loop<N: NumericalSubstructure>(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+    spec: &ControllerSpec,
+    substructure: N,
+    dof_labels: &[String],
+    steps: usize,
+) -> Result<SpecimenLoop<N>, StudyError> {
+    let dt = config.dt_s;
+    let device = |component| move |source| StudyError::Device { component, source };
+    let mut damper = config.damper;
+    if matches!(spec, ControllerSpec::SemiActiveBound { .. }) {
+        damper.drive = CoilDrive::LagFreeForce;
+    }
+    let specimen = damper.build(dt).map_err(device("damper"))?;
+    let mut actuator = config.actuator;
+    if actuator.interface_damping_n_s_per_m == 0.0 {
+        // The damper's pre-yield branch is far stiffer than the explicit one-sample coupling
+        // tolerates at 2 kHz: use the linearly implicit coupling at its tangent damping.
+        actuator.interface_damping_n_s_per_m = specimen.max_tangent_damping_n_s_per_m();
+    }
+    let mut plant = FaultyPlant::healthy(actuator.build(dt).map_err(device("actuator"))?);
+    let mut open_coil = None;
+    let mut sensor_faults = Vec::new();
+    for fault in &config.faults {
+        let window = fault.window(dt)?;
+        match *fault {
+            Fault::Sensor { sensor, kind, .. } => sensor_faults.push((sensor, kind, window)),
+            Fault::FrameOverrun { .. } => plant = plant.with_overrun(window),
+            Fault::ActuatorSaturation { limit_m, .. } => plant = plant.with_saturation(limit_m, window),
+            Fault::CoilOpenCircuit { .. } => open_coil = Some(window),
+        }
+    }
+    let s = &config.sensors;
+    let sensor = |c: &LabSensorConfig, component, lowpass_hz, name| -> Result<_, StudyError> {
+        let conditioned = ConditionedSensor::new(c.build().map_err(device(component))?, lowpass_hz, dt)?;
+        Ok(match sensor_faults.iter().find(|(n, ..)| *n == name) {
+            Some(&(_, kind, window)) => FaultySensor::with_fault(conditioned, kind, window),
+            None => FaultySensor::healthy(conditioned),
+        })
+    };
+    let components = Components {
+        substructure,
+        controller: build_controller(config, spec, p.stiffness_n_per_m / config.device_count as f64)?,
+        tracking_law: build_law(config, spec, &specimen)?,
+        compensator: config.compensator.build(dt)?,
+        plant,
+        specimen: match open_coil {
+            Some(window) => FaultyDevice::healthy(specimen).with_open_coil(window),
+            None => FaultyDevice::healthy(specimen),
+        },
+        sensors: Sensors {
+            displacement: sensor(&s.displacement, "sensors.displacement", 0.0, SensorName::Displacement)?,
+            velocity: sensor(&s.velocity, "sensors.velocity", s.anti_alias_hz, SensorName::Velocity)?,
+            acceleration: sensor(
+                &s.acceleration,
+                "sensors.acceleration",
+                s.anti_alias_hz,
+                SensorName::Acceleration,
+            )?,
+            force: sensor(&s.force, "sensors.force", 0.0, SensorName::Force)?,
+        },
+    };
+    Ok(HybridSimulation::new(components, config.limits, dt, steps, dof_labels)
+        .with_motion_source(config.controller_motion))
+}
+
+/// The adaptive law `spec` fed the reference response offline; see
+/// [`ControllerSettings::offline_estimate`].
+pub fn offline_estimate(
+    config: &ActuatorRthsConfig,
+    p: &Prepared,
+    spec: &ControllerSpec,
+    drift_m: &[f64],
+    velocity_m_per_s: &[f64],
+) -> Result<Vec<f64>, StudyError> {
+    let k = p.stiffness_n_per_m / config.device_count as f64;
+    controller_settings(config).offline_estimate(spec, k, drift_m, velocity_m_per_s)
+}
+
+/// The settings block of `summary.json`.
+pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::Value {
+    serde_json::json!({
+        "structure": p.structure.name(),
+        "structure_description": p.structure.description(),
+        "isolation_story": config.isolation_story,
+        "isolation_stiffness_n_per_m": p.stiffness_n_per_m,
+        "device_count": config.device_count,
+        "integrator": config.integrator,
+        "loss_factor": config.loss_factor,
+        "cfb_frequency_hz": config.cfb_frequency_hz,
+        "nominal_frequency_hz": config.nominal_frequency_hz,
+        "adaptive": config.adaptive,
+        "controller_motion": config.controller_motion,
+        "passive_on_current_a": config.passive_on_current_a,
+        "tracking": match config.tracking.law {
+            TrackingLawChoice::Overdriven => serde_json::json!({
+                "law": "over-driven/back-driven clipped-optimal",
+                "deadband_n": config.tracking_deadband_n,
+            }),
+            TrackingLawChoice::LagAware => serde_json::json!({
+                "law": "lag-aware model-based",
+                "settings": config.tracking,
+            }),
+        },
+        "damper": config.damper,
+        "actuator": config.actuator,
+        "compensator": config.compensator,
+        "sensors": config.sensors,
+        "limits": config.limits,
+        "reference": "noncausal frequency-domain solution with ideal RILD across the isolation story",
+    })
+}
+
+/// The signals a study keeps from one run's recorder: interface drift (the specimen's
+/// displacement relative to the floor below, from the substructure), the specimen's velocity,
+/// the accelerations of the floor above the interface and of the roof, the total device and
+/// desired forces (one specimen times `devices`), target and achieved interface displacement,
+/// the controller's frequency, and every floor's peaks. One pass over the record, block by
+/// block: the peaks are maxima, so each block's peaks combine exactly, and only the kept
+/// signals grow to the record's length, so a long run never holds its whole recorder twice.
+pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
+    use rild_rths::channel::Channel;
+    let s = &p.structure;
+    let kept = [
+        Channel::InterfaceVelocity,
+        Channel::AbsoluteAcceleration(p.floor),
+        Channel::AbsoluteAcceleration(p.roof),
+        Channel::SpecimenForce,
+        Channel::DesiredForce,
+        Channel::TargetDisplacement,
+        Channel::InterfaceDisplacement,
+        Channel::ControllerFrequency,
+    ];
+    // Each link's upper displacement, upper acceleration and lower displacement, after the kept
+    // ones (a link to the ground repeats its upper displacement there, unread).
+    let mut wanted = kept.to_vec();
+    for link in s.links() {
+        wanted.push(Channel::Displacement(link.upper));
+        wanted.push(Channel::AbsoluteAcceleration(link.upper));
+        wanted.push(Channel::Displacement(link.lower.unwrap_or(link.upper)));
+    }
+    let mut columns: Vec<Vec<f64>> = kept.iter().map(|_| Vec::with_capacity(r.len())).collect();
+    // Every floor named, with zero peaks (an empty record keeps these); each block's peaks, all
+    // absolute values, raise them.
+    let no_series: Vec<&[f64]> = vec![&[]; s.dof_count()];
+    let mut floors: Vec<FloorPeaks> =
+        (0..s.links().len()).map(|i| s.link_peaks(i, &no_series, &[])).collect();
+    let mut drift = Vec::with_capacity(r.len());
+    r.for_each_block(&wanted, |block| {
+        let (kept_block, links_block) = block.split_at(kept.len());
+        for (column, samples) in columns.iter_mut().zip(kept_block) {
+            column.extend_from_slice(samples);
+        }
+        for (i, (link, series)) in s.links().iter().zip(links_block.chunks_exact(3)).enumerate() {
+            // Only this link's DOFs are filled in; the other slots stay empty.
+            let mut dofs = no_series.clone();
+            dofs[link.upper] = series[0];
+            if let Some(d) = link.lower {
+                dofs[d] = series[2];
+            }
+            let mut accels = no_series.clone();
+            accels[link.upper] = series[1];
+            let peaks = s.link_peaks(i, &dofs, &accels);
+            let floor = &mut floors[i];
+            floor.peak_displacement_m = floor.peak_displacement_m.max(peaks.peak_displacement_m);
+            floor.peak_drift_m = floor.peak_drift_m.max(peaks.peak_drift_m);
+            floor.peak_abs_accel_m_per_s2 = floor.peak_abs_accel_m_per_s2.max(peaks.peak_abs_accel_m_per_s2);
+            if i == p.link {
+                drift.extend(s.across_link(i, &dofs));
+            }
+        }
+    });
+    let [velocity, floor, roof, mut force, mut desired, target, achieved, frequency]: [Vec<f64>; 8] =
+        columns.try_into().unwrap_or_default();
+    for f in force.iter_mut().chain(&mut desired) {
+        *f *= devices;
+    }
+    let mut out = Signals::with_floors(floors);
+    out.insert(Signal::Drift(p.link), drift);
+    out.insert(Signal::DriftVelocity(p.link), velocity);
+    out.insert(Signal::AbsoluteAcceleration(p.floor), floor);
+    out.insert(Signal::AbsoluteAcceleration(p.roof), roof);
+    out.insert(Signal::DeviceForce, force);
+    out.insert(Signal::DesiredForce, desired);
+    out.insert(Signal::TargetDisplacement, target);
+    out.insert(Signal::AchievedDisplacement, achieved);
+    out.insert(Signal::FrequencyEstimate, frequency);
+    out
+}
+
+impl Scenario for ActuatorRthsConfig {
+    fn validate(&self) -> Result<(), StudyError> {
+        validate(self)
+    }
+}
+
+impl Experiment for ActuatorRthsConfig {
+    fn shared(&self) -> Shared<'_> {
+        Shared {
+            dt_s: self.dt_s,
+            loss_factor: self.loss_factor,
+            records: &self.records,
+            controllers: &self.controllers,
+            cfb_frequency_hz: self.cfb_frequency_hz,
+            nominal_frequency_hz: self.nominal_frequency_hz,
+            csv_decimation: self.csv_decimation,
+        }
+    }
+
+    fn shared_mut(&mut self) -> SharedMut<'_> {
+        SharedMut { dt_s: &mut self.dt_s, records: &mut self.records, controllers: &mut self.controllers }
+    }
+
+    fn set_loss_factor(&mut self, loss_factor: f64) {
+        self.loss_factor = loss_factor;
+    }
+
+    fn set_compensator(&mut self, compensator: CompensatorChoice) -> Result<(), StudyError> {
+        self.compensator = compensator;
+        Ok(())
+    }
+
+    fn fault_windows(&self) -> Result<Vec<(String, rild_rths::fault::StepWindow)>, StudyError> {
+        self.faults.iter().map(|f| Ok((f.label(), f.window(self.dt_s)?))).collect()
+    }
+
+    fn prepare(&self) -> Result<Prepared, StudyError> {
+        prepare(self)
+    }
+
+    fn run_case(
+        &self,
+        p: &Prepared,
+        controller: &ControllerSpec,
+        ground: &[f64],
+        paced: Option<Pacing>,
+        observer: &dyn Observer,
+    ) -> Result<CaseOutcome, StudyError> {
+        let mut sim = build_loop(self, p, controller, ground.len())?;
+        let (stopped, latency) = drive(&mut sim, ground, paced, observer);
+        let signals = signals_of(&sim.into_recorder(), p, self.device_count as f64);
+        Ok(CaseOutcome { signals, stopped, latency, calibrated: None })
+    }
+
+    fn offline_estimate(
+        &self,
+        p: &Prepared,
+        controller: &ControllerSpec,
+        drift_m: &[f64],
+        velocity_m_per_s: &[f64],
+    ) -> Result<Vec<f64>, StudyError> {
+        offline_estimate(self, p, controller, drift_m, velocity_m_per_s)
+    }
+
+    fn figures(&self, figures: &FigureSet<'_>) -> Result<(), StudyError> {
+        crate::tracking_quality::write(figures, self.dt_s, &self.damper, self.device_count)
+    }
+
+    fn settings_json(&self, p: &Prepared) -> serde_json::Value {
+        settings_json(self, p)
+    }
+
+    fn header_details(&self, _p: &Prepared) -> Result<String, StudyError> {
+        let devices = if self.device_count > 1 {
+            format!(
+                ", {} dampers in parallel (one specimen, force ×{})",
+                self.device_count, self.device_count
+            )
+        } else {
+            String::new()
+        };
+        Ok(format!(
+            "{devices}, η = {}, compensator {}",
+            self.loss_factor,
+            rild_rths::compensator::Compensator::describe(&self.compensator.build(self.dt_s)?)
+        ))
+    }
+}

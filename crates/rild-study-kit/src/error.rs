@@ -10,7 +10,7 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum StudyError {
     /// A scenario value is outside its admissible range.
-    #[error("{parameter} = {value}: {reason}")]
+    #[error("{parameter} = {}: {reason}", readable(*value))]
     Parameter {
         /// Field path as in the scenario file (`records[1].scale`).
         parameter: String,
@@ -126,6 +126,13 @@ impl From<rild_rths::RthsError> for StudyError {
     }
 }
 
+/// `value` as Rust prints it, or in exponent form where that runs past 24 characters
+/// (`1e300`, not a 301-digit decimal; `4000000000` and `0.0000001` stay as they are).
+pub fn readable(value: f64) -> String {
+    let plain = format!("{value}");
+    if plain.len() > 24 { format!("{value:e}") } else { plain }
+}
+
 impl StudyError {
     /// A [`StudyError::Parameter`].
     pub fn parameter(parameter: impl Into<String>, value: f64, reason: impl Into<String>) -> Self {
@@ -165,5 +172,21 @@ pub fn positive(parameter: &str, value: f64) -> Result<(), StudyError> {
 impl From<rild_structures::budget::BudgetExceeded> for StudyError {
     fn from(e: rild_structures::budget::BudgetExceeded) -> Self {
         Self::Budget(Box::new(e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn huge_and_tiny_values_print_in_exponent_form_and_ordinary_ones_as_written() {
+        let e = |v: f64| StudyError::parameter("model.stories[0].mass", v, "too large").to_string();
+        assert_eq!(e(1e300), "model.stories[0].mass = 1e300: too large");
+        assert_eq!(e(-2.5e-300), "model.stories[0].mass = -2.5e-300: too large");
+        assert_eq!(e(4_000_000_000.0), "model.stories[0].mass = 4000000000: too large");
+        assert_eq!(e(1e-7), "model.stories[0].mass = 0.0000001: too large");
+        assert_eq!(e(f64::NAN), "model.stories[0].mass = NaN: too large");
+        assert_eq!(e(f64::INFINITY), "model.stories[0].mass = inf: too large");
     }
 }

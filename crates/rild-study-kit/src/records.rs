@@ -102,7 +102,30 @@ pub fn load_ground_motion(name: &str, scale: f64, dt_s: f64) -> Result<Vec<f64>,
     crate::positive("scale", scale)?;
     let err = |source| StudyError::Record { record: name.to_owned(), source };
     let record = GroundMotion::load(name).map_err(err)?;
-    Ok(record.scaled(scale).resampled(dt_s).map_err(err)?.acceleration_m_per_s2)
+    let accel = record.scaled(scale).resampled(dt_s).map_err(err)?.acceleration_m_per_s2;
+    check_peak(name, scale, &accel)?;
+    Ok(accel)
+}
+
+/// Largest ground acceleration a study accepts after scaling (m/s²): about 100 g, some 25
+/// times the strongest motions recorded (near 4 g). Far beyond it the squares of the response
+/// overflow and a run would end "complete" with infinite or null statistics.
+pub const MAX_GROUND_ACCEL_M_PER_S2: f64 = 1e3;
+
+/// Refuses a scaled record whose peak exceeds [`MAX_GROUND_ACCEL_M_PER_S2`], naming the record,
+/// the sample, its value and the scale.
+fn check_peak(name: &str, scale: f64, accel: &[f64]) -> Result<(), StudyError> {
+    if let Some((i, a)) = accel.iter().enumerate().find(|(_, a)| a.abs() > MAX_GROUND_ACCEL_M_PER_S2) {
+        return Err(StudyError::parameter(
+            "scale",
+            scale,
+            format!(
+                "record {name}: sample {i} scaled is {} m/s², beyond the {MAX_GROUND_ACCEL_M_PER_S2} m/s² (about 100 g) a study accepts",
+                crate::error::readable(*a)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Loads `choice`'s record, scaled, resampled to `dt_s` when given (linear interpolation).
@@ -124,12 +147,23 @@ pub fn load_record(
         crate::positive("dt_s", dt)?;
         record = record.resampled(dt).map_err(err)?;
     }
+    check_peak(&choice.name, choice.scale, &record.acceleration_m_per_s2)?;
     Ok(record)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 33: a scale of 1e300 gave a "complete" run with `rms: null`.
+    #[test]
+    fn a_record_scaled_past_100_g_is_refused_naming_record_sample_and_scale() {
+        let err = load_ground_motion("hachinohe-ns", 1e300, 0.01).unwrap_err().to_string();
+        assert!(err.starts_with("scale = 1e300: record hachinohe-ns: sample "), "{err}");
+        assert!(err.contains("e299 m/s², beyond the 1000 m/s²") && err.contains("about 100 g"), "{err}");
+        // 100 % of the record is far inside the bound.
+        assert!(load_ground_motion("hachinohe-ns", 1.0, 0.01).is_ok());
+    }
 
     #[test]
     fn records_that_share_an_output_folder_are_refused_by_name() {

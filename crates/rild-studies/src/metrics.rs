@@ -418,23 +418,24 @@ mod tests {
         assert!(t.weighted_mean_abs_deviation_hz < 0.005, "{}", t.weighted_mean_abs_deviation_hz);
     }
 
-    /// Two tones of amplitudes 1 and 0.6 at 0.3 and 1.0 Hz (the inter-story building's two
-    /// bands, §9.5.1.2): the two bands are found within the grid's resolution (80 log-spaced
-    /// rows over 0.1–2 Hz, 3.9 % apart; the parabola brings it under 1 %), in ascending order.
+    /// The ridge of tones of amplitudes 1 and 0.6 at 0.3 and 1.0 Hz over 300 s at 100 Hz.
+    fn two_tone_ridge() -> Ridge {
+        let dt = 0.01;
+        let drift: Vec<f64> = (0..30_000)
+            .map(|i| {
+                let t = f64::from(i) * dt;
+                (TAU * 0.3 * t).sin() + 0.6 * (TAU * 1.0 * t).sin()
+            })
+            .collect();
+        cwt_ridge(&drift, dt, None).unwrap()
+    }
+
     /// Two tones of amplitudes 1 and 0.6 at 0.3 and 1.0 Hz: the weighted frequency is their
     /// power-weighted mean, (0.3 + 0.36·1.0)/1.36 = 0.485 Hz, within 2 % away from the ends
     /// (the cross terms of the two bumps beat in time; their overlap at 0.3 and 1.0 Hz is small).
     #[test]
     fn the_weighted_frequency_of_two_tones_is_their_power_weighted_mean() {
-        let dt = 0.01;
-        let n = (300.0 / dt) as usize;
-        let drift: Vec<f64> = (0..n)
-            .map(|i| {
-                let t = i as f64 * dt;
-                (TAU * 0.3 * t).sin() + 0.6 * (TAU * 1.0 * t).sin()
-            })
-            .collect();
-        let ridge = cwt_ridge(&drift, dt, None).unwrap();
+        let ridge = two_tone_ridge();
         let inner: Vec<f64> = ridge
             .weighted_hz
             .iter()
@@ -449,23 +450,18 @@ mod tests {
         assert!((morlet_kappa(6.0) - 5.825_602).abs() < 1e-5, "{}", morlet_kappa(6.0));
     }
 
+    /// The same two tones (the inter-story building's two bands, §9.5.1.2): the two bands are found within the grid's resolution (80 log-spaced
+    /// rows over 0.1–2 Hz, 3.9 % apart; the parabola brings it under 1 %), in ascending order.
     #[test]
     fn the_scalogram_bands_of_two_tones_are_their_frequencies() {
-        let dt = 0.01;
-        let n = (300.0 / dt) as usize;
-        let drift: Vec<f64> = (0..n)
-            .map(|i| {
-                let t = i as f64 * dt;
-                (TAU * 0.3 * t).sin() + 0.6 * (TAU * 1.0 * t).sin()
-            })
-            .collect();
-        let ridge = cwt_ridge(&drift, dt, None).unwrap();
+        let ridge = two_tone_ridge();
         let bands = scalogram_bands_hz(&ridge.scalogram, 2);
         assert_eq!(bands.len(), 2, "{bands:?}");
         assert!((bands[0] / 0.3 - 1.0).abs() < 0.01, "{bands:?}");
         assert!((bands[1] / 1.0 - 1.0).abs() < 0.01, "{bands:?}");
         // One tone: its band is the largest.
-        let one: Vec<f64> = (0..n).map(|i| (TAU * 0.5 * i as f64 * dt).sin()).collect();
+        let dt = 0.01;
+        let one: Vec<f64> = (0..30_000).map(|i| (TAU * 0.5 * f64::from(i) * dt).sin()).collect();
         let bands = scalogram_bands_hz(&cwt_ridge(&one, dt, None).unwrap().scalogram, 1);
         assert!(bands.len() == 1 && (bands[0] / 0.5 - 1.0).abs() < 0.01, "{bands:?}");
     }

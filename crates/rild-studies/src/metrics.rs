@@ -261,20 +261,29 @@ pub fn cwt_ridge(drift_m: &[f64], dt_s: f64, ground_m_per_s2: Option<&[f64]>) ->
 /// Mean bias and mean |deviation| (Hz) of an estimate (rad/s, loop rate) from the ridge over
 /// the grid points where the estimate is adaptive, and the share of such points.
 fn deviation_from_ridge(estimate_rad_s: &[f64], ridge: &Ridge, nominal_hz: f64) -> (f64, f64, f64) {
-    let (mut bias, mut abs, mut active) = (0.0, 0.0, 0usize);
     let points = ridge.hz.len();
-    for (w, r) in estimate_rad_s.iter().step_by(ridge.decimation).zip(&ridge.hz) {
-        let f = w / TAU;
+    let pairs =
+        estimate_rad_s.iter().step_by(ridge.decimation).map(|w| w / TAU).zip(ridge.hz.iter().copied());
+    let (active, bias, abs) = offset_where_adaptive(pairs, nominal_hz);
+    if active == 0 {
+        return (0.0, f64::NAN, f64::NAN);
+    }
+    (active as f64 / points.max(1) as f64, bias, abs)
+}
+
+/// Over the (estimate, reference) pairs (Hz) where the estimate is its own (finite, not the
+/// nominal fallback): how many, the mean estimate − reference and the mean |estimate −
+/// reference| (NaN when none).
+fn offset_where_adaptive(pairs: impl Iterator<Item = (f64, f64)>, nominal_hz: f64) -> (usize, f64, f64) {
+    let (mut bias, mut abs, mut active) = (0.0, 0.0, 0usize);
+    for (f, r) in pairs {
         if f.is_finite() && (f - nominal_hz).abs() > 1e-9 * nominal_hz {
             bias += f - r;
             abs += (f - r).abs();
             active += 1;
         }
     }
-    if active == 0 {
-        return (0.0, f64::NAN, f64::NAN);
-    }
-    (active as f64 / points.max(1) as f64, bias / active as f64, abs / active as f64)
+    if active == 0 { (0, f64::NAN, f64::NAN) } else { (active, bias / active as f64, abs / active as f64) }
 }
 
 /// The frequencies (Hz, ascending) of the `count` largest local maxima over frequency of the
@@ -314,16 +323,8 @@ fn deviation_from_weighted(estimate_rad_s: &[f64], ridge: &Ridge, nominal_hz: f6
     if a >= end {
         return (f64::NAN, f64::NAN, f64::NAN);
     }
-    let (mut bias, mut abs, mut active) = (0.0, 0.0, 0usize);
-    for (f, r) in grid[a..end].iter().zip(&ridge.weighted_hz[a..end]) {
-        if f.is_finite() && r.is_finite() && (f - nominal_hz).abs() > 1e-9 * nominal_hz {
-            bias += f - r;
-            abs += (f - r).abs();
-            active += 1;
-        }
-    }
-    let (bias, abs) =
-        if active == 0 { (f64::NAN, f64::NAN) } else { (bias / active as f64, abs / active as f64) };
+    let pairs = grid[a..end].iter().copied().zip(ridge.weighted_hz[a..end].iter().copied());
+    let (_, bias, abs) = offset_where_adaptive(pairs.filter(|(_, r)| r.is_finite()), nominal_hz);
     let centred = |y: &[f64]| {
         let m = y.iter().sum::<f64>() / y.len() as f64;
         y.iter().map(|v| if v.is_finite() { v - m } else { 0.0 }).collect::<Vec<_>>()

@@ -2,6 +2,7 @@
 
 pub mod budget;
 mod element;
+mod energy;
 mod error;
 mod expm;
 mod frequency;
@@ -15,6 +16,7 @@ mod road;
 mod time;
 
 pub use element::{Element, ElementKind, biot1_epsilon_rad_s};
+pub use energy::{EnergyAccumulator, EnergyTerms, WorkRule};
 pub use error::{AnalysisError, RecordError, StructureError};
 pub use expm::expm;
 pub use frequency::{AllOutputs, FrequencyDomainModel, Method, Output, Padding, fft_friendly_length};

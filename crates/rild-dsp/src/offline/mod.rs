@@ -21,7 +21,9 @@ pub use delay::{
 pub use filtfilt::{filter_sections, filtfilt, filtfilt_with_padding};
 pub use hilbert::{HilbertPlan, analytic_signal, hilbert, preceded_displacement};
 pub use mean_period::mean_period_s;
-pub use spectrum::{ResponseSpectrum, SdofResponse, response_spectrum, sdof_response};
+pub use spectrum::{
+    ResponseSpectrum, SdofResponse, SpectrumAccumulator, log_periods, response_spectrum, sdof_response,
+};
 pub use welch::{Psd, TransferEstimate, welch_h1, welch_psd};
 
 use rustfft::num_complex::Complex;

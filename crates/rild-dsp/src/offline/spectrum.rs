@@ -36,6 +36,7 @@ pub struct ResponseSpectrum {
 }
 
 /// Step coefficients for one oscillator.
+#[derive(Clone, Debug)]
 struct Oscillator {
     omega: f64,
     zeta: f64,
@@ -138,29 +139,98 @@ pub fn response_spectrum(
     period_s: &[f64],
     damping_ratio: f64,
 ) -> Result<ResponseSpectrum, ConfigError> {
-    let mut spectrum = ResponseSpectrum {
-        period_s: period_s.to_vec(),
-        displacement_m: Vec::with_capacity(period_s.len()),
-        pseudo_velocity_m_per_s: Vec::with_capacity(period_s.len()),
-        pseudo_acceleration_m_per_s2: Vec::with_capacity(period_s.len()),
-        absolute_acceleration_m_per_s2: Vec::with_capacity(period_s.len()),
-    };
-    for &t in period_s {
-        check(dt_s, t, damping_ratio)?;
-        let osc = Oscillator::new(t, damping_ratio, dt_s);
-        let mut state = (0.0, 0.0);
-        let (mut sd, mut sa) = (0.0_f64, 0.0_f64);
-        for pair in ground_acceleration.windows(2) {
-            state = osc.step(state, pair[0], pair[1]);
-            sd = sd.max(state.0.abs());
-            sa = sa.max(osc.absolute_acceleration(state).abs());
-        }
-        spectrum.displacement_m.push(sd);
-        spectrum.pseudo_velocity_m_per_s.push(osc.omega * sd);
-        spectrum.pseudo_acceleration_m_per_s2.push(osc.omega * osc.omega * sd);
-        spectrum.absolute_acceleration_m_per_s2.push(sa);
+    let mut acc = SpectrumAccumulator::new(dt_s, period_s, damping_ratio)?;
+    acc.push(ground_acceleration);
+    Ok(acc.spectrum())
+}
+
+/// [`response_spectrum`] fed in blocks: the same recurrence, one oscillator per period, so a
+/// long record streamed block by block gives the same numbers as the whole record at once.
+#[derive(Clone, Debug)]
+pub struct SpectrumAccumulator {
+    periods: Vec<f64>,
+    oscillators: Vec<Oscillator>,
+    /// Per oscillator: `(u, v)`, peak `|u|`, peak absolute acceleration.
+    states: Vec<((f64, f64), f64, f64)>,
+    previous: Option<f64>,
+}
+
+impl SpectrumAccumulator {
+    /// Oscillators of periods `period_s` and damping ratio `damping_ratio` (`0 ≤ ζ ≤ 0.999`)
+    /// at rest, for input sampled every `dt_s`.
+    pub fn new(dt_s: f64, period_s: &[f64], damping_ratio: f64) -> Result<Self, ConfigError> {
+        let oscillators = period_s
+            .iter()
+            .map(|&t| check(dt_s, t, damping_ratio).map(|()| Oscillator::new(t, damping_ratio, dt_s)))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            periods: period_s.to_vec(),
+            states: vec![((0.0, 0.0), 0.0, 0.0); oscillators.len()],
+            oscillators,
+            previous: None,
+        })
     }
-    Ok(spectrum)
+
+    /// The next samples of the input (m/s²).
+    pub fn push(&mut self, samples: &[f64]) {
+        let Some((&last, _)) = samples.split_last() else { return };
+        let first = self.previous.unwrap_or(samples[0]);
+        for (osc, (state, sd, sa)) in self.oscillators.iter().zip(&mut self.states) {
+            let mut previous = first;
+            // The first sample of the record only starts the recurrence.
+            let skip = usize::from(self.previous.is_none());
+            for &a in &samples[skip..] {
+                *state = osc.step(*state, previous, a);
+                *sd = sd.max(state.0.abs());
+                *sa = sa.max(osc.absolute_acceleration(*state).abs());
+                previous = a;
+            }
+        }
+        self.previous = Some(last);
+    }
+
+    /// The spectra of what was pushed.
+    pub fn spectrum(&self) -> ResponseSpectrum {
+        let w = |o: &Oscillator| o.omega;
+        ResponseSpectrum {
+            period_s: self.periods.clone(),
+            displacement_m: self.states.iter().map(|s| s.1).collect(),
+            pseudo_velocity_m_per_s: self
+                .oscillators
+                .iter()
+                .zip(&self.states)
+                .map(|(o, s)| w(o) * s.1)
+                .collect(),
+            pseudo_acceleration_m_per_s2: self
+                .oscillators
+                .iter()
+                .zip(&self.states)
+                .map(|(o, s)| w(o) * w(o) * s.1)
+                .collect(),
+            absolute_acceleration_m_per_s2: self.states.iter().map(|s| s.2).collect(),
+        }
+    }
+}
+
+/// `count` periods spaced evenly in log from `from_s` to `to_s` (both included), merged with
+/// `exact` and sorted ascending, duplicates removed: a spectrum's grid that also hits the
+/// periods a reader quotes.
+///
+/// ```
+/// let p = rild_dsp::offline::log_periods(60, 0.05, 10.0, &[0.5, 1.0, 2.0, 4.0]);
+/// assert!(p.len() >= 60 && p.contains(&1.0) && p[0] == 0.05);
+/// ```
+pub fn log_periods(count: usize, from_s: f64, to_s: f64, exact: &[f64]) -> Vec<f64> {
+    let steps = count.saturating_sub(1).max(1) as f64;
+    let ratio = (to_s / from_s).ln() / steps;
+    let mut p: Vec<f64> = (0..count).map(|i| from_s * (ratio * i as f64).exp()).collect();
+    if let Some(last) = p.last_mut() {
+        *last = to_s;
+    }
+    p.extend_from_slice(exact);
+    p.sort_by(f64::total_cmp);
+    p.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+    p
 }
 
 #[cfg(test)]
@@ -221,6 +291,48 @@ mod tests {
             let sd = spec.displacement_m[k];
             assert!((sd - exact).abs() < 1e-4 * exact, "T={period}: {sd} vs {exact}");
             assert!((spec.pseudo_velocity_m_per_s[k] - w * exact).abs() < 1e-4 * w * exact);
+        }
+    }
+
+    /// A sine at the oscillator's own period from rest: `u` grows towards the steady amplitude
+    /// `A/(2ζω²)` as `1 − e^{−ζωt}`, and with the transient in closed form the spectral
+    /// pseudo-acceleration after 40 cycles is `ω²·max|u|` of the closed form, to the
+    /// piecewise-linear sampling error `(ωΔt)²/8` (5e-6 here): 1e-4 relative.
+    #[test]
+    fn sine_at_resonance_matches_its_closed_form() {
+        let (dt, amp, zeta, period) = (0.001, 1.5, 0.05, 1.0);
+        let w = 2.0 * PI / period;
+        let n = 40_000_u32;
+        let ag: Vec<f64> = (0..n).map(|i| amp * (w * f64::from(i) * dt).sin()).collect();
+        let spec = response_spectrum(&ag, dt, &[period], zeta).unwrap();
+        // Steady state at Ω = ω: u_s = A/(2ζω²)·cos ωt; the free part cancels u_s(0), u̇_s(0).
+        let x = amp / (2.0 * zeta * w * w);
+        let exact = (0..n)
+            .map(|i| {
+                let t = f64::from(i) * dt;
+                (x * (w * t).cos() + free(w, zeta, -x, 0.0, t)).abs()
+            })
+            .fold(0.0, f64::max);
+        let psa = spec.pseudo_acceleration_m_per_s2[0];
+        assert!((psa - w * w * exact).abs() < 1e-4 * w * w * exact, "{psa} vs {}", w * w * exact);
+        // After 40 cycles the envelope is within e^{−ζω·40 s} of the steady amplitude.
+        assert!((psa - amp / (2.0 * zeta)).abs() < 1e-3 * amp / (2.0 * zeta));
+    }
+
+    /// Streaming in uneven blocks gives the numbers of the whole record at once, bit for bit.
+    #[test]
+    fn blocks_give_the_whole_record_numbers() {
+        let ag: Vec<f64> = (0..5000_u32).map(|i| (f64::from(i) * 0.013).sin() * f64::from(i % 7)).collect();
+        let periods = log_periods(60, 0.05, 10.0, &[0.5, 1.0, 2.0, 4.0]);
+        let whole = response_spectrum(&ag, 0.005, &periods, 0.05).unwrap();
+        let mut acc = SpectrumAccumulator::new(0.005, &periods, 0.05).unwrap();
+        for block in ag.chunks(777) {
+            acc.push(block);
+        }
+        assert_eq!(acc.spectrum(), whole);
+        assert_eq!(periods.len(), 64);
+        for p in [0.5, 1.0, 2.0, 4.0] {
+            assert!(periods.contains(&p));
         }
     }
 

@@ -84,6 +84,19 @@ impl ShearBuildingConfig {
                 &format!("must be empty or have one entry per story ({})", self.stories.len()),
             ));
         }
+        if !self.story_height_m.is_empty() && self.story_height_m.len() != self.stories.len() {
+            return Err(v.err(
+                "model.story_height_m",
+                &format!("{} entries", self.story_height_m.len()),
+                &format!("must be empty or have one entry per story ({})", self.stories.len()),
+            ));
+        }
+        let heights = self
+            .story_height_m
+            .iter()
+            .enumerate()
+            .map(|(i, &h)| v.positive(&format!("model.story_height_m[{i}]"), h))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut masses = Vec::with_capacity(self.stories.len());
         let mut links = Vec::with_capacity(self.stories.len());
         let mut labels = Vec::with_capacity(self.stories.len());
@@ -105,7 +118,9 @@ impl ShearBuildingConfig {
             links.push((label.clone(), k, c));
             labels.push(label);
         }
-        Ok(Structure::chain(name, description, &labels, &masses, &links))
+        let mut s = Structure::chain(name, description, &labels, &masses, &links);
+        s.story_heights_m = heights;
+        Ok(s)
     }
 }
 
@@ -256,7 +271,17 @@ impl MatricesConfig {
                 damping_n_s_per_m: 0.0,
             });
         }
-        Ok(Structure { name, description, dof_labels, mass, damping, stiffness, influence, links })
+        Ok(Structure {
+            name,
+            description,
+            dof_labels,
+            mass,
+            damping,
+            stiffness,
+            influence,
+            links,
+            story_heights_m: Vec::new(),
+        })
     }
 }
 
@@ -299,6 +324,16 @@ impl Structure {
             add_link(&mut stiffness, l, l.stiffness_n_per_m);
             add_link(&mut damping, l, l.damping_n_s_per_m);
         }
-        Self { name, description, dof_labels, mass, damping, stiffness, influence: vec![1.0; n], links }
+        Self {
+            name,
+            description,
+            dof_labels,
+            mass,
+            damping,
+            stiffness,
+            influence: vec![1.0; n],
+            links,
+            story_heights_m: Vec::new(),
+        }
     }
 }

@@ -105,6 +105,10 @@ pub struct ShearBuildingConfig {
     /// keep a printed column and state the correction explicitly.
     #[serde(default)]
     pub damping_scale: Vec<f64>,
+    /// Height of each story (m), from the ground up (empty: not given). Drift ratios are
+    /// drift over this height.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub story_height_m: Vec<f64>,
 }
 
 fn one() -> i64 {
@@ -192,7 +196,7 @@ impl ShearBuildingConfig {
     /// # use rild_structures::{ShearBuildingConfig, StoryRow, StoryUnits};
     /// let row = StoryRow { mass: 1.0, stiffness: 1.0, damping: 0.0 };
     /// let units = StoryUnits { mass: "kg".into(), stiffness: "N/m".into(), damping: "N*s/m".into() };
-    /// let b = ShearBuildingConfig { first_floor: 1, units, stories: vec![row; 4], damping_scale: vec![] };
+    /// let b = ShearBuildingConfig { first_floor: 1, units, stories: vec![row; 4], damping_scale: vec![], story_height_m: vec![] };
     /// let top = b.rows(2..4);
     /// assert_eq!((top.first_floor, top.stories.len()), (3, 2));
     /// ```
@@ -205,7 +209,12 @@ impl ShearBuildingConfig {
             damping_scale: if self.damping_scale.is_empty() {
                 Vec::new()
             } else {
-                self.damping_scale[range].to_vec()
+                self.damping_scale[range.clone()].to_vec()
+            },
+            story_height_m: if self.story_height_m.is_empty() {
+                Vec::new()
+            } else {
+                self.story_height_m[range].to_vec()
             },
         }
     }

@@ -40,6 +40,8 @@ pub struct Structure {
     pub(super) stiffness: Mat<f64>,
     pub(super) influence: Vec<f64>,
     pub(super) links: Vec<Link>,
+    /// Height of the story of each link (m); empty where the fixture gives none.
+    pub(super) story_heights_m: Vec<f64>,
 }
 
 const MEMORY: &str = "<memory>";
@@ -135,6 +137,16 @@ impl Structure {
             label: label.to_string(),
             available: self.links.iter().map(|l| l.label.as_str()).collect::<Vec<_>>().join(", "),
         })
+    }
+
+    /// Height of the story of link `link` (m), where the fixture gives story heights.
+    ///
+    /// ```
+    /// let s = rild_structures::Structure::load("base-isolated-5story").unwrap();
+    /// assert!(s.story_height_m(1).is_some_and(|h| h > 0.0));
+    /// ```
+    pub fn story_height_m(&self, link: usize) -> Option<f64> {
+        self.story_heights_m.get(link).copied()
     }
 
     /// Index of the DOF labelled `label`.

@@ -50,6 +50,9 @@ pub trait NumericalSubstructure: Process<SubstructureInput, InterfaceTarget> {
     fn dof_count(&self) -> usize;
     /// Displacements relative to the ground after the last step (m), one per DOF.
     fn displacements_m(&self) -> &[f64];
+    /// Velocities relative to the ground after the last step (m/s), one per DOF (NaN where a
+    /// substructure does not know them).
+    fn velocities_m_per_s(&self) -> &[f64];
     /// Absolute accelerations after the last step (m/s²), one per DOF.
     fn absolute_accelerations_m_per_s2(&self) -> &[f64];
 }
@@ -104,8 +107,8 @@ pub struct Components<N, C, L, K, P, S, Sn> {
     pub sensors: Sensors<Sn>,
 }
 
-/// Fixed channel layout of the recorder: these come first, then the displacement and the
-/// absolute acceleration of every DOF.
+/// Fixed channel layout of the recorder: these come first, then the displacement, the
+/// absolute acceleration and the velocity of every DOF.
 pub const CHANNELS: [Channel; 12] = [
     Channel::Time,
     Channel::GroundAcceleration,
@@ -181,6 +184,7 @@ where
         let mut channels = CHANNELS.to_vec();
         channels.extend((0..n).map(Channel::Displacement));
         channels.extend((0..n).map(Channel::AbsoluteAcceleration));
+        channels.extend((0..n).map(Channel::Velocity));
         Self {
             c: components,
             motion_source: MotionSource::Specimen,
@@ -281,6 +285,7 @@ where
             &head,
             c.substructure.displacements_m(),
             c.substructure.absolute_accelerations_m_per_s2(),
+            c.substructure.velocities_m_per_s(),
         ]);
         self.step += 1;
         self.check(t, &target, u, [x_m, v_m, a_m, f_m])

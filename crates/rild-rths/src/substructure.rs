@@ -119,4 +119,8 @@ impl NumericalSubstructure for LinearSubstructure {
     fn absolute_accelerations_m_per_s2(&self) -> &[f64] {
         &self.absolute_acceleration
     }
+
+    fn velocities_m_per_s(&self) -> &[f64] {
+        self.integrator.velocity_m_per_s()
+    }
 }

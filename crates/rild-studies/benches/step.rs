@@ -118,6 +118,9 @@ impl NumericalSubstructure for Capturing {
     fn absolute_accelerations_m_per_s2(&self) -> &[f64] {
         self.inner.absolute_accelerations_m_per_s2()
     }
+    fn velocities_m_per_s(&self) -> &[f64] {
+        self.inner.velocities_m_per_s()
+    }
 }
 
 /// A substructure that returns recorded targets in order and computes nothing; its DOFs
@@ -144,6 +147,9 @@ impl NumericalSubstructure for Replayed<'_> {
         &self.zeros
     }
     fn absolute_accelerations_m_per_s2(&self) -> &[f64] {
+        &self.zeros
+    }
+    fn velocities_m_per_s(&self) -> &[f64] {
         &self.zeros
     }
 }

@@ -109,6 +109,11 @@ pub trait Experiment: Scenario {
     /// The settings block of `summary.json`.
     fn settings_json(&self, p: &Prepared) -> serde_json::Value;
 
+    /// Damping ratio of the floor response spectra (fraction of critical).
+    fn spectrum_damping_ratio(&self) -> f64 {
+        0.05
+    }
+
     /// What the record header says of the transfer system and devices, after the structure
     /// and `η` (e.g. `", compensator …"`).
     fn header_details(&self, p: &Prepared) -> Result<String, StudyError>;

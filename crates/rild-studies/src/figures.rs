@@ -102,6 +102,7 @@ pub fn shared(f: &FigureSet<'_>) -> Result<(), StudyError> {
         f.write("roof-acceleration-window.svg", &f.history(&roof_title, accel, roof, 1.0, Some(window)))?;
     }
     loops(f)?;
+    crate::figures_engineering::write(f)?;
     tracking(f)?;
     frequency(f)?;
     scalogram(f)

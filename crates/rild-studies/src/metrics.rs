@@ -116,6 +116,10 @@ pub fn summarise(
         calibrated: None,
         stopped_at_s: None,
         faults: Vec::new(),
+        energy: s.engineering.as_ref().map(|e| e.energy.clone()),
+        envelopes: s.engineering.as_ref().map(|e| e.envelopes.clone()),
+        base_shear: s.engineering.as_ref().map(|e| e.base_shear),
+        floor_spectra: s.engineering.as_ref().map(|e| e.floor_spectra.clone()),
     }
 }
 

@@ -70,3 +70,47 @@ pub fn noncausal(
     out.insert(Signal::DriftVelocity(spec.link), velocity);
     Ok(out)
 }
+
+/// The engineering outputs of the reference (`crate::engineering`): every DOF's displacement,
+/// velocity and absolute acceleration and the ideal RILD force, all solved in the frequency
+/// domain at the sample instants, the work summed by the trapezoidal rule.
+pub fn noncausal_engineering(
+    spec: &ReferenceSpec<'_>,
+    ground_m_per_s2: &[f64],
+    dt_s: f64,
+    damping_ratio: f64,
+    history_every: usize,
+) -> Result<crate::engineering::Engineering, StudyError> {
+    use crate::engineering::{Accumulator, Block};
+    let err = |source| StudyError::Analysis { context: "noncausal reference", source };
+    let s = spec.structure;
+    let label = &s.links()[spec.link].label;
+    let element =
+        Element::new(s, label, ElementKind::Rild { loss_factor: spec.loss_factor }).map_err(|source| {
+            StudyError::Analysis { context: "ideal RILD across the isolation story", source }
+        })?;
+    let model = FrequencyDomainModel::new(s, &[element]).map_err(err)?;
+    let n = s.dof_count();
+    let mut outputs: Vec<Output> = (0..n).map(Output::Displacement).collect();
+    outputs.extend((0..n).map(Output::Velocity));
+    outputs.extend((0..n).map(Output::AbsoluteAcceleration));
+    outputs.push(Output::ElementForce(0));
+    let r = model.response(ground_m_per_s2, dt_s, &outputs, &Padding::default()).map_err(err)?;
+    let series: Vec<&[f64]> = r.iter().map(Vec::as_slice).collect();
+    let mut acc = Accumulator::new(
+        s,
+        &[spec.link],
+        rild_structures::WorkRule::Trapezoid,
+        dt_s,
+        damping_ratio,
+        history_every,
+    )?;
+    acc.push(&Block {
+        ground: ground_m_per_s2,
+        displacement: &series[..n],
+        velocity: &series[n..2 * n],
+        acceleration: &series[2 * n..3 * n],
+        forces: &series[3 * n..],
+    });
+    Ok(acc.finish(None))
+}

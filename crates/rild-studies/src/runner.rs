@@ -97,7 +97,11 @@ fn metric_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary,
     let Ok(Value::Object(fields)) = serde_json::to_value(case) else { return };
     for (name, value) in &fields {
         match (name.as_str(), value) {
-            ("controller" | "floors" | "latency", _) => {}
+            // The engineering blocks are arrays and objects a sweep row does not flatten.
+            (
+                "controller" | "floors" | "latency" | "energy" | "envelopes" | "base_shear" | "floor_spectra",
+                _,
+            ) => {}
             ("stopped", v) => row.push((format!("{prefix}stopped"), v.clone())),
             (_, Value::Number(_) | Value::Null) => row.push((format!("{prefix}{name}"), value.clone())),
             (_, Value::Object(inner)) => {
@@ -213,7 +217,14 @@ fn run_record<E: Experiment>(
     }
     check_budget(config, p, record, ground.len())?;
     let staged = ctx.output.stage(record_folder(&record.name, scale))?;
-    let reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
+    let mut reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
+    reference.engineering = Some(crate::reference::noncausal_engineering(
+        &reference_spec,
+        &ground,
+        shared.dt_s,
+        config.spectrum_damping_ratio(),
+        shared.csv_decimation,
+    )?);
     let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let fault_windows = config.fault_windows()?;

@@ -58,12 +58,14 @@ pub struct Signals {
     series: BTreeMap<Signal, Vec<f64>>,
     /// Peaks of every floor.
     pub floors: Vec<FloorPeaks>,
+    /// Energy balance, envelopes, base shear and floor spectra, where the run computed them.
+    pub engineering: Option<crate::engineering::Engineering>,
 }
 
 impl Signals {
     /// No series yet, with these floor peaks.
     pub fn with_floors(floors: Vec<FloorPeaks>) -> Self {
-        Self { series: BTreeMap::new(), floors }
+        Self { series: BTreeMap::new(), floors, engineering: None }
     }
 
     /// Keeps `values` as `signal`.
@@ -97,7 +99,7 @@ impl Signals {
         let step = step.max(1);
         let series =
             self.series.iter().map(|(k, v)| (*k, v.iter().step_by(step).copied().collect())).collect();
-        Self { series, floors: self.floors.clone() }
+        Self { series, floors: self.floors.clone(), engineering: self.engineering.clone() }
     }
 
     /// Whether the controller asked for any force (passive runs and the reference do not).

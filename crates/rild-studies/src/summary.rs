@@ -75,6 +75,19 @@ pub struct RunSummary {
     /// completes with a fault that acted ran degraded.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultSteps>,
+    /// Energy balance (J): input, inherent damping, each device, stored at the end, the RTHS
+    /// coupling, the relative balance error.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy: Option<crate::engineering::Energy>,
+    /// Peak story drift, drift ratio, floor acceleration and story shear, from the base up.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub envelopes: Option<crate::engineering::Envelopes>,
+    /// Peak base shear (N) and its coefficient `V/W`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base_shear: Option<crate::engineering::BaseShear>,
+    /// Pseudo-acceleration spectra of every floor's absolute acceleration.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor_spectra: Option<crate::engineering::FloorSpectra>,
 }
 
 /// How long one injected fault acted in one case.

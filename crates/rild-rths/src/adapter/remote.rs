@@ -33,6 +33,7 @@ pub struct RemoteSubstructure<S: Read + Write> {
     steps: usize,
     step: usize,
     displacement_m: [f64; 1],
+    velocity_m_per_s: [f64; 1],
     absolute_acceleration_m_per_s2: [f64; 1],
     last: InterfaceTarget,
     round_trip_ns: Vec<u64>,
@@ -53,6 +54,7 @@ impl<S: Read + Write> RemoteSubstructure<S> {
             step: 0,
             displacement_m: [0.0],
             absolute_acceleration_m_per_s2: [0.0],
+            velocity_m_per_s: [0.0],
             last: InterfaceTarget::default(),
             round_trip_ns: vec![0; steps],
             applied_force_n: vec![0.0; steps],
@@ -156,6 +158,7 @@ impl<S: Read + Write> Process<SubstructureInput, InterfaceTarget> for RemoteSubs
             acceleration_m_per_s2: acceleration,
         };
         self.displacement_m = [deformation];
+        self.velocity_m_per_s = [velocity];
         self.absolute_acceleration_m_per_s2 = [acceleration + input.ground_acceleration_m_per_s2];
         self.last
     }
@@ -182,5 +185,9 @@ impl<S: Read + Write> NumericalSubstructure for RemoteSubstructure<S> {
 
     fn absolute_accelerations_m_per_s2(&self) -> &[f64] {
         &self.absolute_acceleration_m_per_s2
+    }
+
+    fn velocities_m_per_s(&self) -> &[f64] {
+        &self.velocity_m_per_s
     }
 }

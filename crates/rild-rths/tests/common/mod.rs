@@ -43,6 +43,9 @@ impl NumericalSubstructure for Sdof {
     fn absolute_accelerations_m_per_s2(&self) -> &[f64] {
         &self.a_abs
     }
+    fn velocities_m_per_s(&self) -> &[f64] {
+        std::slice::from_ref(&self.v)
+    }
 }
 
 impl Sdof {

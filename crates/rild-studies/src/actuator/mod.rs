@@ -97,6 +97,14 @@ pub struct ActuatorRthsConfig {
     /// acted on.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<Fault>,
+    /// Damping ratio of the floor response spectra in `summary.json` (fraction of critical;
+    /// default 0.05).
+    #[serde(default = "five_percent")]
+    pub spectrum_damping_ratio: f64,
+}
+
+fn five_percent() -> f64 {
+    0.05
 }
 
 fn one() -> usize {
@@ -461,7 +469,25 @@ impl Experiment for ActuatorRthsConfig {
     ) -> Result<CaseOutcome, StudyError> {
         let mut sim = build_loop(self, p, controller, ground.len())?;
         let (stopped, latency) = drive(&mut sim, ground, paced, observer);
-        let signals = signals_of(&sim.into_recorder(), p, self.device_count as f64);
+        let recorder = sim.into_recorder();
+        let devices = self.device_count as f64;
+        let mut signals = signals_of(&recorder, p, devices);
+        let (f, v) = (signals.get(Signal::DeviceForce), signals.get(Signal::DriftVelocity(p.link)));
+        let n = f.len().min(v.len());
+        let specimen_j = if n < 2 {
+            0.0
+        } else {
+            rild_dsp::dissipated_energy(&f[..n], &v[..n], self.dt_s).unwrap_or(f64::NAN)
+        };
+        signals.engineering = Some(crate::engineering::of_actuator_run(
+            &recorder,
+            p,
+            devices,
+            specimen_j,
+            self.dt_s,
+            self.spectrum_damping_ratio,
+            self.csv_decimation,
+        )?);
         Ok(CaseOutcome { signals, stopped, latency, calibrated: None })
     }
 
@@ -481,6 +507,10 @@ impl Experiment for ActuatorRthsConfig {
 
     fn settings_json(&self, p: &Prepared) -> serde_json::Value {
         settings_json(self, p)
+    }
+
+    fn spectrum_damping_ratio(&self) -> f64 {
+        self.spectrum_damping_ratio
     }
 
     fn header_details(&self, _p: &Prepared) -> Result<String, StudyError> {

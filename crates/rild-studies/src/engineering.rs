@@ -1,0 +1,299 @@
+//! What a structural engineer reads from a run (docs/studies.md, "Energy, envelopes and floor
+//! spectra"): the energy balance, the envelopes over height, the base shear and the floor
+//! response spectra, streamed from a run's per-DOF histories block by block so that no second
+//! copy of them is held. The numerics are rild-structures' ([`EnergyAccumulator`], story
+//! shears) and rild-dsp's ([`SpectrumAccumulator`]); this module decides what feeds them.
+
+use rild_dsp::offline::{SpectrumAccumulator, log_periods};
+use rild_structures::{EnergyAccumulator, Structure, WorkRule};
+use serde::Serialize;
+
+/// Periods every floor spectrum also holds exactly (s).
+pub const QUOTED_PERIODS_S: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
+
+/// The energy balance of one run (J); see [`rild_structures::EnergyTerms`].
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Energy {
+    /// Relative input energy `−∫ ẋᵀM ι ẍ_g dt`.
+    pub input_j: f64,
+    /// Energy dissipated by the structure's own damping `∫ ẋᵀC ẋ dt`.
+    pub inherent_damping_j: f64,
+    /// Energy each device dissipated, `∫ F ḋ dt` on the device's own motion (for an RTHS the
+    /// specimen's force times the device count on the actuator's velocity).
+    pub devices_j: Vec<f64>,
+    /// Kinetic plus strain energy stored at the end.
+    pub stored_end_j: f64,
+    /// RTHS only: energy the interface added to the structure, `Σ E_device − W`, where `W` is
+    /// the work the numerical substructure did on the interface (the fed-back force held over
+    /// each step times the step's drift). Positive: the coupling injects energy (a lagging
+    /// actuator); negative: it removes energy. `null` where there is no coupling.
+    pub coupling_j: Option<f64>,
+    /// `(input + coupling − inherent − Σ devices − Δstored) / input`: how well the terms close.
+    pub balance_error: f64,
+}
+
+/// Peaks over time, story by story and floor by floor, from the base up.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Envelopes {
+    /// Peak drift of each story (m).
+    pub story_drift_m: Vec<f64>,
+    /// Peak drift over the story height (fraction); `null` where the fixture gives no height.
+    pub story_drift_ratio: Vec<Option<f64>>,
+    /// Peak absolute acceleration of each floor (m/s²).
+    pub floor_accel_m_per_s2: Vec<f64>,
+    /// Peak shear of each story: the inertia forces of every floor above it (N).
+    pub story_shear_n: Vec<f64>,
+}
+
+/// Peak base shear and its coefficient.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct BaseShear {
+    /// Peak shear of the lowest story (N).
+    pub peak_n: f64,
+    /// `peak_n / W`, `W = g·ιᵀM ι` (fraction of the weight).
+    pub coefficient: f64,
+}
+
+/// Pseudo-acceleration spectra of every floor's absolute acceleration.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct FloorSpectra {
+    /// Oscillator periods (s): 60 log-spaced from 0.05 to 10 s plus 0.5, 1, 2 and 4 s.
+    pub periods_s: Vec<f64>,
+    /// Oscillator damping ratio (fraction of critical).
+    pub damping_ratio: f64,
+    /// Floor labels, base first (the order of `psa_m_per_s2`).
+    pub floors: Vec<String>,
+    /// `ω²·max|u|` per floor, per period (m/s²).
+    pub psa_m_per_s2: Vec<Vec<f64>>,
+}
+
+/// Cumulative energy terms over time, on the decimated time base of the figures.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EnergyHistory {
+    /// Input (J).
+    pub input_j: Vec<f64>,
+    /// Inherent damping (J).
+    pub inherent_damping_j: Vec<f64>,
+    /// Work on the device links, all devices (J).
+    pub devices_j: Vec<f64>,
+    /// Stored (J).
+    pub stored_j: Vec<f64>,
+}
+
+/// Everything of one run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Engineering {
+    /// The balance.
+    pub energy: Energy,
+    /// The envelopes.
+    pub envelopes: Envelopes,
+    /// The base shear.
+    pub base_shear: BaseShear,
+    /// The floor spectra.
+    pub floor_spectra: FloorSpectra,
+    /// The cumulative terms (for the figure; not in `summary.json`).
+    pub history: EnergyHistory,
+}
+
+/// One block of a run's histories, sample-aligned: the ground acceleration, every DOF's
+/// displacement, velocity and absolute acceleration, and each device link's force as the
+/// structure felt it.
+pub struct Block<'a> {
+    /// Ground acceleration (m/s²).
+    pub ground: &'a [f64],
+    /// Per DOF displacement relative to the ground (m).
+    pub displacement: &'a [&'a [f64]],
+    /// Per DOF velocity relative to the ground (m/s).
+    pub velocity: &'a [&'a [f64]],
+    /// Per DOF absolute acceleration (m/s²).
+    pub acceleration: &'a [&'a [f64]],
+    /// Per device link, its resisting force (N).
+    pub forces: &'a [&'a [f64]],
+}
+
+/// Streams blocks into an [`Engineering`].
+pub struct Accumulator<'s> {
+    structure: &'s Structure,
+    energy: EnergyAccumulator,
+    spectra: Vec<SpectrumAccumulator>,
+    periods: Vec<f64>,
+    damping_ratio: f64,
+    drift: Vec<f64>,
+    accel: Vec<f64>,
+    shear: Vec<f64>,
+    scratch: (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>),
+    history_every: usize,
+    samples: usize,
+    history: EnergyHistory,
+}
+
+impl<'s> Accumulator<'s> {
+    /// For `structure` sampled every `dt_s`, devices across `device_links`, the work summed by
+    /// `rule`, spectra at `damping_ratio`, the cumulative terms kept every `history_every`
+    /// samples.
+    pub fn new(
+        structure: &'s Structure,
+        device_links: &[usize],
+        rule: WorkRule,
+        dt_s: f64,
+        damping_ratio: f64,
+        history_every: usize,
+    ) -> Result<Self, crate::StudyError> {
+        let periods = log_periods(60, 0.05, 10.0, &QUOTED_PERIODS_S);
+        let n = structure.dof_count();
+        let spectrum = SpectrumAccumulator::new(dt_s, &periods, damping_ratio).map_err(|e| {
+            crate::StudyError::parameter("spectrum_damping_ratio", damping_ratio, &e.to_string())
+        })?;
+        let links = structure.links().len();
+        Ok(Self {
+            structure,
+            energy: EnergyAccumulator::new(structure, device_links, rule, dt_s),
+            spectra: vec![spectrum; n],
+            periods,
+            damping_ratio,
+            drift: vec![0.0; links],
+            accel: vec![0.0; n],
+            shear: vec![0.0; links],
+            scratch: (
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; device_links.len()],
+                vec![0.0; links],
+            ),
+            history_every: history_every.max(1),
+            samples: 0,
+            history: EnergyHistory::default(),
+        })
+    }
+
+    /// The next block.
+    pub fn push(&mut self, b: &Block<'_>) {
+        for (spectrum, a) in self.spectra.iter_mut().zip(b.acceleration) {
+            spectrum.push(a);
+        }
+        let at = |series: &[&[f64]], dof: usize, k: usize| {
+            series.get(dof).and_then(|s| s.get(k)).copied().unwrap_or(0.0)
+        };
+        let (x, v, a, f, shear) = &mut self.scratch;
+        for k in 0..b.ground.len() {
+            for i in 0..x.len() {
+                x[i] = at(b.displacement, i, k);
+                v[i] = at(b.velocity, i, k);
+                a[i] = at(b.acceleration, i, k);
+                self.accel[i] = self.accel[i].max(a[i].abs());
+            }
+            for (j, fj) in f.iter_mut().enumerate() {
+                *fj = at(b.forces, j, k);
+            }
+            self.energy.push(b.ground[k], x, v, f);
+            self.structure.story_shears(a, shear);
+            for (l, link) in self.structure.links().iter().enumerate() {
+                let d = x[link.upper] - link.lower.map_or(0.0, |i| x[i]);
+                self.drift[l] = self.drift[l].max(d.abs());
+                self.shear[l] = self.shear[l].max(shear[l].abs());
+            }
+            if self.samples % self.history_every == 0 {
+                let t = self.energy.terms();
+                self.history.input_j.push(t.input_j);
+                self.history.inherent_damping_j.push(t.inherent_damping_j);
+                self.history.devices_j.push(t.devices_j.iter().sum());
+                self.history.stored_j.push(t.stored_end_j - t.stored_start_j);
+            }
+            self.samples += 1;
+        }
+    }
+
+    /// The result: `devices_j` the energy each device dissipated on its own motion, where it
+    /// differs from the work the structure did on its link (an RTHS interface; `None`: the
+    /// same, no coupling).
+    pub fn finish(self, devices_j: Option<Vec<f64>>) -> Engineering {
+        let t = self.energy.terms();
+        let structural: f64 = t.devices_j.iter().sum();
+        let (devices, coupling) = match devices_j {
+            Some(d) => {
+                let c = d.iter().sum::<f64>() - structural;
+                (d, Some(c))
+            }
+            None => (t.devices_j.clone(), None),
+        };
+        let s = self.structure;
+        let story_drift_ratio =
+            self.drift.iter().enumerate().map(|(l, d)| s.story_height_m(l).map(|h| d / h)).collect();
+        let base = self.shear.first().copied().unwrap_or(0.0);
+        Engineering {
+            energy: Energy {
+                input_j: t.input_j,
+                inherent_damping_j: t.inherent_damping_j,
+                devices_j: devices,
+                stored_end_j: t.stored_end_j,
+                coupling_j: coupling,
+                balance_error: t.balance_error(),
+            },
+            envelopes: Envelopes {
+                story_drift_m: self.drift,
+                story_drift_ratio,
+                floor_accel_m_per_s2: self.accel,
+                story_shear_n: self.shear,
+            },
+            base_shear: BaseShear { peak_n: base, coefficient: base / s.weight_n() },
+            floor_spectra: FloorSpectra {
+                periods_s: self.periods,
+                damping_ratio: self.damping_ratio,
+                floors: s.dof_labels().to_vec(),
+                psa_m_per_s2: self
+                    .spectra
+                    .iter()
+                    .map(|a| a.spectrum().pseudo_acceleration_m_per_s2)
+                    .collect(),
+            },
+            history: self.history,
+        }
+    }
+}
+
+/// The roof's pseudo-acceleration at `period_s` (one of [`QUOTED_PERIODS_S`]).
+pub fn psa_at(spectra: &FloorSpectra, floor: usize, period_s: f64) -> Option<f64> {
+    let k = spectra.periods_s.iter().position(|p| *p == period_s)?;
+    spectra.psa_m_per_s2.get(floor)?.get(k).copied()
+}
+
+/// The engineering outputs of an actuator-RTHS run from its recorder: the numerical
+/// substructure's histories (every DOF's displacement, velocity and absolute acceleration), the
+/// ground acceleration and the fed-back force (`devices` times the measured specimen force,
+/// held over each step), with `specimen_j` the energy the specimens dissipated on the
+/// actuator's motion.
+pub fn of_actuator_run(
+    r: &rild_rths::recorder::Recorder,
+    p: &crate::case::Prepared,
+    devices: f64,
+    specimen_j: f64,
+    dt_s: f64,
+    damping_ratio: f64,
+    history_every: usize,
+) -> Result<Engineering, crate::StudyError> {
+    use rild_rths::channel::Channel;
+    let s = &p.structure;
+    let n = s.dof_count();
+    let mut wanted = vec![Channel::GroundAcceleration, Channel::MeasuredForce];
+    wanted.extend((0..n).map(Channel::Displacement));
+    wanted.extend((0..n).map(Channel::Velocity));
+    wanted.extend((0..n).map(Channel::AbsoluteAcceleration));
+    let mut acc = Accumulator::new(s, &[p.link], WorkRule::Held, dt_s, damping_ratio, history_every)?;
+    let mut force = Vec::new();
+    r.for_each_block(&wanted, |block| {
+        let (head, dofs) = block.split_at(2);
+        force.clear();
+        force.extend(head[1].iter().map(|f| devices * f));
+        let (x, rest) = dofs.split_at(n);
+        let (v, a) = rest.split_at(n);
+        acc.push(&Block {
+            ground: head[0],
+            displacement: x,
+            velocity: v,
+            acceleration: a,
+            forces: &[&force],
+        });
+    });
+    Ok(acc.finish(Some(vec![specimen_j])))
+}

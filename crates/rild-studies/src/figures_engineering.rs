@@ -27,20 +27,20 @@ pub fn write(f: &FigureSet<'_>) -> Result<(), StudyError> {
     f.write("roof-spectrum.svg", &roof_spectrum(f.prepared.roof, reference, &cases))
 }
 
-const MJ: f64 = 1e-6;
+const KJ: f64 = 1e-3;
 
-fn mj(y: &[f64]) -> Vec<f64> {
-    y.iter().map(|v| v * MJ).collect()
+fn kj(y: &[f64]) -> Vec<f64> {
+    y.iter().map(|v| v * KJ).collect()
 }
 
-/// One panel per run: input, inherent damping, devices and stored energy (MJ) over time.
+/// One panel per run: input, inherent damping, devices and stored energy (kJ) over time.
 fn energy(dt_s: f64, runs: &[(&str, &Engineering)]) -> String {
     let data: Vec<(Vec<f64>, [Vec<f64>; 4])> = runs
         .iter()
         .map(|(_, e)| {
             let h = &e.history;
             let t = (0..h.input_j.len()).map(|i| i as f64 * dt_s).collect();
-            (t, [mj(&h.input_j), mj(&h.inherent_damping_j), mj(&h.devices_j), mj(&h.stored_j)])
+            (t, [kj(&h.input_j), kj(&h.inherent_damping_j), kj(&h.devices_j), kj(&h.stored_j)])
         })
         .collect();
     let labels = ["input", "inherent damping", "device link", "stored"];
@@ -50,7 +50,7 @@ fn energy(dt_s: f64, runs: &[(&str, &Engineering)]) -> String {
         .map(|((name, _), (t, terms))| Chart {
             title: format!("cumulative energy: {name}"),
             x_label: "time (s)".into(),
-            y_label: "energy (MJ)".into(),
+            y_label: "energy (kJ)".into(),
             series: labels
                 .iter()
                 .zip(terms)

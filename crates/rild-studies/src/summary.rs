@@ -262,6 +262,7 @@ pub fn table(summary: &Summary) -> String {
         let _ =
             writeln!(s, "table acceleration tracking NRMSE (delay is the table's): {}", tables.join(", "));
     }
+    engineering_table(&mut s, summary, w);
     for r in &summary.runs {
         if let Some(c) = &r.calibrated {
             let _ = writeln!(
@@ -272,4 +273,39 @@ pub fn table(summary: &Summary) -> String {
         }
     }
     s
+}
+
+/// The energy balance, base-shear coefficient and roof spectral accelerations of every run
+/// that has them (`crate::engineering`), under the main table.
+fn engineering_table(s: &mut String, summary: &Summary, w: usize) {
+    use std::fmt::Write as _;
+    if summary.runs.iter().all(|r| r.energy.is_none()) {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "{:<w$} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>7}  roof PSA at 0.5, 1, 2, 4 s (m/s²)",
+        "energy (kJ)", "input", "inherent", "devices", "stored", "coupling", "bal_err", "V/W"
+    );
+    for r in &summary.runs {
+        let (Some(e), Some(b), Some(fs)) = (&r.energy, &r.base_shear, &r.floor_spectra) else { continue };
+        let roof = fs.psa_m_per_s2.len().saturating_sub(1);
+        let psa: Vec<String> = crate::engineering::QUOTED_PERIODS_S
+            .iter()
+            .map(|&t| crate::engineering::psa_at(fs, roof, t).map_or("-".into(), |v| format!("{v:.3}")))
+            .collect();
+        let _ = writeln!(
+            s,
+            "{:<w$} {:>9.2} {:>9.2} {:>9.2} {:>9.4} {:>9} {:>10.2e} {:>7.4}  {}",
+            r.controller,
+            e.input_j / 1e3,
+            e.inherent_damping_j / 1e3,
+            e.devices_j.iter().sum::<f64>() / 1e3,
+            e.stored_end_j / 1e3,
+            e.coupling_j.map_or("-".into(), |c| format!("{:.3}", c / 1e3)),
+            e.balance_error,
+            b.coefficient,
+            psa.join(" ")
+        );
+    }
 }

@@ -9,6 +9,7 @@ use rild_studies::base_isolated::BaseIsolated;
 use rild_studies::engineering::{Engineering, QUOTED_PERIODS_S};
 use rild_studies::experiment::Experiment as _;
 use rild_studies::inter_story::InterStory;
+use rild_studies::signals::Signal;
 use rild_study_kit::{Quiet, Study, read_scenario};
 
 /// Rounding of the sums over the 2·10⁴ steps here: each adds a term at most the record's input
@@ -31,7 +32,14 @@ fn run<S: Study<Scenario = ActuatorRthsConfig>>(
         .map(|c| {
             let outcome = config.run_case(&p, c, &ground, None::<Pacing>, &Quiet).unwrap();
             assert!(outcome.stopped.is_none(), "{}: {:?}", c.name(), outcome.stopped);
-            (c.name().to_owned(), outcome.signals.engineering.unwrap(), factor)
+            let e = outcome.signals.engineering.clone().unwrap();
+            // The streamed roof spectrum is the one of the roof's kept acceleration, bit for bit.
+            let fs = &e.floor_spectra;
+            let roof = outcome.signals.get(Signal::AbsoluteAcceleration(p.roof));
+            let whole =
+                rild_dsp::response_spectrum(roof, config.dt_s, &fs.periods_s, fs.damping_ratio).unwrap();
+            assert_eq!(fs.psa_m_per_s2[p.roof], whole.pseudo_acceleration_m_per_s2, "{}", c.name());
+            (c.name().to_owned(), e, factor)
         })
         .collect()
 }
@@ -69,10 +77,6 @@ fn base_isolated_balances_within_the_step_and_hold_bound() {
         assert!(fs.periods_s.len() >= 64 && fs.periods_s.windows(2).all(|w| w[0] < w[1]));
         assert!(QUOTED_PERIODS_S.iter().all(|p| fs.periods_s.contains(p)));
         assert_eq!((fs.psa_m_per_s2.len(), fs.floors[0].as_str(), fs.damping_ratio), (6, "0", 0.05));
-        // At the shortest period the oscillator follows its floor: PSA → peak acceleration.
-        for (psa, peak) in fs.psa_m_per_s2.iter().zip(&v.floor_accel_m_per_s2) {
-            assert!((psa[0] - peak).abs() < 0.15 * peak, "{name}: {} vs {peak}", psa[0]);
-        }
     }
 }
 

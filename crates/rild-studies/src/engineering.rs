@@ -111,6 +111,9 @@ pub struct Block<'a> {
     pub forces: &'a [&'a [f64]],
 }
 
+/// One sample's displacement, velocity, acceleration, device forces and story shears.
+type Scratch = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// Streams blocks into an [`Engineering`].
 pub struct Accumulator<'s> {
     structure: &'s Structure,
@@ -121,7 +124,7 @@ pub struct Accumulator<'s> {
     drift: Vec<f64>,
     accel: Vec<f64>,
     shear: Vec<f64>,
-    scratch: (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>),
+    scratch: Scratch,
     history_every: usize,
     samples: usize,
     history: EnergyHistory,
@@ -142,7 +145,7 @@ impl<'s> Accumulator<'s> {
         let periods = log_periods(60, 0.05, 10.0, &QUOTED_PERIODS_S);
         let n = structure.dof_count();
         let spectrum = SpectrumAccumulator::new(dt_s, &periods, damping_ratio).map_err(|e| {
-            crate::StudyError::parameter("spectrum_damping_ratio", damping_ratio, &e.to_string())
+            crate::StudyError::parameter("spectrum_damping_ratio", damping_ratio, e.to_string())
         })?;
         let links = structure.links().len();
         Ok(Self {
@@ -193,7 +196,7 @@ impl<'s> Accumulator<'s> {
                 self.drift[l] = self.drift[l].max(d.abs());
                 self.shear[l] = self.shear[l].max(shear[l].abs());
             }
-            if self.samples % self.history_every == 0 {
+            if self.samples.is_multiple_of(self.history_every) {
                 let t = self.energy.terms();
                 self.history.input_j.push(t.input_j);
                 self.history.inherent_damping_j.push(t.inherent_damping_j);

@@ -35,51 +35,8 @@ pub struct ResponseSpectrum {
     pub absolute_acceleration_m_per_s2: Vec<f64>,
 }
 
-/// Step coefficients for one oscillator.
-#[derive(Clone, Debug)]
-struct Oscillator {
-    omega: f64,
-    zeta: f64,
-    omega_d: f64,
-    dt: f64,
-    decay_cos: f64,
-    decay_sin: f64,
-}
-
-impl Oscillator {
-    fn new(period_s: f64, damping_ratio: f64, dt_s: f64) -> Self {
-        let omega = 2.0 * core::f64::consts::PI / period_s;
-        let omega_d = omega * (1.0 - damping_ratio * damping_ratio).sqrt();
-        let decay = (-damping_ratio * omega * dt_s).exp();
-        Self {
-            omega,
-            zeta: damping_ratio,
-            omega_d,
-            dt: dt_s,
-            decay_cos: decay * (omega_d * dt_s).cos(),
-            decay_sin: decay * (omega_d * dt_s).sin(),
-        }
-    }
-
-    /// Advances `(u, v)` over one step with ground acceleration going from `a0` to `a1`.
-    fn step(&self, (u, v): (f64, f64), a0: f64, a1: f64) -> (f64, f64) {
-        let w2 = self.omega * self.omega;
-        let q = (a1 - a0) / self.dt;
-        let up0 = -a0 / w2 + 2.0 * self.zeta * q / (w2 * self.omega);
-        let vp = -q / w2;
-        let a = u - up0;
-        let b = (v - vp + self.zeta * self.omega * a) / self.omega_d;
-        let (c, s) = (self.decay_cos, self.decay_sin);
-        let u1 = up0 + vp * self.dt + a * c + b * s;
-        let v1 = vp + (self.omega_d * b - self.zeta * self.omega * a) * c
-            - (self.omega_d * a + self.zeta * self.omega * b) * s;
-        (u1, v1)
-    }
-
-    fn absolute_acceleration(&self, (u, v): (f64, f64)) -> f64 {
-        -2.0 * self.zeta * self.omega * v - self.omega * self.omega * u
-    }
-}
+mod step;
+use step::Step;
 
 fn check(dt_s: f64, period_s: f64, damping_ratio: f64) -> Result<(), ConfigError> {
     ConfigError::positive("dt_s", dt_s)?;
@@ -105,7 +62,7 @@ pub fn sdof_response(
     damping_ratio: f64,
 ) -> Result<SdofResponse, ConfigError> {
     check(dt_s, period_s, damping_ratio)?;
-    let osc = Oscillator::new(period_s, damping_ratio, dt_s);
+    let osc = Step::new(period_s, damping_ratio, dt_s);
     let n = ground_acceleration.len();
     let mut out = SdofResponse {
         displacement: Vec::with_capacity(n),
@@ -115,7 +72,7 @@ pub fn sdof_response(
     let mut state = (0.0, 0.0);
     let mut previous = ground_acceleration.first().copied().unwrap_or(0.0);
     for &a in ground_acceleration {
-        state = if out.displacement.is_empty() { state } else { osc.step(state, previous, a) };
+        state = if out.displacement.is_empty() { state } else { osc.advance(state, previous, a) };
         previous = a;
         out.displacement.push(state.0);
         out.velocity.push(state.1);
@@ -144,14 +101,62 @@ pub fn response_spectrum(
     Ok(acc.spectrum())
 }
 
+/// Oscillators advanced together, one per lane: a fixed-width loop the compiler keeps in
+/// vector registers (the periods are independent; only the samples are sequential).
+const LANES: usize = 8;
+
+/// [`LANES`] oscillators' coefficients (lane-major), states and peaks.
+#[derive(Clone, Debug, Default)]
+struct Group {
+    phi: [[f64; LANES]; 4],
+    g0: [[f64; LANES]; 2],
+    g1: [[f64; LANES]; 2],
+    accel: [[f64; LANES]; 2],
+    u: [f64; LANES],
+    v: [f64; LANES],
+    peak_u: [f64; LANES],
+    peak_a: [f64; LANES],
+}
+
+impl Group {
+    fn set(&mut self, lane: usize, s: &Step) {
+        for (c, p) in self.phi.iter_mut().zip(s.phi) {
+            c[lane] = p;
+        }
+        for i in 0..2 {
+            (self.g0[i][lane], self.g1[i][lane], self.accel[i][lane]) = (s.g0[i], s.g1[i], s.accel[i]);
+        }
+    }
+
+    /// Steps every lane through `samples`, the input before the first being `previous`; the
+    /// arithmetic of [`Step::advance`] and [`Step::absolute_acceleration`], lane by lane.
+    fn run(&mut self, mut previous: f64, samples: &[f64]) {
+        let (phi, g0, g1, accel) = (&self.phi, &self.g0, &self.g1, &self.accel);
+        let (mut u, mut v, mut pu, mut pa) = (self.u, self.v, self.peak_u, self.peak_a);
+        for &a in samples {
+            for i in 0..LANES {
+                let u1 = phi[0][i] * u[i] + phi[1][i] * v[i] + g0[0][i] * previous + g1[0][i] * a;
+                let v1 = phi[2][i] * u[i] + phi[3][i] * v[i] + g0[1][i] * previous + g1[1][i] * a;
+                u[i] = u1;
+                v[i] = v1;
+                pu[i] = pu[i].max(u1.abs());
+                pa[i] = pa[i].max((accel[0][i] * u1 + accel[1][i] * v1).abs());
+            }
+            previous = a;
+        }
+        (self.u, self.v, self.peak_u, self.peak_a) = (u, v, pu, pa);
+    }
+}
+
 /// [`response_spectrum`] fed in blocks: the same recurrence, one oscillator per period, so a
 /// long record streamed block by block gives the same numbers as the whole record at once.
+/// The step's coefficients are computed once per period; pushing allocates nothing.
 #[derive(Clone, Debug)]
 pub struct SpectrumAccumulator {
     periods: Vec<f64>,
-    oscillators: Vec<Oscillator>,
-    /// Per oscillator: `(u, v)`, peak `|u|`, peak absolute acceleration.
-    states: Vec<((f64, f64), f64, f64)>,
+    omega: Vec<f64>,
+    /// The periods in groups of [`LANES`], the last padded with copies of the last period.
+    groups: Vec<Group>,
     previous: Option<f64>,
 }
 
@@ -159,14 +164,24 @@ impl SpectrumAccumulator {
     /// Oscillators of periods `period_s` and damping ratio `damping_ratio` (`0 ≤ ζ ≤ 0.999`)
     /// at rest, for input sampled every `dt_s`.
     pub fn new(dt_s: f64, period_s: &[f64], damping_ratio: f64) -> Result<Self, ConfigError> {
-        let oscillators = period_s
+        let steps = period_s
             .iter()
-            .map(|&t| check(dt_s, t, damping_ratio).map(|()| Oscillator::new(t, damping_ratio, dt_s)))
+            .map(|&t| check(dt_s, t, damping_ratio).map(|()| Step::new(t, damping_ratio, dt_s)))
             .collect::<Result<Vec<_>, _>>()?;
+        let groups = steps
+            .chunks(LANES)
+            .map(|chunk| {
+                let mut g = Group::default();
+                for lane in 0..LANES {
+                    g.set(lane, chunk.get(lane).unwrap_or(&chunk[chunk.len() - 1]));
+                }
+                g
+            })
+            .collect();
         Ok(Self {
             periods: period_s.to_vec(),
-            states: vec![((0.0, 0.0), 0.0, 0.0); oscillators.len()],
-            oscillators,
+            omega: steps.iter().map(|s| s.omega).collect(),
+            groups,
             previous: None,
         })
     }
@@ -174,40 +189,31 @@ impl SpectrumAccumulator {
     /// The next samples of the input (m/s²).
     pub fn push(&mut self, samples: &[f64]) {
         let Some((&last, _)) = samples.split_last() else { return };
-        let first = self.previous.unwrap_or(samples[0]);
-        for (osc, (state, sd, sa)) in self.oscillators.iter().zip(&mut self.states) {
-            let mut previous = first;
-            // The first sample of the record only starts the recurrence.
-            let skip = usize::from(self.previous.is_none());
-            for &a in &samples[skip..] {
-                *state = osc.step(*state, previous, a);
-                *sd = sd.max(state.0.abs());
-                *sa = sa.max(osc.absolute_acceleration(*state).abs());
-                previous = a;
-            }
+        // The first sample of the record only starts the recurrence.
+        let (first, rest) = match self.previous {
+            Some(p) => (p, samples),
+            None => (samples[0], &samples[1..]),
+        };
+        for g in &mut self.groups {
+            g.run(first, rest);
         }
         self.previous = Some(last);
     }
 
+    /// Per period, in order: peak `|u|` and peak absolute acceleration.
+    fn peaks(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.groups.iter().flat_map(|g| g.peak_u.into_iter().zip(g.peak_a)).take(self.periods.len())
+    }
+
     /// The spectra of what was pushed.
     pub fn spectrum(&self) -> ResponseSpectrum {
-        let w = |o: &Oscillator| o.omega;
+        let sd: Vec<f64> = self.peaks().map(|p| p.0).collect();
         ResponseSpectrum {
             period_s: self.periods.clone(),
-            displacement_m: self.states.iter().map(|s| s.1).collect(),
-            pseudo_velocity_m_per_s: self
-                .oscillators
-                .iter()
-                .zip(&self.states)
-                .map(|(o, s)| w(o) * s.1)
-                .collect(),
-            pseudo_acceleration_m_per_s2: self
-                .oscillators
-                .iter()
-                .zip(&self.states)
-                .map(|(o, s)| w(o) * w(o) * s.1)
-                .collect(),
-            absolute_acceleration_m_per_s2: self.states.iter().map(|s| s.2).collect(),
+            pseudo_velocity_m_per_s: sd.iter().zip(&self.omega).map(|(d, w)| w * d).collect(),
+            pseudo_acceleration_m_per_s2: sd.iter().zip(&self.omega).map(|(d, w)| w * w * d).collect(),
+            absolute_acceleration_m_per_s2: self.peaks().map(|p| p.1).collect(),
+            displacement_m: sd,
         }
     }
 }

@@ -240,6 +240,14 @@ impl<S: Read + Write> AdapterClient<S> {
                 self.message[4] = force_n;
             }
         }
+        // A force huge against `k` overflows the control displacement: never sent as ±inf.
+        if let Some(&value) = self.message[1..self.data_size].iter().find(|v| !v.is_finite()) {
+            return Err(AdapterError::NonFinite {
+                step,
+                field: "control displacement (force / stiffness)",
+                value,
+            });
+        }
         self.write_message(step, "sending the trial response")?;
         Ok(control)
     }

@@ -101,6 +101,13 @@ impl Default for AdapterSettings {
     }
 }
 
+/// Range of the adapter's stiffness the settings take (N/m): our bound, as for a structure's
+/// stiffnesses; far outside any link, and it keeps `force / k` from overflowing for any force
+/// a damper gives (a subnormal `k` such as 1e-320 made the control displacement infinite).
+pub const MIN_STIFFNESS_N_PER_M: f64 = 1e-30;
+/// See [`MIN_STIFFNESS_N_PER_M`].
+pub const MAX_STIFFNESS_N_PER_M: f64 = 1e30;
+
 /// Longest timeout the settings take (s): a bound that keeps every conversion to a
 /// `Duration` and every deadline `Instant + timeout` in range.
 pub const MAX_TIMEOUT_S: f64 = 1e6;
@@ -120,6 +127,13 @@ impl AdapterSettings {
             self.stiffness_n_per_m,
             "must be finite and positive (the adapter's -stif)",
         )?;
+        if !(MIN_STIFFNESS_N_PER_M..=MAX_STIFFNESS_N_PER_M).contains(&self.stiffness_n_per_m) {
+            return Err(AdapterError::Settings {
+                field: "stiffness_n_per_m",
+                value: self.stiffness_n_per_m,
+                reason: "must lie within 1e-30..1e30 N/m (the adapter's -stif)",
+            });
+        }
         for (field, value) in
             [("connect_timeout_s", self.connect_timeout_s), ("step_timeout_s", self.step_timeout_s)]
         {

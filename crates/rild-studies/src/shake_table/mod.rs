@@ -295,7 +295,28 @@ impl Scenario for ShakeTableRthsConfig {
         if rild_control::TrackingLaw::<f64>::command_unit(&command) != CommandUnit::Volts {
             return Err(StudyError::parameter("tracking", f64::NAN, "must command volts"));
         }
-        Ok(())
+        self.validate_every_part()
+    }
+}
+
+impl ShakeTableRthsConfig {
+    /// Builds once the parts a run may leave out (the adaptive settings when no adaptive
+    /// controller runs, the damper when only a matched viscous damper does, the table), so
+    /// that a bad value there is refused by name now rather than in a later run, or never.
+    fn validate_every_part(&self) -> Result<(), StudyError> {
+        // The stiffness comes from the structure, not the scenario; any positive one checks
+        // the rest. Every loss factor is a variant's.
+        for &loss_factor in &self.loss_factors {
+            let settings = ControllerSettings { loss_factor, ..build::settings(self) };
+            settings.build(&ControllerSpec::AdaptiveVd, 1.0).map_err(|e| match e {
+                StudyError::Control { source, .. } => {
+                    StudyError::Control { component: "adaptive".into(), source }
+                }
+                other => other,
+            })?;
+        }
+        self.damper.build(self.dt_s).map_err(|source| StudyError::Device { component: "damper", source })?;
+        table(self).map(|_| ())
     }
 }
 

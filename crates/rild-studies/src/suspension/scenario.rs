@@ -272,6 +272,38 @@ impl Scenario for SuspensionScenario {
         positive("adaptive.transition_m", a.transition_m)?;
         positive("hysteresis_window_s", self.hysteresis_window_s)?;
         count_at_least("csv_decimation", self.csv_decimation, 1)?;
+        self.validate_every_part()
+    }
+}
+
+impl SuspensionScenario {
+    /// Builds once the parts that only some runs build (the hybrid law, the semi-active
+    /// damper and its tracking law, the Kalman accelerometer, the adaptive laws of the
+    /// stop-and-go drive), so that a bad value there is refused by name before any work.
+    fn validate_every_part(&self) -> Result<(), StudyError> {
+        let dt = self.dt_s;
+        let control = |component: &'static str| {
+            move |source| StudyError::Control { component: component.into(), source }
+        };
+        let device = |component: &'static str| move |source| StudyError::Device { component, source };
+        self.hybrid.build::<f64>(dt).map_err(control("hybrid"))?;
+        self.semi_active.damper.build(dt).map_err(device("semi_active.damper"))?;
+        self.semi_active.tracking.build::<f64>(dt).map_err(control("semi_active.tracking"))?;
+        self.kalman.accelerometer.build().map_err(device("kalman.accelerometer"))?;
+        let a = &self.adaptive;
+        let (lo, hi) = a.band_hz;
+        // Checked before `controller`, whose clamp to the band needs lo ≤ hi.
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+            return Err(StudyError::parameter(
+                "adaptive.band_hz.1",
+                hi,
+                format!("need 0 < band_hz.0 = {lo} < band_hz.1, both finite"),
+            ));
+        }
+        // The stiffness and nominal frequency come from the vehicle; any valid ones check the rest.
+        a.controller(self.loss_factor, 1.0, lo, 1.0)
+            .build::<f64, { super::laws::WINDOW_CAPACITY }>(dt)
+            .map_err(control("adaptive"))?;
         Ok(())
     }
 }

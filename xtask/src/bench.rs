@@ -26,7 +26,7 @@ pub struct Args {
     scale: f64,
     /// Timed repetitions of the whole record (the median is reported).
     #[arg(long, default_value_t = 7)]
-    repetitions: usize,
+    pub(crate) repetitions: usize,
     /// Print one JSON object and nothing else.
     #[arg(long)]
     json: bool,
@@ -38,7 +38,7 @@ pub const MAX_REPETITIONS: usize = 10_000;
 
 /// The repetitions to run (at least one), refusing a count above [`MAX_REPETITIONS`] before
 /// anything is allocated for it.
-fn repetitions(asked: usize) -> crate::Result<usize> {
+pub(crate) fn repetitions(asked: usize) -> crate::Result<usize> {
     if asked > MAX_REPETITIONS {
         return Err(
             format!("--repetitions {asked}: at most {MAX_REPETITIONS} (each runs the whole record)").into()

@@ -20,6 +20,9 @@ mod response;
 mod run;
 mod sweep;
 
+#[cfg(test)]
+mod cli_properties;
+
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 
@@ -87,9 +90,8 @@ fn print_out(text: &str) -> Result {
     }
 }
 
-/// Sets the process-wide budgets from the flags.
-fn set_budgets(cli: &Cli) -> Result {
-    use rild_structures::budget;
+/// The budgets the flags give (bytes, flop), range-checked.
+fn budgets(cli: &Cli) -> Result<(u64, u64)> {
     let bytes = cli.memory_budget_gib * f64::from(1u32 << 30);
     if !(1.0..1.8e19).contains(&bytes) {
         return Err(format!(
@@ -107,10 +109,15 @@ fn set_budgets(cli: &Cli) -> Result {
         .into());
     }
     #[allow(clippy::cast_sign_loss, reason = "checked positive and in range above")]
-    {
-        budget::set_limit_bytes(bytes as u64);
-        budget::set_limit_flops(flops as u64);
-    }
+    let limits = (bytes as u64, flops as u64);
+    Ok(limits)
+}
+
+/// Sets the process-wide budgets from the flags.
+fn set_budgets(cli: &Cli) -> Result {
+    let (bytes, flops) = budgets(cli)?;
+    rild_structures::budget::set_limit_bytes(bytes);
+    rild_structures::budget::set_limit_flops(flops);
     Ok(())
 }
 

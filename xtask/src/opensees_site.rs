@@ -71,6 +71,25 @@ pub struct Args {
     print_scenario: bool,
 }
 
+/// The adapter settings the flags give, checked (every timeout converts to a `Duration`).
+pub(crate) fn adapter_settings(args: &Args) -> crate::Result<AdapterSettings> {
+    let settings = AdapterSettings {
+        host: args.host.clone(),
+        port: args.port,
+        nodes: if args.two_nodes { LinkNodes::Two } else { LinkNodes::One },
+        stiffness_n_per_m: args.adapter_stiffness,
+        byte_order: if args.big_endian { ByteOrder::Big } else { ByteOrder::Little },
+        connect_timeout_s: args.connect_timeout,
+        step_timeout_s: args.step_timeout,
+        rates: match args.rates {
+            Rates::BackwardDifference => InterfaceRates::BackwardDifference,
+            Rates::NewmarkAverageAcceleration => InterfaceRates::NewmarkAverageAcceleration,
+        },
+    };
+    settings.validate()?;
+    Ok(settings)
+}
+
 /// Serves one run and prints its report.
 pub fn run(args: &Args) -> crate::Result {
     let path = args
@@ -98,19 +117,7 @@ pub fn run(args: &Args) -> crate::Result {
         ));
     }
     let options = SiteOptions {
-        adapter: AdapterSettings {
-            host: args.host.clone(),
-            port: args.port,
-            nodes: if args.two_nodes { LinkNodes::Two } else { LinkNodes::One },
-            stiffness_n_per_m: args.adapter_stiffness,
-            byte_order: if args.big_endian { ByteOrder::Big } else { ByteOrder::Little },
-            connect_timeout_s: args.connect_timeout,
-            step_timeout_s: args.step_timeout,
-            rates: match args.rates {
-                Rates::BackwardDifference => InterfaceRates::BackwardDifference,
-                Rates::NewmarkAverageAcceleration => InterfaceRates::NewmarkAverageAcceleration,
-            },
-        },
+        adapter: adapter_settings(args)?,
         controller: args.controller.clone(),
         record: args.record.clone(),
         out_dir: args.out.clone(),

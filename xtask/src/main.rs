@@ -8,6 +8,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// mimalloc, not the system allocator: glibc's dynamic mmap threshold moved the large per-record
+/// buffers onto the heap once the first was freed, and a run's peak memory grew with its record
+/// count (100 records: 334 MB, against 53 MB with a fixed threshold); see ARCHITECTURE.md.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod aliases;
 mod bench;
 mod firmware_check;

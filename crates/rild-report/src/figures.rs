@@ -95,7 +95,10 @@ checks the numerics against references that do not share code with what they tes
   perfect table against the numerical loop and against the whole-structure solution
   (`crates/rild-rths/tests/shake_table.rs`, `crates/rild-studies/tests/shake_table.rs`); the
   quarter-car loop against the numerical loop and its transfer functions against the
-  frequency-domain solver (`crates/rild-studies/tests/suspension.rs`); the benchmark plant
+  frequency-domain solver, and the H1 estimate of time runs of the passive car and of active
+  skyhook at the study's resolution (0.0305 Hz) against their exact transmissibility peaks,
+  within 3 % at every resonance (`crates/rild-studies/tests/suspension.rs`; the quarter car's
+  H1 bias at the peaks is printed by the study); the benchmark plant
   against an independent transfer-function evaluation (`crates/rild-devices/tests/plants.rs`)
   and the benchmark's reference on rild-structures' RK4 (`benchmark_structures.rs`); the
   lag-aware tracking law against the damper model of rild-devices (`lag_aware.rs`); modal

@@ -56,20 +56,32 @@ pub(super) fn suspension(dir: &Path, m: &mut Measured) -> Result<(), StudyError>
         "suspension",
         outcome.folder.join("transmissibility.svg"),
         "suspension-transmissibility.svg",
-        "Quarter car: transmissibilities of every law (H1 from white noise), modal frequencies marked",
+        "Quarter car: transmissibilities, exact for the linear laws (solid), H1 from white noise for the clipped skyhook, groundhook and hybrid (dashed), modal frequencies marked",
     );
     let g = &report.gains;
     m.put(
         "suspension/skyhook_gain",
-        "skyhook gain by the equal-peak criterion",
+        "clipped skyhook gain whose H1 peak |z_s/z_r| equals MCFB's exact one",
         "N·s/m",
         g.skyhook_n_s_per_m,
     );
     m.put(
         "suspension/groundhook_gain",
-        "groundhook gain by the equal-peak criterion",
+        "clipped groundhook gain whose H1 peak |z_u/z_r| equals MCFB's exact one",
         "N·s/m",
         g.groundhook_n_s_per_m,
+    );
+    m.put(
+        "suspension/skyhook_active_gain",
+        "active (unclipped) skyhook gain whose exact peak |z_s/z_r| equals MCFB's",
+        "N·s/m",
+        g.skyhook_active_n_s_per_m,
+    );
+    m.put(
+        "suspension/groundhook_active_gain",
+        "active (unclipped) groundhook gain whose exact peak |z_u/z_r| equals MCFB's",
+        "N·s/m",
+        g.groundhook_active_n_s_per_m,
     );
     let runs = &report.runs;
     let wn = |c: &str| car(runs, c, "white-noise", None);
@@ -246,14 +258,16 @@ fn three<'a>(pick: impl Fn(&str) -> Result<&'a CarRun, StudyError>) -> Result<[f
     Ok(out)
 }
 
-/// Ratios of the white-noise H1 transmissibility peaks (Fig. 8.7).
+/// Ratios of the transmissibility peaks (Fig. 8.7): exact where the law is linear (MCFB, the
+/// passive car), the white-noise H1 estimate for the clipped skyhook and groundhook.
 fn transmissibility(m: &mut Measured, peaks: &[TransmissibilityPeaks]) -> Result<(), StudyError> {
-    let h1 = |c: &str| {
-        peaks.iter().find(|t| t.controller == c && t.method == "h1").ok_or_else(|| {
-            StudyError::parameter("suspension", f64::NAN, format!("no H1 transmissibility of {c}"))
+    let best = |c: &str| {
+        let of = |method: &str| peaks.iter().find(|t| t.controller == c && t.method == method);
+        of("exact").or_else(|| of("h1")).ok_or_else(|| {
+            StudyError::parameter("suspension", f64::NAN, format!("no transmissibility of {c}"))
         })
     };
-    let (mc, sk, gn, pa) = (h1("mcfb")?, h1("skyhook")?, h1("groundhook")?, h1("passive")?);
+    let (mc, sk, gn, pa) = (best("mcfb")?, best("skyhook")?, best("groundhook")?, best("passive")?);
     let r =
         |a: &TransmissibilityPeaks, b: &TransmissibilityPeaks, tag: &str| tr(a, tag, None) / tr(b, tag, None);
     put(m, "tr/skyhook_over_mcfb_z_u", "skyhook / MCFB z_u transmissibility peak", r(sk, mc, "z_u"));

@@ -10,7 +10,9 @@ use rild_rths::fixed_step::{FixedStepLoop, Outcome};
 use rild_rths::interlock::Limits;
 use rild_rths::numerical::NumericalLoop;
 use rild_structures::{NoiseLevel, Scheme, WhiteNoiseConfig};
-use rild_studies::suspension::frequency::{LinearLaw, exact_transmissibility, mcfb_gains, two_mass_transfer};
+use rild_studies::suspension::frequency::{
+    LinearLaw, exact_grid, exact_transmissibility, force_gains, two_mass_transfer,
+};
 use rild_studies::suspension::simulate::{RoadRecord, simulate};
 use rild_studies::suspension::{Controller, Kind, Suspension, SuspensionScenario, Vehicle, drive, force_law};
 use rild_study_kit::{Scenario as _, Study as _};
@@ -84,7 +86,7 @@ fn two_mass_transfer_matches_the_frequency_domain_solver() {
         let solver = exact_transmissibility(&v.structure, &v.car, 0.0, law, 0.6, &f).unwrap();
         for (i, fi) in f.iter().enumerate() {
             let w = std::f64::consts::TAU * fi;
-            let (zs, zu) = two_mass_transfer(&v.car, 0.0, w, mcfb_gains(&v.car, &v.modes, law, 0.6, w));
+            let (zs, zu) = two_mass_transfer(&v.car, 0.0, w, force_gains(&v.car, &v.modes, law, 0.6, w));
             assert!((zs.norm() - solver.z_s[i]).abs() < 1e-9 * solver.z_s[i], "{law:?} z_s at {fi} Hz");
             assert!((zu.norm() - solver.z_u[i]).abs() < 1e-9 * solver.z_u[i], "{law:?} z_u at {fi} Hz");
         }
@@ -101,7 +103,7 @@ fn mcfb_is_ideal_rild_for_each_mode_at_its_own_frequency() {
     for j in 0..2 {
         let w = v.modes.frequencies_rad_s[j];
         let [ps, pu] = v.modes.mode_shapes[j];
-        let [fs, fu] = mcfb_gains(&v.car, &v.modes, mcfb, 0.6, w);
+        let [fs, fu, _] = force_gains(&v.car, &v.modes, mcfb, 0.6, w);
         let force = fs * ps + fu * pu;
         let ideal = num_complex::Complex::new(0.0, 0.6 * v.car.suspension_stiffness_n_per_m * (ps - pu));
         assert!((force - ideal).norm() < 1e-12 * ideal.norm(), "mode {j}: {force} vs {ideal}");
@@ -179,4 +181,79 @@ fn scenario_validation_names_the_field() {
     assert!(bad.validate().unwrap_err().to_string().contains("transmissibility.segment_samples"));
     let Err(e) = Vehicle::load("base-isolated-5story") else { panic!("a building is not a quarter car") };
     assert!(e.to_string().contains("QuarterCar"), "{e}");
+}
+
+/// Maximum of `y` within an octave of `f0` on the grid `f`, and whether it lies inside (a
+/// resonance) rather than on the octave's edge.
+fn peak_near(f: &[f64], y: &[f64], f0: f64) -> (f64, bool) {
+    let inside: Vec<f64> =
+        f.iter().zip(y).filter(|(f, _)| (0.5 * f0..=2.0 * f0).contains(*f)).map(|(_, y)| *y).collect();
+    let (k, max) = inside.iter().enumerate().fold((0, 0.0), |b, (k, &v)| if v > b.1 { (k, v) } else { b });
+    (max, k > 0 && k + 1 < inside.len())
+}
+
+/// The study's H1 setting resolves the sharpest linear peaks: for the passive car (body bounce
+/// of half-power width 0.23 Hz) and the active skyhook at the source's gain, the H1 of a
+/// white-noise time run has its `z_s`, `z_u`, `A_s`, `A_u` peaks at both modes within 3 % of
+/// the exact curve's peaks (issue 32 item d). Only resonances count: where the exact maximum
+/// within the octave is on its edge (`A_u` near body bounce) there is no peak to resolve. The skyhook case also checks the exact skyhook
+/// formula (its road term) against an independent time-domain run. 0.7 s in debug.
+#[test]
+fn h1_at_the_study_resolution_finds_the_exact_peaks() {
+    use rild_control::SkyhookConfig;
+    use rild_studies::suspension::laws::Law;
+    use rild_studies::suspension::simulate::{ForceLaw, Realisation, Sensing};
+    let v = Vehicle::load("quarter-car").unwrap();
+    let s = scenario();
+    let seg = s.transmissibility.segment_samples;
+    // The study's record length: the leakage bias of H1 also depends on the number of averages.
+    let road = white(s.white_noise.duration_s, s.dt_s);
+    let sky = 1650.0;
+    let skyhook = || ForceLaw {
+        controller: Some(Law::Fixed(Box::new(
+            SkyhookConfig { damping_n_s_per_m: sky, clip_to_dissipative: false }
+                .build::<f64>(s.dt_s)
+                .unwrap(),
+        ))),
+        realisation: Realisation::Ideal,
+        sensing: Sensing::TrueStates,
+    };
+    let grid = exact_grid((0.2, 20.0));
+    let [f1, f2] = v.modal_frequencies_hz();
+    let mut misses = Vec::new();
+    for (name, law, mut force) in [
+        ("passive", LinearLaw::Passive, ForceLaw::passive()),
+        ("skyhook", LinearLaw::Skyhook { damping_n_s_per_m: sky }, skyhook()),
+    ] {
+        let r = simulate(&v.structure, &v.parameters(), &road, &mut force).unwrap();
+        let exact =
+            exact_transmissibility(&v.structure, &v.car, v.tire_damping_n_s_per_m, law, 0.6, &grid).unwrap();
+        {
+            for (q, y, ex) in [
+                ("z_s", &r.sprung_m, &exact.z_s),
+                ("z_u", &r.unsprung_m, &exact.z_u),
+                ("A_s", &r.sprung_accel_m_per_s2, &exact.a_s),
+                ("A_u", &r.unsprung_accel_m_per_s2, &exact.a_u),
+            ] {
+                let e = rild_dsp::welch_h1(&r.road_m, y, s.dt_s, seg, seg / 2).unwrap();
+                let mag: Vec<f64> = e.transfer.iter().map(|z| z.norm()).collect();
+                for f0 in [f1, f2] {
+                    let ((h, _), (x, resonance)) =
+                        (peak_near(&e.frequency_hz, &mag, f0), peak_near(&grid, ex, f0));
+                    if !resonance {
+                        continue;
+                    }
+                    let line = format!(
+                        "{name} seg {seg} {q} near {f0:.2} Hz: H1 {h:.4} exact {x:.4} error {:+.2} %",
+                        100.0 * (h / x - 1.0)
+                    );
+                    println!("{line}");
+                    if (h / x - 1.0).abs() >= 0.03 {
+                        misses.push(line);
+                    }
+                }
+            }
+        }
+    }
+    assert!(misses.is_empty(), "{misses:#?}");
 }

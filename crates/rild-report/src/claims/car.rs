@@ -1,14 +1,14 @@
 //! Rows of chapter 8: the quarter car.
 
-use crate::bands::Band::{B4, B5, B6, B7, B8, B9, B10, B11, B13};
+use crate::bands::Band::{B2, B4, B5, B6, B7, B8, B9, B10, B11, B13};
 use crate::bands::Dir::{Down, Up};
-use crate::bands::Test::{Compare, InPhase, Nrmse, Rank, Ratio, Skew};
+use crate::bands::Test::{Compare, InPhase, Nrmse, Printed, Rank, Ratio, Skew};
 use crate::claim::{Claim, own, src};
 
 /// Speeds of the road runs (§3.6, l.1134–1144).
 pub(crate) const SPEEDS: [u32; 5] = [50, 80, 100, 120, 140];
 
-const TR: &str = "the H1 estimates of the white-noise runs for every law (like with like; skyhook and groundhook are clipped, so they have no exact curve), the larger of the two modes' peaks; issue 32 item (d) refines the estimate";
+const TR: &str = "exact peaks for MCFB and the passive car (linear), H1 estimates of the white-noise runs (0.0305 Hz bins, within 2 % of the exact peaks for linear laws) for the clipped skyhook and groundhook, which have no exact curve; the larger of the two modes' peaks";
 
 #[allow(clippy::too_many_lines, reason = "one table")]
 pub(super) fn suspension(c: &mut Vec<Claim>) {
@@ -91,14 +91,14 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "skyhook's first-mode A_s peak is slightly below MCFB's",
         FIG87,
         (B8, Compare(Down)),
-        "H1 estimates, body-bounce peak",
+        "MCFB exact, clipped skyhook H1, body-bounce peak",
     ));
     c.push(src(
         s("tr/skyhook_over_mcfb_a_s_mode2"),
         "… their second-mode A_s peaks are almost the same",
         FIG87,
         (B4, Ratio(1.0)),
-        "H1 estimates, wheel-hop peak",
+        "MCFB exact, clipped skyhook H1, wheel-hop peak",
     ));
     c.push(src(
         s("tr/mcfb_over_skyhook_a_u"),
@@ -156,6 +156,21 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
             TR,
         ));
     }
+    // The gains, §8.4.1: equal maximum displacement to MCFB, read as the transmissibility peak.
+    c.push(src(
+        s("skyhook_gain"),
+        "skyhook is designed for MCFB's maximum sprung displacement: 1650 N·s/m",
+        "§8.4.1, l.2558–2565",
+        (B2, Printed { value: 1650.0, half_unit: 5.0 }),
+        "our gain by the same criterion for the clipped law (its H1 peak |z_s/z_r| equal to MCFB's exact peak); the trailing zero of a design value is not a significant digit",
+    ));
+    c.push(src(
+        s("groundhook_gain"),
+        "groundhook is designed for MCFB's maximum unsprung displacement: 300 N·s/m",
+        "§8.4.1, l.2558–2565",
+        (B2, Printed { value: 300.0, half_unit: 50.0 }),
+        "as above on |z_u/z_r|; one significant digit",
+    ));
     // Peaks under white noise, Fig. 8.8.
     c.push(src(
         s("white-noise/mcfb_deflection_rank"),
@@ -282,12 +297,12 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         c.push(src(s(&format!("kalman-{v}/nrmse_force_vs_true_states")), format!("{v} km/h: a Kalman filter on the sprung accelerometer estimates the states accurately enough for MCFB"), "§8.2, l.2409–2413; §11.3, l.3743–3747", (B5, Nrmse), "MCFB force on Kalman estimates against on true states (Q2); the source reports no Kalman result"));
     }
     // Our own findings.
-    c.push(own(s("skyhook_gain"), "skyhook gain our equal-peak search finds, N·s/m", "the source's 1650 N·s/m (§8.4.1, l.2558–2565) comes from its own white-noise realisation; our search on one realisation is flat in c (issue 32 item e)"));
     c.push(own(
-        s("groundhook_gain"),
-        "groundhook gain our search finds, N·s/m",
-        "as above, against the source's 300 N·s/m",
+        s("skyhook_active_gain"),
+        "active (unclipped) skyhook gain the same criterion gives on the exact curves, N·s/m",
+        "the source clips skyhook (§8.4, l.2546–2553); the unclipped law is linear, so its gain is deterministic",
     ));
+    c.push(own(s("groundhook_active_gain"), "active (unclipped) groundhook gain, N·s/m", "as above"));
     for tag in ["white-noise", "road-100"] {
         for (q, what) in [
             ("skyhook_comfort_over_passive", "skyhook W_k-weighted RMS A_s / passive car's"),

@@ -28,16 +28,20 @@ pub fn all(r: &Report, s: &SuspensionScenario) -> Vec<(String, String)> {
     ]
 }
 
+/// The laws the study computes exactly (linear with an ideal actuator); the rest have H1 only.
+const LINEAR: [&str; 4] = ["noncausal", "passive", "cfb", "mcfb"];
+
 /// Four panels (`z_s`, `z_u`, `A_s`, `A_u` per road displacement) with the modal frequencies
 /// marked. `validation`: H1 (solid) against the exact response (dashed) of the linear laws;
-/// otherwise H1 of every ideal-actuator law at the source's gains.
+/// otherwise every ideal-actuator law at the source's gains, exact (solid) where linear and H1
+/// (dashed) for the clipped skyhook, groundhook and hybrid.
 fn transmissibility(r: &Report, validation: bool) -> String {
-    let f = &r.frequency_hz;
+    let (f, fx) = (&r.frequency_hz, &r.exact_frequency_hz);
     let [f1, f2] = r.modal_frequencies_hz;
     let pick =
         |name: &str, exact: bool| r.curves.iter().find(|(n, e, _)| n == name && *e == exact).map(|c| &c.2);
     let names: &[&str] = if validation {
-        &["noncausal", "cfb", "mcfb"]
+        &["passive", "cfb", "mcfb"]
     } else {
         &["noncausal", "passive", "cfb", "mcfb", "skyhook", "groundhook", "hybrid"]
     };
@@ -66,22 +70,32 @@ fn transmissibility(r: &Report, validation: bool) -> String {
         .map(|((title, y_label, get), top)| {
             let mut list = Vec::new();
             for name in names {
+                let linear = LINEAR.contains(name);
                 if validation {
                     if let Some(t) = pick(name, false) {
                         list.push(series(format!("{name} H1"), f, get(t), false));
                     }
                     if let Some(t) = pick(name, true) {
-                        list.push(series(format!("{name} exact"), f, get(t), true));
+                        list.push(series(format!("{name} exact"), fx, get(t), true));
                     }
-                } else if let Some(t) = pick(name, false) {
-                    list.push(series(*name, f, get(t), *name == "noncausal"));
+                } else if let Some(t) = pick(name, linear) {
+                    let (label, x) =
+                        if linear { (format!("{name} exact"), fx) } else { (format!("{name} H1"), f) };
+                    list.push(series(label, x, get(t), !linear));
                 }
             }
             list.push(series(format!("modes {f1:.2} / {f2:.2} Hz"), &markers, top, true));
             Chart {
                 title: format!(
                     "{title} per road displacement{}",
-                    if validation { ": H1 from white noise vs exact" } else { " (H1, white noise)" }
+                    if validation {
+                        format!(": H1 ({:.4} Hz bins) vs exact", r.h1_resolution_hz)
+                    } else {
+                        format!(
+                            ": exact where linear, H1 ({:.4} Hz bins, dashed) for the clipped laws",
+                            r.h1_resolution_hz
+                        )
+                    }
                 ),
                 x_label: "frequency (Hz)".into(),
                 y_label: (*y_label).into(),

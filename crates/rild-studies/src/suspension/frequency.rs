@@ -40,6 +40,17 @@ impl Transmissibility {
     }
 }
 
+/// Points per decade of the grid the exact curves are evaluated on: the spacing is 0.23 % of
+/// the frequency, so a resonance of half-power width `B` at `f` reads at most
+/// `½(0.0023 f / B)²` low (7·10⁻⁵ for the passive car's body bounce, `B` = 0.23 Hz at 1.2 Hz).
+pub const EXACT_POINTS_PER_DECADE: f64 = 1000.0;
+
+/// The log-spaced grid of the exact curves over `band_hz` (both ends included).
+pub fn exact_grid((lo, hi): (f64, f64)) -> Vec<f64> {
+    let n = ((hi / lo).log10() * EXACT_POINTS_PER_DECADE).ceil().max(1.0) as usize;
+    (0..=n).map(|k| lo * (hi / lo).powf(k as f64 / n as f64)).collect()
+}
+
 /// The linear laws with an exact transmissibility.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinearLaw {
@@ -59,10 +70,21 @@ pub enum LinearLaw {
         /// `β`.
         second_mode_weight: f64,
     },
+    /// Active (unclipped) skyhook `F = c_sky ż_s`, `ż_s` the absolute sprung velocity, as
+    /// rild-control's `Skyhook` without its dissipative clip.
+    Skyhook {
+        /// `c_sky` (N·s/m).
+        damping_n_s_per_m: f64,
+    },
+    /// Active (unclipped) groundhook `F = −c_gnd ż_u`, `ż_u` the absolute unsprung velocity.
+    Groundhook {
+        /// `c_gnd` (N·s/m).
+        damping_n_s_per_m: f64,
+    },
 }
 
-/// The structure's elements for a link law, `None` for MCFB (which is not a link element:
-/// its force reads both masses).
+/// The structure's elements for a link law, `None` for MCFB, skyhook and groundhook (not link
+/// elements: their forces read the masses' own motion).
 fn link_elements(
     structure: &Structure,
     law: LinearLaw,
@@ -74,7 +96,7 @@ fn link_elements(
         LinearLaw::Cfb { filter_frequency_rad_s } => {
             ElementKind::Cfb { loss_factor: eta, filter_frequency_rad_s }
         }
-        LinearLaw::Mcfb { .. } => return Ok(None),
+        LinearLaw::Mcfb { .. } | LinearLaw::Skyhook { .. } | LinearLaw::Groundhook { .. } => return Ok(None),
     };
     let label = structure.links()[0].label.clone();
     Element::new(structure, &label, kind)
@@ -83,7 +105,7 @@ fn link_elements(
 }
 
 /// Exact transmissibility of `law` at `frequency_hz`: the frequency-domain solver of
-/// rild-structures for the link laws, [`two_mass_transfer`] for MCFB.
+/// rild-structures for the link laws, [`two_mass_transfer`] for the others.
 pub fn exact_transmissibility(
     structure: &Structure,
     car: &QuarterCarConfig,
@@ -105,35 +127,48 @@ pub fn exact_transmissibility(
             car.modes().map_err(|source| StudyError::Control { component: "quarter car".into(), source })?;
         omegas
             .iter()
-            .map(|&w| two_mass_transfer(car, tire_damping_n_s_per_m, w, mcfb_gains(car, &modes, law, eta, w)))
+            .map(|&w| {
+                two_mass_transfer(car, tire_damping_n_s_per_m, w, force_gains(car, &modes, law, eta, w))
+            })
             .unzip()
     };
     Ok(Transmissibility::from_complex(frequency_hz, &zs, &zu))
 }
 
-/// The force of a linear law as `F = f_s (Z_s − Z_r) + f_u (Z_u − Z_r)` at `omega` (N/m).
-pub fn mcfb_gains(
+/// The force of a linear law as `F = f_s (Z_s − Z_r) + f_u (Z_u − Z_r) + f_r Z_r` at `omega`
+/// (N/m), returned as `[f_s, f_u, f_r]`; `f_r` is nonzero only for the laws that read absolute
+/// velocities (skyhook `F = iω c Z_s`, groundhook `F = −iω c Z_u`).
+pub fn force_gains(
     car: &QuarterCarConfig,
     modes: &QuarterCarModes,
     law: LinearLaw,
     eta: f64,
     omega: f64,
-) -> [C64; 2] {
+) -> [C64; 3] {
     let ks = car.suspension_stiffness_n_per_m;
+    let zero = C64::new(0.0, 0.0);
     match law {
-        LinearLaw::Passive => [C64::new(0.0, 0.0); 2],
+        LinearLaw::Passive => [zero; 3],
         LinearLaw::IdealRild => {
             let f = C64::new(0.0, eta * ks * omega.signum());
-            [f, -f]
+            [f, -f, zero]
         }
         LinearLaw::Cfb { filter_frequency_rad_s } => {
             let f = rild_dsp::allpass_continuous_response(filter_frequency_rad_s, omega) * (eta * ks);
-            [f, -f]
+            [f, -f, zero]
+        }
+        LinearLaw::Skyhook { damping_n_s_per_m } => {
+            let f = C64::new(0.0, omega * damping_n_s_per_m);
+            [f, zero, f]
+        }
+        LinearLaw::Groundhook { damping_n_s_per_m } => {
+            let f = C64::new(0.0, -omega * damping_n_s_per_m);
+            [zero, f, f]
         }
         LinearLaw::Mcfb { first_mode_weight, second_mode_weight } => {
             let (ms, mu) = (modes.sprung_mass_kg, modes.unsprung_mass_kg);
             let weights = [first_mode_weight, second_mode_weight];
-            let mut gains = [C64::new(0.0, 0.0); 2];
+            let mut gains = [zero; 3];
             for ((&[ps, pu], &wj), &weight) in
                 modes.mode_shapes.iter().zip(&modes.frequencies_rad_s).zip(&weights)
             {
@@ -146,24 +181,25 @@ pub fn mcfb_gains(
     }
 }
 
-/// `(Z_s, Z_u)` per unit road displacement for a device force `F = f_s (Z_s − 1) + f_u (Z_u − 1)`,
-/// by Cramer's rule on the two equations of motion (docs/theory.md §8).
+/// `(Z_s, Z_u)` per unit road displacement for a device force
+/// `F = f_s (Z_s − 1) + f_u (Z_u − 1) + f_r` (`gains = [f_s, f_u, f_r]`), by Cramer's rule on
+/// the two equations of motion (docs/theory.md §8).
 pub fn two_mass_transfer(
     car: &QuarterCarConfig,
     tire_damping: f64,
     omega: f64,
-    gains: [C64; 2],
+    gains: [C64; 3],
 ) -> (C64, C64) {
     let (ms, mu) = (car.sprung_mass_kg, car.unsprung_mass_kg);
     let d = C64::new(car.suspension_stiffness_n_per_m, omega * car.suspension_damping_n_s_per_m);
     let tire = C64::new(car.tire_stiffness_n_per_m, omega * tire_damping);
-    let [fs, fu] = gains;
+    let [fs, fu, fr] = gains;
     let w2 = omega * omega;
     let a11 = d + fs - w2 * ms;
     let a12 = fu - d;
     let a21 = -d - fs;
     let a22 = d + tire - fu - w2 * mu;
-    let (b1, b2) = (fs + fu, tire - fs - fu);
+    let (b1, b2) = (fs + fu - fr, tire - fs - fu + fr);
     let det = a11 * a22 - a12 * a21;
     ((b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det)
 }

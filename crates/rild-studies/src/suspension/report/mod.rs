@@ -5,47 +5,27 @@ use std::collections::BTreeMap;
 use rild_structures::{NoiseLevel, WhiteNoiseConfig};
 use serde::Serialize;
 
-use super::frequency::{LinearLaw, Transmissibility, exact_transmissibility, noncausal_response};
+use super::frequency::{LinearLaw, Transmissibility, exact_grid, exact_transmissibility, noncausal_response};
 use super::scenario::SuspensionScenario;
 use super::simulate::{Response, RoadRecord, simulate};
 use super::{Controller, Kind, Vehicle, controllers, force_law, kalman_mcfb};
 use rild_study_kit::Observer;
 
 use crate::StudyError;
-use crate::metrics::peak;
 
 mod adaptive;
+mod criterion;
 mod findings;
 mod summary;
 mod text;
 
 use adaptive::adaptive_drive;
 pub use adaptive::adaptive_force_laws;
+pub use criterion::{Gains, SENSITIVITY_FACTORS, Sensitivity};
 pub use findings::findings;
 use findings::{inputs, label};
 pub use summary::{Peak, Quantities, RunSummary, TransmissibilityPeaks, summarise};
 use summary::{peaks, rms};
-
-/// The skyhook and groundhook gains by the source's criterion.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Gains {
-    /// Skyhook damping giving MCFB's peak `z_s` under white noise (N·s/m); NaN if not bracketed.
-    pub skyhook_n_s_per_m: f64,
-    /// Groundhook damping giving MCFB's peak `z_u` under white noise (N·s/m); NaN if not bracketed.
-    pub groundhook_n_s_per_m: f64,
-    /// MCFB's peak `z_s` (m), the skyhook target.
-    pub mcfb_peak_z_s_m: f64,
-    /// MCFB's peak `z_u` (m), the groundhook target.
-    pub mcfb_peak_z_u_m: f64,
-    /// Skyhook's peak `z_s` at the found gain (m).
-    pub skyhook_peak_z_s_m: f64,
-    /// Groundhook's peak `z_u` at the found gain (m).
-    pub groundhook_peak_z_u_m: f64,
-    /// The source's skyhook design (N·s/m).
-    pub source_skyhook_n_s_per_m: f64,
-    /// The source's groundhook design (N·s/m).
-    pub source_groundhook_n_s_per_m: f64,
-}
 
 /// MCFB on Kalman estimates against MCFB on the true states, one speed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -118,7 +98,8 @@ pub struct Report {
     pub gains: Gains,
     /// H1 transmissibilities from the white-noise runs: `frequency_hz` and one entry per controller.
     pub transmissibility: serde_json::Value,
-    /// Exact transmissibilities of the linear laws on the same grid.
+    /// Exact transmissibilities of the linear laws on their own (dense log) grid, `frequency_hz`
+    /// included.
     pub transmissibility_exact: serde_json::Value,
     /// Peaks of every transmissibility.
     pub transmissibility_peaks: Vec<TransmissibilityPeaks>,
@@ -138,9 +119,14 @@ pub struct Report {
     /// Transmissibility curves by name for the figures (not serialised).
     #[serde(skip)]
     pub curves: Vec<(String, bool, Transmissibility)>,
-    /// The frequency grid (Hz).
+    /// The H1 frequency grid (Hz): the Welch bins in the band.
     #[serde(skip)]
     pub frequency_hz: Vec<f64>,
+    /// The exact curves' grid (Hz).
+    #[serde(skip)]
+    pub exact_frequency_hz: Vec<f64>,
+    /// H1 resolution (Hz): one Welch bin.
+    pub h1_resolution_hz: f64,
     /// Time series at the robustness speed for the CSV (name, column).
     #[serde(skip)]
     pub timeseries: Vec<(String, Vec<f64>)>,
@@ -173,46 +159,23 @@ fn road_records(s: &SuspensionScenario) -> Result<(RoadRecord, Vec<RoadRecord>),
     Ok((white, roads))
 }
 
-fn h1(s: &SuspensionScenario, r: &Response, grid: &[usize]) -> Result<Transmissibility, StudyError> {
+/// `|H1|` of `y` against the road of `r` at the Welch bins `grid` (segments of
+/// `transmissibility.segment_samples`, Hann, 50 % overlap).
+fn h1_curve(s: &SuspensionScenario, r: &Response, y: &[f64], grid: &[usize]) -> Result<Vec<f64>, StudyError> {
     let seg = s.transmissibility.segment_samples;
-    let est = |y: &[f64]| {
-        rild_dsp::welch_h1(&r.road_m, y, r.dt_s, seg, seg / 2)
-            .map(|e| grid.iter().map(|&k| e.transfer[k].norm()).collect::<Vec<_>>())
-            .map_err(|source| StudyError::Signal { context: "H1 transmissibility", source })
-    };
+    rild_dsp::welch_h1(&r.road_m, y, r.dt_s, seg, seg / 2)
+        .map(|e| grid.iter().map(|&k| e.transfer[k].norm()).collect::<Vec<_>>())
+        .map_err(|source| StudyError::Signal { context: "H1 transmissibility", source })
+}
+
+fn h1(s: &SuspensionScenario, r: &Response, grid: &[usize]) -> Result<Transmissibility, StudyError> {
+    let est = |y: &[f64]| h1_curve(s, r, y, grid);
     Ok(Transmissibility {
         z_s: est(&r.sprung_m)?,
         z_u: est(&r.unsprung_m)?,
         a_s: est(&r.sprung_accel_m_per_s2)?,
         a_u: est(&r.unsprung_accel_m_per_s2)?,
     })
-}
-
-/// Bisection for the gain at which `metric(gain)` equals `target`, assuming it falls with the
-/// gain; NaN when `[0, max]` does not bracket it.
-fn solve_gain(
-    target: f64,
-    max: f64,
-    iterations: usize,
-    mut metric: impl FnMut(f64) -> Result<f64, StudyError>,
-) -> Result<(f64, f64), StudyError> {
-    let (mut lo, mut hi) = (0.0, max);
-    let (f_lo, f_hi) = (metric(lo)? - target, metric(hi)? - target);
-    if f_lo.signum() == f_hi.signum() {
-        return Ok((f64::NAN, f64::NAN));
-    }
-    let rising = f_hi > f_lo;
-    for _ in 0..iterations {
-        let mid = 0.5 * (lo + hi);
-        let above = metric(mid)? - target > 0.0;
-        if above == rising {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let gain = 0.5 * (lo + hi);
-    Ok((gain, metric(gain)?))
 }
 
 /// Runs the study (validated), reporting each simulation as a unit of the whole to `observer`.
@@ -233,7 +196,8 @@ pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, St
         + s.robustness.sprung_mass_factors.len() * 7
         + roads.len()
         + 6
-        + 4 * s.criterion.iterations;
+        + 2 * (s.criterion.iterations + 13)
+        + 2 * criterion::SENSITIVITY_FACTORS.len();
     let mut done = 0;
     let mut tick = |what: &str| {
         done += 1;
@@ -250,36 +214,27 @@ pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, St
     tick("white noise: noncausal ideal RILD");
     let mcfb = Controller::new("mcfb", Kind::Mcfb, false);
     let mcfb_white = sim(&vehicle, &mcfb, &white)?;
-    let (target_s, target_u) = (peak(&mcfb_white.sprung_m), peak(&mcfb_white.unsprung_m));
-    let max_c = s.criterion.max_damping_n_s_per_m;
-    let (sky, sky_peak) = solve_gain(target_s, max_c, s.criterion.iterations, |c| {
-        tick("criterion: skyhook gain");
-        Ok(peak(&sim(&vehicle, &Controller::new("skyhook", Kind::Skyhook(c), false), &white)?.sprung_m))
-    })?;
-    let (gnd, gnd_peak) = solve_gain(target_u, max_c, s.criterion.iterations, |c| {
-        tick("criterion: groundhook gain");
-        Ok(peak(
-            &sim(&vehicle, &Controller::new("groundhook", Kind::Groundhook(c), false), &white)?.unsprung_m,
-        ))
-    })?;
-    let gains = Gains {
-        skyhook_n_s_per_m: sky,
-        groundhook_n_s_per_m: gnd,
-        mcfb_peak_z_s_m: target_s,
-        mcfb_peak_z_u_m: target_u,
-        skyhook_peak_z_s_m: sky_peak,
-        groundhook_peak_z_u_m: gnd_peak,
-        source_skyhook_n_s_per_m: s.skyhook_damping_n_s_per_m,
-        source_groundhook_n_s_per_m: s.groundhook_damping_n_s_per_m,
-    };
-    let all = controllers(s, (sky, gnd));
 
-    // Transmissibility grid: the Welch bins inside the band.
+    // Transmissibility grids: the Welch bins inside the band for H1, a dense log grid for the
+    // exact curves (their peaks are not bin-quantised).
     let seg = s.transmissibility.segment_samples;
     let df = 1.0 / (seg as f64 * s.dt_s);
     let (lo, hi) = s.transmissibility.band_hz;
     let grid: Vec<usize> = (1..=seg / 2).filter(|k| *k as f64 * df >= lo && *k as f64 * df <= hi).collect();
     let frequency_hz: Vec<f64> = grid.iter().map(|k| *k as f64 * df).collect();
+    let exact_frequency_hz = exact_grid(s.transmissibility.band_hz);
+
+    let gains = criterion::gains(
+        &criterion::Inputs {
+            scenario: s,
+            vehicle: &vehicle,
+            exact_grid: &exact_frequency_hz,
+            simulate: &|c| sim(&vehicle, c, &white),
+            h1_max: &|r, y| Ok(h1_curve(s, r, y, &grid)?.into_iter().fold(f64::NAN, f64::max)),
+        },
+        &mut tick,
+    )?;
+    let all = controllers(s, (gains.skyhook_n_s_per_m, gains.groundhook_n_s_per_m));
 
     let mut runs = Vec::new();
     let mut curves = Vec::new();
@@ -300,14 +255,27 @@ pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, St
     }
     drop(ideal_white);
 
-    // Exact transmissibilities of the linear laws.
+    // Exact transmissibilities of the linear laws, on their own grid. The study's skyhook,
+    // groundhook and hybrid are clipped to the dissipative quadrants (as in the source), which
+    // is not linear: they have H1 only; their active (unclipped) forms are linear.
     let mut exact = serde_json::Map::new();
-    let linear = [
+    exact.insert("frequency_hz".into(), serde_json::json!(exact_frequency_hz));
+    let sky_active = |c: f64| LinearLaw::Skyhook { damping_n_s_per_m: c };
+    let gnd_active = |c: f64| LinearLaw::Groundhook { damping_n_s_per_m: c };
+    let mut linear = vec![
         ("noncausal", LinearLaw::IdealRild),
         ("passive", LinearLaw::Passive),
         ("cfb", LinearLaw::Cfb { filter_frequency_rad_s: vehicle.modes.frequencies_rad_s[0] }),
         ("mcfb", LinearLaw::Mcfb { first_mode_weight: 1.0, second_mode_weight: 1.0 }),
+        ("skyhook-active", sky_active(s.skyhook_damping_n_s_per_m)),
+        ("groundhook-active", gnd_active(s.groundhook_damping_n_s_per_m)),
     ];
+    if gains.skyhook_active_n_s_per_m.is_finite() {
+        linear.push(("skyhook-active-criterion", sky_active(gains.skyhook_active_n_s_per_m)));
+    }
+    if gains.groundhook_active_n_s_per_m.is_finite() {
+        linear.push(("groundhook-active-criterion", gnd_active(gains.groundhook_active_n_s_per_m)));
+    }
     for (name, law) in linear {
         let t = exact_transmissibility(
             &vehicle.structure,
@@ -315,7 +283,7 @@ pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, St
             vehicle.tire_damping_n_s_per_m,
             law,
             eta,
-            &frequency_hz,
+            &exact_frequency_hz,
         )?;
         exact.insert(name.to_owned(), serde_json::json!(t));
         curves.push((name.to_owned(), true, t));
@@ -324,7 +292,9 @@ pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, St
     let transmissibility_peaks = curves
         .iter()
         .map(|(name, is_exact, t)| {
-            peaks(name, if *is_exact { "exact" } else { "h1" }, &frequency_hz, t, [f1, f2])
+            let (method, grid) =
+                if *is_exact { ("exact", &exact_frequency_hz) } else { ("h1", &frequency_hz) };
+            peaks(name, method, grid, t, [f1, f2])
         })
         .collect();
 
@@ -453,6 +423,8 @@ pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, St
         figures,
         curves,
         frequency_hz,
+        exact_frequency_hz,
+        h1_resolution_hz: df,
         timeseries,
     })
 }

@@ -48,22 +48,7 @@ impl Report {
             s.road.seed,
             s.speeds_kmh
         );
-        let g = &self.gains;
-        let _ = writeln!(t, "\ngains by the source's criterion (white noise, equal peak to MCFB):");
-        let _ = writeln!(
-            t,
-            "  skyhook    {:>8.1} N·s/m (source 1650): peak z_s {:.2} mm vs MCFB {:.2} mm",
-            g.skyhook_n_s_per_m,
-            1e3 * g.skyhook_peak_z_s_m,
-            1e3 * g.mcfb_peak_z_s_m
-        );
-        let _ = writeln!(
-            t,
-            "  groundhook {:>8.1} N·s/m (source 300):  peak z_u {:.2} mm vs MCFB {:.2} mm",
-            g.groundhook_n_s_per_m,
-            1e3 * g.groundhook_peak_z_u_m,
-            1e3 * g.mcfb_peak_z_u_m
-        );
+        self.gains_text(&mut t);
         let _ = writeln!(
             t,
             "\ntransmissibility peaks (value @ Hz) within an octave of f1 (low) and f2 (high); * = maximum on the band edge (no resonance there):"
@@ -87,6 +72,13 @@ impl Report {
             let m = if x[0].value >= x[1].value { x[0] } else { x[1] };
             format!("{:.1} @ {:.2}{}", m.value, m.frequency_hz, if m.at_band_edge { "*" } else { "" })
         };
+        let _ = writeln!(
+            t,
+            "  exact: the linear laws on a log grid of {} points per decade; h1: Welch H1 from the white-noise run, {} samples per segment (resolution {:.4} Hz), Hann, 50 % overlap; skyhook, groundhook and hybrid are clipped (not linear): H1 only, their unclipped forms are the -active rows",
+            super::super::frequency::EXACT_POINTS_PER_DECADE,
+            s.transmissibility.segment_samples,
+            self.h1_resolution_hz
+        );
         for pk in &self.transmissibility_peaks {
             let _ = writeln!(
                 t,
@@ -101,6 +93,7 @@ impl Report {
                 pa(&pk.a_u)
             );
         }
+        self.h1_bias_text(&mut t);
         for (input, speed) in inputs(&self.runs) {
             let _ = writeln!(
                 t,
@@ -224,16 +217,23 @@ impl Report {
         };
         write_json(&file("summary.json"), self)?;
         write_text(&file("scenario.ron"), &rild_study_kit::scenario_to_ron(s)?)?;
-        let mut names = vec!["frequency_hz".to_owned()];
-        let mut columns: Vec<&[f64]> = vec![&self.frequency_hz];
-        for (name, is_exact, t) in &self.curves {
-            let suffix = if *is_exact { "exact" } else { "h1" };
-            for (q, v) in [("z_s", &t.z_s), ("z_u", &t.z_u), ("a_s_per_s2", &t.a_s), ("a_u_per_s2", &t.a_u)] {
-                names.push(format!("{name}.{suffix}.{q}"));
-                columns.push(v);
+        for (csv, exact, grid) in [
+            ("transmissibility.csv", false, &self.frequency_hz),
+            ("transmissibility-exact.csv", true, &self.exact_frequency_hz),
+        ] {
+            let mut names = vec!["frequency_hz".to_owned()];
+            let mut columns: Vec<&[f64]> = vec![grid];
+            for (name, _, t) in self.curves.iter().filter(|c| c.1 == exact) {
+                let suffix = if exact { "exact" } else { "h1" };
+                for (q, v) in
+                    [("z_s", &t.z_s), ("z_u", &t.z_u), ("a_s_per_s2", &t.a_s), ("a_u_per_s2", &t.a_u)]
+                {
+                    names.push(format!("{name}.{suffix}.{q}"));
+                    columns.push(v);
+                }
             }
+            write_csv(&file(csv), &names, &columns)?;
         }
-        write_csv(&file("transmissibility.csv"), &names, &columns)?;
         let (names, columns): (Vec<String>, Vec<&[f64]>) =
             self.timeseries.iter().map(|(n, c)| (n.clone(), c.as_slice())).unzip();
         write_csv(&file("timeseries.csv"), &names, &columns)?;
@@ -244,6 +244,87 @@ impl Report {
             write_text(&file(&name), &svg)?;
         }
         Ok(written)
+    }
+}
+
+impl Report {
+    fn gains_text(&self, t: &mut String) {
+        let g = &self.gains;
+        let _ = writeln!(
+            t,
+            "\ngains by the source's criterion (§8.4.1: equal maximum displacement to MCFB), read as the peak of the displacement transmissibility; the target is MCFB's exact peak, the clipped laws' metric their H1 peak:"
+        );
+        let _ = writeln!(
+            t,
+            "  skyhook    {:>8.1} N·s/m (source {}): H1 peak |z_s/z_r| {:.4} vs MCFB exact {:.4}; active (unclipped, exact) {:.1} N·s/m",
+            g.skyhook_n_s_per_m,
+            g.source_skyhook_n_s_per_m,
+            g.skyhook_peak_z_s,
+            g.mcfb_peak_z_s,
+            g.skyhook_active_n_s_per_m
+        );
+        let _ = writeln!(
+            t,
+            "  groundhook {:>8.1} N·s/m (source {}): H1 peak |z_u/z_r| {:.4} vs MCFB exact {:.4}; active (unclipped, exact) {:.1} N·s/m",
+            g.groundhook_n_s_per_m,
+            g.source_groundhook_n_s_per_m,
+            g.groundhook_peak_z_u,
+            g.mcfb_peak_z_u,
+            g.groundhook_active_n_s_per_m
+        );
+        let _ = writeln!(
+            t,
+            "  the metric against the gain (peak |z_s/z_r| for skyhook, |z_u/z_r| for groundhook; the former metric, the peak of one white-noise history, for comparison):"
+        );
+        for x in &g.sensitivity {
+            let _ = writeln!(
+                t,
+                "    {:<10} {:>4} x source = {:>7.1} N·s/m: clipped H1 {:.4}, active exact {:.4}, history peak {:.3} mm",
+                x.law,
+                x.factor,
+                x.damping_n_s_per_m,
+                x.peak_transmissibility_h1,
+                x.peak_transmissibility_active,
+                1e3 * x.peak_history_m
+            );
+        }
+    }
+
+    /// H1 against exact at the peaks of the laws that have both: the estimate's bias at this
+    /// resolution (for CFB and MCFB it also holds the discrete filter at the loop rate against
+    /// the continuous design, and the one-step force lag).
+    fn h1_bias_text(&self, t: &mut String) {
+        let _ = writeln!(
+            t,
+            "  H1 / exact - 1 at the peaks (f1, f2; edge: the octave's maximum is on its edge, no resonance), the estimate's bias at this resolution:"
+        );
+        for h1 in self.transmissibility_peaks.iter().filter(|p| p.method == "h1") {
+            let Some(ex) = self
+                .transmissibility_peaks
+                .iter()
+                .find(|p| p.method == "exact" && p.controller == h1.controller)
+            else {
+                continue;
+            };
+            // A maximum on the octave's edge is no resonance: nothing to resolve there.
+            let one = |a: &Peak, b: &Peak| {
+                if b.at_band_edge {
+                    "edge".to_owned()
+                } else {
+                    format!("{:+.2} %", 100.0 * (a.value / b.value - 1.0))
+                }
+            };
+            let d = |a: &[Peak; 2], b: &[Peak; 2]| format!("{} / {}", one(&a[0], &b[0]), one(&a[1], &b[1]));
+            let _ = writeln!(
+                t,
+                "    {:<12} z_s {}   z_u {}   A_s {}   A_u {}",
+                h1.controller,
+                d(&h1.z_s, &ex.z_s),
+                d(&h1.z_u, &ex.z_u),
+                d(&h1.a_s, &ex.a_s),
+                d(&h1.a_u, &ex.a_u)
+            );
+        }
     }
 }
 

@@ -56,7 +56,10 @@ pub(super) fn suspension(dir: &Path, m: &mut Measured) -> Result<(), StudyError>
         "suspension",
         outcome.folder.join("transmissibility.svg"),
         "suspension-transmissibility.svg",
-        "Quarter car: transmissibilities, exact for the linear laws (solid), H1 from white noise for the clipped skyhook, groundhook and hybrid (dashed), modal frequencies marked",
+        &format!(
+            "Quarter car: transmissibilities, exact for the linear laws (solid), H1 from white noise ({:.4} Hz bins) for the clipped skyhook, groundhook and hybrid (dashed), modal frequencies marked",
+            report.h1_resolution_hz
+        ),
     );
     let g = &report.gains;
     m.put(

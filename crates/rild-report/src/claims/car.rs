@@ -8,7 +8,7 @@ use crate::claim::{Claim, own, src};
 /// Speeds of the road runs (§3.6, l.1134–1144).
 pub(crate) const SPEEDS: [u32; 5] = [50, 80, 100, 120, 140];
 
-const TR: &str = "exact peaks for MCFB and the passive car (linear), H1 estimates of the white-noise runs (0.0305 Hz bins, within 2 % of the exact peaks for linear laws) for the clipped skyhook and groundhook, which have no exact curve; the larger of the two modes' peaks";
+const TR: &str = "exact peaks for MCFB and the passive car (linear), H1 estimates of the white-noise runs (0.0305 Hz bins, within 2.5 % of the exact resonance peaks for the linear laws) for the clipped skyhook and groundhook, which have no exact curve; the larger of the two modes' peaks";
 
 #[allow(clippy::too_many_lines, reason = "one table")]
 pub(super) fn suspension(c: &mut Vec<Claim>) {
@@ -162,7 +162,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "skyhook is designed for MCFB's maximum sprung displacement: 1650 N·s/m",
         "§8.4.1, l.2558–2565",
         (B2, Printed { value: 1650.0, half_unit: 5.0 }),
-        "our gain by the same criterion for the clipped law (its H1 peak |z_s/z_r| equal to MCFB's exact peak); the trailing zero of a design value is not a significant digit",
+        "our gain by the same criterion for the clipped law, as the source ran it (its H1 peak |z_s/z_r| equal to MCFB's exact peak); the trailing zero of a design value is not a significant digit. Where it misses: clipping removes skyhook's force over much of each cycle, so the clipped law needs a larger gain for MCFB's peak (the metric at 0.5, 1 and 2 × 1650 N·s/m is printed by `cargo xtask suspension`); the unclipped law's gain (own findings) is nearer the source's",
     ));
     c.push(src(
         s("groundhook_gain"),

@@ -28,6 +28,9 @@ pub fn all(r: &Report, s: &SuspensionScenario) -> Vec<(String, String)> {
     ]
 }
 
+/// Stride through the exact grid when drawing.
+const EXACT_PLOT_STRIDE: usize = 4;
+
 /// The laws the study computes exactly (linear with an ideal actuator); the rest have H1 only.
 const LINEAR: [&str; 4] = ["noncausal", "passive", "cfb", "mcfb"];
 
@@ -36,10 +39,31 @@ const LINEAR: [&str; 4] = ["noncausal", "passive", "cfb", "mcfb"];
 /// otherwise every ideal-actuator law at the source's gains, exact (solid) where linear and H1
 /// (dashed) for the clipped skyhook, groundhook and hybrid.
 fn transmissibility(r: &Report, validation: bool) -> String {
-    let (f, fx) = (&r.frequency_hz, &r.exact_frequency_hz);
+    // Every 4th point of the exact grid (250 per decade) draws the curves as smoothly at a
+    // quarter of the file size; the peaks are taken on the full grid.
+    let thin = |x: &[f64]| x.iter().step_by(EXACT_PLOT_STRIDE).copied().collect::<Vec<_>>();
+    let thinned: Vec<(String, bool, Transmissibility)> = r
+        .curves
+        .iter()
+        .map(|(n, e, t)| {
+            let t = if *e {
+                Transmissibility {
+                    z_s: thin(&t.z_s),
+                    z_u: thin(&t.z_u),
+                    a_s: thin(&t.a_s),
+                    a_u: thin(&t.a_u),
+                }
+            } else {
+                t.clone()
+            };
+            (n.clone(), *e, t)
+        })
+        .collect();
+    let fx_thin = thin(&r.exact_frequency_hz);
+    let (f, fx) = (&r.frequency_hz, &fx_thin);
     let [f1, f2] = r.modal_frequencies_hz;
     let pick =
-        |name: &str, exact: bool| r.curves.iter().find(|(n, e, _)| n == name && *e == exact).map(|c| &c.2);
+        |name: &str, exact: bool| thinned.iter().find(|(n, e, _)| n == name && *e == exact).map(|c| &c.2);
     let names: &[&str] = if validation {
         &["passive", "cfb", "mcfb"]
     } else {
@@ -91,10 +115,7 @@ fn transmissibility(r: &Report, validation: bool) -> String {
                     if validation {
                         format!(": H1 ({:.4} Hz bins) vs exact", r.h1_resolution_hz)
                     } else {
-                        format!(
-                            ": exact where linear, H1 ({:.4} Hz bins, dashed) for the clipped laws",
-                            r.h1_resolution_hz
-                        )
+                        ": exact, H1 dashed".to_owned()
                     }
                 ),
                 x_label: "frequency (Hz)".into(),

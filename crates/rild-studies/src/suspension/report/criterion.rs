@@ -119,6 +119,9 @@ fn exact_max(vehicle: &Vehicle, law: LinearLaw, eta: f64, grid: &[f64]) -> Resul
     Ok([max(&t.z_s), max(&t.z_u)])
 }
 
+/// Maximum over the reported band of the H1 estimate of a response signal against the road.
+type H1Max<'a> = &'a dyn Fn(&Response, &[f64]) -> Result<f64, StudyError>;
+
 /// What the criterion needs from the study's run.
 pub(super) struct Inputs<'a> {
     /// The scenario.
@@ -130,7 +133,7 @@ pub(super) struct Inputs<'a> {
     /// One white-noise run of a controller.
     pub simulate: &'a dyn Fn(&Controller) -> Result<Response, StudyError>,
     /// Maximum over the reported band of the H1 estimate of `y` against the road.
-    pub h1_max: &'a dyn Fn(&Response, &[f64]) -> Result<f64, StudyError>,
+    pub h1_max: H1Max<'a>,
 }
 
 /// The gains by the criterion, the active laws' gains, and the metric at the multiples of the

@@ -1,6 +1,8 @@
 //! The row type of the report: a statement, where the source makes it, and how our number is
 //! read under one band of the table ([`Grade`], [`Claim::verdict`]).
 
+use std::borrow::Cow;
+
 use super::Verdict;
 use super::bands::{Band, Test, grade};
 
@@ -40,7 +42,7 @@ pub struct Claim {
     /// How our number is judged.
     pub grade: Grade,
     /// What the row means, and for a row not reproduced, why.
-    pub note: &'static str,
+    pub note: Cow<'static, str>,
     /// Where the row goes.
     pub part: Part,
 }
@@ -75,14 +77,14 @@ pub(super) fn src(
     statement: impl Into<String>,
     citation: &'static str,
     (band, test): (Band, Test),
-    note: &'static str,
+    note: impl Into<Cow<'static, str>>,
 ) -> Claim {
     Claim {
         id: id.into(),
         statement: statement.into(),
         citation,
         grade: Grade::Band(band, test),
-        note,
+        note: note.into(),
         part: Part::Source,
     }
 }
@@ -93,7 +95,7 @@ pub(super) fn setting(
     statement: impl Into<String>,
     citation: &'static str,
     bt: (Band, Test),
-    note: &'static str,
+    note: impl Into<Cow<'static, str>>,
 ) -> Claim {
     Claim { part: Part::Setting, ..src(id, statement, citation, bt, note) }
 }
@@ -104,9 +106,16 @@ pub(super) fn external(
     statement: impl Into<String>,
     citation: &'static str,
     grade: Grade,
-    note: &'static str,
+    note: impl Into<Cow<'static, str>>,
 ) -> Claim {
-    Claim { id: id.into(), statement: statement.into(), citation, grade, note, part: Part::External }
+    Claim {
+        id: id.into(),
+        statement: statement.into(),
+        citation,
+        grade,
+        note: note.into(),
+        part: Part::External,
+    }
 }
 
 /// A statement the source makes that needs what this program does not have.
@@ -114,19 +123,95 @@ pub(super) fn unsupported(
     id: impl Into<String>,
     statement: impl Into<String>,
     citation: &'static str,
-    note: &'static str,
+    note: impl Into<Cow<'static, str>>,
 ) -> Claim {
     Claim {
         id: id.into(),
         statement: statement.into(),
         citation,
         grade: Grade::Unsupported,
-        note,
+        note: note.into(),
         part: Part::Source,
     }
 }
 
 /// Our own finding: what we computed, with why the source does not state it.
-pub(super) fn own(id: impl Into<String>, what: impl Into<String>, note: &'static str) -> Claim {
-    Claim { id: id.into(), statement: what.into(), citation: "", grade: Grade::Shown, note, part: Part::Own }
+pub(super) fn own(
+    id: impl Into<String>,
+    what: impl Into<String>,
+    note: impl Into<Cow<'static, str>>,
+) -> Claim {
+    Claim {
+        id: id.into(),
+        statement: what.into(),
+        citation: "",
+        grade: Grade::Shown,
+        note: note.into(),
+        part: Part::Own,
+    }
+}
+
+/// The ids a note cites as `{study/…}`: a brace pair whose content has a `/` and only the
+/// characters of an id (`a-z`, `0-9`, `-`, `_`, `.`, `/`). Other braces are text.
+pub(crate) fn references(note: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut rest = note;
+    while let Some(open) = rest.find('{') {
+        let after = &rest[open + 1..];
+        let Some(close) = after.find('}') else { break };
+        let inner = &after[..close];
+        if is_reference(inner) {
+            out.push(inner);
+            rest = &after[close + 1..];
+        } else {
+            rest = after;
+        }
+    }
+    out
+}
+
+fn is_reference(inner: &str) -> bool {
+    inner.contains('/')
+        && inner.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b"-_./".contains(&b))
+}
+
+/// `note` with each cited id replaced by `number(id)`; `None` as soon as one id has none.
+pub(crate) fn fill(note: &str, number: impl Fn(&str) -> Option<String>) -> Option<String> {
+    let mut out = String::with_capacity(note.len());
+    let mut rest = note;
+    while let Some(open) = rest.find('{') {
+        let after = &rest[open + 1..];
+        let Some(close) = after.find('}') else { break };
+        let inner = &after[..close];
+        if is_reference(inner) {
+            out.push_str(&rest[..open]);
+            out.push_str(&number(inner)?);
+            rest = &after[close + 1..];
+        } else {
+            out.push_str(&rest[..=open]);
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{fill, references};
+
+    #[test]
+    fn a_note_cites_numbers_by_id_and_keeps_other_braces() {
+        let note = "ideal {a/x} over {b/y-z_1.2}; {not an id} and {plain} stay, {";
+        assert_eq!(references(note), ["a/x", "b/y-z_1.2"]);
+        let filled = fill(note, |id| Some(format!("<{id}>"))).unwrap();
+        assert_eq!(filled, "ideal <a/x> over <b/y-z_1.2>; {not an id} and {plain} stay, {");
+        assert_eq!(fill("no braces", |_| None).as_deref(), Some("no braces"));
+    }
+
+    #[test]
+    fn a_cited_id_without_a_number_is_an_error() {
+        assert_eq!(fill("x {a/missing} y", |_| None), None);
+        assert_eq!(fill("x {a/b} {a/missing}", |id| (id == "a/b").then(|| "1".to_owned())), None);
+    }
 }

@@ -174,9 +174,22 @@ pub fn measure(mode: Mode, work_dir: &Path, progress: Progress<'_>) -> Result<Me
 }
 
 /// The ids of the rows that `tables` has no number for (a misspelt id, or a study that stopped
-/// computing it).
+/// computing it), and the ids a row's note cites (`{study/…}`) that have none, as
+/// `row-id: note cites cited-id`.
 pub fn unmeasured(tables: &Measured) -> Vec<String> {
-    claims().into_iter().filter(|c| !tables.numbers.contains_key(&c.id)).map(|c| c.id).collect()
+    let has = |id: &str| tables.numbers.get(id).is_some_and(|n| !n.value.is_nan());
+    let mut missing = Vec::new();
+    for c in claims() {
+        if !tables.numbers.contains_key(&c.id) {
+            missing.push(c.id.clone());
+        }
+        for cited in claim::references(&c.note) {
+            if !has(cited) {
+                missing.push(format!("{}: note cites {cited}", c.id));
+            }
+        }
+    }
+    missing
 }
 
 /// A row's verdict, computed from our number and the row's expectation.
@@ -492,6 +505,16 @@ mod tests {
         let id = claims().into_iter().next().unwrap().id;
         less.numbers.remove(&id);
         assert_eq!(unmeasured(&less), vec![id]);
+        // A number a note cites, removed, is found by the row and the cited id.
+        let (row, cited) = claims()
+            .into_iter()
+            .find_map(|c| claim::references(&c.note).first().map(|r| (c.id.clone(), (*r).to_owned())))
+            .expect("some note cites a number");
+        let mut less = quick.clone();
+        less.numbers.remove(&cited);
+        assert!(unmeasured(&less).contains(&format!("{row}: note cites {cited}")), "{:?}", unmeasured(&less));
+        // And the rendered note says so instead of inventing a number.
+        assert!(render(None, &less).contains(&format!("{{{cited}: no number}}")));
     }
 
     #[test]

@@ -63,6 +63,23 @@ fn counts<'a>(rows: impl Iterator<Item = &'a (Claim, f64)>) -> [usize; 5] {
     n
 }
 
+/// A row's note with the numbers it cites (`{study/…}`) filled in from `tables`, each with its
+/// unit. A cited id without a number cannot reach here: [`super::unmeasured`] lists it and the
+/// report refuses to run; should one slip through it shows as `{id: no number}`.
+fn note(c: &Claim, tables: &Measured) -> String {
+    super::claim::fill(&c.note, |id| {
+        let n = tables.numbers.get(id).filter(|n| !n.value.is_nan())?;
+        Some(with_unit(n.value, &n.unit))
+    })
+    .unwrap_or_else(|| {
+        let missing: Vec<&str> = super::claim::references(&c.note)
+            .into_iter()
+            .filter(|id| tables.numbers.get(*id).is_none_or(|n| n.value.is_nan()))
+            .collect();
+        format!("{} {{{}: no number}}", c.note, missing.join(", "))
+    })
+}
+
 fn with_unit(v: f64, unit: &str) -> String {
     if v.is_nan() {
         return "—".to_owned();
@@ -122,7 +139,7 @@ fn graded_table(s: &mut String, rows: &[&(Claim, f64)], tables: &Measured) {
             cell(&asked),
             with_unit(*v, unit),
             c.verdict(*v).word(),
-            cell(c.note),
+            cell(&note(c, tables)),
         );
     }
     s.push('\n');
@@ -160,8 +177,13 @@ fn study_sections(s: &mut String, rows: &[(Claim, f64)], tables: &Measured) {
             );
             for (c, v) in own {
                 let unit = tables.numbers.get(&c.id).map_or("", |n| n.unit.as_str());
-                let _ =
-                    writeln!(s, "| {} | {} | {} |", cell(&c.statement), with_unit(*v, unit), cell(c.note));
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} |",
+                    cell(&c.statement),
+                    with_unit(*v, unit),
+                    cell(&note(c, tables))
+                );
             }
             s.push('\n');
         }

@@ -22,7 +22,7 @@ use super::{Measured, Mode, Progress};
 pub(super) const SHORTENINGS: &[(&str, &str)] = &[
     (
         "base-isolated",
-        "only the controllers the rows read (cfb, adaptive-vd, adaptive-ad, passive-on and the four warm-up variants adaptive-{vd,ad}-{hold,grow}); the semi-active bounds and passive-off are not run",
+        "only the controllers the rows read (cfb, adaptive-vd, adaptive-ad, passive-on, the four warm-up variants adaptive-{vd,ad}-{hold,grow} and the three semi-active bounds); passive-off is not run",
     ),
     (
         "inter-story",
@@ -91,6 +91,21 @@ fn modal(m: &mut Measured) -> Result<(), StudyError> {
     let building = "inter-story-isolated-14story";
     let s = Structure::load(building).map_err(structure_error(building))?;
     let link = s.link_index("10").map_err(structure_error(building))?;
+    // Which of modes 5 and 6 moves the isolation story (the source gives that as the reason for
+    // its mode 5's low damping, §9.4 l.3091–3093): its drift over the largest story drift.
+    let modal = s.modal().map_err(structure_error(building))?;
+    for n in [5, 6] {
+        let Some(shape) = modal.mode_shapes.get(n - 1) else { continue };
+        let drifts: Vec<f64> =
+            s.links().iter().map(|l| (shape[l.upper] - l.lower.map_or(0.0, |i| shape[i])).abs()).collect();
+        let largest = drifts.iter().copied().fold(0.0, f64::max);
+        m.put(
+            &format!("modal/{building}/isolation_drift_share{n}"),
+            &format!("{building}: mode {n}'s isolation-story drift over its largest story drift"),
+            "-",
+            drifts[link] / largest,
+        );
+    }
     for (what, part) in rild_studies::inter_story::parts(building, link)? {
         let id = if what.starts_with("substructure") {
             "14story-substructure"
@@ -124,8 +139,10 @@ fn only(config: &mut impl Experiment, names: &[&str]) -> Result<(), StudyError> 
     Ok(())
 }
 
+/// The row of `controller` (`cfb-ideal-force`: the summary's CFB-with-ideal-force row).
 fn run_of<'a>(r: &'a RecordResult, controller: &str) -> Result<&'a RunSummary, StudyError> {
-    r.summary.runs.iter().find(|x| x.controller == controller).ok_or_else(|| {
+    let cfb = r.summary.cfb_with_ideal_force.iter();
+    r.summary.runs.iter().chain(cfb).find(|x| x.controller == controller).ok_or_else(|| {
         StudyError::parameter("controllers", f64::NAN, format!("the report needs the `{controller}` run"))
     })
 }
@@ -162,6 +179,14 @@ fn put_runs(
         m.put(&id("peak_force_n"), &format!("{c}: peak damper force"), "N", x.peak_force_n);
         m.put(&id("nrmse_drift"), &format!("{c}: drift NRMSE against ideal RILD"), "-", x.nrmse_drift);
         m.put(&id("nrmse_force"), &format!("{c}: force NRMSE against ideal RILD"), "-", x.nrmse_force);
+        if let Some(t) = x.force_tracking_nrmse_dissipative {
+            m.put(
+                &id("force_tracking_nrmse_dissipative"),
+                &format!("{c}: measured against desired force where the desired force is dissipative, NRMSE"),
+                "-",
+                t,
+            );
+        }
         if let Some(t) = x.force_tracking_nrmse {
             m.put(
                 &id("force_tracking_nrmse"),
@@ -254,6 +279,21 @@ fn peak_ratio(
     );
 }
 
+/// The decomposition of fixed CFB's gap to ideal RILD: CFB with its force produced exactly
+/// (the filter's causality alone) over ideal RILD, and the run over that (the damper and the
+/// loop), for the drift, acceleration and force peaks.
+fn put_cfb_decomposition(m: &mut Measured, p: &str, r: &RecordResult) -> Result<(), StudyError> {
+    put_runs(m, p, r, &[CFB_IDEAL])?;
+    for peak in [Peak::Drift, Peak::Accel, Peak::Force] {
+        peak_ratio(m, p, peak, (CFB_IDEAL, "CFB with ideal force"), ("noncausal", "ideal", "ideal RILD"));
+        peak_ratio(m, p, peak, ("cfb", "CFB"), (CFB_IDEAL, "cfb_ideal_force", "CFB with ideal force"));
+    }
+    Ok(())
+}
+
+/// The name of the CFB-with-ideal-force row.
+const CFB_IDEAL: &str = "cfb-ideal-force";
+
 /// `a / b` for two stored numbers.
 fn ratio(m: &mut Measured, id: &str, quantity: &str, a: &str, b: &str) {
     let v = m.value(a) / m.value(b);
@@ -271,6 +311,7 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
     if mode == Mode::Quick {
         let mut names = vec!["cfb", "adaptive-vd", "adaptive-ad", "passive-on"];
         names.extend(warm_up_variants);
+        names.extend(BOUNDS.iter().map(|(bound, _)| *bound));
         only(&mut config, &names)?;
     }
     let results = run_study::<BaseIsolated>(&config, dir)?.results;
@@ -280,6 +321,8 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
         let p = format!("{name}/{rec}");
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad", "passive-on"])?;
         put_runs(m, &p, r, &warm_up_variants)?;
+        put_cfb_decomposition(m, &p, r)?;
+        put_bounds(m, &p, r)?;
         for variant in warm_up_variants {
             peak_ratio(m, &p, Peak::Drift, (variant, variant), ("cfb", "cfb", "CFB"));
             peak_ratio(m, &p, Peak::Accel, (variant, variant), ("cfb", "cfb", "CFB"));
@@ -343,6 +386,29 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
     Ok(())
 }
 
+/// The semi-active bounds and the laws they bound.
+const BOUNDS: [(&str, &str); 3] = [
+    ("semi-active-bound-cfb", "cfb"),
+    ("semi-active-bound-vd", "adaptive-vd"),
+    ("semi-active-bound-ad", "adaptive-ad"),
+];
+
+/// Each semi-active bound's peaks over ideal RILD's, and each law's RTHS peaks over its bound's.
+fn put_bounds(m: &mut Measured, p: &str, r: &RecordResult) -> Result<(), StudyError> {
+    for (bound, of) in BOUNDS {
+        put_runs(m, p, r, &[bound])?;
+        peak_ratio(m, p, Peak::Drift, (bound, bound), ("noncausal", "ideal", "ideal RILD"));
+        peak_ratio(m, p, Peak::Accel, (bound, bound), ("noncausal", "ideal", "ideal RILD"));
+        peak_ratio(m, p, Peak::Drift, (of, of), (bound, "bound", bound));
+        peak_ratio(m, p, Peak::Accel, (of, of), (bound, "bound", bound));
+    }
+    for (bound, tag) in [("semi-active-bound-vd", "bound_vd"), ("semi-active-bound-ad", "bound_ad")] {
+        let cfb = "semi-active-bound-cfb";
+        peak_ratio(m, p, Peak::Drift, (cfb, cfb), (bound, tag, bound));
+    }
+    Ok(())
+}
+
 fn inter_story(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
     let mut config: <InterStory as Study>::Scenario = read_scenario(&InterStory::default_scenario())?;
     if mode == Mode::Quick {
@@ -369,15 +435,8 @@ fn inter_story(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyErro
         }
         let p = format!("{name}/{rec}");
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad"])?;
-        for (bound, of) in [
-            ("semi-active-bound-cfb", "cfb"),
-            ("semi-active-bound-vd", "adaptive-vd"),
-            ("semi-active-bound-ad", "adaptive-ad"),
-        ] {
-            put_runs(m, &p, r, &[bound])?;
-            peak_ratio(m, &p, Peak::Drift, (bound, bound), ("noncausal", "ideal", "ideal RILD"));
-            peak_ratio(m, &p, Peak::Drift, (of, of), (bound, "bound", bound));
-        }
+        put_bounds(m, &p, r)?;
+        put_cfb_decomposition(m, &p, r)?;
         for (n, hz) in r.summary.scalogram_bands_hz.iter().enumerate() {
             m.put(
                 &format!("{p}/noncausal/scalogram_band{}_hz", n + 1),
@@ -421,6 +480,7 @@ fn specimen(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyError> 
             peak_ratio(m, &p, Peak::Force, (law, law), ("passive-off", "passive_off", "passive-off"));
         }
         peak_ratio(m, &p, Peak::Force, ("cfb", "CFB"), ("noncausal", "ideal", "ideal RILD"));
+        put_cfb_decomposition(m, &p, r)?;
         if rec == "eta-0.6/kobe" {
             m.figure(
                 name,
@@ -479,6 +539,7 @@ fn shake_table_inter_story(dir: &Path, m: &mut Measured) -> Result<(), StudyErro
             peak_ratio(m, &p, peak, ("cfb", "CFB"), ("passive-on", "passive_on", "passive-on"));
         }
         peak_ratio(m, &p, Peak::Drift, ("cfb", "CFB"), ("passive-off", "passive_off", "passive-off"));
+        put_cfb_decomposition(m, &p, r)?;
         peak_ratio(
             m,
             &p,

@@ -29,13 +29,46 @@ pub fn noncausal(
     ground_m_per_s2: &[f64],
     dt_s: f64,
 ) -> Result<Signals, StudyError> {
-    let err = |source| StudyError::Analysis { context: "noncausal reference", source };
+    let rild = ElementKind::Rild { loss_factor: spec.loss_factor };
+    linear(
+        spec,
+        rild,
+        ("noncausal reference", "ideal RILD across the isolation story"),
+        ground_m_per_s2,
+        dt_s,
+    )
+}
+
+/// The same structure with the causal filter (CFB, continuous all-pass at
+/// `filter_frequency_hz`, loss factor `η`) producing its force exactly, with no damper and no
+/// actuator: the part of a fixed-CFB run's gap to [`noncausal`] that is the filter's
+/// causality alone (CFB is linear, so the frequency-domain solution is exact).
+pub fn causal_filter(
+    spec: &ReferenceSpec<'_>,
+    filter_frequency_hz: f64,
+    ground_m_per_s2: &[f64],
+    dt_s: f64,
+) -> Result<Signals, StudyError> {
+    let cfb = ElementKind::Cfb {
+        loss_factor: spec.loss_factor,
+        filter_frequency_rad_s: std::f64::consts::TAU * filter_frequency_hz,
+    };
+    linear(spec, cfb, ("CFB with ideal force", "CFB across the isolation story"), ground_m_per_s2, dt_s)
+}
+
+/// The frequency-domain response with one linear `kind` across the interface link.
+fn linear(
+    spec: &ReferenceSpec<'_>,
+    kind: ElementKind,
+    (context, element_context): (&'static str, &'static str),
+    ground_m_per_s2: &[f64],
+    dt_s: f64,
+) -> Result<Signals, StudyError> {
+    let err = |source| StudyError::Analysis { context, source };
     let s = spec.structure;
     let label = &s.links()[spec.link].label;
-    let element =
-        Element::new(s, label, ElementKind::Rild { loss_factor: spec.loss_factor }).map_err(|source| {
-            StudyError::Analysis { context: "ideal RILD across the isolation story", source }
-        })?;
+    let element = Element::new(s, label, kind)
+        .map_err(|source| StudyError::Analysis { context: element_context, source })?;
     let model = FrequencyDomainModel::new(s, &[element]).map_err(err)?;
     let padding = Padding::default();
     let solve = |outputs: &[Output]| model.response(ground_m_per_s2, dt_s, outputs, &padding).map_err(err);

@@ -21,7 +21,7 @@ use crate::config::{CompensatorChoice, ControllerSpec};
 use crate::experiment::Experiment;
 use crate::figures::{self, FigureSet};
 use crate::metrics::{MetricSpec, cwt_ridge, frequency_tracking, summarise};
-use crate::reference::{ReferenceSpec, noncausal};
+use crate::reference::{ReferenceSpec, causal_filter, noncausal};
 use crate::signals::{Signal, Signals};
 use crate::summary::{FaultSteps, RunSummary, Summary, table};
 use crate::{StudyError, timeseries};
@@ -215,10 +215,14 @@ fn run_record<E: Experiment>(
     let staged = ctx.output.stage(record_folder(&record.name, scale))?;
     let reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
     let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
+    let cfb = causal_filter(&reference_spec, shared.cfb_frequency_hz, &ground, shared.dt_s)?;
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let fault_windows = config.fault_windows()?;
     let runs = run_cases(config, p, &loaded, &fault_windows, ctx)?;
-    let summary = summary_of(name, config, p, &loaded, &fault_windows, runs.rows);
+    let mut summary = summary_of(name, config, p, &loaded, &fault_windows, runs.rows);
+    let spec = metric_spec(config, p);
+    summary.cfb_with_ideal_force =
+        Some(summarise("cfb-ideal-force", &cfb, Some(&loaded.reference), &spec, None));
     write_record(config, p, &loaded, &summary, &runs.cases, staged.path(), ctx.options.figures)?;
     if let Some(stopped_at_s) = summary.stopped_at_s {
         let out_dir = staged.keep_incomplete()?;
@@ -227,6 +231,17 @@ fn run_record<E: Experiment>(
     ctx.observer.report(&header(config, p, record, scale, loaded.ground.len(), &summary)?);
     let out_dir = staged.commit()?;
     Ok(RecordResult { summary, out_dir })
+}
+
+/// What the metrics of every row read: the interface link, the floor above it, the step, ηk.
+fn metric_spec<E: Experiment>(config: &E, p: &Prepared) -> MetricSpec {
+    let shared = config.shared();
+    MetricSpec {
+        link: p.link,
+        floor: p.floor,
+        dt_s: shared.dt_s,
+        eta_k_n_per_m: shared.loss_factor * p.stiffness_n_per_m,
+    }
 }
 
 /// Runs every controller of the record: in parallel on the pool unless paced (paced cases own
@@ -240,12 +255,7 @@ fn run_cases<E: Experiment>(
     ctx: &Context<'_>,
 ) -> Result<RecordRuns, StudyError> {
     let shared = config.shared();
-    let spec = MetricSpec {
-        link: p.link,
-        floor: p.floor,
-        dt_s: shared.dt_s,
-        eta_k_n_per_m: shared.loss_factor * p.stiffness_n_per_m,
-    };
+    let spec = metric_spec(config, p);
     let case = |controller: &ControllerSpec, observer: &dyn Observer| {
         run_case(config, p, loaded, &spec, fault_windows, controller, ctx.options.paced, observer)
     };
@@ -368,6 +378,7 @@ fn summary_of<E: Experiment>(
         stopped_at_s,
         scalogram_bands_hz: crate::metrics::scalogram_bands_hz(&loaded.ridge.scalogram, 2),
         warnings: loaded.warnings.clone(),
+        cfb_with_ideal_force: None,
     }
 }
 

@@ -173,6 +173,11 @@ pub struct Summary {
     /// Inputs that are legal but suspicious (also printed on stderr).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// The fixed CFB's force produced exactly (linear, frequency domain; no damper, no
+    /// actuator), against the noncausal reference: the filter's causality alone
+    /// (`crate::reference::causal_filter`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cfb_with_ideal_force: Option<RunSummary>,
 }
 
 /// Formats the runs as a fixed-width text table (peaks, RMS, NRMSE in %). `track_dis` is the
@@ -181,7 +186,9 @@ pub struct Summary {
 pub fn table(summary: &Summary) -> String {
     use std::fmt::Write as _;
     // Names longer than the usual 14 characters widen the first column for every row.
-    let w = summary.runs.iter().map(|r| r.controller.chars().count()).max().unwrap_or(0).max(14);
+    // The CFB-with-ideal-force row (the filter's causality alone) is shown last.
+    let rows = || summary.runs.iter().chain(&summary.cfb_with_ideal_force);
+    let w = rows().map(|r| r.controller.chars().count()).max().unwrap_or(0).max(14);
     let mut s = format!(
         "{:<w$} {:>10} {:>10} {:>11} {:>11} {:>10} {:>8} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}  {}\n",
         "controller",
@@ -219,7 +226,7 @@ pub fn table(summary: &Summary) -> String {
         "(Hz)"
     );
     let opt = |v: Option<f64>, scale: f64| v.map_or("-".to_owned(), |v| format!("{:.2}", v * scale));
-    for r in &summary.runs {
+    for r in rows() {
         let _ = writeln!(
             s,
             "{:<w$} {:>10.4} {:>10.4} {:>11.3} {:>11.3} {:>10.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>9} {:>9} {:>7.3} {:>7}  {}",

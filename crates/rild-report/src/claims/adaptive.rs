@@ -8,6 +8,13 @@ use crate::claim::{Claim, own, setting, src, unsupported};
 
 const LAWS: [&str; 2] = ["adaptive-vd", "adaptive-ad"];
 
+/// Each semi-active bound and the law whose desired force it clips.
+const BOUNDS: [(&str, &str); 3] = [
+    ("semi-active-bound-cfb", "cfb"),
+    ("semi-active-bound-vd", "adaptive-vd"),
+    ("semi-active-bound-ad", "adaptive-ad"),
+];
+
 /// How the frequency-tracking rows are read.
 const Q4: &str = "Q4: mean |estimate − energy-weighted scalogram frequency| over the 5–95 % Arias window of the ground motion, over the mean weighted frequency there; the argmax-ridge deviation over the whole record is shown below as our own finding";
 
@@ -52,22 +59,28 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
     c.push(src(b("cfb_accel_ratio_kobe_minus_hachinohe"), "the adaptive laws' benefit is clearer under Kobe: CFB's acceleration excess over ideal is larger there", K, (B9, Difference(Up)), "implied rather than stated: the source says the benefit is \"even clearer\" and CFB's peaks \"high\"; rule Δ"));
     for law in LAWS {
         let q = |rec: &str, what: &str| b(&format!("{rec}/{law}/{what}"));
-        c.push(src(q("hachinohe", "drift_over_cfb"), format!("50 % Hachinohe: fixed CFB's drift peak is slightly higher than {law}'s"), H, (B8, Compare(Down)), "adaptive / CFB, the estimators' window zero-filled until it is full (our reading of §9.3.3; docs/theory.md §7); the peaks fall at about 4.1 s, just as the window fills, and the hold and grow rows among our findings show the other two settings: none makes the adaptive peak lower"));
+        let tag = law.trim_start_matches("adaptive-");
+        let bound = |rec: &str| format!("base-isolated/{rec}/semi-active-bound-{tag}");
+        let h_bound = format!("{{base-isolated/hachinohe/semi-active-bound-cfb/drift_over_bound_{tag}}}");
+        c.push(src(q("hachinohe", "drift_over_cfb"), format!("50 % Hachinohe: fixed CFB's drift peak is slightly higher than {law}'s"), H, (B8, Compare(Down)), format!("adaptive / CFB, the estimators' window zero-filled until it is full (our reading of §9.3.3; docs/theory.md §7); the peaks fall at about 4.1 s, just as the window fills, and the hold and grow rows among our findings show the other two settings: none makes the adaptive peak lower. Not the tracking: the run's peak is {{{}}} of its semi-active bound's, and even the bounds (the desired forces without lag) give CFB {h_bound} of {law}'s peak drift; the difference is in the laws' desired forces", q("hachinohe", "drift_over_bound"))));
         c.push(src(
             q("hachinohe", "accel_over_cfb"),
             "… and its acceleration peak too".to_owned(),
             H,
             (B8, Compare(Down)),
-            "as above",
+            format!(
+                "as above; the run's acceleration peak is {{{}}} of its semi-active bound's",
+                q("hachinohe", "accel_over_bound")
+            ),
         ));
         c.push(src(
             q("hachinohe", "abs_skew_over_cfb"),
             format!("50 % Hachinohe: {law} is more in phase with noncausal RILD than fixed CFB"),
             H,
             (B9, Compare(Down)),
-            "|skew| of the law / |skew| of CFB (Q3)",
+            format!("|skew| of the law / |skew| of CFB (Q3); {law}'s skew is {{{}}} against CFB's {{base-isolated/hachinohe/cfb/loop_skew}} and its lag-free semi-active bound's {{{}/loop_skew}}: the law's estimate, not the tracking", q("hachinohe", "loop_skew"), bound("hachinohe")),
         ));
-        c.push(src(q("hachinohe", "scalogram_deviation"), format!("50 % Hachinohe: {law} estimates the response frequency very well against the CWT of the noncausal drift"), HF, (B4, Deviation), Q4));
+        c.push(src(q("hachinohe", "scalogram_deviation"), format!("50 % Hachinohe: {law} estimates the response frequency very well against the CWT of the noncausal drift"), HF, (B4, Deviation), format!("{Q4}. The estimator's own deviation, not the loop's: fed the ideal response offline it deviates {{{}}}, and its estimate lags the weighted frequency by {{{}}}: the V-D and A-D estimates average over a 4 s (T_n) window (§9.3) and so trail a frequency that changes within it", q("hachinohe", "offline_scalogram_deviation"), q("hachinohe", "lag_s"))));
         c.push(src(
             q("kobe", "accel_over_cfb"),
             format!("30 % Kobe: {law} has lower acceleration peaks than fixed CFB"),
@@ -80,32 +93,41 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
             format!("30 % Kobe: {law} suppresses the drift better than fixed CFB"),
             SUM,
             (B9, Compare(Down)),
-            "the Kobe paragraph speaks of acceleration; drift is in the chapter's summaries",
+            format!("the Kobe paragraph speaks of acceleration; drift is in the chapter's summaries. With this damper no law does much better: the lag-free semi-active bounds give CFB {{base-isolated/kobe/semi-active-bound-cfb/drift_over_bound_{tag}}} of {law}'s peak drift, and the run is {{{}}} of its bound; {law}'s estimate runs {{{}}} above the scalogram's frequency (the Q4 row), which tunes its filter above the response and softens it", q("kobe", "drift_over_bound"), q("kobe", "weighted_bias_hz")),
         ));
         c.push(src(
             q("kobe", "abs_skew_over_cfb"),
             format!("30 % Kobe: {law}'s loop is closer to ideal than CFB's"),
             "§11.4, l.3778–3779",
             (B9, Compare(Down)),
-            "|skew| ratio; general statement of the conclusions",
+            format!("|skew| ratio; general statement of the conclusions. {law}'s loop leans the other way ({{{}}} against CFB's {{base-isolated/kobe/cfb/loop_skew}}): its estimate runs {{{}}} above the scalogram's frequency (a broadband response's RMS frequency, docs/theory.md §7), so its filter is tuned above the response and acts as a softening stiffness; its lag-free semi-active bound has {{{}/loop_skew}}, so the skew is the law's, not the tracking's", q("kobe", "loop_skew"), q("kobe", "weighted_bias_hz"), bound("kobe")),
         ));
-        c.push(src(q("kobe", "scalogram_deviation"), format!("30 % Kobe: {law}'s estimate almost equals the CWT's frequency, above all in the strong motion"), K, (B4, Deviation), "Q4; V-D and A-D return the response's RMS frequency (docs/theory.md §7), which Kobe's broadband strong motion (scalogram energy over 0.25–1 Hz) pulls above the energy-weighted mean; the offline row among our findings feeds the same estimator the ideal response"));
+        c.push(src(q("kobe", "scalogram_deviation"), format!("30 % Kobe: {law}'s estimate almost equals the CWT's frequency, above all in the strong motion"), K, (B4, Deviation), format!("Q4; V-D and A-D return the response's RMS frequency (docs/theory.md §7), which Kobe's broadband strong motion (scalogram energy over 0.25–1 Hz) pulls above the energy-weighted mean (bias {{{}}}); fed the ideal response offline the same estimator deviates {{{}}}, so the deviation is the estimator's definition, not the loop's", q("kobe", "weighted_bias_hz"), q("kobe", "offline_scalogram_deviation"))));
         for rec in ["hachinohe", "kobe"] {
             c.push(src(
                 q(rec, "nrmse_drift_over_cfb"),
                 format!("{rec}: {law} mimics ideal RILD better than fixed CFB"),
                 SUM,
                 (B9, Compare(Down)),
-                "drift NRMSE against ideal, law / CFB",
+                format!("drift NRMSE against ideal, law / CFB. The laws' desired forces, not the tracking: the lag-free semi-active bounds already rank them so ({{{}/nrmse_drift}} for {law}, {{base-isolated/{rec}/semi-active-bound-cfb/nrmse_drift}} for CFB)", bound(rec)),
             ));
             c.push(src(
                 q(rec, "drift_over_ideal"),
                 format!("{rec}: {law}'s RTHS drift compares well with the noncausal simulation"),
                 ALL,
                 (B5, Ratio(1.0)),
-                "Q1",
+                format!("Q1. The damper and the law, not the tracking: {law}'s lag-free semi-active bound gives {{{}/drift_over_ideal}} and the run is {{{}}} of it", bound(rec), q(rec, "drift_over_bound")),
             ));
-            c.push(src(q(rec, "nrmse_drift"), format!("{rec}: … (whole history)"), ALL, (B5, Nrmse), "Q2"));
+            c.push(src(
+                q(rec, "nrmse_drift"),
+                format!("{rec}: … (whole history)"),
+                ALL,
+                (B5, Nrmse),
+                format!(
+                    "Q2; the lag-free semi-active bound has {{{}/nrmse_drift}}: the tracking adds little",
+                    bound(rec)
+                ),
+            ));
         }
         c.push(src(
             q("kobe", "drift_over_passive_on"),
@@ -172,8 +194,26 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
         "30 % Kobe, CFB at 1.57 rad/s: the 200 kN damper's measured force tracks the desired one very well",
         "§9.4.1, Fig. 9.7 (p. 122), l.3132–3141",
         (B4, Nrmse),
-        "Q2 on measured against desired force",
+        "Q2 on measured against desired force. Mostly the damper's passivity: for part of each cycle CFB's desired force pushes with the motion, which a semi-active damper cannot do; the lag-free semi-active bound, clipped to what the damper can give, already has {base-isolated/kobe/semi-active-bound-cfb/force_tracking_nrmse}, and where the desired force is dissipative the run tracks it within {base-isolated/kobe/cfb/force_tracking_nrmse_dissipative}. A model difference too: our tracking law is the lag-aware one (the scenario's choice, issue 12), not the source's over-driven back-driven clipped law (l.3132–3134), and our damper is representative (its 14 kN off-state yield against the source's 18 kN residual force, l.3140–3141)",
     ));
+    for rec in ["hachinohe", "kobe"] {
+        super::decomposition::cfb_ideal_force(c, &b(rec));
+        super::decomposition::bounds(c, &b(rec), &BOUNDS);
+        for law in ["cfb", "adaptive-vd", "adaptive-ad"] {
+            c.push(own(
+                b(&format!("{rec}/{law}/force_tracking_nrmse_dissipative")),
+                format!("{rec}: {law}'s measured against desired force where the desired force is dissipative, NRMSE"),
+                "the part of the force tracking a semi-active damper can do at all",
+            ));
+        }
+        for law in LAWS {
+            c.push(own(
+                b(&format!("{rec}/{law}/weighted_bias_hz")),
+                format!("{rec}: {law}'s mean estimate − energy-weighted scalogram frequency over the strong motion, Hz"),
+                "the sign of Q4's deviation: above (positive) or below the scalogram",
+            ));
+        }
+    }
 }
 
 pub(super) fn inter_story(c: &mut Vec<Claim>) {
@@ -183,6 +223,7 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
     const SAT: &str = "substitute record (Chi-Chi CHY101 N for Sakishima), scaled so that ideal RILD's peak force across story 10 is 80 % of the twenty dampers' 4 MN (3.2 MN), so the rows measure control, not saturation";
     let p = |q: &str| format!("inter-story/{q}");
     for law in LAWS {
+        let tag = law.trim_start_matches("adaptive-");
         c.push(src(
             p(&format!("hachinohe/{law}/drift_over_cfb")),
             format!("20 % Hachinohe: {law} and fixed CFB perform similarly (drift)"),
@@ -202,7 +243,7 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
             format!("20 % Hachinohe: {law}'s dominant frequency matches the CWT well"),
             HF,
             (B5, Deviation),
-            Q4,
+            format!("{Q4}. The estimator's own deviation, not the loop's: fed the ideal response offline it deviates {{inter-story/hachinohe/{law}/offline_scalogram_deviation}}, and it lags the weighted frequency by {{inter-story/hachinohe/{law}/lag_s}} (a 4 s window, §9.3)"),
         ));
         c.push(own(
             p(&format!("hachinohe/{law}/lag_s")),
@@ -219,14 +260,14 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
             format!("long-period record: fixed CFB's drift is much higher than {law}'s"),
             LP,
             (B10, Compare(Up)),
-            SAT,
+            format!("{SAT}. The damper's passivity takes away most of CFB's disadvantage: with its force exact, CFB's peak drift would be {{inter-story/long-period/cfb-ideal-force/drift_over_ideal}} of ideal RILD's (the record's content lies far below the 1.02 Hz tuning, where CFB is a negative stiffness: loop skew {{inter-story/long-period/cfb-ideal-force/loop_skew}}); the dampers cannot give the part of that force that pushes with the motion, so CFB's lag-free semi-active bound is only {{inter-story/long-period/semi-active-bound-cfb/drift_over_bound_{tag}}} of {law}'s bound, and the run's ratio follows it"),
         ));
         c.push(src(
             p(&format!("long-period/{law}/loop_skew")),
             format!("long-period record: {law}'s loop is in phase, matching ideal RILD"),
             LP,
             (B13, InPhase { strict: false }),
-            SAT,
+            format!("{SAT}. Not the tracking: {law}'s lag-free semi-active bound has skew {{inter-story/long-period/semi-active-bound-{tag}/loop_skew}} and the run's peak drift is {{inter-story/long-period/{law}/drift_over_bound}} of the bound's; the estimate runs {{inter-story/long-period/{law}/weighted_bias_hz}} above the scalogram's frequency (a broadband response's RMS frequency, docs/theory.md §7), so the filter is tuned above the response and softens it"),
         ));
     }
     c.push(src(
@@ -234,7 +275,7 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
         "20 % Hachinohe: the superstructure content makes CFB's loop slightly negatively skewed",
         "§9.5.1.2, l.3293–3298",
         (B8, Skew(Down)),
-        "Q3",
+        "Q3. The sign is the source's, the size the filter's: with its force exact, CFB tuned at the substructure's 1.02 Hz has skew {inter-story/hachinohe/cfb-ideal-force/loop_skew} under the 0.3 Hz superstructure response; the dampers give only the part of that force that opposes the motion, which brings the lag-free semi-active bound to {inter-story/hachinohe/semi-active-bound-cfb/loop_skew} and the run to this; \"slightly\" (B8: down to −0.10) would need less softening than this building and record give",
     ));
     c.push(src(
         p("long-period/cfb/loop_skew"),
@@ -244,18 +285,8 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
         SAT,
     ));
     for rec in ["hachinohe", "long-period"] {
-        for (bound, of) in [
-            ("semi-active-bound-cfb", "cfb"),
-            ("semi-active-bound-vd", "adaptive-vd"),
-            ("semi-active-bound-ad", "adaptive-ad"),
-        ] {
-            c.push(own(p(&format!("{rec}/{bound}/drift_over_ideal")), format!("{rec}: {of}'s desired force applied without lag, clipped to what the dampers can give (semi-active bound): peak drift / ideal RILD's"), "issue 32 item c: the best any tracking law can do with this force; the gap to 1 is the damper's passivity and capacity"));
-            c.push(own(
-                p(&format!("{rec}/{of}/drift_over_bound")),
-                format!("{rec}: {of}'s RTHS peak drift / its semi-active bound's"),
-                "the gap to 1 is the tracking's (lag, residual force)",
-            ));
-        }
+        super::decomposition::bounds(c, &p(rec), &BOUNDS);
+        super::decomposition::cfb_ideal_force(c, &p(rec));
     }
     c.push(unsupported(
         p("long-period/noncausal/peak_drift_m"),
@@ -264,7 +295,7 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
         "the record is not public; Chi-Chi CHY101 N stands in, scaled by us (shown: its ideal peak drift, m)",
     ));
     for (n, f) in [(1, 0.3), (2, 1.0)] {
-        c.push(src(p(&format!("hachinohe/noncausal/scalogram_band{n}_hz")), format!("20 % Hachinohe: the CWT of the noncausal drift has a main band around {f} Hz"), HF, (B3, Ratio(f)), "the two largest peaks over frequency of the scalogram energy integrated over the record, ascending"));
+        c.push(src(p(&format!("hachinohe/noncausal/scalogram_band{n}_hz")), format!("20 % Hachinohe: the CWT of the noncausal drift has a main band around {f} Hz"), HF, (B3, Ratio(f)), if n == 1 { "the two largest peaks over frequency of the scalogram energy integrated over the record, ascending. Open, no model difference found: the building's first mode is at {modal/inter-story-isolated-14story/f1} and ideal RILD adds no stiffness, and the second band ({inter-story/hachinohe/noncausal/scalogram_band2_hz}) is the source's 1.0 Hz; our first band is the peak of the energy integrated over the whole record, the source's is read off Fig. 9.14 by eye" } else { "the two largest peaks over frequency of the scalogram energy integrated over the record, ascending" }));
     }
 }
 

@@ -32,7 +32,7 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
             format!("5-story building without the damper: {z} % damping in mode {n}"),
             FIVE,
             (B2, printed(z, 2)),
-            "a calibration: our fixture's damping column is scaled to these ratios, because Table 9.1's printed column gives 1.7 % in mode 1 (see our own finding below)",
+            "a calibration: Table 9.1's damping column as printed gives {modal/base-isolated-5story-printed/zeta1} in mode 1 (our own finding below), so our fixture multiplies the whole column by the round factor 3 (fixtures/structures/base-isolated-5story.ron; one uniform factor cannot fit the three modes, whose own factors are 3.02, 2.84 and 2.96), which gives {modal/base-isolated-5story/zeta1}, {modal/base-isolated-5story/zeta2} and {modal/base-isolated-5story/zeta3}: mode 1 falls 0.006 points short of the printed 4.97 %, a choice of ours, not a defect",
         ));
     }
     c.push(own(
@@ -86,6 +86,11 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
         [(0.29, 5.0, 0), (1.05, 3.9, 1), (2.93, 9.64, 2), (4.95, 16.0, 0), (6.92, 5.63, 2), (7.26, 22.4, 1)];
     for (j, (f, z, zd)) in whole.into_iter().enumerate() {
         let n = j + 1;
+        let damping_note = if n >= 5 {
+            "the source's two ratios of modes 5 and 6, paired the other way: our 6.92 Hz mode ({modal/inter-story-isolated-14story/f5}) has {modal/inter-story-isolated-14story/zeta5} and our 7.26 Hz mode ({modal/inter-story-isolated-14story/f6}) {modal/inter-story-isolated-14story/zeta6}, each the other mode's printed ratio to its digits; in our model (the printed masses, stiffnesses and damping) the 7.26 Hz mode is the one whose largest story drift is across the isolation story (isolation drift over the largest story drift: {modal/inter-story-isolated-14story/isolation_drift_share6} against {modal/inter-story-isolated-14story/isolation_drift_share5} for the 6.92 Hz mode, our own findings below), which l.3091–3093 gives as the reason for mode 5's low ratio, so the source's list most likely swaps the two ratios (our ratios are those of the damped modes, matched to the undamped ones by ascending |λ|)"
+        } else {
+            "printed; the source does not say how it extracts the ratios of this non-classically damped model (our modal analysis: complex modes)"
+        };
         c.push(src(
             format!("modal/inter-story-isolated-14story/f{n}"),
             format!("whole 14-story building, no supplemental damping: mode {n} at {f} Hz"),
@@ -98,7 +103,14 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
             format!("… with {z} % damping in mode {n}"),
             WHOLE,
             (B2, printed(z, zd)),
-            "printed; the source does not say how it extracts the ratios of this non-classically damped model (our modal analysis: complex modes)",
+            damping_note,
+        ));
+    }
+    for n in [5, 6] {
+        c.push(own(
+            format!("modal/inter-story-isolated-14story/isolation_drift_share{n}"),
+            format!("whole 14-story building: mode {n}'s drift across the isolation story over its largest story drift"),
+            "shows which of modes 5 and 6 moves the isolation layer (the pairing of the damping rows above)",
         ));
     }
     c.push(src(
@@ -127,7 +139,7 @@ pub(super) fn modal(c: &mut Vec<Claim>) {
             format!("10-DOF prototype: mode {n} at {f} Hz"),
             PROTO,
             (B2, printed(f, 2)),
-            "printed to two decimals",
+            "printed to two decimals; our fixture is Table 7.1 as printed (p. 70, l.2079–2092) and its undamped modes are ours; the same model's damping ratios agree with the printed ones to their digits (rows below), so the model is the table's and the printed frequencies of modes 2–5 (0.83, 2.32, 3.88, 5.49 Hz) do not follow from it ({modal/inter-story-prototype-10dof/f2}, {modal/inter-story-prototype-10dof/f3}, {modal/inter-story-prototype-10dof/f4}, {modal/inter-story-prototype-10dof/f5}): an inconsistency of the source, largest in mode 4",
         ));
         c.push(src(
             format!("modal/inter-story-prototype-10dof/zeta{n}"),
@@ -156,9 +168,15 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
         "50 % Hachinohe: the causal (CFB) displacement agrees very well with the noncausal one (peaks)",
         H,
         (B4, Ratio(1.0)),
-        "Q1",
+        "Q1. The filter first, then the loop: CFB with its force exact gives {shake-table-specimen/eta-0.6/hachinohe/cfb-ideal-force/drift_over_ideal} (the filter's causality alone) and the run is {shake-table-specimen/eta-0.6/hachinohe/cfb/drift_over_cfb_ideal_force} of that (the damper's passivity and 48.9 N floor, the table)",
     ));
-    c.push(src(p("eta-0.6/hachinohe/cfb/nrmse_drift"), "… (whole history)", H, (B4, Nrmse), "Q2"));
+    c.push(src(
+        p("eta-0.6/hachinohe/cfb/nrmse_drift"),
+        "… (whole history)",
+        H,
+        (B4, Nrmse),
+        "Q2; CFB with its force exact already has {shake-table-specimen/eta-0.6/hachinohe/cfb-ideal-force/nrmse_drift}, the damper and the table add the rest",
+    ));
     c.push(src(
         p("eta-0.6/hachinohe/cfb/accel_over_ideal"),
         "50 % Hachinohe: the causal acceleration peaks exceed the noncausal ones",
@@ -171,16 +189,16 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
         "50 % Hachinohe: the measured force agrees very well with the noncausal force (peaks)",
         H,
         (B4, Ratio(1.0)),
-        "Q1",
+        "Q1. The filter's, not the damper's: CFB with its force exact peaks at {shake-table-specimen/eta-0.6/hachinohe/cfb-ideal-force/force_over_ideal} of ideal RILD's force and the measured peak is {shake-table-specimen/eta-0.6/hachinohe/cfb/force_over_cfb_ideal_force} of that: the damper gives the filter's force, and the filter's force is not the noncausal one",
     ));
     c.push(src(
         p("eta-0.6/hachinohe/cfb/loop_skew"),
         "… and its loop is that of RILD",
         H,
         (B13, InPhase { strict: false }),
-        "Q3",
+        "Q3. The filter's: with its force exact, CFB's loop has skew {shake-table-specimen/eta-0.6/hachinohe/cfb-ideal-force/loop_skew} (Hachinohe has content above f_n, where CFB stiffens, §5.3.2 l.1723–1724); the damper's loop is less skewed than that, not more",
     ));
-    c.push(src(p("eta-0.6/hachinohe/passive-off/peak_force_n"), "at 0 V the damper cannot go below about 0.1 kN except at very small velocities", "§6.1.2, p. 60, l.1892–1895", (B3, Ratio(100.0)), "the passive-off run's peak force; Eq. 6.1 itself gives 48.9 N at 0 V (l.1865), which our damper reconciles with the text's 0.1 kN by a viscous term (docs/devices.md §1)"));
+    c.push(src(p("eta-0.6/hachinohe/passive-off/peak_force_n"), "at 0 V the damper cannot go below about 0.1 kN except at very small velocities", "§6.1.2, p. 60, l.1892–1895", (B3, Ratio(100.0)), "the passive-off run's peak force; an inconsistency of the source: its own Eq. 6.1 (l.1865), the damper model it designs the tracking law with, gives 48.9 N at 0 V, half the text's 0.1 kN, and our damper follows the equation (docs/devices.md §1), so the run's peak is the equation's constant"));
     c.push(src(
         p("eta-0.6/kobe/cfb/drift_over_ideal"),
         "30 % Kobe: the causal displacement resembles the noncausal one closely (peaks)",
@@ -188,13 +206,19 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
         (B5, Ratio(1.0)),
         "Q1",
     ));
-    c.push(src(p("eta-0.6/kobe/cfb/nrmse_drift"), "… (whole history)", K, (B5, Nrmse), "Q2"));
+    c.push(src(
+        p("eta-0.6/kobe/cfb/nrmse_drift"),
+        "… (whole history)",
+        K,
+        (B5, Nrmse),
+        "Q2. Mostly the loop: CFB with its force exact has {shake-table-specimen/eta-0.6/kobe/cfb-ideal-force/nrmse_drift}; the damper (it cannot push with the motion and never goes below Eq. 6.1's 48.9 N) and the table add the rest, and the run's peak drift is {shake-table-specimen/eta-0.6/kobe/cfb/drift_over_cfb_ideal_force} of the filter's",
+    ));
     c.push(src(
         p("eta-0.6/kobe/cfb/force_over_ideal"),
         "30 % Kobe: the force resembles the noncausal one closely (peaks)",
         K,
         (B5, Ratio(1.0)),
-        "Q1",
+        "Q1. The filter's: CFB with its force exact peaks at {shake-table-specimen/eta-0.6/kobe/cfb-ideal-force/force_over_ideal} of ideal RILD's force, the measured peak at {shake-table-specimen/eta-0.6/kobe/cfb/force_over_cfb_ideal_force} of that",
     ));
     c.push(src(
         p("eta-0.6/kobe/cfb/accel_over_ideal"),
@@ -208,7 +232,7 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
         "… more so than under Hachinohe (forced response away from f_n)",
         K,
         (B9, Difference(Up)),
-        "rule Δ on CFB/ideal peak acceleration",
+        "rule Δ on CFB/ideal peak acceleration. The filter alone shows it: with its force exact CFB gives {shake-table-specimen/eta-0.6/kobe/cfb-ideal-force/accel_over_ideal} under Kobe against {shake-table-specimen/eta-0.6/hachinohe/cfb-ideal-force/accel_over_ideal} under Hachinohe; the runs give {shake-table-specimen/eta-0.6/kobe/cfb/accel_over_ideal} and {shake-table-specimen/eta-0.6/hachinohe/cfb/accel_over_ideal}: the damper and the table flatten the difference",
     ));
     c.push(src(
         p("eta-0.6/kobe/cfb/loop_skew"),
@@ -230,7 +254,7 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
             format!("η = {eta}, 50 % Hachinohe: the causal loop lies inside passive-on's (30 V)"),
             LOOPS,
             (B9, Compare(Down)),
-            "peak force below passive-on's",
+            if eta == "0.4" { "peak force below passive-on's".into() } else { format!("peak force below passive-on's. The response asks for more: ideal RILD's own peak force is {{shake-table-specimen/eta-{eta}/hachinohe/noncausal/peak_force_n}} and CFB's with its force exact {{shake-table-specimen/eta-{eta}/hachinohe/cfb-ideal-force/peak_force_n}}, against passive-on's {{shake-table-specimen/eta-{eta}/hachinohe/passive-on/peak_force_n}} (Eq. 6.1 at 30 V); at η = 0.6 no RILD loop of our specimen under 50 % Hachinohe (peak drift {{shake-table-specimen/eta-{eta}/hachinohe/noncausal/peak_drift_m}} with ideal RILD) fits inside passive-on's, so the source's specimen moved less or its passive-on force was larger: a difference of the specimen model or the record's scale that we cannot pin") },
         ));
         c.push(src(
             p(&format!("eta-{eta}/hachinohe/cfb/force_over_passive_off")),
@@ -271,6 +295,14 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
             format!("η = {eta}, kobe: CFB / passive-off peak force"),
             not_ch6,
         ));
+        for rec in ["hachinohe", "kobe"] {
+            super::decomposition::cfb_ideal_force(c, &p(&format!("eta-{eta}/{rec}")));
+            c.push(own(
+                p(&format!("eta-{eta}/{rec}/cfb/force_tracking_nrmse_dissipative")),
+                format!("η = {eta}, {rec}: CFB's measured against desired force where the desired force is dissipative, NRMSE"),
+                "the part of the force tracking a semi-active damper can do at all",
+            ));
+        }
         c.push(own(p(&format!("eta-{eta}/cfb_nrmse_kobe_minus_hachinohe")), format!("η = {eta}: CFB drift NRMSE, Kobe minus Hachinohe"), "§6.2.1 speaks of the loop (graded above on the force NRMSE) and weakens its word for the displacement from \"very good\" to \"close\"; the drift difference is ours"));
     }
 }
@@ -281,6 +313,7 @@ pub(super) fn shake_table_inter_story(c: &mut Vec<Claim>) {
         const VISC: &str = "§7.4.4, Figs. 7.9–7.10 (p. 81–82), l.2271–2293";
         const PASSIVE: &str = "§7.4.3, Figs. 7.7–7.8 (p. 78–79), l.2253–2263";
         let p = |q: &str| format!("shake-table-inter-story/{rec}/{q}");
+        let n = |q: &str| format!("{{shake-table-inter-story/{rec}/{q}}}");
         c.push(src(
             p("cfb/drift_over_ideal"),
             format!("{rec}: the RTHS 10th-story drift matches the noncausal one very well (peaks)"),
@@ -288,20 +321,43 @@ pub(super) fn shake_table_inter_story(c: &mut Vec<Claim>) {
             (B4, Ratio(1.0)),
             "Q1",
         ));
-        c.push(src(p("cfb/nrmse_drift"), format!("{rec}: … (whole history)"), RTHS, (B4, Nrmse), "Q2"));
+        c.push(src(
+            p("cfb/nrmse_drift"),
+            format!("{rec}: … (whole history)"),
+            RTHS,
+            (B4, Nrmse),
+            format!(
+                "Q2. The filter's causality: CFB with its force exact has {} itself",
+                n("cfb-ideal-force/nrmse_drift")
+            ),
+        ));
         c.push(src(
             p("cfb/accel_over_ideal"),
             format!("{rec}: the 10th-floor acceleration matches very well (peaks)"),
             RTHS,
             (B4, Ratio(1.0)),
-            "Q1",
+            format!("Q1. The filter's causality: CFB with its force exact gives {} (tuned at 0.813 Hz, above the isolated floor's response) and the run is {} of that", n("cfb-ideal-force/accel_over_ideal"), n("cfb/accel_over_cfb_ideal_force")),
         ));
+        let force_why = if rec == "kobe" {
+            format!(
+                "Q1. The damper's capacity: ideal RILD asks {} and CFB with its force exact {}, above the 658.9 N the damper gives at its 50 V limit (Eq. 6.1, l.1865), where the run's peak sits ({})",
+                n("noncausal/peak_force_n"),
+                n("cfb-ideal-force/peak_force_n"),
+                n("cfb/peak_force_n")
+            )
+        } else {
+            format!(
+                "Q1. The filter first: CFB with its force exact peaks at {} of ideal RILD's force, and the run at {} of that",
+                n("cfb-ideal-force/force_over_ideal"),
+                n("cfb/force_over_cfb_ideal_force")
+            )
+        };
         c.push(src(
             p("cfb/force_over_ideal"),
             format!("{rec}: the damper force matches very well (peaks)"),
             RTHS,
             (B4, Ratio(1.0)),
-            "Q1",
+            force_why,
         ));
         c.push(src(p("cfb-superstructure/skew_minus_cfb"), format!("{rec}: tuned to the superstructure, the loop is more (positively) skewed than tuned to the substructure"), "§7.4.2, Fig. 7.6 (p. 77), l.2216–2228", (B9, Difference(Up)), "rule Δ on the loop skew; the source shows Kobe"));
         c.push(src(
@@ -316,7 +372,7 @@ pub(super) fn shake_table_inter_story(c: &mut Vec<Claim>) {
             format!("{rec}: in the strong motion CFB's force peaks slightly above passive-on's"),
             PASSIVE,
             (B8, Compare(Up)),
-            "the semi-active voltage limit is above passive-on's 30 V",
+            format!("the semi-active voltage limit (50 V, up to 658.9 N by Eq. 6.1) is above passive-on's 30 V ({}), and our response asks for more than passive-on gives: ideal RILD's own peak force is {} and CFB's with its force exact {}, so CFB's cannot be only slightly above passive-on's; the source's response was smaller against its damper (a difference of the prototype, the specimen or the record's scale that we cannot pin)", n("passive-on/peak_force_n"), n("noncausal/peak_force_n"), n("cfb-ideal-force/peak_force_n")),
         ));
         c.push(src(
             p("cfb/drift_over_passive_on"),
@@ -366,6 +422,14 @@ pub(super) fn shake_table_inter_story(c: &mut Vec<Claim>) {
             p("viscous/coefficient"),
             format!("{rec}: the matched viscous coefficient, N·s/m"),
             "the source prints no value",
+        ));
+        super::decomposition::cfb_ideal_force(c, &format!("shake-table-inter-story/{rec}"));
+        c.push(own(
+            p("cfb/force_tracking_nrmse_dissipative"),
+            format!(
+                "{rec}: CFB's measured against desired force where the desired force is dissipative, NRMSE"
+            ),
+            "the part of the force tracking a semi-active damper can do at all",
         ));
     }
 }

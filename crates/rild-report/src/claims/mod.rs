@@ -10,6 +10,7 @@
 mod adaptive;
 mod buildings;
 mod car;
+mod decomposition;
 pub(crate) mod external;
 mod sdof;
 

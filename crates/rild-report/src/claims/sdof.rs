@@ -128,7 +128,7 @@ pub(super) fn damping_types(c: &mut Vec<Claim>) {
         (B2, Printed { value: 0.25, half_unit: 0.005 }),
         "ηk / (2πc) with the source's ηk = 4910 N/m and c = 3134 N·s/m, against 0.25 Hz",
     ));
-    c.push(setting(p("energy_spread"), "the three elements dissipate identical energy per cycle at 0.25 m, 0.25 Hz", F42, (B0, Deviation), "(largest − smallest) / smallest; the source's own printed inputs (c = 3134 N·s/m, ηk = 4910 N/m, N = 981 N) give 964.1, 966.6 and 981.0 J, a spread of 1.75 %: the row checks the source's arithmetic, and our elements use those inputs"));
+    c.push(setting(p("energy_spread"), "the three elements dissipate identical energy per cycle at 0.25 m, 0.25 Hz", F42, (B0, Deviation), "(largest − smallest) / smallest; a rounding of the source's inputs, not a model difference: its printed c = 3134 N·s/m, ηk = 4910 N/m and N = 981 N, which our elements use, give {damping-types/energy_min_j} to {damping-types/energy_max_j} per cycle (our own findings below), so \"identical\" holds only to the three-digit rounding of those inputs"));
     c.push(src(
         p("viscous_force_0p5_over_0p25hz"),
         "as the frequency rises the viscous force becomes much larger",
@@ -183,7 +183,7 @@ pub(super) fn damping_types(c: &mut Vec<Claim>) {
         "MHF (like RILD) has lower acceleration than viscous",
         F43,
         (B9, Compare(Down)),
-        "Q1",
+        "Q1; a model choice the source leaves open: it adjusts the MHF gain for a similar displacement without printing the gain, and ours is the gain that gives RILD's peak drift exactly ({damping-types/mhf_drift_over_rild} of it); at that drift MHF's acceleration peak is within 1 % of viscous's while RILD's is lower by a factor {damping-types/sdof/viscous_accel_over_rild}; the source itself says MHF's square loop can keep its acceleration from falling below a level (l.1285–1288)",
     ));
     c.push(src(
         p("kobe/viscous_drift_over_rild"),
@@ -283,20 +283,22 @@ pub(super) fn causal_models(c: &mut Vec<Claim>) {
         (B10, Compare(Up)),
         "drift NRMSE",
     ));
+    // No model difference found: the same SDOF, η, record and (frequency-domain) method.
+    const EXACT: &str = "Q1; no model difference found: the source's SDOF (5 t, 0.25 Hz), η = 0.4 and full Hachinohe, solved exactly in the frequency domain as the source does (l.1710–1711), and every property of the two models at ω_n is reproduced (rows above); the peaks are larger than \"slightly\" (B8: at most 10 %) because above ω_n both models add stiffness (CFB's storage modulus rises from 0 at ω_n toward +ηk), where Hachinohe has much of its content (l.1723–1724); the source's figures print no number to compare";
     for model in ["cfb", "makris"] {
         c.push(src(
             p(&format!("{model}/accel_over_ideal")),
             format!("{model}'s acceleration peak is slightly larger than ideal RILD's"),
             F58,
             (B8, Compare(Up)),
-            "Q1",
+            EXACT,
         ));
         c.push(src(
             p(&format!("{model}/force_over_ideal")),
             "… and its force peak".to_owned(),
             F58,
             (B8, Compare(Up)),
-            "Q1",
+            "as above",
         ));
     }
     c.push(src(

@@ -307,6 +307,7 @@ pub(super) fn specimen(c: &mut Vec<Claim>) {
     }
 }
 
+#[allow(clippy::too_many_lines, reason = "one table of the section's statements")]
 pub(super) fn shake_table_inter_story(c: &mut Vec<Claim>) {
     for rec in ["kobe", "northridge"] {
         const RTHS: &str = "§7.4.1, Figs. 7.4–7.5 (p. 75–76), l.2190–2196";

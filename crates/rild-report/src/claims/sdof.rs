@@ -222,6 +222,8 @@ pub(super) fn damping_types(c: &mut Vec<Claim>) {
 }
 
 pub(super) fn causal_models(c: &mut Vec<Claim>) {
+    // No model difference found: the same SDOF, η, record and (frequency-domain) method.
+    const EXACT: &str = "Q1; no model difference found: the source's SDOF (5 t, 0.25 Hz), η = 0.4 and full Hachinohe, solved exactly in the frequency domain as the source does (l.1710–1711), and every property of the two models at ω_n is reproduced (rows above); the peaks are larger than \"slightly\" (B8: at most 10 %) because above ω_n both models add stiffness (CFB's storage modulus rises from 0 at ω_n toward +ηk), where Hachinohe has much of its content (l.1723–1724); the source's figures print no number to compare";
     const AT_WN: &str = "§5.3, Figs. 5.3–5.4 (p. 47–48), l.1615–1643, 1658–1674";
     const F58: &str = "§5.3.2, Figs. 5.8–5.9 (p. 52–53), l.1711–1742";
     let p = |q: &str| format!("causal-models/{q}");
@@ -283,8 +285,6 @@ pub(super) fn causal_models(c: &mut Vec<Claim>) {
         (B10, Compare(Up)),
         "drift NRMSE",
     ));
-    // No model difference found: the same SDOF, η, record and (frequency-domain) method.
-    const EXACT: &str = "Q1; no model difference found: the source's SDOF (5 t, 0.25 Hz), η = 0.4 and full Hachinohe, solved exactly in the frequency domain as the source does (l.1710–1711), and every property of the two models at ω_n is reproduced (rows above); the peaks are larger than \"slightly\" (B8: at most 10 %) because above ω_n both models add stiffness (CFB's storage modulus rises from 0 at ω_n toward +ηk), where Hachinohe has much of its content (l.1723–1724); the source's figures print no number to compare";
     for model in ["cfb", "makris"] {
         c.push(src(
             p(&format!("{model}/accel_over_ideal")),

@@ -31,7 +31,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "white noise: MCFB's force is almost completely in phase with RILD's",
         WN,
         (B13, InPhase { strict: true }),
-        "Q3",
+        "Q3. The law is linear and driven by the ideal force here, so neither a damper nor tracking enters: each modal all-pass leads by exactly 90° only at its modal frequency, and the 0–20 Hz noise puts deflection between and beyond the two modes, where the lead is off. MCFB removes most of CFB's phase error (correlation {suspension/white-noise/cfb_force_deflection_correlation} → {suspension/white-noise/mcfb_force_deflection_correlation}) but not enough for \"almost completely\" (B13 with the adverb); the source judges the loop by eye (Fig. 8.4)",
     ));
     for v in SPEEDS {
         let r = |q: &str| s(&format!("road-{v}/{q}"));
@@ -59,7 +59,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
             format!("{v} km/h: MCFB stays very much in phase with RILD"),
             cite,
             (B13, InPhase { strict: true }),
-            "Q3",
+            format!("Q3. As under white noise: the ideal-force law's all-passes lead by 90° only at the modal frequencies, and the road's content between and beyond them keeps a correlation of {{suspension/road-{v}/mcfb_force_deflection_correlation}} (CFB: {{suspension/road-{v}/cfb_force_deflection_correlation}}); no damper or tracking enters"),
         ));
         c.push(src(
             r("cfb_accel_u_over_mcfb"),
@@ -75,7 +75,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
             format!("120 km/h: CFB and MCFB track RILD almost identically in {q}"),
             "§8.3.2, Fig. 8.5 (p. 93), l.2506–2520",
             (B4, Ratio(1.0)),
-            "peak CFB / MCFB",
+            "peak CFB / MCFB. Where a_s differs: CFB's single all-pass at body bounce lags the wheel-hop content, so CFB's peak A_u is {suspension/road-120/cfb_accel_u_over_mcfb} × MCFB's and part of it reaches the body (z_s, z_u within 4 %)",
         ));
     }
     // Transmissibility peaks, Fig. 8.7.
@@ -91,7 +91,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "skyhook's first-mode A_s peak is slightly below MCFB's",
         FIG87,
         (B8, Compare(Down)),
-        "MCFB exact, clipped skyhook H1, body-bounce peak",
+        "MCFB exact, clipped skyhook H1, body-bounce peak. Lower by more than \"slightly\" (B8's 10 %): at the source's 1650 N·s/m the clipped skyhook damps the body's absolute velocity harder at body bounce than MCFB's modal RILD at η = 0.6; no model difference found (open)",
     ));
     c.push(src(
         s("tr/skyhook_over_mcfb_a_s_mode2"),
@@ -129,7 +129,13 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         (B10, Compare(Up)),
         TR,
     ));
-    c.push(src(s("tr/groundhook_over_mcfb_a_s"), "… (A_s)", FIG87, (B10, Compare(Up)), TR));
+    c.push(src(
+        s("tr/groundhook_over_mcfb_a_s"),
+        "… (A_s)",
+        FIG87,
+        (B10, Compare(Up)),
+        "as above. Why not: the larger of |A_s/z_r|'s two peaks is the wheel-hop one for both laws (ω² lifts it), and groundhook damps the wheel there; at body bounce groundhook's peak is far higher (z_s {suspension/tr/groundhook_over_mcfb_z_s} ×), which is what the source's figure shows",
+    ));
     c.push(src(
         s("tr/groundhook_over_mcfb_z_u"),
         "… and slightly lower unsprung peaks (z_u)",
@@ -148,12 +154,19 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         ("groundhook", "z_u", Down, "groundhook improves the unsprung mass (z_u)"),
         ("groundhook", "z_s", Up, "… but not the sprung mass (z_s)"),
     ] {
+        let note = if (law, q) == ("skyhook", "z_u") {
+            format!(
+                "{TR}. Why not: our clipped skyhook still adds force across the suspension whenever it is on, which damps wheel hop too (peak {{suspension/tr/skyhook_over_passive_z_u}} × the passive car's, though {{suspension/tr/skyhook_over_mcfb_z_u}} × MCFB's); no model difference found (open)"
+            )
+        } else {
+            TR.to_owned()
+        };
         c.push(src(
             s(&format!("tr/{law}_over_passive_{q}")),
             what,
             "§8.4.1, Fig. 8.7 (p. 96), l.2593–2597; ch. 8 intro, l.2300–2305",
             (B9, Compare(dir)),
-            TR,
+            note,
         ));
     }
     // The gains, §8.4.1: equal maximum displacement to MCFB, read as the transmissibility peak.
@@ -177,7 +190,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "white noise: MCFB has the lowest peak suspension deflection of MCFB, skyhook and groundhook",
         FIG88,
         (B11, Rank(Down)),
-        "MCFB / the lower of the other two",
+        "MCFB / the lower of the other two. Why not: the peak of one 226 s realisation; by RMS MCFB's deflection is the lowest of all laws ({suspension/white-noise/mcfb_deflection_over_lowest_other} × the lowest other, own finding), and a single peak of a random record ranks noisily",
     ));
     c.push(src(
         s("white-noise/skyhook_a_s_rank"),
@@ -213,7 +226,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "120 km/h: skyhook and MCFB give almost the same z_s",
         FIG89,
         (B4, Ratio(1.0)),
-        "peak",
+        "peak. Why partly: skyhook runs at the source's 1650 N·s/m, not at a gain matched on this road; the peak of one realisation of our ISO 8608 road (the source's realisation and level differ)",
     ));
     c.push(src(
         s("road-120/groundhook_over_mcfb_z_s"),
@@ -242,14 +255,14 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "… groundhook the highest A_s peak",
         FIG89,
         (B11, Rank(Up)),
-        "",
+        "groundhook / the higher of MCFB and skyhook. Why not: on our road MCFB's A_s peak is the highest ({suspension/road-120/mcfb_over_skyhook_a_s} × skyhook's); open: not explained by a model difference we know (the source's road realisation and level differ)",
     ));
     c.push(src(
         s("road-120/mcfb_over_skyhook_a_s"),
         "120 km/h: MCFB attenuates A_s nearly as much as skyhook",
         FIG89,
         (B7, Compare(Down)),
-        "peak",
+        "peak. Why partly: the same MCFB A_s peak as in the row above (open)",
     ));
     c.push(src(
         s("road-120/mcfb_over_groundhook_a_u"),
@@ -276,7 +289,7 @@ pub(super) fn suspension(c: &mut Vec<Claim>) {
         "… and matches skyhook on the sprung mass at every m_s",
         ROB,
         (B9, crate::bands::Test::Failures),
-        "Q6 of B7 on peak A_s, MCFB / skyhook",
+        "Q6 of B7 on peak A_s, MCFB / skyhook. Why not: the nominal car already fails it on this road (120 km/h, {suspension/road-120/mcfb_over_skyhook_a_s} × skyhook's peak A_s), so the heavier and lighter cars near nominal do too; open, as above",
     ));
     c.push(src(
         s("robustness/mcfb_unsprung_not_as_groundhook"),

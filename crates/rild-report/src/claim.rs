@@ -151,23 +151,48 @@ pub(super) fn own(
     }
 }
 
-/// The ids a note cites as `{study/…}`: a brace pair whose content has a `/` and only the
-/// characters of an id (`a-z`, `0-9`, `-`, `_`, `.`, `/`). Other braces are text.
-pub(crate) fn references(note: &str) -> Vec<&str> {
+/// A note cut into plain text and cited ids.
+enum Piece<'a> {
+    Text(&'a str),
+    Reference(&'a str),
+}
+
+/// `note` as pieces: a cited id is a brace pair whose content has a `/` and only the
+/// characters of an id (`a-z`, `0-9`, `-`, `_`, `.`, `/`); other braces are text.
+fn pieces(note: &str) -> Vec<Piece<'_>> {
     let mut out = Vec::new();
     let mut rest = note;
-    while let Some(open) = rest.find('{') {
+    let mut scanned = 0;
+    while let Some(open) = rest[scanned..].find('{').map(|o| o + scanned) {
         let after = &rest[open + 1..];
         let Some(close) = after.find('}') else { break };
         let inner = &after[..close];
         if is_reference(inner) {
-            out.push(inner);
+            if open > 0 {
+                out.push(Piece::Text(&rest[..open]));
+            }
+            out.push(Piece::Reference(inner));
             rest = &after[close + 1..];
+            scanned = 0;
         } else {
-            rest = after;
+            scanned = open + 1;
         }
     }
+    if !rest.is_empty() {
+        out.push(Piece::Text(rest));
+    }
     out
+}
+
+/// The ids a note cites as `{study/…}`.
+pub(crate) fn references(note: &str) -> Vec<&str> {
+    pieces(note)
+        .into_iter()
+        .filter_map(|p| match p {
+            Piece::Reference(id) => Some(id),
+            Piece::Text(_) => None,
+        })
+        .collect()
 }
 
 fn is_reference(inner: &str) -> bool {
@@ -178,21 +203,12 @@ fn is_reference(inner: &str) -> bool {
 /// `note` with each cited id replaced by `number(id)`; `None` as soon as one id has none.
 pub(crate) fn fill(note: &str, number: impl Fn(&str) -> Option<String>) -> Option<String> {
     let mut out = String::with_capacity(note.len());
-    let mut rest = note;
-    while let Some(open) = rest.find('{') {
-        let after = &rest[open + 1..];
-        let Some(close) = after.find('}') else { break };
-        let inner = &after[..close];
-        if is_reference(inner) {
-            out.push_str(&rest[..open]);
-            out.push_str(&number(inner)?);
-            rest = &after[close + 1..];
-        } else {
-            out.push_str(&rest[..=open]);
-            rest = after;
+    for piece in pieces(note) {
+        match piece {
+            Piece::Text(text) => out.push_str(text),
+            Piece::Reference(id) => out.push_str(&number(id)?),
         }
     }
-    out.push_str(rest);
     Some(out)
 }
 

@@ -7,7 +7,7 @@
 
 use serde::Serialize;
 
-use super::super::frequency::{LinearLaw, exact_transmissibility};
+use super::super::frequency::{LinearLaw, Transmissibility, exact_transmissibility};
 use super::super::scenario::SuspensionScenario;
 use super::super::simulate::Response;
 use super::super::{Controller, Kind, Vehicle};
@@ -105,16 +105,19 @@ pub(super) fn solve_gain(
     Ok((gain, metric(gain)?))
 }
 
+/// The exact transmissibility of `law` on the vehicle at `grid` (Hz).
+pub(super) fn exact_on(
+    vehicle: &Vehicle,
+    law: LinearLaw,
+    eta: f64,
+    grid: &[f64],
+) -> Result<Transmissibility, StudyError> {
+    exact_transmissibility(&vehicle.structure, &vehicle.car, vehicle.tire_damping_n_s_per_m, law, eta, grid)
+}
+
 /// Maximum of an exact displacement transmissibility on `grid`: `[|z_s/z_r|, |z_u/z_r|]`.
 fn exact_max(vehicle: &Vehicle, law: LinearLaw, eta: f64, grid: &[f64]) -> Result<[f64; 2], StudyError> {
-    let t = exact_transmissibility(
-        &vehicle.structure,
-        &vehicle.car,
-        vehicle.tire_damping_n_s_per_m,
-        law,
-        eta,
-        grid,
-    )?;
+    let t = exact_on(vehicle, law, eta, grid)?;
     let max = |y: &[f64]| y.iter().copied().fold(f64::NAN, f64::max);
     Ok([max(&t.z_s), max(&t.z_u)])
 }

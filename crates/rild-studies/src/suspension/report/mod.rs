@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use rild_structures::{NoiseLevel, WhiteNoiseConfig};
 use serde::Serialize;
 
-use super::frequency::{LinearLaw, Transmissibility, exact_grid, exact_transmissibility, noncausal_response};
+use super::frequency::{LinearLaw, Transmissibility, exact_grid, noncausal_response};
 use super::scenario::SuspensionScenario;
 use super::simulate::{Response, RoadRecord, simulate};
 use super::{Controller, Kind, Vehicle, controllers, force_law, kalman_mcfb};
@@ -277,14 +277,7 @@ pub fn run(s: &SuspensionScenario, observer: &dyn Observer) -> Result<Report, St
         linear.push(("groundhook-active-criterion", gnd_active(gains.groundhook_active_n_s_per_m)));
     }
     for (name, law) in linear {
-        let t = exact_transmissibility(
-            &vehicle.structure,
-            &vehicle.car,
-            vehicle.tire_damping_n_s_per_m,
-            law,
-            eta,
-            &exact_frequency_hz,
-        )?;
+        let t = criterion::exact_on(&vehicle, law, eta, &exact_frequency_hz)?;
         exact.insert(name.to_owned(), serde_json::json!(t));
         curves.push((name.to_owned(), true, t));
     }

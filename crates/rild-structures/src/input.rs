@@ -96,15 +96,20 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Error> {
     Ok(bytes)
 }
 
-/// The whole content of the regular file `path` as UTF-8 text, with the checks of
+/// The whole content of the regular file `path` as UTF-8 text (a leading byte-order mark dropped), with the checks of
 /// [`read_bytes`].
 ///
 /// # Errors
 ///
 /// As [`read_bytes`], or the content is not UTF-8.
 pub fn read_text(path: &Path) -> Result<String, Error> {
-    String::from_utf8(read_bytes(path)?)
-        .map_err(|_| Error::new(ErrorKind::InvalidData, "stream did not contain valid UTF-8"))
+    let mut text = String::from_utf8(read_bytes(path)?)
+        .map_err(|_| Error::new(ErrorKind::InvalidData, "stream did not contain valid UTF-8"))?;
+    // A byte-order mark (editors on Windows write one) is not text: RON and CSV parsers reject it.
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
 }
 
 #[cfg(test)]
@@ -116,6 +121,16 @@ mod tests {
         let _ = std::fs::remove_dir_all(&d);
         std::fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_dropped() {
+        let dir = scratch("bom");
+        let file = dir.join("a.ron");
+        std::fs::write(&file, "\u{feff}(x: 1)").unwrap();
+        assert_eq!(read_text(&file).unwrap(), "(x: 1)");
+        std::fs::write(&file, "(x: \u{feff})").unwrap();
+        assert_eq!(read_text(&file).unwrap(), "(x: \u{feff})", "only a leading mark is dropped");
     }
 
     #[test]

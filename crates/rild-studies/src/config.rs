@@ -130,6 +130,25 @@ impl ControllerSpec {
         }
     }
 
+    /// Checks that every controller has a name, and a name of its own: each names the output's
+    /// CSV columns and summary rows, so a repeat would write two columns of one name.
+    pub fn validate_names(controllers: &[Self]) -> Result<(), StudyError> {
+        for (i, c) in controllers.iter().enumerate() {
+            let refuse =
+                |message: String| StudyError::Scenario { path: format!("controllers[{i}]").into(), message };
+            if c.name().trim().is_empty() {
+                return Err(refuse("a controller needs a name (it names the output's columns)".to_owned()));
+            }
+            if let Some(j) = controllers[..i].iter().position(|o| o.name() == c.name()) {
+                return Err(refuse(format!(
+                    "`{}` is listed twice (also controllers[{j}]); each name is one set of output columns",
+                    c.name()
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks that every warm-up variant in `controllers` sets an adaptive controller of its own
     /// (not a bound, a fixed CFB or another variant); errors name the entry.
     pub fn validate_warm_up_variants(controllers: &[Self]) -> Result<(), StudyError> {

@@ -63,3 +63,23 @@ fn a_bad_value_in_a_part_only_some_suspension_runs_build_is_refused_naming_it() 
     check(&|s| s.adaptive.band_hz = (10.0, 1.0), "adaptive.band_hz");
     check(&|s| s.adaptive.band_hz = (f64::NAN, 1.0), "adaptive.band_hz");
 }
+
+/// A controller listed twice would write two CSV columns of one name (the first's values lost
+/// to whoever reads by name): refused in every study with a controller list, naming both entries.
+#[test]
+fn a_controller_listed_twice_is_refused_naming_both_entries() {
+    use rild_studies::actuator::ActuatorRthsConfig;
+    use rild_studies::base_isolated::BaseIsolated;
+    let mut actuator: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario()).unwrap();
+    actuator.validate().unwrap();
+    actuator.controllers = vec![ControllerSpec::Cfb, ControllerSpec::PassiveOn, ControllerSpec::Cfb];
+    let err = actuator.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("controllers[2]") && err.contains("controllers[0]") && err.contains("`cfb`"),
+        "{err}"
+    );
+    let mut table: ShakeTableRthsConfig = read_scenario(&ShakeTableSpecimen::default_scenario()).unwrap();
+    table.controllers = vec![ControllerSpec::PassiveOff, ControllerSpec::PassiveOff];
+    let err = table.validate().unwrap_err().to_string();
+    assert!(err.contains("controllers[1]") && err.contains("listed twice"), "{err}");
+}

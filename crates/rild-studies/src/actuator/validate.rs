@@ -36,6 +36,7 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
     }
     validate_records(&config.records)?;
     ControllerSpec::validate_warm_up_variants(&config.controllers)?;
+    ControllerSpec::validate_names(&config.controllers)?;
     for c in &config.controllers {
         if let ControllerSpec::CfbAt { name, frequency_hz } = c {
             positive(&format!("controllers.cfb_at({name}).frequency_hz"), *frequency_hz)?;

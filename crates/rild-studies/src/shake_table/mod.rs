@@ -240,6 +240,7 @@ impl Scenario for ShakeTableRthsConfig {
         }
         crate::actuator::validate_records(&self.records)?;
         ControllerSpec::validate_warm_up_variants(&self.controllers)?;
+        ControllerSpec::validate_names(&self.controllers)?;
         for c in &self.controllers {
             match c {
                 ControllerSpec::CfbAt { name, frequency_hz } => {

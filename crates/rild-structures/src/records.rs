@@ -72,14 +72,9 @@ fn format_err(file: &Path, line: usize, message: impl Into<String>) -> RecordErr
     RecordError::Format { file: file.to_path_buf(), line, message: message.into() }
 }
 
-/// The file's text, without a UTF-8 byte-order mark (editors on Windows add one).
+/// The file's text (`input::read_text` drops a byte-order mark for every input).
 fn read_text(path: &Path) -> Result<String, RecordError> {
-    let text = crate::input::read_text(path)
-        .map_err(|source| RecordError::Io { file: path.to_path_buf(), source })?;
-    Ok(match text.strip_prefix('\u{feff}') {
-        Some(rest) => rest.to_owned(),
-        None => text,
-    })
+    crate::input::read_text(path).map_err(|source| RecordError::Io { file: path.to_path_buf(), source })
 }
 
 fn parse_num(file: &Path, line: usize, token: &str, what: &str) -> Result<f64, RecordError> {

@@ -216,13 +216,14 @@ fn run_record<E: Experiment>(
     let reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
     let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
     let cfb = causal_filter(&reference_spec, shared.cfb_frequency_hz, &ground, shared.dt_s)?;
+    let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &metric_spec(config, p), None);
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let fault_windows = config.fault_windows()?;
     let runs = run_cases(config, p, &loaded, &fault_windows, ctx)?;
-    let mut summary = summary_of(name, config, p, &loaded, &fault_windows, runs.rows);
-    let spec = metric_spec(config, p);
-    summary.cfb_with_ideal_force =
-        Some(summarise("cfb-ideal-force", &cfb, Some(&loaded.reference), &spec, None));
+    let summary = Summary {
+        cfb_with_ideal_force: Some(cfb_ideal),
+        ..summary_of(name, config, p, &loaded, &fault_windows, runs.rows)
+    };
     write_record(config, p, &loaded, &summary, &runs.cases, staged.path(), ctx.options.figures)?;
     if let Some(stopped_at_s) = summary.stopped_at_s {
         let out_dir = staged.keep_incomplete()?;

@@ -8,6 +8,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// mimalloc, not the system allocator: glibc's dynamic mmap threshold moved the large per-record
+/// buffers onto the heap once the first was freed, and a run's peak memory grew with its record
+/// count (100 records: 334 MB, against 53 MB with a fixed threshold); see ARCHITECTURE.md.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod aliases;
 mod bench;
 mod firmware_check;
@@ -19,6 +25,9 @@ mod report;
 mod response;
 mod run;
 mod sweep;
+
+#[cfg(test)]
+mod cli_properties;
 
 /// Result type of every subcommand.
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -87,9 +96,8 @@ fn print_out(text: &str) -> Result {
     }
 }
 
-/// Sets the process-wide budgets from the flags.
-fn set_budgets(cli: &Cli) -> Result {
-    use rild_structures::budget;
+/// The budgets the flags give (bytes, flop), range-checked.
+fn budgets(cli: &Cli) -> Result<(u64, u64)> {
     let bytes = cli.memory_budget_gib * f64::from(1u32 << 30);
     if !(1.0..1.8e19).contains(&bytes) {
         return Err(format!(
@@ -107,10 +115,15 @@ fn set_budgets(cli: &Cli) -> Result {
         .into());
     }
     #[allow(clippy::cast_sign_loss, reason = "checked positive and in range above")]
-    {
-        budget::set_limit_bytes(bytes as u64);
-        budget::set_limit_flops(flops as u64);
-    }
+    let limits = (bytes as u64, flops as u64);
+    Ok(limits)
+}
+
+/// Sets the process-wide budgets from the flags.
+fn set_budgets(cli: &Cli) -> Result {
+    let (bytes, flops) = budgets(cli)?;
+    rild_structures::budget::set_limit_bytes(bytes);
+    rild_structures::budget::set_limit_flops(flops);
     Ok(())
 }
 

@@ -61,6 +61,9 @@ pub struct FloorSpectra {
     pub periods_s: Vec<f64>,
     /// Oscillator damping ratio (fraction of critical).
     pub damping_ratio: f64,
+    /// Sampling interval of the floor accelerations the spectra are exact for (s): every
+    /// `csv_decimation`-th loop sample, the series the time-history CSVs hold.
+    pub sample_interval_s: f64,
     /// Floor labels, base first (the order of `psa_m_per_s2`).
     pub floors: Vec<String>,
     /// `ω²·max|u|` per floor, per period (m/s²).
@@ -111,29 +114,38 @@ pub struct Block<'a> {
     pub forces: &'a [&'a [f64]],
 }
 
-/// One sample's displacement, velocity, acceleration, device forces and story shears.
+/// One sample's displacement, velocity, acceleration, device forces, and the inertia forces
+/// of each DOF and every DOF above it.
 type Scratch = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// Streams blocks into an [`Engineering`].
 pub struct Accumulator<'s> {
     structure: &'s Structure,
+    /// `M` row-major, for the story shears.
+    mass: Vec<f64>,
+    /// Each link's `(upper, lower)` DOF.
+    links: Vec<(usize, Option<usize>)>,
     energy: EnergyAccumulator,
     spectra: Vec<SpectrumAccumulator>,
     periods: Vec<f64>,
     damping_ratio: f64,
+    /// Each floor's acceleration at the spectra's rate, one block's worth.
+    decimated: Vec<f64>,
     drift: Vec<f64>,
     accel: Vec<f64>,
     shear: Vec<f64>,
     scratch: Scratch,
     history_every: usize,
+    spectrum_dt_s: f64,
     samples: usize,
     history: EnergyHistory,
 }
 
 impl<'s> Accumulator<'s> {
     /// For `structure` sampled every `dt_s`, devices across `device_links`, the work summed by
-    /// `rule`, spectra at `damping_ratio`, the cumulative terms kept every `history_every`
-    /// samples.
+    /// `rule`, spectra at `damping_ratio`; the cumulative terms kept and the floor spectra fed
+    /// every `history_every` samples (the rate of the time-history CSVs: the spectra cost 64
+    /// oscillators per floor per sample, several times the loop's own step at its rate).
     pub fn new(
         structure: &'s Structure,
         device_links: &[usize],
@@ -144,27 +156,27 @@ impl<'s> Accumulator<'s> {
     ) -> Result<Self, crate::StudyError> {
         let periods = log_periods(60, 0.05, 10.0, &QUOTED_PERIODS_S);
         let n = structure.dof_count();
-        let spectrum = SpectrumAccumulator::new(dt_s, &periods, damping_ratio).map_err(|e| {
+        let history_every = history_every.max(1);
+        let spectrum_dt_s = dt_s * history_every as f64;
+        let spectrum = SpectrumAccumulator::new(spectrum_dt_s, &periods, damping_ratio).map_err(|e| {
             crate::StudyError::parameter("spectrum_damping_ratio", damping_ratio, e.to_string())
         })?;
         let links = structure.links().len();
         Ok(Self {
             structure,
+            mass: (0..n * n).map(|k| structure.mass()[(k / n, k % n)]).collect(),
+            links: structure.links().iter().map(|l| (l.upper, l.lower)).collect(),
             energy: EnergyAccumulator::new(structure, device_links, rule, dt_s),
             spectra: vec![spectrum; n],
             periods,
             damping_ratio,
+            decimated: Vec::new(),
             drift: vec![0.0; links],
             accel: vec![0.0; n],
             shear: vec![0.0; links],
-            scratch: (
-                vec![0.0; n],
-                vec![0.0; n],
-                vec![0.0; n],
-                vec![0.0; device_links.len()],
-                vec![0.0; links],
-            ),
-            history_every: history_every.max(1),
+            scratch: (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; device_links.len()], vec![0.0; n]),
+            history_every,
+            spectrum_dt_s,
             samples: 0,
             history: EnergyHistory::default(),
         })
@@ -172,15 +184,20 @@ impl<'s> Accumulator<'s> {
 
     /// The next block.
     pub fn push(&mut self, b: &Block<'_>) {
+        // The first sample of the block on the spectra's time base.
+        let phase = (self.history_every - self.samples % self.history_every) % self.history_every;
         for (spectrum, a) in self.spectra.iter_mut().zip(b.acceleration) {
-            spectrum.push(a);
+            self.decimated.clear();
+            self.decimated.extend(a.iter().skip(phase).step_by(self.history_every));
+            spectrum.push(&self.decimated);
         }
         let at = |series: &[&[f64]], dof: usize, k: usize| {
             series.get(dof).and_then(|s| s.get(k)).copied().unwrap_or(0.0)
         };
-        let (x, v, a, f, shear) = &mut self.scratch;
+        let n = self.accel.len();
+        let (x, v, a, f, above) = &mut self.scratch;
         for k in 0..b.ground.len() {
-            for i in 0..x.len() {
+            for i in 0..n {
                 x[i] = at(b.displacement, i, k);
                 v[i] = at(b.velocity, i, k);
                 a[i] = at(b.acceleration, i, k);
@@ -190,11 +207,16 @@ impl<'s> Accumulator<'s> {
                 *fj = at(b.forces, j, k);
             }
             self.energy.push(b.ground[k], x, v, f);
-            self.structure.story_shears(a, shear);
-            for (l, link) in self.structure.links().iter().enumerate() {
-                let d = x[link.upper] - link.lower.map_or(0.0, |i| x[i]);
+            // `Structure::story_shears`' sums in its order, on the dense mass kept here.
+            let mut sum = 0.0;
+            for j in (0..n).rev() {
+                sum += self.mass[j * n..(j + 1) * n].iter().zip(a.iter()).map(|(m, a)| m * a).sum::<f64>();
+                above[j] = sum;
+            }
+            for (l, &(upper, lower)) in self.links.iter().enumerate() {
+                let d = x[upper] - lower.map_or(0.0, |i| x[i]);
                 self.drift[l] = self.drift[l].max(d.abs());
-                self.shear[l] = self.shear[l].max(shear[l].abs());
+                self.shear[l] = self.shear[l].max(above[upper].abs());
             }
             if self.samples.is_multiple_of(self.history_every) {
                 let t = self.energy.terms();
@@ -243,6 +265,7 @@ impl<'s> Accumulator<'s> {
             floor_spectra: FloorSpectra {
                 periods_s: self.periods,
                 damping_ratio: self.damping_ratio,
+                sample_interval_s: self.spectrum_dt_s,
                 floors: s.dof_labels().to_vec(),
                 psa_m_per_s2: self
                     .spectra

@@ -33,12 +33,30 @@ fn run<S: Study<Scenario = ActuatorRthsConfig>>(
             let outcome = config.run_case(&p, c, &ground, None::<Pacing>, &Quiet).unwrap();
             assert!(outcome.stopped.is_none(), "{}: {:?}", c.name(), outcome.stopped);
             let e = outcome.signals.engineering.clone().unwrap();
-            // The streamed roof spectrum is the one of the roof's kept acceleration, bit for bit.
+            // The streamed roof spectrum is the one of the roof's acceleration at the CSVs' rate
+            // (every `csv_decimation`-th loop sample), bit for bit.
             let fs = &e.floor_spectra;
-            let roof = outcome.signals.get(Signal::AbsoluteAcceleration(p.roof));
+            let every = config.csv_decimation;
+            assert_eq!(fs.sample_interval_s, config.dt_s * every as f64);
+            let loop_rate = outcome.signals.get(Signal::AbsoluteAcceleration(p.roof));
+            let roof: Vec<f64> = loop_rate.iter().step_by(every).copied().collect();
             let whole =
-                rild_dsp::response_spectrum(roof, config.dt_s, &fs.periods_s, fs.damping_ratio).unwrap();
+                rild_dsp::response_spectrum(&roof, fs.sample_interval_s, &fs.periods_s, fs.damping_ratio)
+                    .unwrap();
             assert_eq!(fs.psa_m_per_s2[p.roof], whole.pseudo_acceleration_m_per_s2, "{}", c.name());
+            // What the loop's rate would add (docs/theory.md §12 quotes it; informative only).
+            let full =
+                rild_dsp::response_spectrum(loop_rate, config.dt_s, &fs.periods_s, fs.damping_ratio).unwrap();
+            let worst = full
+                .pseudo_acceleration_m_per_s2
+                .iter()
+                .zip(&whole.pseudo_acceleration_m_per_s2)
+                .map(|(f, d)| ((d - f) / f).abs())
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{}: roof PSA at the CSV rate against the loop rate: at most {worst:.2e} apart",
+                c.name()
+            );
             (c.name().to_owned(), e, factor)
         })
         .collect()

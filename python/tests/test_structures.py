@@ -89,3 +89,27 @@ def test_bad_inputs_name_what_is_wrong():
         rild.parse_record("not a record\n", "shared", "bad.txt")
     with pytest.raises(rild.RildError, match="format"):
         rild.parse_record("", "xml")
+
+
+def test_records_past_100_g_are_refused_with_file_and_line(tmp_path):
+    # Issue 33: a record of 1e300 samples, or a scale carrying one past 100 g, gave a
+    # "complete" run with null statistics; refused where read (file:line) or scaled (the field).
+    huge = tmp_path / "huge.txt"
+    huge.write_text("# dt_s: 0.01\n# npts: 3\n0.00 0.0\n0.01 1e300\n0.02 0.0\n")
+    with pytest.raises(rild.RildError, match=r"huge\.txt:4: acceleration: `1e300`.*100 g"):
+        rild.load_record(str(huge))
+    with pytest.raises(rild.RildError, match=r"huge\.txt:4: acceleration: `1e300`"):
+        rild.run("base-isolated", records=[(str(huge), 1.0)], controllers=["passive-on"])
+    with pytest.raises(rild.RildError, match=r"scale = 1e300: record `kobe-jma-ns` scaled has sample \d+"):
+        rild.load_record("kobe-jma-ns", scale=1e300)
+    with pytest.raises(rild.RildError, match=r"scale = 1e300: record kobe-jma-ns: sample \d+ scaled"):
+        rild.run("base-isolated", records=[("kobe-jma-ns", 1e300)], controllers=["passive-on"])
+
+
+def test_records_read_alike_with_lf_crlf_or_cr_line_endings(tmp_path):
+    text = (Path(rild.fixtures_dir()) / "ground-motions" / "kobe-jma-ns.txt").read_text()
+    lf = rild.parse_record(text, "shared", "kobe.txt")
+    for ending in ["\r\n", "\r"]:
+        path = tmp_path / "kobe.txt"
+        path.write_bytes(text.replace("\n", ending).encode())
+        assert np.array_equal(rild.load_record(str(path))["acceleration"], lf["acceleration"]), repr(ending)

@@ -83,7 +83,7 @@ pub fn run(args: &Args) -> crate::Result {
     for w in &warnings {
         eprintln!("warning: {w}");
     }
-    let mut record = raw.scaled(args.scale);
+    let mut record = raw.scaled_within_bound(args.scale, "--scale")?;
     if let Some(dt) = args.dt {
         record = record.resampled(dt)?;
     }
@@ -252,8 +252,12 @@ mod tests {
     }
 
     fn response(out: &std::path::Path) -> String {
+        response_of("kobe-jma-ns", "0.3", out)
+    }
+
+    fn response_of(record: &str, scale: &str, out: &std::path::Path) -> String {
         let out = out.to_string_lossy().into_owned();
-        let args = ["response", "base-isolated-5story", "--record", "kobe-jma-ns", "--scale", "0.3"];
+        let args = ["response", "base-isolated-5story", "--record", record, "--scale", scale];
         let cli = Cli::try_parse_from(args.into_iter().chain([
             "--device",
             "rild:story=0:eta=0.6",
@@ -304,6 +308,25 @@ mod tests {
         assert_eq!(response(&out), "");
         assert_eq!(response(&out), "");
         assert!(out.join("summary.json").is_file() && out.join(rild_study_kit::staging::MARKER).is_file());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Issue 33: a record of 1e300 samples, or a scale carrying one past 100 g, ended in a
+    /// "complete" response with `rms: null`; now refused with the file and line, or the flag.
+    #[test]
+    fn a_record_or_scale_past_100_g_is_refused_before_any_output() {
+        let dir = std::env::temp_dir().join(format!("rild-xtask-response-bound-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let record = dir.join("huge.txt");
+        std::fs::write(&record, "# dt_s: 0.01\n# npts: 3\n0.00 0.0\n0.01 1e300\n0.02 0.0\n").unwrap();
+        let out = dir.join("out");
+        let err = response_of(record.to_str().unwrap(), "1", &out);
+        assert!(err.contains(&format!("{}:4: acceleration: `1e300`", record.display())), "{err}");
+        let err = response_of("kobe-jma-ns", "1e300", &out);
+        assert!(err.starts_with("--scale = 1e300: record `kobe-jma-ns` scaled has sample "), "{err}");
+        assert!(err.contains("beyond the 1000 m/s²"), "{err}");
+        assert!(!out.exists(), "nothing written");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

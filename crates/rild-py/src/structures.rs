@@ -118,7 +118,9 @@ fn load_record<'py>(
     if !scale.is_finite() {
         return Err(err(format!("scale must be finite, got {scale}")));
     }
-    let mut g = GroundMotion::load(name_or_path).map_err(|e| err_chain(&e))?.scaled(scale);
+    let mut g = GroundMotion::load(name_or_path)
+        .and_then(|g| g.scaled_within_bound(scale, "scale"))
+        .map_err(|e| err_chain(&e))?;
     if let Some(dt) = dt {
         g = g.resampled(dt).map_err(|e| err_chain(&e))?;
     }

@@ -160,6 +160,23 @@ pub enum RecordError {
         /// What is required.
         reason: &'static str,
     },
+    /// A scale that is not finite or carries the record past its bound.
+    #[error(
+        "{parameter} = {scale:e}: record `{record}` scaled has sample {sample} = {value:e} m/s², beyond the {bound} m/s² (about 100 g) a record may reach",
+        bound = crate::RECORD_MAX_ABS_M_PER_S2
+    )]
+    Scaled {
+        /// Record name.
+        record: String,
+        /// Where the scale came from (`--scale`, `records[2].scale`).
+        parameter: String,
+        /// The scale.
+        scale: f64,
+        /// First sample past the bound.
+        sample: usize,
+        /// Its scaled value (m/s²).
+        value: f64,
+    },
     /// A filter from rild-dsp rejected its configuration.
     #[error("filter design: {0}")]
     Filter(#[from] rild_dsp::ConfigError),

@@ -24,7 +24,7 @@ pub use model::{
     ShearBuildingConfig, StoryRow, StoryUnits, Structure, StructureFile, fixtures_dir, structure_names,
 };
 pub use peaks::FloorPeaks;
-pub use records::{G0_M_PER_S2, GroundMotion, ground_motion_dir, record_names};
+pub use records::{G0_M_PER_S2, GroundMotion, RECORD_MAX_ABS_M_PER_S2, ground_motion_dir, record_names};
 pub use road::{
     ClassBoundary, ISO_8608_BAND_CYCLES_PER_M, ISO_8608_N0_CYCLES_PER_M, NoiseLevel, RoadClass, RoadInput,
     RoadProfile, RoadProfileConfig, Roughness, WhiteNoise, WhiteNoiseConfig,

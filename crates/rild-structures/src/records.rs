@@ -68,6 +68,44 @@ fn check_count(
     usize::try_from(count).map_err(|_| format_err(file, line, format!("{key} = {count} is too large")))
 }
 
+/// Largest absolute ground acceleration a record may hold (m/s²): about 100 g, some 25 times the
+/// strongest motions recorded (near 4 g). Far beyond it the squares of a response overflow and a
+/// run ends "complete" with infinite or null statistics, so a sample past it is refused where it
+/// is read (file and line) and a scale that carries a record past it where it is applied.
+pub const RECORD_MAX_ABS_M_PER_S2: f64 = 1e3;
+
+/// Refuses a sample (already in m/s²) beyond [`RECORD_MAX_ABS_M_PER_S2`], quoting it as written.
+fn check_sample(file: &Path, line: usize, what: &str, token: &str, a: f64) -> Result<f64, RecordError> {
+    if a.abs() > RECORD_MAX_ABS_M_PER_S2 {
+        return Err(format_err(
+            file,
+            line,
+            format!(
+                "{what}: `{token}` is {a:e} m/s², beyond the {RECORD_MAX_ABS_M_PER_S2} m/s² (about 100 g) a record may hold"
+            ),
+        ));
+    }
+    Ok(a)
+}
+
+/// The lines of a record file whatever its line endings: LF, CRLF or CR alone (old Mac
+/// editors, some logger exports). `str::lines` splits at LF only, so a CR-only file was one
+/// line and its header "missing". Like `str::lines`, a final terminator ends no empty line.
+fn lines_any_ending(text: &str) -> impl Iterator<Item = &str> {
+    let mut rest = Some(text);
+    std::iter::from_fn(move || {
+        let s = rest?;
+        if let Some(i) = s.find(['\r', '\n']) {
+            let terminator = if s[i..].starts_with("\r\n") { 2 } else { 1 };
+            rest = Some(&s[i + terminator..]);
+            Some(&s[..i])
+        } else {
+            rest = None;
+            (!s.is_empty()).then_some(s)
+        }
+    })
+}
+
 fn format_err(file: &Path, line: usize, message: impl Into<String>) -> RecordError {
     RecordError::Format { file: file.to_path_buf(), line, message: message.into() }
 }
@@ -154,7 +192,7 @@ impl GroundMotion {
         let mut npts = None;
         let mut name = file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let mut samples = Vec::new();
-        for (i, line) in text.lines().enumerate() {
+        for (i, line) in lines_any_ending(text).enumerate() {
             let ln = i + 1;
             let line = line.trim();
             if line.is_empty() {
@@ -191,7 +229,7 @@ impl GroundMotion {
                 return Err(format_err(file, ln, format!("expected `time acceleration`, got `{line}`")));
             };
             let t = parse_num(file, ln, t, "time")?;
-            let a = parse_num(file, ln, a, "acceleration")?;
+            let a = check_sample(file, ln, "acceleration", a, parse_num(file, ln, a, "acceleration")?)?;
             let expected = samples.len() as f64 * dt.0;
             // Times are printed with 4 decimals: a sample off its grid by more than the print
             // resolution means the file is not uniformly sampled.
@@ -226,7 +264,7 @@ impl GroundMotion {
     /// older `n  dt  NPTS, DT` form), then the values in g, any number per line. Converted
     /// with [`G0_M_PER_S2`].
     pub fn parse_at2(text: &str, file: &Path) -> Result<Self, RecordError> {
-        let lines: Vec<&str> = text.lines().collect();
+        let lines: Vec<&str> = lines_any_ending(text).collect();
         if lines.len() < 4 {
             return Err(format_err(file, lines.len(), "an AT2 file has four header lines before the data"));
         }
@@ -254,7 +292,7 @@ impl GroundMotion {
                         format!("acceleration (g): `{token}` overflows when converted to m/s²"),
                     ));
                 }
-                samples.push(a);
+                samples.push(check_sample(file, i + 1, "acceleration (g)", token, a)?);
             }
         }
         if samples.len() != npts {
@@ -274,7 +312,7 @@ impl GroundMotion {
     /// mean is removed (the K-NET convention) and gal is converted to m/s². The count must be
     /// `frequency × duration`.
     pub fn parse_knet(text: &str, file: &Path) -> Result<Self, RecordError> {
-        let lines: Vec<&str> = text.lines().collect();
+        let lines: Vec<&str> = lines_any_ending(text).collect();
         let header_end = lines
             .iter()
             .position(|l| l.starts_with("Memo."))
@@ -324,7 +362,8 @@ impl GroundMotion {
                         format!("count `{token}` times the Scale Factor {scale} overflows"),
                     ));
                 }
-                gal.push(g);
+                // Removing the mean below keeps each sample within twice the bound.
+                gal.push(100.0 * check_sample(file, i + 1, "count × Scale Factor", token, g / 100.0)?);
             }
         }
         let expected = (freq * duration).round() as usize;
@@ -358,6 +397,26 @@ impl GroundMotion {
     pub fn scaled(mut self, factor: f64) -> Self {
         self.acceleration_m_per_s2.iter_mut().for_each(|a| *a *= factor);
         self
+    }
+
+    /// The record multiplied by `scale`, refused when `scale` is not finite or carries a sample
+    /// past [`RECORD_MAX_ABS_M_PER_S2`] (a scale of 1e300 gave a "complete" run with null
+    /// statistics); `parameter` names the scale in the error (`--scale`, `records[2].scale`).
+    pub fn scaled_within_bound(self, scale: f64, parameter: &str) -> Result<Self, RecordError> {
+        let scaled = self.scaled(scale);
+        let beyond = |a: &f64| !(a.abs() <= RECORD_MAX_ABS_M_PER_S2);
+        if let Some(sample) =
+            scaled.acceleration_m_per_s2.iter().position(beyond).or((!scale.is_finite()).then_some(0))
+        {
+            return Err(RecordError::Scaled {
+                record: scaled.name,
+                parameter: parameter.to_owned(),
+                scale,
+                sample,
+                value: scaled.acceleration_m_per_s2.get(sample).copied().unwrap_or(f64::NAN),
+            });
+        }
+        Ok(scaled)
     }
 
     /// Resampled to `dt_s` by **linear interpolation** between samples (what a table

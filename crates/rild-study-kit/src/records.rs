@@ -107,10 +107,10 @@ pub fn load_ground_motion(name: &str, scale: f64, dt_s: f64) -> Result<Vec<f64>,
     Ok(accel)
 }
 
-/// Largest ground acceleration a study accepts after scaling (m/s²): about 100 g, some 25
-/// times the strongest motions recorded (near 4 g). Far beyond it the squares of the response
-/// overflow and a run would end "complete" with infinite or null statistics.
-pub const MAX_GROUND_ACCEL_M_PER_S2: f64 = 1e3;
+/// Largest ground acceleration a study accepts after scaling (m/s²): the bound every record
+/// reader holds samples to ([`rild_structures::RECORD_MAX_ABS_M_PER_S2`], about 100 g), checked
+/// again after the scale and the resampling.
+pub const MAX_GROUND_ACCEL_M_PER_S2: f64 = rild_structures::RECORD_MAX_ABS_M_PER_S2;
 
 /// Refuses a scaled record whose peak exceeds [`MAX_GROUND_ACCEL_M_PER_S2`], naming the record,
 /// the sample, its value and the scale.

@@ -193,3 +193,76 @@ fn processing_scales_resamples_and_corrects_the_baseline() {
     assert!(r.resampled(0.0).is_err());
     assert!(matches!(r.highpassed_causal(2, 80.0), Err(RecordError::Filter(_))));
 }
+
+/// Issue 33: a record saved with CR-only line endings was "missing header field `dt_s` and
+/// `npts`" (`str::lines` splits at LF only). Every reader reads LF, CRLF and CR alike, by text
+/// and by file (where the format is chosen from the content).
+#[test]
+fn every_reader_accepts_lf_crlf_and_cr_only_line_endings() {
+    let shipped = std::fs::read_to_string(ground_motion_dir().join("hachinohe-ns.txt")).unwrap();
+    type Parse = fn(&str, &Path) -> Result<GroundMotion, RecordError>;
+    let readers: [(&str, &str, Parse); 4] = [
+        ("shared.txt", SHARED, GroundMotion::parse_shared),
+        ("hachinohe.txt", &shipped, GroundMotion::parse_shared),
+        ("x.AT2", AT2, GroundMotion::parse_at2),
+        ("MYG004.NS", KNET, GroundMotion::parse_knet),
+    ];
+    let dir = std::env::temp_dir().join(format!("rild-line-endings-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, lf, parse) in readers {
+        let want = parse(lf, file()).unwrap();
+        assert!(want.acceleration_m_per_s2.len() >= 7, "{name}");
+        for (ending, kind) in [("\r\n", "CRLF"), ("\r", "CR")] {
+            let text = lf.replace('\n', ending);
+            assert_eq!(parse(&text, file()).unwrap(), want, "{name} with {kind}");
+            let path = dir.join(name);
+            std::fs::write(&path, &text).unwrap();
+            let mut read = GroundMotion::read(&path).unwrap();
+            read.name.clone_from(&want.name);
+            assert_eq!(read, want, "{name} with {kind}, read from its file");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    // Line numbers count a CR alone, a CRLF and an LF each as one line end.
+    let mixed = SHARED.replacen('\n', "\r", 2).replacen('\n', "\r\n", 2).replace("1.500000", "1.5x");
+    let (line, m) = format_error(GroundMotion::parse_shared(&mixed, file()));
+    assert!(line == 6 && m.contains("`1.5x`"), "{line} {m}");
+    assert_eq!(lines_any_ending("a\r\rb\r\n\nc\n").collect::<Vec<_>>(), ["a", "", "b", "", "c"]);
+    assert_eq!(lines_any_ending("").count(), 0);
+    assert_eq!(lines_any_ending("\r").collect::<Vec<_>>(), [""]);
+}
+
+/// Issue 33: a record of 1e300 samples (finite, so every parse took it) gave a "complete" run
+/// with `rms: null` wherever no study checked it. Each reader refuses a sample beyond 100 g
+/// at its line, quoting it; a scale that carries a record past it is refused naming the scale.
+#[test]
+fn samples_beyond_100_g_are_refused_where_they_are_read_or_scaled() {
+    let (line, m) = format_error(GroundMotion::parse_shared(&SHARED.replace("1.500000", "1e300"), file()));
+    assert!(
+        line == 6 && m.contains("acceleration: `1e300` is 1e300 m/s²") && m.contains("100 g"),
+        "{line} {m}"
+    );
+    let (line, m) = format_error(GroundMotion::parse_shared(&SHARED.replace("-0.250000", "-1000.1"), file()));
+    assert!(line == 7 && m.contains("`-1000.1`"), "{line} {m}");
+    assert!(GroundMotion::parse_shared(&SHARED.replace("-0.250000", "-1000"), file()).is_ok());
+    // 102 g is past 1000 m/s²; 101 g is not (101 × 9.80665 = 990.5).
+    let (line, m) = format_error(GroundMotion::parse_at2(&AT2.replace(".1000000E-01", "102.0"), file()));
+    assert!(line == 5 && m.contains("`102.0`") && m.contains("100 g"), "{line} {m}");
+    assert!(GroundMotion::parse_at2(&AT2.replace(".1000000E-01", "101.0"), file()).is_ok());
+    let text = KNET.replace("3920(gal)/6182761", "1e300(gal)/1");
+    let (line, m) = format_error(GroundMotion::parse_knet(&text, file()));
+    assert!(line == 18 && m.contains("`-32245`") && m.contains("count × Scale Factor"), "{line} {m}");
+
+    let r = GroundMotion::parse_shared(SHARED, file()).unwrap();
+    assert_eq!(r.clone().scaled_within_bound(2.0, "--scale").unwrap(), r.clone().scaled(2.0));
+    let m = r.clone().scaled_within_bound(1e300, "--scale").unwrap_err().to_string();
+    assert_eq!(
+        m,
+        "--scale = 1e300: record `test` scaled has sample 1 = 1.5e300 m/s², beyond the 1000 m/s² (about 100 g) a record may reach"
+    );
+    // The first sample is 0: zero times an infinite scale is NaN, refused too.
+    for bad in [f64::INFINITY, f64::NAN] {
+        let m = r.clone().scaled_within_bound(bad, "records[1].scale").unwrap_err().to_string();
+        assert!(m.starts_with("records[1].scale = ") && m.contains("sample 0"), "{m}");
+    }
+}

@@ -84,6 +84,19 @@ impl ShearBuildingConfig {
                 &format!("must be empty or have one entry per story ({})", self.stories.len()),
             ));
         }
+        // Labels are `first_floor + i`: a top label past i64 used to saturate, so every floor
+        // above it printed alike (and a device on one of them took the first).
+        let rows_above = i64::try_from(self.stories.len() - 1).unwrap_or(i64::MAX);
+        if self.first_floor.checked_add(rows_above).is_none() {
+            return Err(v.err(
+                "model.first_floor",
+                &self.first_floor,
+                &format!(
+                    "the top floor's label, first_floor + {rows_above}, passes the largest label {}; floors would share labels",
+                    i64::MAX
+                ),
+            ));
+        }
         let mut masses = Vec::with_capacity(self.stories.len());
         let mut links = Vec::with_capacity(self.stories.len());
         let mut labels = Vec::with_capacity(self.stories.len());
@@ -233,6 +246,9 @@ impl MatricesConfig {
                 &format!("must be empty or have {n} entries"),
             ));
         };
+        distinct(v, "model.dof_labels", &dof_labels)?;
+        let link_labels: Vec<String> = self.links.iter().map(|l| l.label.clone()).collect();
+        distinct(v, "model.links[].label", &link_labels)?;
         let mut links = Vec::with_capacity(self.links.len());
         for (i, l) in self.links.iter().enumerate() {
             if l.upper >= n {
@@ -258,6 +274,27 @@ impl MatricesConfig {
         }
         Ok(Structure { name, description, dof_labels, mass, damping, stiffness, influence, links })
     }
+}
+
+/// Refuses a label that repeats an earlier one: labels name DOFs and links in outputs' columns
+/// and in device specs, so two alike would write columns of one name and bind a device to the
+/// first. `field` is `model.dof_labels` or `model.links[].label` (the index goes inside `[]`).
+fn distinct(v: &Validator, field: &str, labels: &[String]) -> Result<(), StructureError> {
+    let at = |i: usize| match field.strip_suffix("[].label") {
+        Some(list) => format!("{list}[{i}].label"),
+        None => format!("{field}[{i}]"),
+    };
+    let mut seen = std::collections::HashMap::with_capacity(labels.len());
+    for (i, label) in labels.iter().enumerate() {
+        if let Some(j) = seen.insert(label.as_str(), i) {
+            return Err(v.err(
+                &at(i),
+                &format!("`{label}`"),
+                &format!("repeats {}; labels must be distinct", at(j)),
+            ));
+        }
+    }
+    Ok(())
 }
 
 impl Structure {

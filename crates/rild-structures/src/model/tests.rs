@@ -115,3 +115,34 @@ fn model_e_units_are_converted_on_load() {
     assert!((s.links()[9].stiffness_n_per_m - 0.530e8).abs() < 1e-3);
     assert!((s.links()[9].damping_n_s_per_m - 30.4e5).abs() < 1e-6);
 }
+
+/// Issue 33: `first_floor` near i64::MAX labelled every floor above the limit alike (the label
+/// add saturated). A first floor whose top label overflows is refused naming the field and
+/// value; the largest that fits labels every floor distinctly; user labels must be distinct.
+#[test]
+fn floor_and_dof_labels_never_repeat() {
+    let at = |first: i64| BUILDING.replace("first_floor: 0,", &format!("first_floor: {first},"));
+    check_invalid(&at(i64::MAX), "model.first_floor", &i64::MAX.to_string());
+    let e = parse(&at(i64::MAX)).unwrap_err().to_string();
+    assert!(e.contains("first_floor + 1") && e.contains("share labels"), "{e}");
+    let top = parse(&at(i64::MAX - 1)).unwrap();
+    assert_eq!(top.dof_labels(), [(i64::MAX - 1).to_string(), i64::MAX.to_string()]);
+    let low = parse(&at(i64::MIN)).unwrap();
+    assert_eq!(low.dof_labels(), [i64::MIN.to_string(), (i64::MIN + 1).to_string()]);
+    // One story at i64::MAX has no floor above it: its label fits.
+    let one = BUILDING
+        .replace("first_floor: 0,", &format!("first_floor: {},", i64::MAX))
+        .replace(", (mass: 1, stiffness: 4, damping: 1)", "");
+    assert_eq!(parse(&one).unwrap().dof_labels(), [i64::MAX.to_string()]);
+
+    let matrices = r#"(name: "m", description: "d", model: Matrices((
+        mass_kg: [[1, 0], [0, 1]], damping_n_s_per_m: [[0, 0], [0, 0]],
+        stiffness_n_per_m: [[2, -1], [-1, 1]], dof_labels: ["roof", "top"],
+        links: [(label: "a", lower: None, upper: 0, stiffness_n_per_m: 1),
+                (label: "b", lower: Some(0), upper: 1, stiffness_n_per_m: 1)],
+    )))"#;
+    assert_eq!(parse(matrices).unwrap().dof_labels(), ["roof", "top"]);
+    check_invalid(&matrices.replace("\"top\"", "\"roof\""), "model.dof_labels[1]", "`roof`");
+    let e = parse(&matrices.replace("label: \"b\"", "label: \"a\"")).unwrap_err().to_string();
+    assert!(e.contains("model.links[1].label") && e.contains("repeats model.links[0].label"), "{e}");
+}

@@ -1,9 +1,10 @@
 //! Properties of sweep expansion (`SweepSpec::parse`, `expand`): any text is `Ok` or an error,
 //! never a panic or an abort; a grid of any size is sized against the memory budget before it
 //! is expanded (refused naming its run count, however large); an accepted sweep expands to
-//! exactly its run count with one id per distinct run, the id following the run's content,
-//! not its position; a run given twice is refused naming both. A proptest harness on the
-//! stable toolchain, quick enough for the ordinary test run.
+//! exactly its run count with one id per distinct run, the id following the run's content
+//! (an override by its parsed value, not its spelling), not its position; a run given twice is
+//! refused naming both. A proptest harness on the stable toolchain, quick enough for the
+//! ordinary test run.
 
 use std::collections::HashSet;
 use std::path::Path;
@@ -23,8 +24,17 @@ const RECORDS: [&str; 6] = ["kobe-jma-ns", "hachinohe-ns", "el-centro-ns", "a/b.
 const SCALES: [f64; 6] = [0.1, 0.2, 0.30000000000000004, 0.3, 1.0, 1e-300];
 const ETAS: [f64; 4] = [0.2, 0.4, 0.6, 1.5];
 const CONTROLLERS: [&str; 4] = ["cfb", "passive-on", "adaptive-vd", "ideal-rild"];
-const SETS: [&[&str]; 4] =
-    [&[], &["dt_s=0.001"], &["csv_decimation=10"], &["dt_s=0.001", "csv_decimation=10"]];
+/// Override sets; the last two spell the second and third differently (the same runs).
+const SETS: [&[&str]; 6] = [
+    &[],
+    &["dt_s=0.001"],
+    &["csv_decimation=10"],
+    &["dt_s=0.001", "csv_decimation=10"],
+    &[" dt_s = 1.0e-3"],
+    &["csv_decimation=1e1"],
+];
+/// The set each of [`SETS`] is the same as.
+const SAME_SET: [usize; 6] = [0, 1, 2, 3, 1, 2];
 
 /// A grid given by indices into the pools above (an index may repeat: a duplicate value), and
 /// runs listed after it.
@@ -118,7 +128,7 @@ fn expected_runs(s: &Sweep) -> Vec<(usize, usize, Option<usize>, usize, usize)> 
             for &e in &etas {
                 for &c in &s.controllers {
                     for &set in &sets {
-                        runs.push((r, sc, e, c, set));
+                        runs.push((r, sc, e, c, SAME_SET[set]));
                     }
                 }
             }

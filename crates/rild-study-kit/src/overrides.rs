@@ -37,9 +37,62 @@ impl Override {
             return Err(bad(text, format!("`{path}` is not a dotted field path")));
         }
         let value = value.trim();
-        let value =
+        let mut value =
             serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_owned()));
+        integral_numbers_as_integers(&mut value);
         Ok(Self { path: path.to_owned(), value })
+    }
+
+    /// The override as one canonical `path=value` text: the parsed value printed back, so two
+    /// spellings of one value (`0.5`, `0.50`, ` 0.5 `; `1e3`, `1000`; `[1,2]`, `[1, 2]`) give one
+    /// text and two different values never do. A string is printed bare when the bare word
+    /// reads back as that string (`integrator=cr`), quoted otherwise (`x="20"` is not `x=20`).
+    ///
+    /// ```
+    /// use rild_study_kit::overrides::Override;
+    /// let canonical = |t: &str| Override::parse(t).unwrap().canonical();
+    /// assert_eq!(canonical(" dt_s = 0.0010 "), "dt_s=0.001");
+    /// assert_eq!(canonical("csv_decimation=1e1"), canonical("csv_decimation=10"));
+    /// assert_eq!(canonical(r#"integrator="cr""#), "integrator=cr");
+    /// assert_ne!(canonical(r#"x="20""#), canonical("x=20"));
+    /// ```
+    #[must_use]
+    pub fn canonical(&self) -> String {
+        let value = match &self.value {
+            serde_json::Value::String(s)
+                if Self::parse(&format!("x={s}")).is_ok_and(|o| o.value == self.value) =>
+            {
+                s.clone()
+            }
+            other => other.to_string(),
+        };
+        format!("{}={value}", self.path)
+    }
+}
+
+/// Largest magnitude below which every integer is exactly an f64 (2⁵³).
+const EXACT_INTEGER_LIMIT: f64 = 9_007_199_254_740_992.0;
+
+/// Rewrites each number of `value` that is a whole float within ±2⁵³ (`1e3`, `10.0`) as the
+/// integer it equals, so `1e3` and `1000` are one value, and an integer field takes `1e3`; a
+/// float field reads either the same. Past 2⁵³ a float stays a float (its integer is not the
+/// text's).
+fn integral_numbers_as_integers(value: &mut serde_json::Value) {
+    match value {
+        serde_json::Value::Number(n) if !(n.is_i64() || n.is_u64()) => {
+            if let Some(x) = n.as_f64()
+                && x.fract() == 0.0
+                && x.abs() < EXACT_INTEGER_LIMIT
+            {
+                // Exact: a whole float below 2⁵³ converts without rounding.
+                #[allow(clippy::cast_possible_truncation, reason = "|x| < 2^53 and whole: exact")]
+                let whole = x as i64;
+                *n = serde_json::Number::from(whole);
+            }
+        }
+        serde_json::Value::Array(items) => items.iter_mut().for_each(integral_numbers_as_integers),
+        serde_json::Value::Object(fields) => fields.values_mut().for_each(integral_numbers_as_integers),
+        _ => {}
     }
 }
 

@@ -141,17 +141,12 @@ impl SweepSpec {
         let mut first_of: std::collections::HashMap<&str, &PlannedRun> = std::collections::HashMap::new();
         for p in &runs {
             if let Some(first) = first_of.insert(p.id.as_str(), p) {
-                let (a, b) = (&first.run, &p.run);
                 return Err(bad(format!(
-                    "runs {} ({} × {} · {}) and {} ({} × {} · {}) are the same run (id {}): list each run once",
+                    "runs {} ({}) and {} ({}) are the same run (id {}): list each run once",
                     first.index,
-                    a.record,
-                    a.scale,
-                    a.controller,
+                    describe(&first.run),
                     p.index,
-                    b.record,
-                    b.scale,
-                    b.controller,
+                    describe(&p.run),
                     p.id
                 )));
             }
@@ -222,11 +217,15 @@ impl SweepSpec {
     }
 
     /// The id of `run` in this sweep (see [`PlannedRun::id`]).
+    /// Overrides enter by their parsed value ([`Override::canonical`]), so two spellings of one
+    /// run (`dt_s=0.5`, `dt_s = 0.50`) share its id and are refused as one run listed twice;
+    /// an override already in canonical form keeps the id it had before (the text is the same).
     pub fn run_id(&self, run: &RunSpec) -> String {
+        let run = RunSpec { set: canonical(&run.set), ..run.clone() };
         let key = serde_json::json!({
             "study": self.study,
             "scenario": self.scenario,
-            "set": self.set,
+            "set": canonical(&self.set),
             "run": run,
         });
         format!("r{:016x}", fnv1a(key.to_string().as_bytes()))
@@ -245,6 +244,19 @@ impl SweepSpec {
             ..Edits::default()
         })
     }
+}
+
+/// Each override's canonical text; one that does not parse (refused by [`SweepSpec::parse`]
+/// after the ids are made) keeps its own.
+fn canonical(set: &[String]) -> Vec<String> {
+    set.iter().map(|s| Override::parse(s).map_or_else(|_| s.clone(), |o| o.canonical())).collect()
+}
+
+/// `(record × scale · controller, η, set)` of a run, for the message that refuses a duplicate.
+fn describe(r: &RunSpec) -> String {
+    let eta = r.loss_factor.map_or(String::new(), |e| format!(", loss_factor {e}"));
+    let set = if r.set.is_empty() { String::new() } else { format!(", set {:?}", r.set) };
+    format!("{} × {} · {}{eta}{set}", r.record, r.scale, r.controller)
 }
 
 /// 64-bit FNV-1a: stable across platforms and releases, unlike std's hasher.
@@ -317,6 +329,51 @@ mod tests {
             twice.contains("runs 0 (") && twice.contains("and 1 (") && twice.contains("same run"),
             "{twice}"
         );
+    }
+
+    /// Issue 33 (doubtful in session 4): runs that differ only in how an override's value is
+    /// spelled got different ids, so a sweep ran one run twice under two ids.
+    #[test]
+    fn spellings_of_one_value_are_one_run_and_refused_as_a_duplicate_naming_both() {
+        let run =
+            |set: &str| format!(r#"(record: "kobe-jma-ns", scale: 0.5, controller: "cfb", set: [{set}])"#);
+        let spec = |a: &str, b: &str| format!(r#"(study: "base-isolated", runs: [{}, {}])"#, run(a), run(b));
+        for (a, b) in [
+            (r#""dt_s=0.5""#, r#""dt_s=0.50""#),
+            (r#""dt_s=0.5""#, r#"" dt_s = 5e-1 ""#),
+            (r#""csv_decimation=1000""#, r#""csv_decimation=1e3""#),
+            (r#""csv_decimation=10""#, r#""csv_decimation=10.0""#),
+            (r#""integrator=cr""#, r#""integrator="cr"""#),
+            (r#""x=[1,2]""#, r#""x=[1.0, 2]""#),
+        ] {
+            let err = SweepSpec::parse(&spec(a, b), Path::new("s.ron")).unwrap_err().to_string();
+            assert!(err.contains("are the same run") && err.contains("list each run once"), "{a} {b}: {err}");
+            let (a, b) = (ron::from_str::<String>(a).unwrap(), ron::from_str::<String>(b).unwrap());
+            assert!(err.contains(&format!("{a:?}")) && err.contains(&format!("{b:?}")), "both named: {err}");
+        }
+        // Different values are different runs, with different ids.
+        for (a, b) in [
+            (r#""dt_s=0.5""#, r#""dt_s=0.5000000000000001""#),
+            (r#""x=20""#, r#""x="20"""#),
+            (r#""x=9007199254740993""#, r#""x=9007199254740992""#),
+        ] {
+            let parsed = SweepSpec::parse(&spec(a, b), Path::new("s.ron")).unwrap();
+            let ids: Vec<String> = parsed.expand().into_iter().map(|p| p.id).collect();
+            assert_ne!(ids[0], ids[1], "{a} {b}");
+        }
+        // The sweep's shared overrides are read the same way, and a canonical text keeps its id.
+        let shared = |set: &str| {
+            let text = format!(r#"(study: "base-isolated", set: [{set}], runs: [{}])"#, run(""));
+            SweepSpec::parse(&text, Path::new("s.ron")).unwrap().expand()[0].id.clone()
+        };
+        assert_eq!(shared(r#""csv_decimation=20""#), shared(r#""csv_decimation = 2e1""#));
+        let key = serde_json::json!({
+            "study": "base-isolated",
+            "scenario": null,
+            "set": ["csv_decimation=20"],
+            "run": {"record": "kobe-jma-ns", "scale": 0.5, "controller": "cfb", "set": []},
+        });
+        assert_eq!(shared(r#""csv_decimation=20""#), format!("r{:016x}", fnv1a(key.to_string().as_bytes())));
     }
 
     #[test]

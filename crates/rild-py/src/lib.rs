@@ -4,6 +4,13 @@
 
 use pyo3::prelude::*;
 
+/// mimalloc, as the command line (`xtask/src/main.rs`): with glibc's allocator a 40-record
+/// base-isolated run from Python peaked at 184 MB, with mimalloc preloaded for the process at
+/// 95 MB (Python, numpy and pandas alone: 72 MB). Here it serves the extension's allocations;
+/// Python's own objects keep CPython's allocator.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod controllers;
 mod filters;
 mod structures;

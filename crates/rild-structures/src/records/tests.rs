@@ -122,7 +122,8 @@ fn knet_reads_counts_removes_mean_and_rejects_malformed_files() {
     let text = KNET.replace("3920(gal)/6182761", "1e300(gal)/1e-10");
     let (line, m) = format_error(GroundMotion::parse_knet(&text, file()));
     assert!(line == 14 && m.contains("Scale Factor"), "line {line}: {m}");
-    let text = KNET.replace("3920(gal)/6182761", "1e300(gal)/1").replace("-32244", "900000000000000000");
+    // The first count of the line, so that it overflows before a smaller one passes the bound.
+    let text = KNET.replace("3920(gal)/6182761", "1e300(gal)/1").replace("-32245", "900000000000000000");
     let (line, m) = format_error(GroundMotion::parse_knet(&text, file()));
     assert!(line == 18 && m.contains("900000000000000000") && m.contains("overflows"), "line {line}: {m}");
 }

@@ -6,6 +6,7 @@
 //! that fails before its loop (no element to connect to) leaves the earlier folder and no staging
 //! folder. One test, because the interrupt flag is process-wide.
 
+use std::fmt::Write as _;
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
@@ -83,7 +84,8 @@ fn scenario(dir: &Path) -> ActuatorRthsConfig {
     let mut text = String::from("# dt_s: 0.005\n# npts: 101\n");
     for i in 0..101 {
         let t = f64::from(i) * 0.005;
-        text += &format!("{t:.4} {:.6}\n", 2.0 * (2.0 * std::f64::consts::PI * 2.0 * t).sin());
+        let accel = 2.0 * (2.0 * std::f64::consts::PI * 2.0 * t).sin();
+        writeln!(text, "{t:.4} {accel:.6}").unwrap();
     }
     std::fs::write(&record, text).unwrap();
     let path = rild_structures::fixtures_dir().join("scenarios/base-isolated.ron");

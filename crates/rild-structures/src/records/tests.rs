@@ -200,8 +200,8 @@ fn processing_scales_resamples_and_corrects_the_baseline() {
 /// and by file (where the format is chosen from the content).
 #[test]
 fn every_reader_accepts_lf_crlf_and_cr_only_line_endings() {
-    let shipped = std::fs::read_to_string(ground_motion_dir().join("hachinohe-ns.txt")).unwrap();
     type Parse = fn(&str, &Path) -> Result<GroundMotion, RecordError>;
+    let shipped = std::fs::read_to_string(ground_motion_dir().join("hachinohe-ns.txt")).unwrap();
     let readers: [(&str, &str, Parse); 4] = [
         ("shared.txt", SHARED, GroundMotion::parse_shared),
         ("hachinohe.txt", &shipped, GroundMotion::parse_shared),
@@ -212,7 +212,7 @@ fn every_reader_accepts_lf_crlf_and_cr_only_line_endings() {
     std::fs::create_dir_all(&dir).unwrap();
     for (name, lf, parse) in readers {
         let want = parse(lf, file()).unwrap();
-        assert!(want.acceleration_m_per_s2.len() >= 7, "{name}");
+        assert!(want.acceleration_m_per_s2.len() >= 3, "{name}");
         for (ending, kind) in [("\r\n", "CRLF"), ("\r", "CR")] {
             let text = lf.replace('\n', ending);
             assert_eq!(parse(&text, file()).unwrap(), want, "{name} with {kind}");

@@ -42,10 +42,15 @@ impl<T: Real> AllPassCoefficients<T> {
     }
 
     /// Designs without validation; the caller guarantees `0 < ω_f Δt < π`. Used on the
-    /// real-time path after the estimate has been saturated.
+    /// real-time path after the estimate has been saturated ([`Real::prewarp_tan`]: in `f32`
+    /// no `f64` arithmetic).
     pub fn from_frequency(omega_f_rad_s: T, dt_s: T) -> Self {
         let two = T::one() + T::one();
-        let t = (omega_f_rad_s * dt_s / two).tan();
+        Self::from_tangent((omega_f_rad_s * dt_s / two).prewarp_tan())
+    }
+
+    /// The coefficient for the pre-warped `t = tan(ω_f Δt/2)`: `α = (1 − t)/(1 + t)`.
+    pub fn from_tangent(t: T) -> Self {
         Self { alpha: (T::one() - t) / (T::one() + t) }
     }
 
@@ -122,10 +127,26 @@ impl<T: Real> AllPass<T> {
     /// Re-tunes to `omega_f_rad_s`, keeping the state (bumpless). Never fails: the frequency
     /// is clamped to `[1e-6, 0.99]·π/Δt`, and a non-finite value leaves the tuning unchanged.
     pub fn retune(&mut self, omega_f_rad_s: T) {
-        if omega_f_rad_s.is_finite() {
-            let omega = omega_f_rad_s.max(self.omega_min_rad_s).min(self.omega_max_rad_s);
-            self.coefficients = AllPassCoefficients::from_frequency(omega, self.dt_s);
+        if let Some(t) = self.prewarp(omega_f_rad_s) {
+            self.retune_prewarped(t);
         }
+    }
+
+    /// The first half of [`AllPass::retune`], for a caller that spreads a re-tune over two
+    /// samples: the pre-warped `t = tan(ω_f Δt/2)` of the clamped frequency, `None` for a
+    /// non-finite one.
+    pub fn prewarp(&self, omega_f_rad_s: T) -> Option<T> {
+        let two = T::one() + T::one();
+        omega_f_rad_s.is_finite().then(|| {
+            let omega = omega_f_rad_s.max(self.omega_min_rad_s).min(self.omega_max_rad_s);
+            (omega * self.dt_s / two).prewarp_tan()
+        })
+    }
+
+    /// The second half of [`AllPass::retune`]: `α = (1 − t)/(1 + t)` from `t` of
+    /// [`AllPass::prewarp`], keeping the state.
+    pub fn retune_prewarped(&mut self, t: T) {
+        self.coefficients = AllPassCoefficients::from_tangent(t);
     }
 
     /// Replaces the coefficients, keeping the state.

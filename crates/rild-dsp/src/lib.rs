@@ -38,4 +38,4 @@ pub use num_complex::Complex;
 #[cfg(feature = "std")]
 pub use offline::*;
 pub use process::Process;
-pub use real::Real;
+pub use real::{Real, tan_f32};

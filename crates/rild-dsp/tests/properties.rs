@@ -254,3 +254,28 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// Whatever the samples and window length, at every refresh (each `len`-th sample) the
+    /// moving sum is the window summed in arrival order from zero, bit for bit.
+    #[test]
+    fn moving_sum_is_the_direct_sum_at_every_window_boundary(
+        len in 1_usize..48,
+        offset in -1e6_f64..1e6,
+        samples in prop::collection::vec(-1e3_f64..1e3, 1..400),
+    ) {
+        let mut sum = MovingSum::<f64, 48>::new(len).unwrap();
+        let mut window = vec![0.0; len];
+        for (i, &v) in samples.iter().enumerate() {
+            let x = offset + v;
+            window[i % len] = x;
+            let s = sum.process(x);
+            if (i + 1) % len == 0 {
+                let direct = window.iter().fold(0.0, |a, &w| a + w);
+                prop_assert_eq!(s.to_bits(), direct.to_bits(), "sample {}", i);
+            }
+        }
+    }
+}

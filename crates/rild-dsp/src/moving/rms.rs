@@ -60,13 +60,20 @@ impl<T: Real, B: AsRef<[T]> + AsMut<[T]>> WindowedRms<T, B> {
     pub fn reset(&mut self) {
         self.window.reset();
     }
+
+    /// Pushes `x` without forming the RMS (its square root), for a caller that reads the
+    /// window later.
+    #[inline]
+    pub fn push(&mut self, x: T) {
+        self.window.push_value(x * x);
+    }
 }
 
 impl<T: Real, B: AsRef<[T]> + AsMut<[T]>> Process<T> for WindowedRms<T, B> {
     /// Pushes `x` and returns the RMS over the window.
     #[inline]
     fn process(&mut self, x: T) -> T {
-        self.window.push_value(x * x);
+        self.push(x);
         self.rms()
     }
 }

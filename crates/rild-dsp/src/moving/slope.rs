@@ -147,8 +147,10 @@ impl<T: Real, B: AsRef<[(T, T)]> + AsMut<[(T, T)]>> WindowedSlope<T, B> {
         self.ky = T::zero();
     }
 
+    /// Pushes the pair `(x, y)` without forming the slope (a division), for a caller that
+    /// reads the window later.
     #[inline]
-    fn push(&mut self, x: T, y: T) {
+    pub fn push(&mut self, (x, y): (T, T)) {
         if self.window.count == 0 {
             self.kx = x;
             self.ky = y;
@@ -188,7 +190,7 @@ impl<T: Real, B: AsRef<[(T, T)]> + AsMut<[(T, T)]>> Process<(T, T), T> for Windo
     /// Pushes the pair `(x, y)` and returns the slope of `y` against `x` over the window.
     #[inline]
     fn process(&mut self, (x, y): (T, T)) -> T {
-        self.push(x, y);
+        self.push((x, y));
         self.slope()
     }
 }

@@ -1,5 +1,5 @@
 use super::*;
-use crate::{ConfigError, Process};
+use crate::{ConfigError, Process, Real};
 
 /// Deterministic pseudo-random sequence in [-1, 1) (64-bit LCG, top bits).
 struct Lcg(u64);
@@ -163,4 +163,65 @@ fn rejects_bad_lengths_with_names() {
     assert!(MovingSlope::<f32, 4>::new(5).is_err());
     let mut empty: [f64; 0] = [];
     assert!(WindowedRms::with_buffer(&mut empty[..], 1).is_err());
+}
+
+/// Neumaier's compensated sum, the reference for the running sums (error `≈ ε·|Σx|`).
+fn compensated_sum(values: impl Iterator<Item = f64>) -> f64 {
+    let (mut sum, mut carry) = (0.0_f64, 0.0_f64);
+    for v in values {
+        let t = sum + v;
+        carry += if sum.abs() >= v.abs() { (sum - t) + v } else { (v - t) + sum };
+        sum = t;
+    }
+    sum + carry
+}
+
+/// Runs `steps` samples `offset + sin + noise` through a moving sum and RMS of `LEN` in `T`.
+/// At every refresh (each `LEN`-th sample) the running values are the fresh ones: the
+/// window's samples (squares) summed in arrival order from zero, so they equal that direct
+/// recomputation bit for bit. In between, a running value has taken at most `LEN − 1`
+/// updates `s += p − o` since, each rounding by at most `ε·(|p| + |o|) + ε·|s|`, with
+/// `|s| ≤ LEN·M` (`M` the largest magnitude); the check allows `ε·LEN·(LEN + 2)·M` against
+/// the compensated sum.
+fn check_boundaries<T: Real, const LEN: usize>(steps: usize, offset: f64) {
+    let mut sum = MovingSum::<T, LEN>::new(LEN).unwrap();
+    let mut rms = MovingRms::<T, LEN>::new(LEN).unwrap();
+    let mut window = [T::zero(); LEN];
+    let mut rng = Lcg(5);
+    let eps = T::epsilon().to_f64();
+    let mut boundaries = 0;
+    for i in 0..steps {
+        let x = T::from_f64(offset + (i as f64 * 0.013).sin() + 0.5 * rng.next());
+        window[i % LEN] = x;
+        let s = sum.process(x);
+        rms.process(x);
+        if (i + 1) % LEN == 0 {
+            let direct = window.iter().fold(T::zero(), |a, &v| a + v);
+            let direct_squares = window.iter().fold(T::zero(), |a, &v| a + v * v);
+            assert_eq!(s.to_f64().to_bits(), direct.to_f64().to_bits(), "sum at sample {i}");
+            assert_eq!(
+                rms.sum_of_squares().to_f64().to_bits(),
+                direct_squares.to_f64().to_bits(),
+                "Σx² at {i}"
+            );
+            boundaries += 1;
+        } else if i >= LEN && i % (97 * LEN) == LEN / 2 {
+            let m = window.iter().map(|v| v.to_f64().abs()).fold(0.0, f64::max);
+            let exact = compensated_sum(window.iter().map(|v| v.to_f64()));
+            let bound = eps * (LEN * (LEN + 2)) as f64 * m;
+            assert!(
+                (s.to_f64() - exact).abs() <= bound,
+                "sum at {i}: {} vs {exact} (bound {bound:e})",
+                s.to_f64()
+            );
+        }
+    }
+    assert_eq!(boundaries, steps / LEN);
+}
+
+/// 10⁷ samples at an offset of 10⁶ in `f64`, 10⁶ at 10³ in `f32` (firmware precision).
+#[test]
+fn refreshed_sums_equal_a_direct_recomputation_at_every_window_boundary() {
+    check_boundaries::<f64, 500>(10_000_000, 1e6);
+    check_boundaries::<f32, 1001>(1_000_000, 1e3);
 }

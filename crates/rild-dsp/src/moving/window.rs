@@ -87,9 +87,9 @@ impl<T: Real, A: Sums, B: AsRef<[A::Sample]> + AsMut<[A::Sample]>> RunningSum<T,
         self.length
     }
 
-    /// Empties the window.
+    /// Empties the window in O(1): the slots keep their samples, but a slot is read only
+    /// once the window has filled again, and by then every one has been overwritten.
     pub(super) fn reset(&mut self) {
-        self.buffer.as_mut().fill(A::empty_sample());
         self.position = 0;
         self.count = 0;
         self.count_t = T::zero();

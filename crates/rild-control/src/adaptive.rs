@@ -5,6 +5,9 @@ use rild_dsp::{AllPass, ConfigError, Downsampler, MovingRms, MovingSlope, Proces
 
 use crate::error::check_dt;
 use crate::measurement::clip_if;
+use crate::resonator::Resonator;
+
+mod stages;
 use crate::{ControlError, Controller, Measurement, Needs};
 
 /// Which running estimate of the response frequency re-tunes the all-pass.
@@ -73,6 +76,48 @@ pub enum WarmUp {
     /// delay line starts at zero computes: zeros count in every mean (and in the low-energy
     /// test) until real samples have replaced them.
     ZeroFilled,
+}
+
+/// When an [`AdaptiveCfb`] does the work of one estimator sample (set with
+/// [`AdaptiveCfb::with_schedule`]).
+///
+/// The work is a sequence of stages: push the sample into the window, form the estimate,
+/// re-tune the all-pass, re-tune the resonator (its estimator only). Their sum is many times
+/// the cost of a loop step between estimator samples, so doing all of them in one step makes
+/// that step the worst by far; a firmware engineer budgets for the worst step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum UpdateSchedule {
+    /// Every stage in the loop step that takes the sample: the all-pass is re-tuned in that
+    /// step (the default, and the behaviour before this setting existed).
+    #[default]
+    SameStep,
+    /// One stage per loop step, each at most one division, square root, tangent or
+    /// arctangent: the push in the step that takes the sample, then the squared estimate, its
+    /// square root (and the resonator's arctangent), the all-pass's pre-warped tangent and its
+    /// coefficient, so a new estimate reaches the force 4 loop steps (resonator 5) later than
+    /// under [`UpdateSchedule::SameStep`]; the resonator's own re-tune follows in two more.
+    /// The stages left when the next sample arrives (a down-sampling factor below 6, 8 for the
+    /// resonator) are finished before its push, so the estimates themselves are the same.
+    Spread,
+}
+
+/// The next stage of the update an estimator sample started (see [`UpdateSchedule`]); each
+/// costs at most one division, square root, tangent or arctangent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    Idle,
+    /// The squared frequency (V-D `Σv²/Σx²`, A-D `|b|`, resonator `−b`), or why there is none.
+    Square,
+    /// Its square root (V-D, A-D: then saturated).
+    Root,
+    /// The resonator's `(2/T_s)·atan`, then saturated.
+    Angle,
+    /// The all-pass's pre-warped tangent, when the estimate moved.
+    Prewarp,
+    /// The all-pass's coefficient: the estimate and its status take effect.
+    Apply,
+    ResonatorPrewarp,
+    ResonatorApply,
 }
 
 /// Damping ratio of the [`FrequencyEstimator::Resonator`] low-pass. Chosen among 0.3, 0.5
@@ -211,6 +256,12 @@ impl AdaptiveCfbConfig {
             clip: self.clip_to_dissipative,
             warm_up: self.warm_up,
             preceded: T::zero(),
+            schedule: UpdateSchedule::SameStep,
+            stage: Stage::Idle,
+            pushed: None,
+            partial: Err(EstimateStatus::WarmUp),
+            pending: (nominal, EstimateStatus::WarmUp),
+            prewarped: None,
         };
         controller.window.start(self.warm_up);
         Ok(controller)
@@ -263,67 +314,6 @@ impl<T: Real, const CAP: usize> Window<T, CAP> {
     }
 }
 
-/// The state-variable low-pass of [`FrequencyEstimator::Resonator`] (Zavalishin's
-/// topology-preserving form: trapezoidal integrators, stable under retuning), run at the
-/// estimator's sampling period `T_s`.
-#[derive(Clone, Copy, Debug)]
-struct Resonator<T> {
-    /// Integrator gain `g = tan(ω_c T_s/2)`.
-    g: T,
-    /// `1/(1 + 2ζg + g²)`, formed at retuning so a sample needs no division.
-    h: T,
-    two_r: T,
-    period_s: T,
-    /// Highest tuning (rad/s), 0.9 of the down-sampled Nyquist, so `g` stays finite.
-    max_omega: T,
-    s1: T,
-    s2: T,
-}
-
-impl<T: Real> Resonator<T> {
-    fn new(omega: T, period_s: T) -> Self {
-        let max_omega = T::from_f64(0.9) * T::PI() / period_s;
-        let mut r = Self {
-            g: T::zero(),
-            h: T::one(),
-            two_r: T::from_f64(2.0 * RESONATOR_DAMPING_RATIO),
-            period_s,
-            max_omega,
-            s1: T::zero(),
-            s2: T::zero(),
-        };
-        r.retune(omega);
-        r
-    }
-
-    fn retune(&mut self, omega: T) {
-        let w = omega.min(self.max_omega);
-        let g = (w * self.period_s * T::from_f64(0.5)).tan();
-        self.g = g;
-        self.h = (T::one() + self.two_r * g + g * g).recip();
-    }
-
-    /// One sample: the low-passed displacement `ℓ` and `g²·hp`, its discrete second
-    /// derivative times `(T_s/2)²` (so `−tan²(ωT_s/2)·ℓ` for a sinusoid, whatever the tuning).
-    #[inline]
-    fn process(&mut self, x: T) -> (T, T) {
-        let g = self.g;
-        let hp = (x - (self.two_r + g) * self.s1 - self.s2) * self.h;
-        let v1 = g * hp;
-        let bp = v1 + self.s1;
-        self.s1 = bp + v1;
-        let v2 = g * bp;
-        let lp = v2 + self.s2;
-        self.s2 = lp + v2;
-        (lp, g * g * hp)
-    }
-
-    fn reset(&mut self) {
-        self.s1 = T::zero();
-        self.s2 = T::zero();
-    }
-}
-
 /// Adaptive CFB controller, built by [`AdaptiveCfbConfig::build`]; `CAP` is the window
 /// capacity in samples. Reads `displacement_m` and `velocity_m_per_s` (V-D) or
 /// `acceleration_m_per_s2` (A-D); outputs `F = ηk·x̃` (N).
@@ -342,9 +332,51 @@ pub struct AdaptiveCfb<T, const CAP: usize> {
     clip: bool,
     warm_up: WarmUp,
     preceded: T,
+    schedule: UpdateSchedule,
+    /// The next stage of the current estimator sample's update.
+    stage: Stage,
+    /// What the push decided on its own (the resonator restarted after an overflow).
+    pushed: Option<EstimateStatus>,
+    /// The estimate between [`Stage::Square`] and its saturation.
+    partial: Result<T, EstimateStatus>,
+    /// The saturated estimate and its status, formed and not yet applied.
+    pending: (T, EstimateStatus),
+    /// The pre-warped tangent of the all-pass or resonator, formed and not yet applied.
+    prewarped: Option<T>,
 }
 
 impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
+    /// The controller with its estimator updates done on `schedule`.
+    ///
+    /// ```
+    /// use rild_control::{AdaptiveCfbConfig, FrequencyEstimator, UpdateSchedule, WarmUp};
+    /// let config = AdaptiveCfbConfig {
+    ///     loss_factor: 0.6,
+    ///     stiffness_n_per_m: 1.0e6,
+    ///     estimator: FrequencyEstimator::VelocityDisplacement,
+    ///     nominal_frequency_hz: 0.25,
+    ///     sampling_rate_hz: 250.0,
+    ///     sampling_range_s: 4.0,
+    ///     min_frequency_hz: 0.1,
+    ///     max_frequency_hz: 5.0,
+    ///     min_rms_displacement_m: 1e-4,
+    ///     clip_to_dissipative: false,
+    ///     warm_up: WarmUp::HoldNominal,
+    /// };
+    /// let c = config.build::<f32, 1001>(0.0005).unwrap().with_schedule(UpdateSchedule::Spread);
+    /// assert_eq!(c.schedule(), UpdateSchedule::Spread);
+    /// ```
+    #[must_use]
+    pub fn with_schedule(mut self, schedule: UpdateSchedule) -> Self {
+        self.schedule = schedule;
+        self
+    }
+
+    /// When the estimator updates are done.
+    pub fn schedule(&self) -> UpdateSchedule {
+        self.schedule
+    }
+
     /// The frequency estimate `ω̂` (rad/s) the all-pass is tuned at (saturated, or nominal).
     pub fn estimate_rad_s(&self) -> T {
         self.estimate
@@ -383,36 +415,15 @@ impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
         self.warm_up
     }
 
-    /// Pushes one down-sampled pair (`x` and `v` or `a`) and returns the raw estimate, or why
-    /// there is none. A window that is not full yet gives an estimate over the samples it holds
-    /// unless the warm-up holds the nominal frequency (a zero-filled window is always full).
-    fn raw_estimate(&mut self, x: T, y: T) -> Result<T, EstimateStatus> {
-        let hold = self.warm_up == WarmUp::HoldNominal;
+    /// Pushes one down-sampled pair (`x` and `v` or `a`) into the window; returns the status
+    /// when the push alone decides it (the resonator restarted after an overflow).
+    fn push(&mut self, x: T, y: T) -> Option<EstimateStatus> {
         match &mut self.window {
             Window::VelocityDisplacement { x: xs, v: vs } => {
-                xs.process(x);
-                vs.process(y);
-                if hold && !xs.is_full() {
-                    return Err(EstimateStatus::WarmUp);
-                }
-                let ms_x = xs.mean_square();
-                if ms_x.is_nan() || ms_x <= self.min_mean_square {
-                    return Err(EstimateStatus::LowEnergy);
-                }
-                Ok((vs.mean_square() / ms_x).sqrt())
+                xs.push(x);
+                vs.push(y);
             }
-            Window::AccelerationDisplacement(s) => {
-                s.process((x, y));
-                if hold && !s.is_full() {
-                    return Err(EstimateStatus::WarmUp);
-                }
-                // Over the pairs held: `len()` once full, fewer while a window grows.
-                let variance = s.centered_sum_xx() / T::from_usize(s.count());
-                if variance.is_nan() || variance <= self.min_mean_square {
-                    return Err(EstimateStatus::LowEnergy);
-                }
-                Ok(s.slope().abs().sqrt())
-            }
+            Window::AccelerationDisplacement(s) => s.push((x, y)),
             Window::Resonator(s, r) => {
                 let (l, a) = r.process(x);
                 if !(l * l + a * a).is_finite() {
@@ -421,24 +432,12 @@ impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
                     s.reset();
                     r.reset();
                     self.window.start(self.warm_up);
-                    return Err(EstimateStatus::Invalid);
+                    return Some(EstimateStatus::Invalid);
                 }
-                s.process((l, a));
-                let variance = s.centered_sum_xx() / T::from_usize(s.count());
-                if hold && !s.is_full() {
-                    return Err(EstimateStatus::WarmUp);
-                }
-                if variance.is_nan() || variance <= self.min_mean_square {
-                    return Err(EstimateStatus::LowEnergy);
-                }
-                let b = s.slope();
-                // A sinusoid gives b = −tan²(ωT_s/2) < 0; b ≥ 0 is no oscillation at all.
-                if !(b < T::zero()) {
-                    return Err(EstimateStatus::Invalid);
-                }
-                Ok(T::from_f64(2.0) / r.period_s * (-b).sqrt().atan())
+                s.push((l, a));
             }
         }
+        None
     }
 }
 
@@ -451,21 +450,14 @@ impl<T: Real, const CAP: usize> Process<Measurement<T>, T> for AdaptiveCfb<T, CA
             Window::Resonator(..) => T::zero(),
         };
         if let Some((xd, yd)) = self.downsampler.process((x, y)) {
-            let (estimate, status) = match self.raw_estimate(xd, yd) {
-                Err(status) => (self.nominal, status),
-                Ok(raw) if raw.is_nan() => (self.nominal, EstimateStatus::Invalid),
-                Ok(raw) if raw < self.min_omega => (self.min_omega, EstimateStatus::Saturated),
-                Ok(raw) if raw > self.max_omega => (self.max_omega, EstimateStatus::Saturated),
-                Ok(raw) => (raw, EstimateStatus::Tracking),
-            };
-            self.status = status;
-            if estimate != self.estimate {
-                self.estimate = estimate;
-                self.filter.retune(estimate);
-                if let Window::Resonator(_, r) = &mut self.window {
-                    r.retune(estimate);
-                }
+            self.finish();
+            self.pushed = self.push(xd, yd);
+            self.stage = Stage::Square;
+            if self.schedule == UpdateSchedule::SameStep {
+                self.finish();
             }
+        } else {
+            self.advance();
         }
         self.preceded = self.filter.process(x);
         clip_if(self.clip, self.gain * self.preceded, m.velocity_m_per_s)
@@ -503,5 +495,10 @@ impl<T: Real, const CAP: usize> Controller<T> for AdaptiveCfb<T, CAP> {
         self.estimate = self.nominal;
         self.status = EstimateStatus::WarmUp;
         self.preceded = T::zero();
+        self.stage = Stage::Idle;
+        self.pushed = None;
+        self.partial = Err(EstimateStatus::WarmUp);
+        self.pending = (self.nominal, EstimateStatus::WarmUp);
+        self.prewarped = None;
     }
 }

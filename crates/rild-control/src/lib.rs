@@ -25,11 +25,12 @@ mod linalg;
 mod mcfb;
 mod measurement;
 mod quarter_car;
+mod resonator;
 mod tracking;
 
 pub use adaptive::{
-    AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, RESONATOR_DAMPING_RATIO, WarmUp,
-    vd_error_bound,
+    AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, RESONATOR_DAMPING_RATIO,
+    UpdateSchedule, WarmUp, vd_error_bound,
 };
 pub use cfb::{Cfb, CfbConfig};
 pub use error::ControlError;

@@ -12,6 +12,7 @@ use rild_control::{
     AdaptiveCfb, AdaptiveCfbConfig, CfbConfig, ClippedOptimalConfig, CommandUnit, ControlError,
     FrequencyEstimator, LagAwareTrackingConfig, McfbConfig, Measurement, MrDamperModel,
     MrVoltageInverseConfig, OverdrivenClippedConfig, QuarterCarConfig, QuarterCarKalmanConfig, TrackingInput,
+    UpdateSchedule,
 };
 use rild_dsp::Process;
 
@@ -194,7 +195,7 @@ fn adaptive(estimator: FrequencyEstimator) -> Result<Runner, ControlError> {
         clip_to_dissipative: true,
         warm_up: rild_control::WarmUp::HoldNominal,
     };
-    Ok(Runner::Adaptive(config.build::<f32, WINDOW>(DT_S)?))
+    Ok(Runner::Adaptive(config.build::<f32, WINDOW>(DT_S)?.with_schedule(UpdateSchedule::Spread)))
 }
 
 fn lag_aware(corrected: bool) -> Result<Runner, ControlError> {

@@ -15,7 +15,7 @@ use cortex_m::interrupt::Mutex;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::{entry, exception};
 use panic_halt as _;
-use rild_control::{AdaptiveCfb, AdaptiveCfbConfig, FrequencyEstimator, Measurement};
+use rild_control::{AdaptiveCfb, AdaptiveCfbConfig, FrequencyEstimator, Measurement, UpdateSchedule};
 use rild_dsp::{BackwardDifference, Process};
 
 /// Core clock (Hz) and loop rate (Hz): SysTick reloads every `CLOCK_HZ / LOOP_HZ` cycles.
@@ -58,9 +58,13 @@ fn main() -> ! {
         clip_to_dissipative: true,
         warm_up: rild_control::WarmUp::HoldNominal,
     };
-    // Configuration is checked once here; on a bad configuration the board stays passive.
-    let built =
-        config.build::<f32, WINDOW>(f64::from(DT_S)).ok().zip(BackwardDifference::new(1, 1, DT_S).ok());
+    // Configuration is checked once here; on a bad configuration the board stays passive. The
+    // estimator's work is spread over the loop steps between its samples (bounded worst step).
+    let built = config
+        .build::<f32, WINDOW>(f64::from(DT_S))
+        .ok()
+        .map(|c| c.with_schedule(UpdateSchedule::Spread))
+        .zip(BackwardDifference::new(1, 1, DT_S).ok());
     if let Some((controller, velocity)) = built {
         cortex_m::interrupt::free(|cs| LOOP.borrow(cs).replace(Some(Loop { controller, velocity })));
     }

@@ -37,6 +37,10 @@ pub struct Args {
     /// Folder for the inputs, outputs and RAM dumps (default: `<target>/firmware-check`).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Print one JSON object (`{"cases": [...], ...}`) and nothing else; failures still end
+    /// the check with an error.
+    #[arg(long)]
+    json: bool,
 }
 
 /// The cases in table order (their names as `rild_firmware::Case::name` spells them), and the
@@ -289,18 +293,16 @@ pub fn run(args: &Args) -> crate::Result {
     let (instructions, ticks) = calibration.ok_or("no calibration")?;
     let per_tick = instructions as f64 / ticks as f64;
     let images = [size::image(&qemu_elf)?, size::image(&paths.elf("rild-firmware-example"))?];
-    let text = report(
-        &rows,
-        per_tick,
-        (instructions, ticks),
-        &images,
-        &panic_report,
-        qemu_version.lines().next().unwrap_or(""),
-        &prepared,
-    );
-    crate::print_out(&text)?;
+    let qemu_version = qemu_version.lines().next().unwrap_or("");
+    if !args.json {
+        let text =
+            report(&rows, per_tick, (instructions, ticks), &images, &panic_report, qemu_version, &prepared);
+        crate::print_out(&text)?;
+    }
     let c = c_main::check(&paths.root, &paths.target, &paths.work, timeout)?;
-    crate::print_out(&c.text)?;
+    if !args.json {
+        crate::print_out(&c.text)?;
+    }
     let mut failures: Vec<String> = rows
         .iter()
         .flat_map(|r| {
@@ -323,7 +325,57 @@ pub fn run(args: &Args) -> crate::Result {
     if !failures.is_empty() {
         return Err(format!("target and host differ:\n{}", failures.join("\n")).into());
     }
+    if args.json {
+        return crate::print_out(&format!("{}\n", json_report(&rows, per_tick, qemu_version)));
+    }
     crate::print_out(&format!("firmware-check passed in {:.1} s\n", started.elapsed().as_secs_f64()))
+}
+
+/// Instructions of a step that took `ticks` SysTick ticks, the `null` case's overhead off.
+fn instructions(ticks: f64, null_ticks: f64, per_tick: f64) -> f64 {
+    (ticks - null_ticks) * per_tick
+}
+
+/// The table as one JSON object: per case the instructions per step (mean and worst on the
+/// clean input, the worst one's index), its share of the period, state, stack, step code and
+/// the bit-identical counts.
+fn json_report(rows: &[Row], per_tick: f64, qemu_version: &str) -> serde_json::Value {
+    let null_ticks = rows.first().map_or(0.0, |r| r.mean_ticks);
+    let period_cycles = CLOCK_HZ * PERIOD_S;
+    let share = |insns: f64| 100.0 * insns * CYCLES_PER_INSTRUCTION / period_cycles;
+    let cases: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| {
+            let mean = instructions(r.mean_ticks, null_ticks, per_tick);
+            let max = instructions(f64::from(r.max_ticks), null_ticks, per_tick);
+            serde_json::json!({
+                "name": r.name,
+                "instructions_mean": mean,
+                "instructions_max": max,
+                "max_step": r.max_step,
+                "max_over_mean": if mean > 0.0 { serde_json::json!(max / mean) } else { serde_json::Value::Null },
+                "percent_of_period_mean": share(mean),
+                "percent_of_period_max": share(max),
+                "step_code_bytes": r.code.as_ref().map(|c| c.bytes),
+                "state_bytes": r.state_bytes,
+                "peak_stack_bytes": r.stack_bytes,
+                "clean": {"values": r.clean.values, "identical": r.clean.identical},
+                "faults": {
+                    "values": r.faults.values,
+                    "identical": r.faults.identical,
+                    "nan_payload": r.faults.nan_payload,
+                },
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "qemu": qemu_version,
+        "instructions_per_tick": per_tick,
+        "null_overhead_ticks": null_ticks,
+        "cycles_per_instruction": CYCLES_PER_INSTRUCTION,
+        "period_cycles": period_cycles,
+        "cases": cases,
+    })
 }
 
 fn report(
@@ -357,8 +409,8 @@ fn report(
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
-        let mean = (r.mean_ticks - null_ticks) * per_tick;
-        let max = (f64::from(r.max_ticks) - null_ticks) * per_tick;
+        let mean = instructions(r.mean_ticks, null_ticks, per_tick);
+        let max = instructions(f64::from(r.max_ticks), null_ticks, per_tick);
         let share = |insns: f64| 100.0 * insns * CYCLES_PER_INSTRUCTION / period_cycles;
         let code =
             r.code.as_ref().map_or_else(|| "–".to_owned(), |c| format!("{} ({} fns)", c.bytes, c.functions));

@@ -114,7 +114,7 @@ trait Bits {
 }
 impl<T: Real> Bits for T {
     fn to_bits_f64(self) -> u64 {
-        self.to_f64().to_bits()
+        Real::to_f64(self).to_bits()
     }
 }
 

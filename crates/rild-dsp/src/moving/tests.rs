@@ -188,7 +188,7 @@ fn check_boundaries<T: Real, const LEN: usize>(steps: usize, offset: f64) {
     let mut rms = MovingRms::<T, LEN>::new(LEN).unwrap();
     let mut window = [T::zero(); LEN];
     let mut rng = Lcg(5);
-    let eps = T::epsilon().to_f64();
+    let eps = Real::to_f64(T::epsilon());
     let mut boundaries = 0;
     for i in 0..steps {
         let x = T::from_f64(offset + (i as f64 * 0.013).sin() + 0.5 * rng.next());
@@ -198,21 +198,21 @@ fn check_boundaries<T: Real, const LEN: usize>(steps: usize, offset: f64) {
         if (i + 1) % LEN == 0 {
             let direct = window.iter().fold(T::zero(), |a, &v| a + v);
             let direct_squares = window.iter().fold(T::zero(), |a, &v| a + v * v);
-            assert_eq!(s.to_f64().to_bits(), direct.to_f64().to_bits(), "sum at sample {i}");
+            assert_eq!(Real::to_f64(s).to_bits(), Real::to_f64(direct).to_bits(), "sum at sample {i}");
             assert_eq!(
-                rms.sum_of_squares().to_f64().to_bits(),
-                direct_squares.to_f64().to_bits(),
+                Real::to_f64(rms.sum_of_squares()).to_bits(),
+                Real::to_f64(direct_squares).to_bits(),
                 "Σx² at {i}"
             );
             boundaries += 1;
         } else if i >= LEN && i % (97 * LEN) == LEN / 2 {
-            let m = window.iter().map(|v| v.to_f64().abs()).fold(0.0, f64::max);
-            let exact = compensated_sum(window.iter().map(|v| v.to_f64()));
+            let m = window.iter().map(|v| Real::to_f64(*v).abs()).fold(0.0, f64::max);
+            let exact = compensated_sum(window.iter().map(|v| Real::to_f64(*v)));
             let bound = eps * (LEN * (LEN + 2)) as f64 * m;
             assert!(
-                (s.to_f64() - exact).abs() <= bound,
+                (Real::to_f64(s) - exact).abs() <= bound,
                 "sum at {i}: {} vs {exact} (bound {bound:e})",
-                s.to_f64()
+                Real::to_f64(s)
             );
         }
     }

@@ -102,7 +102,9 @@ fn compare<T: Real>(cfg: &AdaptiveCfbConfig, steps: usize) -> Vec<EstimateStatus
             reference.reset();
             reference.retune(same.nominal_rad_s());
             tuned = same.nominal_rad_s();
-            history.iter_mut().for_each(|h| *h = (same.nominal_rad_s(), EstimateStatus::WarmUp));
+            for h in &mut history {
+                *h = (same.nominal_rad_s(), EstimateStatus::WarmUp);
+            }
         }
     }
     statuses

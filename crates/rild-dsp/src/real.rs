@@ -22,6 +22,7 @@ pub trait Real:
     /// `tan(x)`, for the pre-warp of a filter re-tuned on the real-time path
     /// (`0 ≤ x < π/2` there). `f64`: [`Float::tan`]. `f32`: [`tan_f32`], which needs no `f64`
     /// arithmetic (libm's `tanf` evaluates in `f64`, which a Cortex-M4F does in software).
+    #[must_use]
     fn prewarp_tan(self) -> Self {
         Float::tan(self)
     }

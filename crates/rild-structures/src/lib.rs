@@ -9,6 +9,7 @@ pub mod input;
 mod linalg;
 mod modal;
 mod model;
+pub mod outrigger;
 mod peaks;
 mod records;
 mod road;

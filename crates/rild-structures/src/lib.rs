@@ -14,6 +14,7 @@ mod peaks;
 mod records;
 mod road;
 mod time;
+pub mod wind;
 
 pub use element::{Element, ElementKind, biot1_epsilon_rad_s};
 pub use error::{AnalysisError, RecordError, StructureError};

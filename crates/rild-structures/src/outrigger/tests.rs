@@ -132,3 +132,31 @@ fn the_viscous_first_mode_damping_is_the_half_power_width_of_the_direct_response
     assert!(zeta > 0.05, "{zeta}");
     assert!((zeta_hp / zeta - 1.0).abs() < 0.05, "half-power {zeta_hp} vs eigen {zeta} at c = {c:e}");
 }
+
+#[test]
+#[ignore = "prints the optimum table"]
+fn print_optimum_table() {
+    let b = building();
+    for frac in [0.4, 0.7, 1.0] {
+        let at = b.with_outrigger_at(frac * 200.0, "h").unwrap();
+        let m = at.series_model().unwrap();
+        let locked = m.undamped_frequencies_hz(true).unwrap()[0];
+        let bare = m.undamped_frequencies_hz(false).unwrap()[0];
+        let mut line = format!("h_o/H {frac}: bare {bare:.4} Hz locked {locked:.4} Hz |");
+        for mode in 0..3 {
+            let (c, zv) =
+                maximise_over_log(1e5, 1e11, 31, |c| m.viscous_modes(c, 3).map(|z| z[mode].damping_ratio))
+                    .unwrap();
+            let (g, zr) =
+                maximise_over_log(1e5, 1e11, 31, |g| m.rild_modes(g, 3).map(|z| z[mode].damping_ratio))
+                    .unwrap();
+            line += &format!(
+                " mode {}: viscous c {c:.3e} zeta {:.2}% ; rild g {g:.3e} zeta {:.2}% |",
+                mode + 1,
+                100.0 * zv,
+                100.0 * zr
+            );
+        }
+        println!("{line}");
+    }
+}

@@ -1,3 +1,4 @@
+use std::fmt::Write as _;
 use std::path::Path;
 
 use faer::Mat;
@@ -150,12 +151,14 @@ fn print_optimum_table() {
             let (g, zr) =
                 maximise_over_log(1e5, 1e11, 31, |g| m.rild_modes(g, 3).map(|z| z[mode].damping_ratio))
                     .unwrap();
-            line += &format!(
+            write!(
+                line,
                 " mode {}: viscous c {c:.3e} zeta {:.2}% ; rild g {g:.3e} zeta {:.2}% |",
                 mode + 1,
                 100.0 * zv,
                 100.0 * zr
-            );
+            )
+            .unwrap();
         }
         println!("{line}");
     }

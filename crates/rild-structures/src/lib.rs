@@ -10,10 +10,12 @@ pub mod input;
 mod linalg;
 mod modal;
 mod model;
+pub mod outrigger;
 mod peaks;
 mod records;
 mod road;
 mod time;
+pub mod wind;
 
 pub use element::{Element, ElementKind, biot1_epsilon_rad_s};
 pub use energy::{EnergyAccumulator, EnergyTerms, WorkRule};
@@ -26,7 +28,7 @@ pub use model::{
     ShearBuildingConfig, StoryRow, StoryUnits, Structure, StructureFile, fixtures_dir, structure_names,
 };
 pub use peaks::FloorPeaks;
-pub use records::{G0_M_PER_S2, GroundMotion, ground_motion_dir, record_names};
+pub use records::{G0_M_PER_S2, GroundMotion, RECORD_MAX_ABS_M_PER_S2, ground_motion_dir, record_names};
 pub use road::{
     ClassBoundary, ISO_8608_BAND_CYCLES_PER_M, ISO_8608_N0_CYCLES_PER_M, NoiseLevel, RoadClass, RoadInput,
     RoadProfile, RoadProfileConfig, Roughness, WhiteNoise, WhiteNoiseConfig,

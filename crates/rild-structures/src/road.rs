@@ -31,11 +31,12 @@ pub const ISO_8608_N0_CYCLES_PER_M: f64 = 0.1;
 /// default band of [`RoadProfileConfig`].
 pub const ISO_8608_BAND_CYCLES_PER_M: (f64, f64) = (0.011, 2.83);
 
-fn parameter(parameter: &'static str, value: f64, reason: &'static str) -> RecordError {
+/// A generated excitation's parameter refused for `reason` (road profiles and wind share it).
+pub(crate) fn parameter(parameter: &'static str, value: f64, reason: &'static str) -> RecordError {
     RecordError::Parameter { parameter, value, reason }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<f64, RecordError> {
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, RecordError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {

@@ -27,6 +27,7 @@ use realfft::RealFftPlanner;
 use serde::{Deserialize, Serialize};
 
 use crate::RecordError;
+use crate::road::{parameter, positive};
 
 /// Von Kármán's constant of the log law.
 pub const VON_KARMAN: f64 = 0.4;
@@ -55,18 +56,6 @@ pub struct WindConfig {
     pub air_density_kg_per_m3: f64,
     /// Seed of the phases.
     pub seed: u64,
-}
-
-fn parameter(parameter: &'static str, value: f64, reason: &'static str) -> RecordError {
-    RecordError::Parameter { parameter, value, reason }
-}
-
-fn positive(name: &'static str, value: f64) -> Result<f64, RecordError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(parameter(name, value, "must be finite and > 0"))
-    }
 }
 
 /// Largest number of heights simulated together (the Cholesky per frequency grows as its cube).

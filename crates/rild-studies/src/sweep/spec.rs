@@ -343,7 +343,7 @@ mod tests {
             (r#""dt_s=0.5""#, r#"" dt_s = 5e-1 ""#),
             (r#""csv_decimation=1000""#, r#""csv_decimation=1e3""#),
             (r#""csv_decimation=10""#, r#""csv_decimation=10.0""#),
-            (r#""integrator=cr""#, r#""integrator="cr"""#),
+            (r#""integrator=cr""#, r#""integrator=\"cr\"""#),
             (r#""x=[1,2]""#, r#""x=[1.0, 2]""#),
         ] {
             let err = SweepSpec::parse(&spec(a, b), Path::new("s.ron")).unwrap_err().to_string();
@@ -354,7 +354,7 @@ mod tests {
         // Different values are different runs, with different ids.
         for (a, b) in [
             (r#""dt_s=0.5""#, r#""dt_s=0.5000000000000001""#),
-            (r#""x=20""#, r#""x="20"""#),
+            (r#""x=20""#, r#""x=\"20\"""#),
             (r#""x=9007199254740993""#, r#""x=9007199254740992""#),
         ] {
             let parsed = SweepSpec::parse(&spec(a, b), Path::new("s.ron")).unwrap();

@@ -116,7 +116,13 @@ fn run(config: &ActuatorRthsConfig, out: &Path, end: End) -> rild_studies::opens
     let server = element(listener, 1e6, end);
     let report = serve(config, &options(config, port, out)).unwrap();
     let seen = server.join().unwrap();
-    assert_eq!(seen, report.steps_done, "the element and the site agree on the steps run");
+    // A hang-up leaves the last trial the element saw unanswered, and an interrupt may stop the
+    // site before or after it takes the answer to the step it was raised in.
+    if end == End::Honest {
+        assert_eq!(seen, report.steps_done, "the element and the site agree on the steps run");
+    } else {
+        assert!(seen.abs_diff(report.steps_done) <= 1, "element {seen}, site {}", report.steps_done);
+    }
     report
 }
 

@@ -62,7 +62,7 @@ const PIO2_LO: f32 = -4.371_139e-8;
 const TAN_POLY: [f32; 6] =
     [3.333_315_7e-1, 1.333_88e-1, 5.341_128e-2, 2.443_013_5e-2, 3.119_922_3e-3, 9.385_402e-3];
 
-/// `tan(x)` in `f32` arithmetic alone: on `[0, π/4]` the polynomial [`TAN_POLY`], on
+/// `tan(x)` in `f32` arithmetic alone: on `[0, π/4]` the polynomial `TAN_POLY`, on
 /// `(π/4, π/2)` the reciprocal of it at `π/2 − x`; elsewhere (negative, `≥ π/2`, non-finite)
 /// libm's `tanf`. Within 4 ulp of the exact tangent on `[0, π/2)` (tested against `f64`),
 /// well below the rounding of the coefficients it feeds (an all-pass `α = (1 − t)/(1 + t)`

@@ -5,6 +5,8 @@ use rild_dsp::{AllPass, ConfigError, Downsampler, MovingRms, MovingSlope, Proces
 
 use crate::error::check_dt;
 use crate::measurement::clip_if;
+#[cfg(doc)]
+use crate::resonator::RESONATOR_DAMPING_RATIO;
 use crate::resonator::Resonator;
 
 mod stages;
@@ -119,12 +121,6 @@ enum Stage {
     ResonatorPrewarp,
     ResonatorApply,
 }
-
-/// Damping ratio of the [`FrequencyEstimator::Resonator`] low-pass. Chosen among 0.3, 0.5
-/// and 0.8 by the mean deviation from the CWT ridge on the base-isolated study's two records
-/// (docs/studies.md): 0.3 (a +4.9 dB resonance at the tuning, group delay `1.7/ω` there) was
-/// closest on both.
-pub const RESONATOR_DAMPING_RATIO: f64 = 0.3;
 
 /// The V-D bound on `|ω̂/ω − 1|` for a pure sinusoid of frequency `omega_rad_s` sampled every
 /// `sample_period_s` over `window_samples` samples (see [`FrequencyEstimator`]); infinite

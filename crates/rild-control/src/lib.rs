@@ -29,8 +29,8 @@ mod resonator;
 mod tracking;
 
 pub use adaptive::{
-    AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, RESONATOR_DAMPING_RATIO,
-    UpdateSchedule, WarmUp, vd_error_bound,
+    AdaptiveCfb, AdaptiveCfbConfig, EstimateStatus, FrequencyEstimator, UpdateSchedule, WarmUp,
+    vd_error_bound,
 };
 pub use cfb::{Cfb, CfbConfig};
 pub use error::ControlError;
@@ -43,6 +43,7 @@ pub use laws::{
 pub use mcfb::{Mcfb, McfbConfig};
 pub use measurement::{Controller, Measurement, Needs, clip_to_dissipative};
 pub use quarter_car::{QuarterCarConfig, QuarterCarModes};
+pub use resonator::RESONATOR_DAMPING_RATIO;
 pub use tracking::{
     ClippedOptimal, ClippedOptimalConfig, CommandUnit, ConstantCommand, ConstantCommandConfig,
     MrVoltageInverse, MrVoltageInverseConfig, OverdrivenClipped, OverdrivenClippedConfig, TrackingInput,

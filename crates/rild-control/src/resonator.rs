@@ -5,7 +5,12 @@ use rild_dsp::Real;
 
 #[cfg(doc)]
 use crate::FrequencyEstimator;
-use crate::adaptive::RESONATOR_DAMPING_RATIO;
+
+/// Damping ratio of the [`FrequencyEstimator::Resonator`] low-pass. Chosen among 0.3, 0.5
+/// and 0.8 by the mean deviation from the CWT ridge on the base-isolated study's two records
+/// (docs/studies.md): 0.3 (a +4.9 dB resonance at the tuning, group delay `1.7/ω` there) was
+/// closest on both.
+pub const RESONATOR_DAMPING_RATIO: f64 = 0.3;
 
 /// The state-variable low-pass of [`FrequencyEstimator::Resonator`] (Zavalishin's
 /// topology-preserving form: trapezoidal integrators, stable under retuning), run at the

@@ -31,19 +31,26 @@ pub(crate) fn list_names(dir: &Path, ext: &str) -> Vec<String> {
 }
 
 pub(super) fn resolve_fixture(name_or_path: &str) -> Result<PathBuf, StructureError> {
+    resolve_fixture_in("structures", name_or_path)
+}
+
+/// A path as given (it has a separator or a `.ron` extension), or the fixture `NAME.ron` in
+/// [`fixtures_dir`]`/folder`; an unknown name lists the ones there.
+pub(crate) fn resolve_fixture_in(folder: &str, name_or_path: &str) -> Result<PathBuf, StructureError> {
     if name_or_path.contains(std::path::MAIN_SEPARATOR)
         || name_or_path.contains('/')
         || Path::new(name_or_path).extension().is_some_and(|e| e.eq_ignore_ascii_case("ron"))
     {
         return Ok(PathBuf::from(name_or_path));
     }
-    let path = fixtures_dir().join("structures").join(format!("{name_or_path}.ron"));
+    let dir = fixtures_dir().join(folder);
+    let path = dir.join(format!("{name_or_path}.ron"));
     if path.is_file() {
         Ok(path)
     } else {
         Err(StructureError::UnknownName {
             name: name_or_path.to_string(),
-            available: structure_names().join(", "),
+            available: list_names(&dir, "ron").join(", "),
         })
     }
 }

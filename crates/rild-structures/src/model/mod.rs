@@ -13,8 +13,8 @@ mod structure;
 mod tests;
 mod validate;
 
-pub(crate) use fixtures::list_names;
 pub use fixtures::{fixtures_dir, structure_names};
+pub(crate) use fixtures::{list_names, resolve_fixture_in};
 pub use schema::{
     LinkConfig, MatricesConfig, ModelConfig, QuarterCarConfig, SdofConfig, SdofDamping, SdofStiffness,
     ShearBuildingConfig, StoryRow, StoryUnits, StructureFile,

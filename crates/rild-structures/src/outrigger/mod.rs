@@ -81,21 +81,7 @@ impl OutriggerBuilding {
     /// assert_eq!(b.core.elements, 20);
     /// ```
     pub fn load(name_or_path: &str) -> Result<Self, StructureError> {
-        let path = if name_or_path.contains('/')
-            || name_or_path.contains(std::path::MAIN_SEPARATOR)
-            || Path::new(name_or_path).extension().is_some_and(|e| e.eq_ignore_ascii_case("ron"))
-        {
-            PathBuf::from(name_or_path)
-        } else {
-            let path = outrigger_fixtures_dir().join(format!("{name_or_path}.ron"));
-            if !path.is_file() {
-                return Err(StructureError::UnknownName {
-                    name: name_or_path.to_owned(),
-                    available: crate::model::list_names(&outrigger_fixtures_dir(), "ron").join(", "),
-                });
-            }
-            path
-        };
+        let path = crate::model::resolve_fixture_in("outrigger", name_or_path)?;
         let text = crate::input::read_text(&path)
             .map_err(|source| StructureError::Io { file: path.clone(), source })?;
         let file: OutriggerBuildingFile = ron::from_str(&text)

@@ -21,3 +21,4 @@ pub use schema::{
 };
 pub(crate) use structure::add_link;
 pub use structure::{Link, Structure};
+pub(crate) use validate::Validator;

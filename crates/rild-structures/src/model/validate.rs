@@ -6,12 +6,12 @@ use std::path::Path;
 use crate::StructureError;
 
 /// Checks values read from `file`.
-pub(super) struct Validator<'a> {
-    pub(super) file: &'a Path,
+pub(crate) struct Validator<'a> {
+    pub(crate) file: &'a Path,
 }
 
 impl Validator<'_> {
-    pub(super) fn err(&self, field: &str, value: &impl ToString, reason: &str) -> StructureError {
+    pub(crate) fn err(&self, field: &str, value: &impl ToString, reason: &str) -> StructureError {
         StructureError::Invalid {
             file: self.file.to_path_buf(),
             field: field.to_string(),
@@ -20,7 +20,7 @@ impl Validator<'_> {
         }
     }
 
-    pub(super) fn positive(&self, field: &str, value: f64) -> Result<f64, StructureError> {
+    pub(crate) fn positive(&self, field: &str, value: f64) -> Result<f64, StructureError> {
         if !value.is_finite() {
             Err(self.err(field, &value, "must be finite"))
         } else if value <= 0.0 {

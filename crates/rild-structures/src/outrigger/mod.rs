@@ -91,19 +91,9 @@ impl OutriggerBuilding {
 
     /// Validates `file` (`origin` names it in errors).
     pub fn new(file: OutriggerBuildingFile, origin: &Path) -> Result<Self, StructureError> {
-        let err = |field: &str, value: String, reason: &str| StructureError::Invalid {
-            file: origin.to_path_buf(),
-            field: field.to_owned(),
-            value,
-            reason: reason.to_owned(),
-        };
-        let positive = |field: &str, v: f64| {
-            if v.is_finite() && v > 0.0 && (1e-30..=1e30).contains(&v) {
-                Ok(())
-            } else {
-                Err(err(field, format!("{v:e}"), "must be positive, finite and within 1e-30 to 1e30"))
-            }
-        };
+        let v = crate::model::Validator { file: origin };
+        let err = |field: &str, value: String, reason: &str| v.err(field, &value, reason);
+        let positive = |field: &str, value: f64| v.positive(field, value).map(|_| ());
         positive("height_m", file.height_m)?;
         positive("bending_stiffness_n_m2", file.bending_stiffness_n_m2)?;
         positive("mass_kg_per_m", file.mass_kg_per_m)?;

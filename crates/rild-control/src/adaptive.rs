@@ -122,34 +122,6 @@ enum Stage {
     ResonatorApply,
 }
 
-/// An estimator update in progress (see [`UpdateSchedule`]).
-#[derive(Clone, Copy, Debug)]
-struct Update<T> {
-    /// The next stage of the current estimator sample's update.
-    stage: Stage,
-    /// What the push decided on its own (the resonator restarted after an overflow).
-    pushed: Option<EstimateStatus>,
-    /// The estimate between [`Stage::Square`] and its saturation.
-    partial: Result<T, EstimateStatus>,
-    /// The saturated estimate and its status, formed and not yet applied.
-    pending: (T, EstimateStatus),
-    /// The pre-warped tangent of the all-pass or resonator, formed and not yet applied.
-    prewarped: Option<T>,
-}
-
-impl<T: Copy> Update<T> {
-    /// No update in progress, the controller at its nominal frequency.
-    fn idle(nominal: T) -> Self {
-        Self {
-            stage: Stage::Idle,
-            pushed: None,
-            partial: Err(EstimateStatus::WarmUp),
-            pending: (nominal, EstimateStatus::WarmUp),
-            prewarped: None,
-        }
-    }
-}
-
 /// The V-D bound on `|ω̂/ω − 1|` for a pure sinusoid of frequency `omega_rad_s` sampled every
 /// `sample_period_s` over `window_samples` samples (see [`FrequencyEstimator`]); infinite
 /// when the sinusoid is so close to DC or Nyquist that `D ≥ N`.
@@ -281,7 +253,11 @@ impl AdaptiveCfbConfig {
             warm_up: self.warm_up,
             preceded: T::zero(),
             schedule: UpdateSchedule::SameStep,
-            update: Update::idle(nominal),
+            stage: Stage::Idle,
+            pushed: None,
+            partial: Err(EstimateStatus::WarmUp),
+            pending: (nominal, EstimateStatus::WarmUp),
+            prewarped: None,
         };
         controller.window.start(self.warm_up);
         Ok(controller)
@@ -353,8 +329,16 @@ pub struct AdaptiveCfb<T, const CAP: usize> {
     warm_up: WarmUp,
     preceded: T,
     schedule: UpdateSchedule,
-    /// The estimator update in progress.
-    update: Update<T>,
+    /// The next stage of the current estimator sample's update.
+    stage: Stage,
+    /// What the push decided on its own (the resonator restarted after an overflow).
+    pushed: Option<EstimateStatus>,
+    /// The estimate between [`Stage::Square`] and its saturation.
+    partial: Result<T, EstimateStatus>,
+    /// The saturated estimate and its status, formed and not yet applied.
+    pending: (T, EstimateStatus),
+    /// The pre-warped tangent of the all-pass or resonator, formed and not yet applied.
+    prewarped: Option<T>,
 }
 
 impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
@@ -463,8 +447,8 @@ impl<T: Real, const CAP: usize> Process<Measurement<T>, T> for AdaptiveCfb<T, CA
         };
         if let Some((xd, yd)) = self.downsampler.process((x, y)) {
             self.finish();
-            self.update.pushed = self.push(xd, yd);
-            self.update.stage = Stage::Square;
+            self.pushed = self.push(xd, yd);
+            self.stage = Stage::Square;
             if self.schedule == UpdateSchedule::SameStep {
                 self.finish();
             }
@@ -507,6 +491,10 @@ impl<T: Real, const CAP: usize> Controller<T> for AdaptiveCfb<T, CAP> {
         self.estimate = self.nominal;
         self.status = EstimateStatus::WarmUp;
         self.preceded = T::zero();
-        self.update = Update::idle(self.nominal);
+        self.stage = Stage::Idle;
+        self.pushed = None;
+        self.partial = Err(EstimateStatus::WarmUp);
+        self.pending = (self.nominal, EstimateStatus::WarmUp);
+        self.prewarped = None;
     }
 }

@@ -1,7 +1,7 @@
 //! The stages of an estimator update (see [`UpdateSchedule`]): the estimate from the window,
 //! its saturation and the re-tunes, run one per loop step or all in one.
 
-use rild_dsp::{MovingSlope, Real};
+use rild_dsp::Real;
 
 #[cfg(doc)]
 use super::UpdateSchedule;
@@ -25,11 +25,24 @@ impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
                 Ok(vs.mean_square() / ms_x)
             }
             Window::AccelerationDisplacement(s) => {
-                self.slope_window_ready(s)?;
+                if hold && !s.is_full() {
+                    return Err(EstimateStatus::WarmUp);
+                }
+                // Over the pairs held: `len()` once full, fewer while a window grows.
+                let variance = s.centered_sum_xx() / T::from_usize(s.count());
+                if variance.is_nan() || variance <= self.min_mean_square {
+                    return Err(EstimateStatus::LowEnergy);
+                }
                 Ok(s.slope().abs())
             }
             Window::Resonator(s, _) => {
-                self.slope_window_ready(s)?;
+                if hold && !s.is_full() {
+                    return Err(EstimateStatus::WarmUp);
+                }
+                let variance = s.centered_sum_xx() / T::from_usize(s.count());
+                if variance.is_nan() || variance <= self.min_mean_square {
+                    return Err(EstimateStatus::LowEnergy);
+                }
                 let b = s.slope();
                 // A sinusoid gives b = −tan²(ωT_s/2) < 0; b ≥ 0 is no oscillation at all.
                 if !(b < T::zero()) {
@@ -40,44 +53,30 @@ impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
         }
     }
 
-    /// Whether a slope window (A-D, resonator) may give an estimate: full unless the warm-up
-    /// lets a growing window estimate, and its regressor's variance above the floor.
-    fn slope_window_ready(&self, s: &MovingSlope<T, CAP>) -> Result<(), EstimateStatus> {
-        if self.warm_up == WarmUp::HoldNominal && !s.is_full() {
-            return Err(EstimateStatus::WarmUp);
-        }
-        // Over the pairs held: `len()` once full, fewer while a window grows.
-        let variance = s.centered_sum_xx() / T::from_usize(s.count());
-        if variance.is_nan() || variance <= self.min_mean_square {
-            return Err(EstimateStatus::LowEnergy);
-        }
-        Ok(())
-    }
-
     /// Saturates the raw estimate to the band (nominal when there is none).
     fn saturate(&mut self) {
-        self.update.pending = match self.update.partial {
+        self.pending = match self.partial {
             Err(status) => (self.nominal, status),
             Ok(raw) if raw.is_nan() => (self.nominal, EstimateStatus::Invalid),
             Ok(raw) if raw < self.min_omega => (self.min_omega, EstimateStatus::Saturated),
             Ok(raw) if raw > self.max_omega => (self.max_omega, EstimateStatus::Saturated),
             Ok(raw) => (raw, EstimateStatus::Tracking),
         };
-        self.update.stage = Stage::Prewarp;
+        self.stage = Stage::Prewarp;
     }
 
     /// Runs the next stage of the current update.
     pub(super) fn advance(&mut self) {
-        match self.update.stage {
+        match self.stage {
             Stage::Idle => {}
             Stage::Square => {
-                self.update.partial = self.update.pushed.map_or_else(|| self.squared_estimate(), Err);
-                self.update.stage = Stage::Root;
+                self.partial = self.pushed.map_or_else(|| self.squared_estimate(), Err);
+                self.stage = Stage::Root;
             }
             Stage::Root => {
-                self.update.partial = self.update.partial.map(T::sqrt);
+                self.partial = self.partial.map(T::sqrt);
                 if matches!(self.window, Window::Resonator(..)) {
-                    self.update.stage = Stage::Angle;
+                    self.stage = Stage::Angle;
                 } else {
                     self.saturate();
                 }
@@ -85,48 +84,47 @@ impl<T: Real, const CAP: usize> AdaptiveCfb<T, CAP> {
             Stage::Angle => {
                 if let Window::Resonator(_, r) = &self.window {
                     let scale = T::from_f64(2.0) / r.period_s;
-                    self.update.partial = self.update.partial.map(|root| scale * root.atan());
+                    self.partial = self.partial.map(|root| scale * root.atan());
                 }
                 self.saturate();
             }
             Stage::Prewarp => {
-                let (estimate, _) = self.update.pending;
-                self.update.prewarped =
-                    if estimate == self.estimate { None } else { self.filter.prewarp(estimate) };
-                self.update.stage = Stage::Apply;
+                let (estimate, _) = self.pending;
+                self.prewarped = if estimate == self.estimate { None } else { self.filter.prewarp(estimate) };
+                self.stage = Stage::Apply;
             }
             Stage::Apply => {
-                let (estimate, status) = self.update.pending;
+                let (estimate, status) = self.pending;
                 self.status = status;
-                self.update.stage = Stage::Idle;
+                self.stage = Stage::Idle;
                 if estimate != self.estimate {
                     self.estimate = estimate;
-                    if let Some(t) = self.update.prewarped {
+                    if let Some(t) = self.prewarped {
                         self.filter.retune_prewarped(t);
                     }
                     if matches!(self.window, Window::Resonator(..)) {
-                        self.update.stage = Stage::ResonatorPrewarp;
+                        self.stage = Stage::ResonatorPrewarp;
                     }
                 }
             }
             Stage::ResonatorPrewarp => {
                 if let Window::Resonator(_, r) = &self.window {
-                    self.update.prewarped = Some(r.prewarp(self.estimate));
+                    self.prewarped = Some(r.prewarp(self.estimate));
                 }
-                self.update.stage = Stage::ResonatorApply;
+                self.stage = Stage::ResonatorApply;
             }
             Stage::ResonatorApply => {
-                if let (Window::Resonator(_, r), Some(g)) = (&mut self.window, self.update.prewarped) {
+                if let (Window::Resonator(_, r), Some(g)) = (&mut self.window, self.prewarped) {
                     r.retune_prewarped(g);
                 }
-                self.update.stage = Stage::Idle;
+                self.stage = Stage::Idle;
             }
         }
     }
 
     /// Runs the stages left of the current update.
     pub(super) fn finish(&mut self) {
-        while self.update.stage != Stage::Idle {
+        while self.stage != Stage::Idle {
             self.advance();
         }
     }

@@ -13,11 +13,12 @@ mod structure;
 mod tests;
 mod validate;
 
-pub(crate) use fixtures::list_names;
 pub use fixtures::{fixtures_dir, structure_names};
+pub(crate) use fixtures::{list_names, resolve_fixture_in};
 pub use schema::{
     LinkConfig, MatricesConfig, ModelConfig, QuarterCarConfig, SdofConfig, SdofDamping, SdofStiffness,
     ShearBuildingConfig, StoryRow, StoryUnits, StructureFile,
 };
 pub(crate) use structure::add_link;
 pub use structure::{Link, Structure};
+pub(crate) use validate::Validator;

@@ -81,21 +81,7 @@ impl OutriggerBuilding {
     /// assert_eq!(b.core.elements, 20);
     /// ```
     pub fn load(name_or_path: &str) -> Result<Self, StructureError> {
-        let path = if name_or_path.contains('/')
-            || name_or_path.contains(std::path::MAIN_SEPARATOR)
-            || Path::new(name_or_path).extension().is_some_and(|e| e.eq_ignore_ascii_case("ron"))
-        {
-            PathBuf::from(name_or_path)
-        } else {
-            let path = outrigger_fixtures_dir().join(format!("{name_or_path}.ron"));
-            if !path.is_file() {
-                return Err(StructureError::UnknownName {
-                    name: name_or_path.to_owned(),
-                    available: crate::model::list_names(&outrigger_fixtures_dir(), "ron").join(", "),
-                });
-            }
-            path
-        };
+        let path = crate::model::resolve_fixture_in("outrigger", name_or_path)?;
         let text = crate::input::read_text(&path)
             .map_err(|source| StructureError::Io { file: path.clone(), source })?;
         let file: OutriggerBuildingFile = ron::from_str(&text)
@@ -105,19 +91,9 @@ impl OutriggerBuilding {
 
     /// Validates `file` (`origin` names it in errors).
     pub fn new(file: OutriggerBuildingFile, origin: &Path) -> Result<Self, StructureError> {
-        let err = |field: &str, value: String, reason: &str| StructureError::Invalid {
-            file: origin.to_path_buf(),
-            field: field.to_owned(),
-            value,
-            reason: reason.to_owned(),
-        };
-        let positive = |field: &str, v: f64| {
-            if v.is_finite() && v > 0.0 && (1e-30..=1e30).contains(&v) {
-                Ok(())
-            } else {
-                Err(err(field, format!("{v:e}"), "must be positive, finite and within 1e-30 to 1e30"))
-            }
-        };
+        let v = crate::model::Validator { file: origin };
+        let err = |field: &str, value: String, reason: &str| v.err(field, &value, reason);
+        let positive = |field: &str, value: f64| v.positive(field, value).map(|_| ());
         positive("height_m", file.height_m)?;
         positive("bending_stiffness_n_m2", file.bending_stiffness_n_m2)?;
         positive("mass_kg_per_m", file.mass_kg_per_m)?;

@@ -1,8 +1,9 @@
 //! The engineering figures of a building study (docs/studies.md, "Energy, envelopes and floor
 //! spectra"): the cumulative energy terms over time, the envelopes over height and the roof's
-//! floor spectrum, one panel per controller, the noncausal reference dashed where it applies.
+//! floor spectrum, one panel per controller, the noncausal reference dashed where it applies,
+//! in grids of three columns (a study has up to a dozen controllers).
 
-use rild_study_kit::plot::{Chart, Series, render};
+use rild_study_kit::plot::{Chart, Series, render_grid};
 
 use crate::StudyError;
 use crate::engineering::Engineering;
@@ -28,6 +29,8 @@ pub fn write(f: &FigureSet<'_>) -> Result<(), StudyError> {
 }
 
 const KJ: f64 = 1e-3;
+/// Panels per row; the envelopes put one controller's three quantities on a row.
+const GRID_COLUMNS: usize = 3;
 
 fn kj(y: &[f64]) -> Vec<f64> {
     y.iter().map(|v| v * KJ).collect()
@@ -59,7 +62,7 @@ fn energy(dt_s: f64, runs: &[(&str, &Engineering)]) -> String {
             x_range: None,
         })
         .collect();
-    render(&charts)
+    render_grid(&charts, GRID_COLUMNS)
 }
 
 /// Per controller, three panels against the reference: peak drift ratio (‰), peak absolute
@@ -97,7 +100,7 @@ fn envelopes(f: &FigureSet<'_>, reference: &Engineering, cases: &[(&str, &Engine
             });
         }
     }
-    render(&charts)
+    render_grid(&charts, GRID_COLUMNS)
 }
 
 /// Per controller, the roof's pseudo-acceleration spectrum against the reference's, over
@@ -122,5 +125,5 @@ fn roof_spectrum(roof: usize, reference: &Engineering, cases: &[(&str, &Engineer
             x_range: None,
         })
         .collect();
-    render(&charts)
+    render_grid(&charts, GRID_COLUMNS)
 }

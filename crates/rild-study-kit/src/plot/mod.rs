@@ -206,10 +206,12 @@ fn legend_width(charts: &[Chart<'_>]) -> f64 {
     (37.0 + LEGEND_CHAR_W * longest as f64 + 8.0).max(LEGEND_MIN_W)
 }
 
-fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
+/// Draws one panel with its top-left corner at (`left`, `top`); `clip_id` names its clip path
+/// (unique in the document).
+fn draw_panel(svg: &mut String, chart: &Chart<'_>, left: f64, top: f64, clip_id: &str) {
     let plot_w = PLOT_W;
     let plot_h = PANEL_H - MARGIN_T - MARGIN_B;
-    let (x0, y0) = (MARGIN_L, top + MARGIN_T);
+    let (x0, y0) = (left + MARGIN_L, top + MARGIN_T);
     let reduced: Vec<Vec<(f64, f64)>> = chart.series.iter().map(|s| reduce_in(s, chart.x_range)).collect();
     let (xlo, xhi) =
         chart.x_range.or_else(|| bounds(reduced.iter().flatten().map(|p| p.0))).unwrap_or((0.0, 1.0));
@@ -255,7 +257,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
         y0 + plot_h + 34.0,
         escape(&chart.x_label)
     );
-    let (lx, ly) = (18.0, y0 + plot_h / 2.0);
+    let (lx, ly) = (left + 18.0, y0 + plot_h / 2.0);
     let _ = writeln!(
         svg,
         r#"<text x="{lx:.1}" y="{ly:.1}" font-size="12" text-anchor="middle" transform="rotate(-90 {lx:.1} {ly:.1})">{}</text>"#,
@@ -263,7 +265,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
     );
     let _ = writeln!(
         svg,
-        r#"<clipPath id="clip{top:.0}"><rect x="{x0:.1}" y="{y0:.1}" width="{plot_w:.1}" height="{plot_h:.1}"/></clipPath>"#
+        r#"<clipPath id="{clip_id}"><rect x="{x0:.1}" y="{y0:.1}" width="{plot_w:.1}" height="{plot_h:.1}"/></clipPath>"#
     );
     for (i, (series, points)) in chart.series.iter().zip(&reduced).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
@@ -275,7 +277,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, top: f64) {
         }
         let _ = writeln!(
             svg,
-            r#"<polyline clip-path="url(#clip{top:.0})" fill="none" stroke="{color}" stroke-width="1.2"{dash} points="{path}"/>"#
+            r#"<polyline clip-path="url(#{clip_id})" fill="none" stroke="{color}" stroke-width="1.2"{dash} points="{path}"/>"#
         );
         let ly = y0 + 12.0 + 16.0 * i as f64;
         let lx = x0 + plot_w + 10.0;
@@ -336,7 +338,40 @@ pub fn render(charts: &[Chart<'_>]) -> String {
     let width = (MARGIN_L + PLOT_W + legend_width(charts)).ceil();
     let mut svg = open_document(width, height);
     for (i, chart) in charts.iter().enumerate() {
-        draw_panel(&mut svg, chart, PANEL_H * i as f64);
+        let top = PANEL_H * i as f64;
+        draw_panel(&mut svg, chart, 0.0, top, &format!("clip{top:.0}"));
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+/// Renders panels in a grid of `columns` (at least one), filled row by row: for figures with
+/// many panels of one kind (one row per controller), which stacked in one column would be too
+/// tall to read or print.
+///
+/// ```
+/// use rild_study_kit::plot::{render_grid, Chart, Series};
+/// let (x, y) = ([0.0, 1.0], [1.0, 0.0]);
+/// let chart = |t: &str| Chart { title: t.into(), x_label: "x (m)".into(), y_label: "y (m)".into(),
+///     series: vec![Series { label: "a".into(), x: &x, y: &y, dashed: false }], x_range: None };
+/// let svg = render_grid(&[chart("a"), chart("b"), chart("c")], 2);
+/// assert_eq!(svg.matches("<polyline").count(), 3);
+/// assert!(svg.contains(r#"height="520""#));
+/// ```
+pub fn render_grid(charts: &[Chart<'_>], columns: usize) -> String {
+    let columns = columns.clamp(1, charts.len().max(1));
+    let rows = charts.len().div_ceil(columns).max(1);
+    let cell_w = (MARGIN_L + PLOT_W + legend_width(charts)).ceil();
+    let mut svg = open_document(cell_w * columns as f64, PANEL_H * rows as f64);
+    for (i, chart) in charts.iter().enumerate() {
+        let (row, column) = (i / columns, i % columns);
+        draw_panel(
+            &mut svg,
+            chart,
+            cell_w * column as f64,
+            PANEL_H * row as f64,
+            &format!("clip-{row}-{column}"),
+        );
     }
     svg.push_str("</svg>\n");
     svg

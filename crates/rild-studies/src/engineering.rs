@@ -57,8 +57,12 @@ pub struct BaseShear {
 /// Pseudo-acceleration spectra of every floor's absolute acceleration.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct FloorSpectra {
-    /// Oscillator periods (s): 60 log-spaced from 0.05 to 10 s plus 0.5, 1, 2 and 4 s.
+    /// Oscillator periods (s): 60 log-spaced from 0.05 to 10 s plus 0.5, 1, 2 and 4 s and the
+    /// structure's first-mode period.
     pub periods_s: Vec<f64>,
+    /// The structure's first undamped mode period (s), one of `periods_s` (the period a sweep
+    /// row quotes the roof's spectral acceleration at).
+    pub first_mode_period_s: f64,
     /// Oscillator damping ratio (fraction of critical).
     pub damping_ratio: f64,
     /// Sampling interval of the floor accelerations the spectra are exact for (s): every
@@ -128,6 +132,7 @@ pub struct Accumulator<'s> {
     energy: EnergyAccumulator,
     spectra: Vec<SpectrumAccumulator>,
     periods: Vec<f64>,
+    first_mode_period_s: f64,
     damping_ratio: f64,
     /// Each floor's acceleration at the spectra's rate, one block's worth.
     decimated: Vec<f64>,
@@ -154,7 +159,10 @@ impl<'s> Accumulator<'s> {
         damping_ratio: f64,
         history_every: usize,
     ) -> Result<Self, crate::StudyError> {
-        let periods = log_periods(60, 0.05, 10.0, &QUOTED_PERIODS_S);
+        let first_mode_period_s = first_mode_period_s(structure)?;
+        let mut exact = QUOTED_PERIODS_S.to_vec();
+        exact.push(first_mode_period_s);
+        let periods = log_periods(60, 0.05, 10.0, &exact);
         let n = structure.dof_count();
         let history_every = history_every.max(1);
         let spectrum_dt_s = dt_s * history_every as f64;
@@ -169,6 +177,7 @@ impl<'s> Accumulator<'s> {
             energy: EnergyAccumulator::new(structure, device_links, rule, dt_s),
             spectra: vec![spectrum; n],
             periods,
+            first_mode_period_s,
             damping_ratio,
             decimated: Vec::new(),
             drift: vec![0.0; links],
@@ -180,6 +189,15 @@ impl<'s> Accumulator<'s> {
             samples: 0,
             history: EnergyHistory::default(),
         })
+    }
+
+    /// Device `index`'s work summed by the trapezoidal rule under [`WorkRule::Held`]
+    /// ([`EnergyAccumulator::with_continuous_device`]): a linear element the integrator folds
+    /// into its damping.
+    #[must_use]
+    pub fn with_continuous_device(mut self, index: usize) -> Self {
+        self.energy = self.energy.with_continuous_device(index);
+        self
     }
 
     /// The next block.
@@ -264,6 +282,7 @@ impl<'s> Accumulator<'s> {
             base_shear: BaseShear { peak_n: base, coefficient: base / s.weight_n() },
             floor_spectra: FloorSpectra {
                 periods_s: self.periods,
+                first_mode_period_s: self.first_mode_period_s,
                 damping_ratio: self.damping_ratio,
                 sample_interval_s: self.spectrum_dt_s,
                 floors: s.dof_labels().to_vec(),
@@ -278,9 +297,27 @@ impl<'s> Accumulator<'s> {
     }
 }
 
-/// The roof's pseudo-acceleration at `period_s` (one of [`QUOTED_PERIODS_S`]).
+/// The period of `structure`'s first undamped mode (s): of its own mass and stiffness, with
+/// the device links' stiffness and without any device.
+fn first_mode_period_s(structure: &Structure) -> Result<f64, crate::StudyError> {
+    let modal = structure.modal().map_err(|source| crate::StudyError::Structure {
+        context: "first-mode period of the floor spectra".into(),
+        source,
+    })?;
+    match modal.frequencies_hz.first() {
+        Some(&f) if f > 0.0 && f.is_finite() => Ok(1.0 / f),
+        other => Err(crate::StudyError::parameter(
+            "structure",
+            other.copied().unwrap_or(f64::NAN),
+            "the first mode has no positive finite frequency (Hz), so the floor spectra have no first-mode period",
+        )),
+    }
+}
+
+/// A floor's pseudo-acceleration at `period_s` (one of [`QUOTED_PERIODS_S`] or the first-mode
+/// period; the spectra hold those periods exactly).
 pub fn psa_at(spectra: &FloorSpectra, floor: usize, period_s: f64) -> Option<f64> {
-    let k = spectra.periods_s.iter().position(|p| *p == period_s)?;
+    let k = spectra.periods_s.iter().position(|p| (*p - period_s).abs() <= 1e-12 * period_s.abs())?;
     spectra.psa_m_per_s2.get(floor)?.get(k).copied()
 }
 

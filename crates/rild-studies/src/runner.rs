@@ -120,6 +120,37 @@ fn metric_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary,
     }
     let max_drift = case.floors.iter().map(|f| f.peak_drift_m).fold(f64::NAN, f64::max);
     row.push((format!("{prefix}max_story_drift_m"), json!(max_drift)));
+    engineering_cells(row, prefix, case, roof);
+}
+
+/// The engineering outputs a sweep compares runs by (docs/studies.md): the largest story
+/// drift ratio, the base-shear coefficient, the devices' share of the input energy and the
+/// roof's spectral acceleration at the first-mode period. Nothing for runs without them.
+fn engineering_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary, roof: &str) {
+    if let Some(e) = &case.envelopes {
+        let ratio = e
+            .story_drift_ratio
+            .iter()
+            .flatten()
+            .copied()
+            .fold(None, |m: Option<f64>, r| Some(m.map_or(r, |m| m.max(r))));
+        row.push((format!("{prefix}max_story_drift_ratio"), json!(ratio)));
+    }
+    if let Some(b) = &case.base_shear {
+        row.push((format!("{prefix}base_shear_coefficient"), json!(b.coefficient)));
+    }
+    if let Some(e) = &case.energy {
+        let share = (e.input_j != 0.0).then(|| e.devices_j.iter().sum::<f64>() / e.input_j);
+        row.push((format!("{prefix}device_energy_share"), json!(share)));
+    }
+    if let Some(fs) = &case.floor_spectra {
+        let psa = fs
+            .floors
+            .iter()
+            .position(|f| f == roof)
+            .and_then(|k| crate::engineering::psa_at(fs, k, fs.first_mode_period_s));
+        row.push((format!("{prefix}roof_psa_first_mode_m_per_s2"), json!(psa)));
+    }
 }
 
 /// The shorthand edits of a building study, in order: records, controllers (by name, the

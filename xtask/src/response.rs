@@ -68,6 +68,9 @@ pub struct Args {
     /// Time-series format.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: FormatArg,
+    /// Damping ratio of the floor response spectra in `summary.json` (fraction of critical).
+    #[arg(long, default_value_t = 0.05)]
+    pub spectrum_damping_ratio: f64,
 }
 
 /// Runs the response and writes the outputs.
@@ -103,10 +106,13 @@ pub fn run(args: &Args) -> crate::Result {
         let dup = elements[..i].iter().any(|p| p.kind.name() == e.kind.name() && p.link == e.link);
         names.push(if dup { format!("f_{base}_{i}_n") } else { format!("f_{base}_n") });
     }
-    let (columns, stopped_at_s) = match args.method {
+    let accumulator = accumulator(args, &structure, &elements, record.dt_s)?;
+    let (solved, stopped_at_s) = match args.method {
         MethodArg::Frequency => (frequency(&structure, &elements, &record)?, None),
         MethodArg::Time => time(&structure, &elements, &record, args.integrator)?,
     };
+    let engineering = engineering(accumulator, (args.method, &elements), &record, &solved);
+    let Solved { columns, .. } = solved;
     debug_assert_eq!(columns.len(), 2 * n + elements.len());
     // An interrupted time run recorded fewer rows than the record has samples.
     let rows = columns.iter().map(Vec::len).min().unwrap_or(0);
@@ -139,10 +145,15 @@ pub fn run(args: &Args) -> crate::Result {
         "devices": args.devices,
         "columns": stats,
         "npy_columns": (args.format != FormatArg::Csv).then_some(&header),
+        "energy": engineering.energy,
+        "envelopes": engineering.envelopes,
+        "base_shear": engineering.base_shear,
+        "floor_spectra": engineering.floor_spectra,
         "complete": stopped_at_s.is_none(),
         "stopped_at_s": stopped_at_s,
         "warnings": warnings,
     });
+    print_engineering(&engineering);
     write_json(&staged.path().join("summary.json"), &summary)?;
     if let Some(t) = stopped_at_s {
         let kept = staged.keep_incomplete()?;
@@ -177,17 +188,138 @@ fn sample_times(count: usize, dt_s: f64) -> Vec<f64> {
     }
 }
 
-fn frequency(
-    structure: &Structure,
-    elements: &[Element],
-    record: &GroundMotion,
-) -> crate::Result<Vec<Vec<f64>>> {
+/// A solved response: the written columns (every DOF's displacement, then its absolute
+/// acceleration, then each element's force) and every DOF's velocity (for the energy balance).
+struct Solved {
+    columns: Vec<Vec<f64>>,
+    velocity: Vec<Vec<f64>>,
+}
+
+fn frequency(structure: &Structure, elements: &[Element], record: &GroundMotion) -> crate::Result<Solved> {
     let n = structure.dof_count();
     let model = FrequencyDomainModel::new(structure, elements)?;
     let mut outputs: Vec<Output> = (0..n).map(Output::Displacement).collect();
     outputs.extend((0..n).map(Output::AbsoluteAcceleration));
     outputs.extend((0..elements.len()).map(Output::ElementForce));
-    Ok(model.response(&record.acceleration_m_per_s2, record.dt_s, &outputs, &Padding::default())?)
+    outputs.extend((0..n).map(Output::Velocity));
+    let mut columns =
+        model.response(&record.acceleration_m_per_s2, record.dt_s, &outputs, &Padding::default())?;
+    let velocity = columns.split_off(2 * n + elements.len());
+    Ok(Solved { columns, velocity })
+}
+
+/// What sums the energy balance, envelopes, base shear and floor spectra of the response
+/// (docs/studies.md, "Energy, envelopes and floor spectra"), built before the solve so a bad
+/// `--spectrum-damping-ratio` costs nothing: the frequency-domain samples are instants of a
+/// continuous response (trapezoidal sums); the loop's are ends of held steps, with the linear
+/// elements the integrator folds into its matrices summed like the damping.
+fn accumulator<'s>(
+    args: &Args,
+    structure: &'s Structure,
+    elements: &[Element],
+    dt_s: f64,
+) -> crate::Result<rild_studies::engineering::Accumulator<'s>> {
+    use rild_structures::WorkRule;
+    let links: Vec<usize> = elements.iter().map(|e| e.link).collect();
+    let rule = match args.method {
+        MethodArg::Frequency => WorkRule::Trapezoid,
+        MethodArg::Time => WorkRule::Held,
+    };
+    let mut acc = rild_studies::engineering::Accumulator::new(
+        structure,
+        &links,
+        rule,
+        dt_s,
+        args.spectrum_damping_ratio,
+        1,
+    )
+    .map_err(|e| format!("--spectrum-damping-ratio = {}: {e}", args.spectrum_damping_ratio))?;
+    for (i, e) in elements.iter().enumerate() {
+        if is_folded(e) {
+            acc = acc.with_continuous_device(i);
+        }
+    }
+    Ok(acc)
+}
+
+/// The engineering outputs of `solved` (an interrupted run's rows so far). The loop's row `k`
+/// is the state at `t_k`, reached with the ground acceleration and the held forces of sample
+/// `k − 1` (rild-rths' numerical loop), so for [`rild_structures::WorkRule::Held`] those are
+/// shifted by one sample; a folded linear element's force is at `t_k` like the state.
+fn engineering(
+    mut acc: rild_studies::engineering::Accumulator<'_>,
+    (method, elements): (MethodArg, &[Element]),
+    record: &GroundMotion,
+    solved: &Solved,
+) -> rild_studies::engineering::Engineering {
+    let n = solved.velocity.len();
+    let rows = solved.columns.iter().chain(&solved.velocity).map(Vec::len).min().unwrap_or(0);
+    let rows = rows.min(record.acceleration_m_per_s2.len());
+    let held = |c: &[f64]| -> Vec<f64> {
+        std::iter::once(0.0).chain(c[..rows].iter().copied()).take(rows).collect()
+    };
+    let (ground, forces): (Vec<f64>, Vec<Vec<f64>>) = match method {
+        MethodArg::Frequency => (
+            record.acceleration_m_per_s2[..rows].to_vec(),
+            solved.columns[2 * n..].iter().map(|c| c[..rows].to_vec()).collect(),
+        ),
+        MethodArg::Time => (
+            held(&record.acceleration_m_per_s2),
+            solved.columns[2 * n..]
+                .iter()
+                .zip(elements)
+                .map(|(c, e)| if is_folded(e) { c[..rows].to_vec() } else { held(c) })
+                .collect(),
+        ),
+    };
+    let columns: Vec<&[f64]> = solved.columns.iter().map(|c| &c[..rows]).collect();
+    let velocity: Vec<&[f64]> = solved.velocity.iter().map(|c| &c[..rows]).collect();
+    let forces: Vec<&[f64]> = forces.iter().map(Vec::as_slice).collect();
+    acc.push(&rild_studies::engineering::Block {
+        ground: &ground,
+        displacement: &columns[..n],
+        velocity: &velocity,
+        acceleration: &columns[n..2 * n],
+        forces: &forces,
+    });
+    acc.finish(None)
+}
+
+/// Whether the loop folds `e` into the integrator's matrices (no one-step lag).
+fn is_folded(e: &Element) -> bool {
+    matches!(
+        e.kind,
+        rild_structures::ElementKind::Viscous { .. } | rild_structures::ElementKind::Spring { .. }
+    )
+}
+
+fn print_engineering(e: &rild_studies::engineering::Engineering) {
+    let en = &e.energy;
+    println!(
+        "energy (kJ): input {:.3}, inherent damping {:.3}, devices {:.3}, stored at the end {:.4}; balance error {:.2e}",
+        en.input_j / 1e3,
+        en.inherent_damping_j / 1e3,
+        en.devices_j.iter().sum::<f64>() / 1e3,
+        en.stored_end_j / 1e3,
+        en.balance_error
+    );
+    let fs = &e.floor_spectra;
+    let roof = fs.psa_m_per_s2.len().saturating_sub(1);
+    let psa: Vec<String> = rild_studies::engineering::QUOTED_PERIODS_S
+        .iter()
+        .chain([&fs.first_mode_period_s])
+        .map(|&t| {
+            let v = rild_studies::engineering::psa_at(fs, roof, t).map_or("-".into(), |v| format!("{v:.4}"));
+            format!("{t:.3} s: {v}")
+        })
+        .collect();
+    println!(
+        "peak base shear {:.4e} N (V/W {:.4}); roof PSA ({} % damped, m/s²) {}",
+        e.base_shear.peak_n,
+        e.base_shear.coefficient,
+        fs.damping_ratio * 100.0,
+        psa.join(", ")
+    );
 }
 
 fn time(
@@ -195,7 +327,7 @@ fn time(
     elements: &[Element],
     record: &GroundMotion,
     scheme: Scheme,
-) -> crate::Result<(Vec<Vec<f64>>, Option<f64>)> {
+) -> crate::Result<(Solved, Option<f64>)> {
     let n = structure.dof_count();
     let dt = record.dt_s;
     for e in elements {
@@ -229,16 +361,17 @@ fn time(
         }
         stopped_at_s = Some(trip.time_s);
     }
-    let channels = (0..n)
+    let column = |c: Channel| -> crate::Result<Vec<f64>> {
+        sim.recorder().column(c).ok_or_else(|| format!("the numerical loop did not record {c:?}").into())
+    };
+    let columns = (0..n)
         .map(Channel::Displacement)
         .chain((0..n).map(Channel::AbsoluteAcceleration))
-        .chain((0..elements.len()).map(Channel::ElementForce));
-    let columns = channels
-        .map(|c| {
-            sim.recorder().column(c).ok_or_else(|| format!("the numerical loop did not record {c:?}").into())
-        })
+        .chain((0..elements.len()).map(Channel::ElementForce))
+        .map(column)
         .collect::<crate::Result<_>>()?;
-    Ok((columns, stopped_at_s))
+    let velocity = (0..n).map(Channel::Velocity).map(column).collect::<crate::Result<_>>()?;
+    Ok((Solved { columns, velocity }, stopped_at_s))
 }
 
 #[cfg(test)]
@@ -327,6 +460,89 @@ mod tests {
         assert!(err.starts_with("--scale = 1e300: record `kobe-jma-ns` scaled has sample "), "{err}");
         assert!(err.contains("beyond the 1000 m/s²"), "{err}");
         assert!(!out.exists(), "nothing written");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Issue 34: both methods write the energy balance, envelopes, base shear and floor
+    /// spectra. A viscous device adding 20 % of critical to the 0.25 Hz isolated specimen
+    /// (c = 2·0.2·m·ω = 3142 N·s/m) under 30 % Kobe at the record's Δt = 0.02 s. Bounds
+    /// (docs/theory.md §12): the frequency-domain balance within the modal term
+    /// 2(1 + ζ²)(ωΔt)²/3 (ζ = 0.224 with the device: 6.9e-4); the loop's, held at the record's
+    /// own step, within that plus twice the in-step acceleration term
+    /// (Δt²/6)·Σ c ẍ_rel² Δt / E_I. The device dissipates the same energy by either method within
+    /// 2 % (the exact solution of the band-limited record against that of its zero-order
+    /// hold; they differ by the hold's half-step delay and sinc roll-off, under 1 % of the
+    /// energy at 0.25 Hz).
+    #[test]
+    fn both_methods_report_the_energy_balance_and_floor_spectra_and_agree() {
+        let dir = std::env::temp_dir().join(format!("rild-xtask-response-energy-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let run = |method: &str| -> serde_json::Value {
+            let out = dir.join(method);
+            let out = out.to_string_lossy().into_owned();
+            let args = ["response", "isolated-specimen-sdof", "--record", "kobe-jma-ns", "--scale", "0.3"];
+            let cli = Cli::try_parse_from(args.into_iter().chain([
+                "--device",
+                "viscous:story=1:c=3142",
+                "--method",
+                method,
+                "--out",
+                out.as_str(),
+            ]))
+            .unwrap();
+            super::run(&cli.response).unwrap();
+            serde_json::from_str(&std::fs::read_to_string(dir.join(method).join("summary.json")).unwrap())
+                .unwrap()
+        };
+        let (frequency, time) = (run("frequency"), run("time"));
+        let omega_dt = std::f64::consts::TAU * 0.2496 * 0.02;
+        let bound = 2.0 * (1.0 + 0.224_f64.powi(2)) * omega_dt.powi(2) / 3.0;
+        let device = |s: &serde_json::Value| s["energy"]["devices_j"][0].as_f64().unwrap();
+        // The in-step term from the loop's own rows: ẍ_rel = ẍ_abs − ẍ_g at each t_k.
+        let csv = std::fs::read_to_string(dir.join("time").join("timeseries.csv")).unwrap();
+        let ground = rild_structures::GroundMotion::load("kobe-jma-ns")
+            .unwrap()
+            .scaled_within_bound(0.3, "scale")
+            .unwrap();
+        let c_total = 3142.0 + 0.024 * 2.0 * (12300.0_f64 * 5000.0).sqrt();
+        let in_step: f64 = csv
+            .lines()
+            .skip(1)
+            .zip(&ground.acceleration_m_per_s2)
+            .map(|(row, ag)| {
+                let a_abs: f64 = row.split(',').nth(2).unwrap().parse().unwrap();
+                c_total * (a_abs - ag).powi(2) * 0.02
+            })
+            .sum::<f64>()
+            * 0.02_f64.powi(2)
+            / 6.0;
+        for s in [&frequency, &time] {
+            let e = &s["energy"];
+            let input = e["input_j"].as_f64().unwrap();
+            let bound = if s["method"] == "time" { bound + 2.0 * in_step / input } else { bound };
+            assert!(
+                e["balance_error"].as_f64().unwrap().abs() < bound,
+                "{} bound {bound:.2e}: {e}",
+                s["method"]
+            );
+            assert!(e["input_j"].as_f64().unwrap() > device(s) && device(s) > 0.0, "{e}");
+            assert!(e["coupling_j"].is_null(), "{e}");
+            let fs = &s["floor_spectra"];
+            let periods: Vec<f64> =
+                fs["periods_s"].as_array().unwrap().iter().map(|p| p.as_f64().unwrap()).collect();
+            assert!(periods.len() >= 65, "{}", periods.len());
+            for t in [0.5, 1.0, 2.0, 4.0] {
+                assert!(periods.contains(&t), "{t}");
+            }
+            let first = fs["first_mode_period_s"].as_f64().unwrap();
+            assert!((first - 1.0 / 0.2496).abs() < 2e-3 && periods.contains(&first), "{first}");
+            assert_eq!(fs["psa_m_per_s2"].as_array().unwrap().len(), 1, "one floor");
+            assert!(s["base_shear"]["coefficient"].as_f64().unwrap() > 0.0);
+            assert_eq!(s["envelopes"]["story_drift_m"].as_array().unwrap().len(), 1);
+        }
+        let (df, dt) = (device(&frequency), device(&time));
+        assert!((df - dt).abs() < 0.02 * df, "device energy: frequency {df} J, time {dt} J");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -62,6 +62,10 @@ pub struct EnergyAccumulator {
     m_iota: Vec<f64>,
     /// Each device's link as `(upper, lower)` DOF indices.
     devices: Vec<(usize, Option<usize>)>,
+    /// Per device: its force is a continuous function of the state inside each step (a linear
+    /// element folded into the integrator), so [`WorkRule::Held`] sums its work by the
+    /// trapezoidal rule as it does the damping's.
+    continuous: Vec<bool>,
     x: Vec<f64>,
     v: Vec<f64>,
     ground: f64,
@@ -112,6 +116,7 @@ impl EnergyAccumulator {
             damping: dense(structure.damping()),
             stiffness: dense(structure.stiffness()),
             m_iota,
+            continuous: vec![false; device_links.len()],
             devices,
             x: vec![0.0; n],
             v: vec![0.0; n],
@@ -121,6 +126,17 @@ impl EnergyAccumulator {
             started: rule == WorkRule::Held,
             terms: EnergyTerms { devices_j: vec![0.0; device_links.len()], ..EnergyTerms::default() },
         }
+    }
+
+    /// Marks device `index` as continuous (see [`WorkRule::Held`]): a viscous element the
+    /// integrator treats as part of its damping matrix rather than as a force held over the
+    /// step. No effect under [`WorkRule::Trapezoid`] or for an index past the devices.
+    #[must_use]
+    pub fn with_continuous_device(mut self, index: usize) -> Self {
+        if let Some(c) = self.continuous.get_mut(index) {
+            *c = true;
+        }
+        self
     }
 
     /// One sample: ground acceleration (m/s²), every DOF's displacement (m) and velocity (m/s)
@@ -140,7 +156,11 @@ impl EnergyAccumulator {
                     t.input_j -= ground_m_per_s2 * dx;
                     for (k, (&link, e)) in self.devices.iter().zip(&mut t.devices_j).enumerate() {
                         let f = forces_n.get(k).copied().unwrap_or(0.0);
-                        *e += f * (across(link, x) - across(link, &self.x));
+                        *e += if self.continuous[k] {
+                            half * (self.forces[k] * across(link, &self.v) + f * across(link, v))
+                        } else {
+                            f * (across(link, x) - across(link, &self.x))
+                        };
                     }
                 }
                 WorkRule::Trapezoid => {

@@ -143,6 +143,61 @@ pub(super) fn damping_types(dir: &Path, m: &mut Measured) -> Result<(), StudyErr
         (sine("rild", 0.25, 0.5)?.energy_per_cycle_j / sine("rild", 0.25, 0.25)?.energy_per_cycle_j - 1.0)
             .abs(),
     );
+    // Eqs. 3.3, 3.11 and 4.5: how each element's energy per cycle scales when the frequency or
+    // the amplitude is doubled, as |ratio / the law's factor − 1| (every loop has the same
+    // samples per cycle, so quadrature cancels from the frequency ratios).
+    let energy = |element: &str, a: f64, f: f64| sine(element, a, f).map(|x| x.energy_per_cycle_j);
+    for (id, quantity, element, (a, f), factor) in [
+        (
+            "viscous_energy_frequency_law",
+            "viscous energy per cycle at 0.5 Hz / at 0.25 Hz (0.25 m), over 2",
+            "viscous",
+            (0.25, 0.5),
+            2.0,
+        ),
+        (
+            "viscous_energy_amplitude_law",
+            "viscous energy per cycle at 0.5 m / at 0.25 m (0.25 Hz), over 4",
+            "viscous",
+            (0.5, 0.25),
+            4.0,
+        ),
+        (
+            "rild_energy_amplitude_law",
+            "RILD energy per cycle at 0.5 m / at 0.25 m (0.25 Hz), over 4",
+            "rild",
+            (0.5, 0.25),
+            4.0,
+        ),
+        (
+            "coulomb_energy_amplitude_law",
+            "Coulomb energy per cycle at 0.5 m / at 0.25 m (0.25 Hz), over 2",
+            "coulomb",
+            (0.5, 0.25),
+            2.0,
+        ),
+        (
+            "coulomb_energy_frequency_law",
+            "Coulomb energy per cycle at 0.5 Hz / at 0.25 Hz (0.25 m)",
+            "coulomb",
+            (0.25, 0.5),
+            1.0,
+        ),
+    ] {
+        let ratio = energy(element, a, f)? / energy(element, 0.25, 0.25)?;
+        m.put(
+            &format!("damping-types/{id}"),
+            &format!("|{quantity} − 1|"),
+            "-",
+            (ratio / factor - 1.0).abs(),
+        );
+    }
+    m.put(
+        "damping-types/energy_sweep_closed_form_error",
+        "largest |loop energy per cycle / closed form − 1| of the three elements over the sweep",
+        "-",
+        s.energy_sweep_max_relative_difference,
+    );
     let sdof = |damping: &str| {
         s.sdof
             .runs

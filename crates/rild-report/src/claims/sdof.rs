@@ -120,6 +120,9 @@ pub(super) fn damping_types(c: &mut Vec<Claim>) {
     const F42: &str = "§4.1, Fig. 4.2 (p. 30), l.1227–1242";
     const F43: &str = "§4.2, Fig. 4.3 (p. 32), l.1279–1285";
     const F46: &str = "§4.3, Figs. 4.6–4.7 (p. 35–36), l.1334–1344";
+    const EQ33: &str = "§3.1, Eq. 3.3, l.785–792";
+    const COULOMB: &str = "§4.1, Eq. 4.5, l.1242–1254";
+    const REGULARISED: &str = "our Coulomb element is regularised (sgn ẋ as tanh(ẋ/v_ε), v_ε = 0.1 mm/s) and sampled at 4000 points per cycle, so its loops approach 4μN u₀ only to that resolution (the study's own test allows 2e-3); a deviation at that level is our element's, not the law's";
     let p = |q: &str| format!("damping-types/{q}");
     c.push(src(
         p("crossover_hz"),
@@ -149,6 +152,46 @@ pub(super) fn damping_types(c: &mut Vec<Claim>) {
         F42,
         (B1, Zero),
         "|energy at 0.5 Hz / at 0.25 Hz − 1|, 0.25 m",
+    ));
+    c.push(src(
+        p("viscous_energy_frequency_law"),
+        "a viscous element's energy per cycle is proportional to the forcing frequency",
+        EQ33,
+        (B1, Zero),
+        "|E(0.5 Hz) / E(0.25 Hz) / 2 − 1| at 0.25 m; Eq. 3.3 is 2πζ(ω/ω_n)k u₀² (OCR-garbled, read from the sentence after it)",
+    ));
+    c.push(src(
+        p("viscous_energy_amplitude_law"),
+        "… and to the square of the amplitude",
+        EQ33,
+        (B1, Zero),
+        "|E(0.5 m) / E(0.25 m) / 4 − 1| at 0.25 Hz",
+    ));
+    c.push(src(
+        p("rild_energy_amplitude_law"),
+        "RILD's energy per cycle, πηk u₀², is proportional to the square of the amplitude",
+        "§3.1, Eq. 3.11, l.841–847",
+        (B1, Zero),
+        "|E(0.5 m) / E(0.25 m) / 4 − 1| at 0.25 Hz; its independence of frequency is the row above",
+    ));
+    c.push(src(
+        p("coulomb_energy_amplitude_law"),
+        "Coulomb's energy per cycle, 4μN u₀, is proportional to the amplitude",
+        COULOMB,
+        (B1, Zero),
+        format!("|E(0.5 m) / E(0.25 m) / 2 − 1| at 0.25 Hz; {REGULARISED}"),
+    ));
+    c.push(src(
+        p("coulomb_energy_frequency_law"),
+        "… and independent of the frequency",
+        COULOMB,
+        (B1, Zero),
+        format!("|E(0.5 Hz) / E(0.25 Hz) − 1| at 0.25 m; {REGULARISED}"),
+    ));
+    c.push(own(
+        p("energy_sweep_closed_form_error"),
+        "largest |loop energy per cycle / closed form − 1| of the viscous, Coulomb and RILD elements, 0.25 m over 0.05–1 Hz",
+        "a check of our elements and loop quadrature: Eqs. 3.3, 3.11 and 4.5 are algebra, so this number grades our program, not the source; the figure energy_per_cycle.svg of the study shows the sweep",
     ));
     c.push(setting(
         p("mhf_drift_over_rild"),

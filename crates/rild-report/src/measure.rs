@@ -448,6 +448,7 @@ fn inter_story(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyErro
                 *hz,
             );
         }
+        peak_ratio(m, &p, Peak::Accel, ("cfb", "CFB"), ("noncausal", "ideal", "ideal RILD"));
         for law in ["adaptive-vd", "adaptive-ad"] {
             peak_ratio(m, &p, Peak::Drift, (law, law), ("cfb", "cfb", "CFB"));
             peak_ratio(m, &p, Peak::Accel, (law, law), ("cfb", "cfb", "CFB"));

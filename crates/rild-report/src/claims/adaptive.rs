@@ -263,6 +263,13 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
             format!("{SAT}. The damper's passivity takes away most of CFB's disadvantage: with its force exact, CFB's peak drift would be {{inter-story/long-period/cfb-ideal-force/drift_over_ideal}} of ideal RILD's (the record's content lies far below the 1.02 Hz tuning, where CFB is a negative stiffness: loop skew {{inter-story/long-period/cfb-ideal-force/loop_skew}}); the dampers cannot give the part of that force that pushes with the motion, so CFB's lag-free semi-active bound is only {{inter-story/long-period/semi-active-bound-cfb/drift_over_bound_{tag}}} of {law}'s bound, and the run's ratio follows it"),
         ));
         c.push(src(
+            p(&format!("long-period/{law}/accel_over_cfb")),
+            format!("long-period record: fixed CFB's acceleration peaks are slightly higher than {law}'s"),
+            LP,
+            (B8, Compare(Down)),
+            format!("Q1, floor 10 (above the isolation story; Fig. 9.15 shows the isolation layer). {SAT}"),
+        ));
+        c.push(src(
             p(&format!("long-period/{law}/loop_skew")),
             format!("long-period record: {law}'s loop is in phase, matching ideal RILD"),
             LP,
@@ -276,6 +283,13 @@ pub(super) fn inter_story(c: &mut Vec<Claim>) {
         "§9.5.1.2, l.3293–3298",
         (B8, Skew(Down)),
         "Q3. The sign is the source's, the size the filter's: with its force exact, CFB tuned at the substructure's 1.02 Hz has skew {inter-story/hachinohe/cfb-ideal-force/loop_skew} under the 0.3 Hz superstructure response; the dampers give only the part of that force that opposes the motion, which brings the lag-free semi-active bound to {inter-story/hachinohe/semi-active-bound-cfb/loop_skew} and the run to this; \"slightly\" (B8: down to −0.10) would need less softening than this building and record give",
+    ));
+    c.push(src(
+        p("long-period/cfb/accel_over_ideal"),
+        "long-period record: fixed CFB's acceleration peaks are slightly higher than the noncausal simulation's",
+        LP,
+        (B8, Compare(Up)),
+        format!("Q1, floor 10. {SAT}. The filter's part: with its force exact CFB gives {{inter-story/long-period/cfb-ideal-force/accel_over_ideal}}"),
     ));
     c.push(src(
         p("long-period/cfb/loop_skew"),

@@ -140,7 +140,7 @@ fn only(config: &mut impl Experiment, names: &[&str]) -> Result<(), StudyError> 
 }
 
 /// The row of `controller` (`cfb-ideal-force`: the summary's CFB-with-ideal-force row).
-fn run_of<'a>(r: &'a RecordResult, controller: &str) -> Result<&'a RunSummary, StudyError> {
+pub(super) fn run_of<'a>(r: &'a RecordResult, controller: &str) -> Result<&'a RunSummary, StudyError> {
     let cfb = r.summary.cfb_with_ideal_force.iter();
     r.summary.runs.iter().chain(cfb).find(|x| x.controller == controller).ok_or_else(|| {
         StudyError::parameter("controllers", f64::NAN, format!("the report needs the `{controller}` run"))
@@ -320,6 +320,10 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
         let rec = short_record(&r.summary.record).to_owned();
         let p = format!("{name}/{rec}");
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad", "passive-on"])?;
+        super::measure_engineering::drift_concentration(m, &p, r)?;
+        if rec == "kobe" {
+            super::measure_engineering::findings(m, &p, r)?;
+        }
         put_runs(m, &p, r, &warm_up_variants)?;
         put_cfb_decomposition(m, &p, r)?;
         put_bounds(m, &p, r)?;

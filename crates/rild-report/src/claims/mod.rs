@@ -11,11 +11,13 @@ mod adaptive;
 mod buildings;
 mod car;
 mod decomposition;
+mod engineering;
 pub(crate) mod external;
 mod sdof;
 
 pub use super::claim::{Claim, Grade, Part};
 pub(crate) use car::SPEEDS;
+pub(crate) use engineering::ENGINEERING_CONTROLLERS;
 pub(crate) use external::SILVA;
 
 /// Every row, study by study.
@@ -23,6 +25,7 @@ pub fn claims() -> Vec<Claim> {
     let mut c = Vec::new();
     buildings::modal(&mut c);
     adaptive::base_isolated(&mut c);
+    engineering::base_isolated(&mut c);
     adaptive::inter_story(&mut c);
     buildings::specimen(&mut c);
     buildings::shake_table_inter_story(&mut c);

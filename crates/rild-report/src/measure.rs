@@ -360,6 +360,13 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
                 "-",
                 nrmse,
             );
+            let accel = run_of(r, law)?.nrmse_abs_accel / run_of(r, "cfb")?.nrmse_abs_accel;
+            m.put(
+                &format!("{p}/{law}/nrmse_accel_over_cfb"),
+                &format!("{law} / CFB acceleration NRMSE (floor above the isolation story)"),
+                "-",
+                accel,
+            );
         }
         if rec == "kobe" {
             m.figure(

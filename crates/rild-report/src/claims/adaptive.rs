@@ -112,6 +112,13 @@ pub(super) fn base_isolated(c: &mut Vec<Claim>) {
                 format!("drift NRMSE against ideal, law / CFB. The laws' desired forces, not the tracking: the lag-free semi-active bounds already rank them so ({{{}/nrmse_drift}} for {law}, {{base-isolated/{rec}/semi-active-bound-cfb/nrmse_drift}} for CFB)", bound(rec)),
             ));
             c.push(src(
+                q(rec, "nrmse_accel_over_cfb"),
+                format!("{rec}: … in acceleration too"),
+                SUM,
+                (B9, Compare(Down)),
+                "acceleration NRMSE against ideal (the floor above the isolation story), law / CFB",
+            ));
+            c.push(src(
                 q(rec, "drift_over_ideal"),
                 format!("{rec}: {law}'s RTHS drift compares well with the noncausal simulation"),
                 ALL,

@@ -172,7 +172,7 @@ pub(super) fn damping_types(c: &mut Vec<Claim>) {
         "RILD's energy per cycle, πηk u₀², is proportional to the square of the amplitude",
         "§3.1, Eq. 3.11, l.841–847",
         (B1, Zero),
-        "|E(0.5 m) / E(0.25 m) / 4 − 1| at 0.25 Hz; its independence of frequency is the row above",
+        "|E(0.5 m) / E(0.25 m) / 4 − 1| at 0.25 Hz; its independence of frequency is graded three rows above",
     ));
     c.push(src(
         p("coulomb_energy_amplitude_law"),

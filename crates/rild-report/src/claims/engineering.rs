@@ -22,10 +22,10 @@ const OURS: &str = "the source states no energy balance, base shear, floor spect
 
 pub(super) fn base_isolated(c: &mut Vec<Claim>) {
     let b = |q: &str| format!("base-isolated/{q}");
-    for (rec, scale) in [("hachinohe", "50 %"), ("kobe", "30 %")] {
+    for (rec, record) in [("hachinohe", "50 % Hachinohe"), ("kobe", "30 % Kobe")] {
         c.push(src(
             b(&format!("{rec}/noncausal/isolation_drift_over_rest")),
-            format!("{scale} {rec}: base isolation puts most of the inter-story drift in the isolation layer"),
+            format!("{record}: base isolation puts most of the inter-story drift in the isolation layer"),
             "§2.3, p. 6, l.627–630",
             (B9, Compare(Up)),
             "ideal RILD in the isolation story; its peak drift over the sum of the five stories' above it (\"most\": more than all the others together; their peaks fall at different times, so the sum overstates them). A statement of the literature review (it cites [13, 14]), not a result of the source",

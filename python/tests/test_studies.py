@@ -25,6 +25,21 @@ def test_run_equals_the_cli_summary(cli_json):
     assert [r["controller"] for r in got.summary["runs"]] == ["noncausal", "cfb"]
 
 
+def test_run_carries_the_engineering_outputs():
+    """Issue 34: the same arrays from Python as in summary.json, one spectrum per floor."""
+    (got,) = rild.run("base-isolated", **ARGS, timeseries=False)
+    for run in got.summary["runs"]:
+        fs = run["floor_spectra"]
+        assert len(fs["psa_m_per_s2"]) == len(fs["floors"]) == 6
+        assert all(len(p) == len(fs["periods_s"]) >= 65 for p in fs["psa_m_per_s2"])
+        assert {0.5, 1.0, 2.0, 4.0, fs["first_mode_period_s"]} <= set(fs["periods_s"])
+        e = run["energy"]
+        # theory.md §12's held-step factor of the 5-story building at 1 kHz (1.0e-3 at 2 kHz).
+        assert abs(e["balance_error"]) < 4e-3 and 0 < sum(e["devices_j"]) < e["input_j"]
+        assert (e["coupling_j"] is None) == (run["controller"] == "noncausal")
+        assert len(run["envelopes"]["story_drift_ratio"]) == 6 and run["base_shear"]["coefficient"] > 0
+
+
 def test_timeseries_come_back_as_a_frame_or_arrays(tmp_path):
     (frame,) = rild.run("base-isolated", **ARGS)
     (arrays,) = rild.run("base-isolated", **ARGS, as_frame=False, out_dir=str(tmp_path))

@@ -17,7 +17,6 @@ mod figures;
 mod markdown;
 mod measure;
 mod measure_car;
-mod measure_engineering;
 mod measure_other;
 mod measure_sdof;
 

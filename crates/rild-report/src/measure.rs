@@ -18,6 +18,8 @@ use rild_study_kit::{Context, Output, Quiet, RunOptions, Study, StudyError, read
 
 use super::{Measured, Mode, Progress};
 
+mod engineering;
+
 /// What `--quick` changes in these studies.
 pub(super) const SHORTENINGS: &[(&str, &str)] = &[
     (
@@ -320,9 +322,9 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
         let rec = short_record(&r.summary.record).to_owned();
         let p = format!("{name}/{rec}");
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad", "passive-on"])?;
-        super::measure_engineering::drift_concentration(m, &p, r)?;
+        engineering::drift_concentration(m, &p, r)?;
         if rec == "kobe" {
-            super::measure_engineering::findings(m, &p, r)?;
+            engineering::findings(m, &p, r)?;
         }
         put_runs(m, &p, r, &warm_up_variants)?;
         put_cfb_decomposition(m, &p, r)?;

@@ -16,6 +16,8 @@ use rild_study_kit::RecordChoice;
 use rild_study_kit::outputs::write_text;
 use rild_study_kit::plot::{Chart, Heatmap, Series, heatmap, render};
 
+mod engineering;
+
 /// Everything a record's figures draw from.
 #[derive(Clone, Copy, Debug)]
 pub struct FigureSet<'a> {
@@ -102,7 +104,7 @@ pub fn shared(f: &FigureSet<'_>) -> Result<(), StudyError> {
         f.write("roof-acceleration-window.svg", &f.history(&roof_title, accel, roof, 1.0, Some(window)))?;
     }
     loops(f)?;
-    crate::figures_engineering::write(f)?;
+    engineering::write(f)?;
     tracking(f)?;
     frequency(f)?;
     scalogram(f)

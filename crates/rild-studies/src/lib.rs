@@ -11,7 +11,6 @@ pub mod engineering;
 pub mod estimator_sensitivity;
 pub mod experiment;
 pub mod figures;
-pub mod figures_engineering;
 pub mod inter_story;
 pub mod metrics;
 pub mod opensees_site;

@@ -35,6 +35,7 @@ use crate::experiment::{Experiment, Shared, SharedMut, drive};
 use crate::figures::FigureSet;
 use crate::signals::{Signal, Signals};
 
+mod engineering;
 mod validate;
 pub use validate::{validate, validate_records};
 
@@ -479,7 +480,7 @@ impl Experiment for ActuatorRthsConfig {
         } else {
             rild_dsp::dissipated_energy(&f[..n], &v[..n], self.dt_s).unwrap_or(f64::NAN)
         };
-        signals.engineering = Some(crate::engineering::of_actuator_run(
+        signals.engineering = Some(engineering::of_actuator_run(
             &recorder,
             p,
             devices,

@@ -7,9 +7,9 @@ use rild_studies::engineering::{QUOTED_PERIODS_S, psa_at};
 use rild_studies::runner::RecordResult;
 use rild_study_kit::StudyError;
 
-use super::Measured;
-use super::claims::ENGINEERING_CONTROLLERS;
-use super::measure::run_of;
+use super::run_of;
+use crate::Measured;
+use crate::claims::ENGINEERING_CONTROLLERS;
 
 /// A run whose summary lacks an engineering block the report reads.
 fn absent(p: &str, controller: &str, field: &str) -> StudyError {

@@ -5,9 +5,9 @@
 
 use rild_study_kit::plot::{Chart, Series, render_grid};
 
+use super::FigureSet;
 use crate::StudyError;
 use crate::engineering::Engineering;
-use crate::figures::FigureSet;
 
 /// Writes `energy.svg`, `envelopes.svg` and `roof-spectrum.svg` (nothing when the run kept no
 /// engineering outputs).

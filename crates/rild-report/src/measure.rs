@@ -18,6 +18,8 @@ use rild_study_kit::{Context, Output, Quiet, RunOptions, Study, StudyError, read
 
 use super::{Measured, Mode, Progress};
 
+mod engineering;
+
 /// What `--quick` changes in these studies.
 pub(super) const SHORTENINGS: &[(&str, &str)] = &[
     (
@@ -140,7 +142,7 @@ fn only(config: &mut impl Experiment, names: &[&str]) -> Result<(), StudyError> 
 }
 
 /// The row of `controller` (`cfb-ideal-force`: the summary's CFB-with-ideal-force row).
-fn run_of<'a>(r: &'a RecordResult, controller: &str) -> Result<&'a RunSummary, StudyError> {
+pub(super) fn run_of<'a>(r: &'a RecordResult, controller: &str) -> Result<&'a RunSummary, StudyError> {
     let cfb = r.summary.cfb_with_ideal_force.iter();
     r.summary.runs.iter().chain(cfb).find(|x| x.controller == controller).ok_or_else(|| {
         StudyError::parameter("controllers", f64::NAN, format!("the report needs the `{controller}` run"))
@@ -320,6 +322,10 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
         let rec = short_record(&r.summary.record).to_owned();
         let p = format!("{name}/{rec}");
         put_runs(m, &p, r, &["noncausal", "cfb", "adaptive-vd", "adaptive-ad", "passive-on"])?;
+        engineering::drift_concentration(m, &p, r)?;
+        if rec == "kobe" {
+            engineering::findings(m, &p, r)?;
+        }
         put_runs(m, &p, r, &warm_up_variants)?;
         put_cfb_decomposition(m, &p, r)?;
         put_bounds(m, &p, r)?;
@@ -355,6 +361,13 @@ fn base_isolated(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyEr
                 &format!("{law} / CFB drift NRMSE"),
                 "-",
                 nrmse,
+            );
+            let accel = run_of(r, law)?.nrmse_abs_accel / run_of(r, "cfb")?.nrmse_abs_accel;
+            m.put(
+                &format!("{p}/{law}/nrmse_accel_over_cfb"),
+                &format!("{law} / CFB acceleration NRMSE (floor above the isolation story)"),
+                "-",
+                accel,
             );
         }
         if rec == "kobe" {
@@ -448,6 +461,7 @@ fn inter_story(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyErro
                 *hz,
             );
         }
+        peak_ratio(m, &p, Peak::Accel, ("cfb", "CFB"), ("noncausal", "ideal", "ideal RILD"));
         for law in ["adaptive-vd", "adaptive-ad"] {
             peak_ratio(m, &p, Peak::Drift, (law, law), ("cfb", "cfb", "CFB"));
             peak_ratio(m, &p, Peak::Accel, (law, law), ("cfb", "cfb", "CFB"));

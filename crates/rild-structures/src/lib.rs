@@ -2,6 +2,7 @@
 
 pub mod budget;
 mod element;
+mod energy;
 mod error;
 mod expm;
 mod frequency;
@@ -17,6 +18,7 @@ mod time;
 pub mod wind;
 
 pub use element::{Element, ElementKind, biot1_epsilon_rad_s};
+pub use energy::{EnergyAccumulator, EnergyTerms, WorkRule};
 pub use error::{AnalysisError, RecordError, StructureError};
 pub use expm::expm;
 pub use frequency::{AllOutputs, FrequencyDomainModel, Method, Output, Padding, fft_friendly_length};

@@ -7,6 +7,7 @@ pub mod benchmark;
 pub mod case;
 pub mod cfb_decay;
 pub mod config;
+pub mod engineering;
 pub mod estimator_sensitivity;
 pub mod experiment;
 pub mod figures;

@@ -97,7 +97,11 @@ fn metric_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary,
     let Ok(Value::Object(fields)) = serde_json::to_value(case) else { return };
     for (name, value) in &fields {
         match (name.as_str(), value) {
-            ("controller" | "floors" | "latency", _) => {}
+            // The engineering blocks are arrays and objects a sweep row does not flatten.
+            (
+                "controller" | "floors" | "latency" | "energy" | "envelopes" | "base_shear" | "floor_spectra",
+                _,
+            ) => {}
             ("stopped", v) => row.push((format!("{prefix}stopped"), v.clone())),
             (_, Value::Number(_) | Value::Null) => row.push((format!("{prefix}{name}"), value.clone())),
             (_, Value::Object(inner)) => {
@@ -116,6 +120,37 @@ fn metric_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary,
     }
     let max_drift = case.floors.iter().map(|f| f.peak_drift_m).fold(f64::NAN, f64::max);
     row.push((format!("{prefix}max_story_drift_m"), json!(max_drift)));
+    engineering_cells(row, prefix, case, roof);
+}
+
+/// The engineering outputs a sweep compares runs by (docs/studies.md): the largest story
+/// drift ratio, the base-shear coefficient, the devices' share of the input energy and the
+/// roof's spectral acceleration at the first-mode period. Nothing for runs without them.
+fn engineering_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary, roof: &str) {
+    if let Some(e) = &case.envelopes {
+        let ratio = e
+            .story_drift_ratio
+            .iter()
+            .flatten()
+            .copied()
+            .fold(None, |m: Option<f64>, r| Some(m.map_or(r, |m| m.max(r))));
+        row.push((format!("{prefix}max_story_drift_ratio"), json!(ratio)));
+    }
+    if let Some(b) = &case.base_shear {
+        row.push((format!("{prefix}base_shear_coefficient"), json!(b.coefficient)));
+    }
+    if let Some(e) = &case.energy {
+        let share = (e.input_j != 0.0).then(|| e.devices_j.iter().sum::<f64>() / e.input_j);
+        row.push((format!("{prefix}device_energy_share"), json!(share)));
+    }
+    if let Some(fs) = &case.floor_spectra {
+        let psa = fs
+            .floors
+            .iter()
+            .position(|f| f == roof)
+            .and_then(|k| crate::engineering::psa_at(fs, k, fs.first_mode_period_s));
+        row.push((format!("{prefix}roof_psa_first_mode_m_per_s2"), json!(psa)));
+    }
 }
 
 /// The shorthand edits of a building study, in order: records, controllers (by name, the
@@ -213,7 +248,14 @@ fn run_record<E: Experiment>(
     }
     check_budget(config, p, record, ground.len())?;
     let staged = ctx.output.stage(record_folder(&record.name, scale))?;
-    let reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
+    let mut reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
+    reference.engineering = Some(crate::reference::noncausal_engineering(
+        &reference_spec,
+        &ground,
+        shared.dt_s,
+        config.spectrum_damping_ratio(),
+        shared.csv_decimation,
+    )?);
     let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
     let cfb = causal_filter(&reference_spec, shared.cfb_frequency_hz, &ground, shared.dt_s)?;
     let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &metric_spec(config, p), None);

@@ -84,6 +84,19 @@ impl ShearBuildingConfig {
                 &format!("must be empty or have one entry per story ({})", self.stories.len()),
             ));
         }
+        if !self.story_height_m.is_empty() && self.story_height_m.len() != self.stories.len() {
+            return Err(v.err(
+                "model.story_height_m",
+                &format!("{} entries", self.story_height_m.len()),
+                &format!("must be empty or have one entry per story ({})", self.stories.len()),
+            ));
+        }
+        let heights = self
+            .story_height_m
+            .iter()
+            .enumerate()
+            .map(|(i, &h)| v.positive(&format!("model.story_height_m[{i}]"), h))
+            .collect::<Result<Vec<_>, _>>()?;
         // Labels are `first_floor + i`: a top label past i64 used to saturate, so every floor
         // above it printed alike (and a device on one of them took the first).
         let rows_above = i64::try_from(self.stories.len() - 1).unwrap_or(i64::MAX);
@@ -118,7 +131,9 @@ impl ShearBuildingConfig {
             links.push((label.clone(), k, c));
             labels.push(label);
         }
-        Ok(Structure::chain(name, description, &labels, &masses, &links))
+        let mut s = Structure::chain(name, description, &labels, &masses, &links);
+        s.story_heights_m = heights;
+        Ok(s)
     }
 }
 
@@ -272,7 +287,17 @@ impl MatricesConfig {
                 damping_n_s_per_m: 0.0,
             });
         }
-        Ok(Structure { name, description, dof_labels, mass, damping, stiffness, influence, links })
+        Ok(Structure {
+            name,
+            description,
+            dof_labels,
+            mass,
+            damping,
+            stiffness,
+            influence,
+            links,
+            story_heights_m: Vec::new(),
+        })
     }
 }
 
@@ -336,6 +361,16 @@ impl Structure {
             add_link(&mut stiffness, l, l.stiffness_n_per_m);
             add_link(&mut damping, l, l.damping_n_s_per_m);
         }
-        Self { name, description, dof_labels, mass, damping, stiffness, influence: vec![1.0; n], links }
+        Self {
+            name,
+            description,
+            dof_labels,
+            mass,
+            damping,
+            stiffness,
+            influence: vec![1.0; n],
+            links,
+            story_heights_m: Vec::new(),
+        }
     }
 }

@@ -125,6 +125,10 @@ fn building(extra: &[(f64, f64, f64)], range: Option<std::ops::Range<usize>>) ->
     for &(m, k, c) in extra {
         b.stories.push(StoryRow { mass: m, stiffness: k / 1e3, damping: c / 1e3 });
         b.damping_scale.push(1.0);
+        // A stated height per story, as the fixture gives (the value does not enter the dynamics).
+        if !b.story_height_m.is_empty() {
+            b.story_height_m.push(3.5);
+        }
     }
     if let Some(rows) = range {
         b = b.rows(rows);

@@ -1,8 +1,8 @@
 //! The noncausal reference of a structural study: the frequency-domain solution with ideal
 //! RILD (`ηk·x̃`, `x̃ = −H{x}`) across the interface link in place of the device
-//! (`rild_structures::FrequencyDomainModel`). Outputs are solved in groups and reduced to floor
-//! peaks as they come, so a long record on a tall building never holds every per-DOF history
-//! at once.
+//! (`rild_structures::FrequencyDomainModel`). Every output comes from one call of the solver:
+//! the per-bin solve of the whole structure is its cost, and each output's history is the same
+//! whichever others are asked with it, so one call gives what several gave, bit for bit.
 
 use rild_structures::{Element, ElementKind, FrequencyDomainModel, Output, Padding, Structure};
 
@@ -22,20 +22,34 @@ pub struct ReferenceSpec<'a> {
     pub keep_floors: &'a [usize],
 }
 
+/// What the engineering outputs of a reference are computed with (`crate::engineering`): the
+/// floor spectra's damping ratio and the decimation of the figures' time base and the spectra.
+#[derive(Clone, Copy, Debug)]
+pub struct EngineeringSpec {
+    /// Damping ratio of the floor spectra (fraction of critical).
+    pub damping_ratio: f64,
+    /// Every this many samples the cumulative energy is kept and the floor spectra are fed.
+    pub history_every: usize,
+}
+
 /// The reference response to `ground_m_per_s2` sampled at `dt_s`: the interface drift, its
-/// velocity, the RILD force, the kept floors' absolute accelerations, and every floor's peaks.
+/// velocity, the RILD force, the kept floors' absolute accelerations, and every floor's peaks;
+/// with `engineering`, also the energy balance, envelopes, base shear and floor spectra
+/// (every DOF's displacement, velocity and absolute acceleration and the ideal RILD force at the
+/// sample instants, the work summed by the trapezoidal rule).
 pub fn noncausal(
     spec: &ReferenceSpec<'_>,
     ground_m_per_s2: &[f64],
     dt_s: f64,
+    engineering: Option<EngineeringSpec>,
 ) -> Result<Signals, StudyError> {
     let rild = ElementKind::Rild { loss_factor: spec.loss_factor };
     linear(
         spec,
         rild,
         ("noncausal reference", "ideal RILD across the isolation story"),
-        ground_m_per_s2,
-        dt_s,
+        (ground_m_per_s2, dt_s),
+        engineering,
     )
 }
 
@@ -53,97 +67,84 @@ pub fn causal_filter(
         loss_factor: spec.loss_factor,
         filter_frequency_rad_s: std::f64::consts::TAU * filter_frequency_hz,
     };
-    linear(spec, cfb, ("CFB with ideal force", "CFB across the isolation story"), ground_m_per_s2, dt_s)
+    linear(
+        spec,
+        cfb,
+        ("CFB with ideal force", "CFB across the isolation story"),
+        (ground_m_per_s2, dt_s),
+        None,
+    )
 }
 
-/// The frequency-domain response with one linear `kind` across the interface link.
+/// The frequency-domain response with one linear `kind` across the interface link, in one call
+/// of the solver.
 fn linear(
     spec: &ReferenceSpec<'_>,
     kind: ElementKind,
     (context, element_context): (&'static str, &'static str),
-    ground_m_per_s2: &[f64],
-    dt_s: f64,
+    (ground_m_per_s2, dt_s): (&[f64], f64),
+    engineering: Option<EngineeringSpec>,
 ) -> Result<Signals, StudyError> {
     let err = |source| StudyError::Analysis { context, source };
     let s = spec.structure;
-    let label = &s.links()[spec.link].label;
-    let element = Element::new(s, label, kind)
+    let link = &s.links()[spec.link];
+    let element = Element::new(s, &link.label, kind)
         .map_err(|source| StudyError::Analysis { context: element_context, source })?;
     let model = FrequencyDomainModel::new(s, &[element]).map_err(err)?;
-    let padding = Padding::default();
-    let solve = |outputs: &[Output]| model.response(ground_m_per_s2, dt_s, outputs, &padding).map_err(err);
     let n = s.dof_count();
-    let displacement = solve(&(0..n).map(Output::Displacement).collect::<Vec<_>>())?;
+    // Displacements, absolute accelerations, the interface drift and force, then the velocities:
+    // every DOF's with the engineering outputs, else the interface's two.
+    let mut outputs: Vec<Output> = (0..n).map(Output::Displacement).collect();
+    outputs.extend((0..n).map(Output::AbsoluteAcceleration));
+    outputs.extend([Output::Drift(spec.link), Output::ElementForce(0)]);
+    let velocity_dofs: Vec<usize> = if engineering.is_some() {
+        (0..n).collect()
+    } else {
+        std::iter::once(link.upper).chain(link.lower).collect()
+    };
+    outputs.extend(velocity_dofs.iter().map(|&i| Output::Velocity(i)));
+    let mut r =
+        model.response(ground_m_per_s2, dt_s, &outputs, &Padding::default()).map_err(err)?.into_iter();
+    let displacement: Vec<Vec<f64>> = r.by_ref().take(n).collect();
+    let acceleration: Vec<Vec<f64>> = r.by_ref().take(n).collect();
+    let (drift, force) = (r.next().unwrap_or_default(), r.next().unwrap_or_default());
+    let solved_velocity: Vec<Vec<f64>> = r.collect();
+
     let d: Vec<&[f64]> = displacement.iter().map(Vec::as_slice).collect();
     let mut floors = s.floor_peaks(&d, &[]);
-    drop(displacement);
-    let acceleration = solve(&(0..n).map(Output::AbsoluteAcceleration).collect::<Vec<_>>())?;
-    for (floor, link) in floors.iter_mut().zip(s.links()) {
-        floor.peak_abs_accel_m_per_s2 = rild_dsp::peak(&acceleration[link.upper]).unwrap_or(0.0);
+    for (floor, l) in floors.iter_mut().zip(s.links()) {
+        floor.peak_abs_accel_m_per_s2 = rild_dsp::peak(&acceleration[l.upper]).unwrap_or(0.0);
     }
     let mut out = Signals::with_floors(floors);
     for &i in spec.keep_floors {
         out.insert(Signal::AbsoluteAcceleration(i), acceleration[i].clone());
     }
-    drop(acceleration);
-    let link = &s.links()[spec.link];
-    let mut outputs = vec![Output::Drift(spec.link), Output::ElementForce(0), Output::Velocity(link.upper)];
-    outputs.extend(link.lower.map(Output::Velocity));
-    let mut r = solve(&outputs)?.into_iter();
-    let (drift, force) = (r.next(), r.next());
     let mut velocities: Vec<&[f64]> = vec![&[]; n];
-    let (upper, lower) = (r.next().unwrap_or_default(), r.next().unwrap_or_default());
-    velocities[link.upper] = &upper;
-    if let Some(l) = link.lower {
-        velocities[l] = &lower;
+    for (&i, v) in velocity_dofs.iter().zip(&solved_velocity) {
+        velocities[i] = v;
     }
-    let velocity = s.across_link(spec.link, &velocities);
-    out.insert(Signal::Drift(spec.link), drift.unwrap_or_default());
-    out.insert(Signal::DeviceForce, force.unwrap_or_default());
-    out.insert(Signal::DriftVelocity(spec.link), velocity);
+    out.insert(Signal::DriftVelocity(spec.link), s.across_link(spec.link, &velocities));
+    if let Some(e) = engineering {
+        use crate::engineering::{Accumulator, Block};
+        let mut acc = Accumulator::new(
+            s,
+            &[spec.link],
+            rild_structures::WorkRule::Trapezoid,
+            dt_s,
+            e.damping_ratio,
+            e.history_every,
+        )?;
+        let a: Vec<&[f64]> = acceleration.iter().map(Vec::as_slice).collect();
+        acc.push(&Block {
+            ground: ground_m_per_s2,
+            displacement: &d,
+            velocity: &velocities,
+            acceleration: &a,
+            forces: &[&force],
+        });
+        out.engineering = Some(acc.finish(None));
+    }
+    out.insert(Signal::Drift(spec.link), drift);
+    out.insert(Signal::DeviceForce, force);
     Ok(out)
-}
-
-/// The engineering outputs of the reference (`crate::engineering`): every DOF's displacement,
-/// velocity and absolute acceleration and the ideal RILD force, all solved in the frequency
-/// domain at the sample instants, the work summed by the trapezoidal rule.
-pub fn noncausal_engineering(
-    spec: &ReferenceSpec<'_>,
-    ground_m_per_s2: &[f64],
-    dt_s: f64,
-    damping_ratio: f64,
-    history_every: usize,
-) -> Result<crate::engineering::Engineering, StudyError> {
-    use crate::engineering::{Accumulator, Block};
-    let err = |source| StudyError::Analysis { context: "noncausal reference", source };
-    let s = spec.structure;
-    let label = &s.links()[spec.link].label;
-    let element =
-        Element::new(s, label, ElementKind::Rild { loss_factor: spec.loss_factor }).map_err(|source| {
-            StudyError::Analysis { context: "ideal RILD across the isolation story", source }
-        })?;
-    let model = FrequencyDomainModel::new(s, &[element]).map_err(err)?;
-    let n = s.dof_count();
-    let mut outputs: Vec<Output> = (0..n).map(Output::Displacement).collect();
-    outputs.extend((0..n).map(Output::Velocity));
-    outputs.extend((0..n).map(Output::AbsoluteAcceleration));
-    outputs.push(Output::ElementForce(0));
-    let r = model.response(ground_m_per_s2, dt_s, &outputs, &Padding::default()).map_err(err)?;
-    let series: Vec<&[f64]> = r.iter().map(Vec::as_slice).collect();
-    let mut acc = Accumulator::new(
-        s,
-        &[spec.link],
-        rild_structures::WorkRule::Trapezoid,
-        dt_s,
-        damping_ratio,
-        history_every,
-    )?;
-    acc.push(&Block {
-        ground: ground_m_per_s2,
-        displacement: &series[..n],
-        velocity: &series[n..2 * n],
-        acceleration: &series[2 * n..3 * n],
-        forces: &series[3 * n..],
-    });
-    Ok(acc.finish(None))
 }

@@ -248,14 +248,11 @@ fn run_record<E: Experiment>(
     }
     check_budget(config, p, record, ground.len())?;
     let staged = ctx.output.stage(record_folder(&record.name, scale))?;
-    let mut reference = noncausal(&reference_spec, &ground, shared.dt_s)?;
-    reference.engineering = Some(crate::reference::noncausal_engineering(
-        &reference_spec,
-        &ground,
-        shared.dt_s,
-        config.spectrum_damping_ratio(),
-        shared.csv_decimation,
-    )?);
+    let engineering = crate::reference::EngineeringSpec {
+        damping_ratio: config.spectrum_damping_ratio(),
+        history_every: shared.csv_decimation,
+    };
+    let reference = noncausal(&reference_spec, &ground, shared.dt_s, Some(engineering))?;
     let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
     let cfb = causal_filter(&reference_spec, shared.cfb_frequency_hz, &ground, shared.dt_s)?;
     let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &metric_spec(config, p), None);
@@ -524,7 +521,7 @@ fn load_scaled<E: Experiment>(
         None => record.scale,
         Some((field, target, signal)) => {
             let unit = config.ground_motion(load_ground_motion(&record.name, 1.0, dt_s)?)?;
-            let response = noncausal(reference, &unit, dt_s)?;
+            let response = noncausal(reference, &unit, dt_s, None)?;
             let peak = rild_dsp::peak(response.get(signal)).unwrap_or(0.0);
             if !(peak > 0.0) {
                 return Err(StudyError::parameter(field, target, "the record produces no response to scale"));

@@ -1,5 +1,6 @@
 //! `cargo xtask bench`: ns per step of the full base-isolated hybrid-simulation loop, and of
-//! its numerical substructure alone on the same record.
+//! its numerical substructure alone on the same record; with `--per-run`, the whole study run
+//! of one record and one controller beside its loop alone (issue 38).
 
 use clap::Args as ClapArgs;
 use rild_rths::fixed_step::FixedStepLoop as _;
@@ -30,6 +31,14 @@ pub struct Args {
     /// Print one JSON object and nothing else.
     #[arg(long)]
     json: bool,
+    /// Time instead the whole study run for the record and the controller (`cargo xtask rths
+    /// base-isolated --record … --scale … --controller … --no-figures`, in this process, into
+    /// `--out`) against its loop alone, and print the medians and their ratio.
+    #[arg(long)]
+    per_run: bool,
+    /// Output folder of the `--per-run` study runs (replaced by each repetition).
+    #[arg(long, default_value = "target/rild/bench-per-run")]
+    out: std::path::PathBuf,
 }
 
 /// Most repetitions `--repetitions` takes: each runs the whole record (about 0.1 s to 1 s), so
@@ -50,6 +59,9 @@ pub(crate) fn repetitions(asked: usize) -> crate::Result<usize> {
 /// Runs the benchmark.
 pub fn run(args: &Args) -> crate::Result {
     let repetitions = repetitions(args.repetitions)?;
+    if args.per_run {
+        return per_run(args, repetitions);
+    }
     let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario())?;
     let name = ControllerSpec::parse(&args.controller, &config.controllers)?;
     let prepared = actuator::prepare(&config)?;
@@ -104,6 +116,88 @@ pub fn run(args: &Args) -> crate::Result {
     Ok(())
 }
 
+/// The median of `samples` (s), which is not empty.
+fn median(mut samples: Vec<f64>) -> f64 {
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+/// `--per-run`: per repetition, the loop alone (built outside the timing, as above) and the
+/// whole study run of the same record and controller through the registry, as the command line
+/// runs it without figures (the reference, the metrics, the engineering outputs, the CWT, the
+/// writers); the medians, their ratio and the host's load average.
+fn per_run(args: &Args, repetitions: usize) -> crate::Result {
+    let report = per_run_report(args, repetitions)?;
+    if args.json {
+        println!("{report}");
+    } else {
+        let f = |k: &str| report[k].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "base-isolated, {} under {} × {} ({} steps): loop alone {:.1} ms, whole run {:.1} ms (median of {repetitions}), {:.2}× the loop; load average {}",
+            report["controller"].as_str().unwrap_or_default(),
+            args.record,
+            args.scale,
+            report["steps"],
+            f("loop_s") * 1e3,
+            f("run_s") * 1e3,
+            f("run_over_loop"),
+            report["load_average_1min"].as_f64().map_or("unknown".to_owned(), |l| format!("{l:.2}"))
+        );
+    }
+    Ok(())
+}
+
+/// The `--per-run` measurement as its JSON object.
+fn per_run_report(args: &Args, repetitions: usize) -> crate::Result<serde_json::Value> {
+    let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario())?;
+    let spec = ControllerSpec::parse(&args.controller, &config.controllers)?;
+    let prepared = actuator::prepare(&config)?;
+    let ag = load_ground_motion(&args.record, args.scale, config.dt_s)?;
+    let entry = rild_study_kit::registry::find(rild_studies::REGISTRY, BaseIsolated::NAME)?;
+    let invocation = rild_study_kit::Invocation {
+        scenario: None,
+        edits: rild_study_kit::Edits {
+            records: Some(vec![rild_study_kit::Edits::record(&args.record, args.scale)]),
+            controllers: Some(vec![args.controller.clone()]),
+            ..rild_study_kit::Edits::default()
+        },
+    };
+    let options = rild_study_kit::RunOptions { figures: false, paced: None };
+    let (mut loop_s, mut run_s) = (Vec::with_capacity(repetitions), Vec::with_capacity(repetitions));
+    for _ in 0..repetitions {
+        let mut sim = actuator::build_loop(&config, &prepared, &spec, ag.len())?;
+        let start = std::time::Instant::now();
+        let outcome = full_run(&mut sim, &ag);
+        loop_s.push(start.elapsed().as_secs_f64());
+        if let rild_rths::hybrid::Outcome::Stopped(trip) = outcome {
+            return Err(format!("the benchmark run was stopped: {trip}").into());
+        }
+        drop(sim);
+        // A fresh `Output` each time: one refuses a folder it has already written.
+        let output = rild_study_kit::Output::new(args.out.clone());
+        let ctx =
+            rild_study_kit::Context { observer: &rild_study_kit::Quiet, output: &output, options: &options };
+        let start = std::time::Instant::now();
+        std::hint::black_box(entry.run(&invocation, &ctx)?);
+        run_s.push(start.elapsed().as_secs_f64());
+    }
+    let (loop_s, run_s) = (median(loop_s), median(run_s));
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let load_1min: Option<f64> = load.split_whitespace().next().and_then(|l| l.parse().ok());
+    Ok(serde_json::json!({
+        "scenario": "base-isolated",
+        "controller": spec.name(),
+        "record": args.record,
+        "scale": args.scale,
+        "steps": ag.len(),
+        "repetitions": repetitions,
+        "loop_s": loop_s,
+        "run_s": run_s,
+        "run_over_loop": run_s / loop_s,
+        "load_average_1min": load_1min,
+    }))
+}
+
 /// ns per step of the building alone on the same record: the loop's substructure (ZOH with
 /// the interface accelerations) under the ground motion and no device force.
 fn structure_only_ns(
@@ -150,6 +244,27 @@ fn structure_only_run(sub: &mut LinearSubstructure, ag: &[f64]) {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn per_run_times_the_loop_and_the_whole_run_of_one_record() {
+        let dir = std::env::temp_dir().join(format!("rild-bench-per-run-{}", std::process::id()));
+        let args = super::Args {
+            controller: "cfb".into(),
+            record: "kobe-jma-ns".into(),
+            scale: 0.3,
+            repetitions: 1,
+            json: true,
+            per_run: true,
+            out: dir.clone(),
+        };
+        let r = super::per_run_report(&args, 1).unwrap();
+        let (loop_s, run_s) = (r["loop_s"].as_f64().unwrap(), r["run_s"].as_f64().unwrap());
+        // Which is longer is the measurement's to say, not the test's.
+        assert!(loop_s > 0.0 && run_s > 0.0, "{r}");
+        assert_eq!(r["run_over_loop"].as_f64().unwrap(), run_s / loop_s);
+        assert!(dir.join("kobe-jma-ns-30pct/summary.json").is_file());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     #[test]
     fn a_repetition_count_past_the_bound_is_refused_not_allocated() {
         let err = super::repetitions(usize::MAX).unwrap_err().to_string();

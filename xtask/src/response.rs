@@ -281,6 +281,7 @@ fn engineering(
         velocity: &velocity,
         acceleration: &columns[n..2 * n],
         forces: &forces,
+        coupling: &[],
     });
     acc.finish(None)
 }

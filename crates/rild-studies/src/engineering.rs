@@ -11,6 +11,25 @@ use serde::Serialize;
 /// Periods every floor spectrum also holds exactly (s).
 pub const QUOTED_PERIODS_S: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
 
+/// The default damping ratio of the floor spectra (fraction of critical), a scenario's
+/// `spectrum_damping_ratio` when it gives none.
+pub(crate) fn five_percent() -> f64 {
+    0.05
+}
+
+/// Refuses a floor spectra damping ratio outside `0..=0.999`, by the scenario field's name.
+pub(crate) fn check_spectrum_damping_ratio(ratio: f64) -> Result<(), crate::StudyError> {
+    if (0.0..=0.999).contains(&ratio) {
+        Ok(())
+    } else {
+        Err(crate::StudyError::parameter(
+            "spectrum_damping_ratio",
+            ratio,
+            "must be 0 to 0.999 (fraction of critical)",
+        ))
+    }
+}
+
 /// The energy balance of one run (J); see [`rild_structures::EnergyTerms`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Energy {
@@ -85,6 +104,9 @@ pub struct EnergyHistory {
     pub devices_j: Vec<f64>,
     /// Stored (J).
     pub stored_j: Vec<f64>,
+    /// Work of the interface's error forces (J), where a run reports it over time (the
+    /// shake-table runs); empty otherwise.
+    pub coupling_j: Vec<f64>,
 }
 
 /// Everything of one run.
@@ -116,6 +138,9 @@ pub struct Block<'a> {
     pub acceleration: &'a [&'a [f64]],
     /// Per device link, its resisting force (N).
     pub forces: &'a [&'a [f64]],
+    /// The coupling's work up to each sample (J), for the figure; empty where the run has
+    /// none over time.
+    pub coupling: &'a [f64],
 }
 
 /// One sample's displacement, velocity, acceleration, device forces, and the inertia forces
@@ -242,6 +267,9 @@ impl<'s> Accumulator<'s> {
                 self.history.inherent_damping_j.push(t.inherent_damping_j);
                 self.history.devices_j.push(t.devices_j.iter().sum());
                 self.history.stored_j.push(t.stored_end_j - t.stored_start_j);
+                if let Some(&c) = b.coupling.get(k) {
+                    self.history.coupling_j.push(c);
+                }
             }
             self.samples += 1;
         }
@@ -253,6 +281,7 @@ impl<'s> Accumulator<'s> {
     pub fn finish(self, devices_j: Option<Vec<f64>>) -> Engineering {
         let t = self.energy.terms();
         let structural: f64 = t.devices_j.iter().sum();
+        let balance_error = t.balance_error();
         let (devices, coupling) = match devices_j {
             Some(d) => {
                 let c = d.iter().sum::<f64>() - structural;
@@ -260,6 +289,31 @@ impl<'s> Accumulator<'s> {
             }
             None => (t.devices_j.clone(), None),
         };
+        self.assemble(&t, devices, coupling, balance_error)
+    }
+
+    /// The result when the structure's motion is not the solution of its own equations alone:
+    /// error forces (a table's tracking error, a substructure's delayed interface force) did
+    /// `coupling_j` of work on it, which enters the balance
+    /// `(input + coupling − inherent − Σ devices − Δstored) / input`.
+    pub fn finish_with_coupling(self, coupling_j: f64) -> Engineering {
+        let t = self.energy.terms();
+        let residual = t.input_j + coupling_j
+            - t.inherent_damping_j
+            - t.devices_j.iter().sum::<f64>()
+            - (t.stored_end_j - t.stored_start_j);
+        let balance_error = if residual == 0.0 { 0.0 } else { residual / t.input_j };
+        let devices = t.devices_j.clone();
+        self.assemble(&t, devices, Some(coupling_j), balance_error)
+    }
+
+    fn assemble(
+        self,
+        t: &rild_structures::EnergyTerms,
+        devices: Vec<f64>,
+        coupling: Option<f64>,
+        balance_error: f64,
+    ) -> Engineering {
         let s = self.structure;
         let story_drift_ratio =
             self.drift.iter().enumerate().map(|(l, d)| s.story_height_m(l).map(|h| d / h)).collect();
@@ -271,7 +325,7 @@ impl<'s> Accumulator<'s> {
                 devices_j: devices,
                 stored_end_j: t.stored_end_j,
                 coupling_j: coupling,
-                balance_error: t.balance_error(),
+                balance_error,
             },
             envelopes: Envelopes {
                 story_drift_m: self.drift,

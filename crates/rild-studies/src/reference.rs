@@ -141,6 +141,7 @@ fn linear(
             velocity: &velocities,
             acceleration: &a,
             forces: &[&force],
+            coupling: &[],
         });
         out.engineering = Some(acc.finish(None));
     }

@@ -42,6 +42,7 @@ pub(super) fn of_actuator_run(
             velocity: v,
             acceleration: a,
             forces: &[&force],
+            coupling: &[],
         });
     });
     Ok(acc.finish(Some(vec![specimen_j])))

@@ -100,12 +100,8 @@ pub struct ActuatorRthsConfig {
     pub faults: Vec<Fault>,
     /// Damping ratio of the floor response spectra in `summary.json` (fraction of critical;
     /// default 0.05).
-    #[serde(default = "five_percent")]
+    #[serde(default = "crate::engineering::five_percent")]
     pub spectrum_damping_ratio: f64,
-}
-
-fn five_percent() -> f64 {
-    0.05
 }
 
 fn one() -> usize {

@@ -29,13 +29,7 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
             format!("exceeds the damper's damper.max_current_a = {} A", config.damper.max_current_a),
         ));
     }
-    if !(0.0..=0.999).contains(&config.spectrum_damping_ratio) {
-        return Err(StudyError::parameter(
-            "spectrum_damping_ratio",
-            config.spectrum_damping_ratio,
-            "must be 0 to 0.999 (fraction of critical)",
-        ));
-    }
+    crate::engineering::check_spectrum_damping_ratio(config.spectrum_damping_ratio)?;
     positive("cfb_frequency_hz", config.cfb_frequency_hz)?;
     positive("nominal_frequency_hz", config.nominal_frequency_hz)?;
     if !(1..=MAX_DEVICES).contains(&config.device_count) {

@@ -10,7 +10,7 @@ use crate::StudyError;
 use crate::engineering::Engineering;
 
 /// Writes `energy.svg`, `envelopes.svg` and `roof-spectrum.svg` (nothing when the run kept no
-/// engineering outputs).
+/// engineering outputs; no envelopes for a single floor, which has no height to span).
 pub fn write(f: &FigureSet<'_>) -> Result<(), StudyError> {
     let Some(reference) = &f.reference.engineering else { return Ok(()) };
     let cases: Vec<(&str, &Engineering)> = f
@@ -24,7 +24,9 @@ pub fn write(f: &FigureSet<'_>) -> Result<(), StudyError> {
     let mut all = vec![("noncausal", reference)];
     all.extend(cases.iter().copied());
     f.write("energy.svg", &energy(f.dt_s, &all))?;
-    f.write("envelopes.svg", &envelopes(f, reference, &cases))?;
+    if reference.envelopes.floor_accel_m_per_s2.len() > 1 {
+        f.write("envelopes.svg", &envelopes(f, reference, &cases))?;
+    }
     f.write("roof-spectrum.svg", &roof_spectrum(f.prepared.roof, reference, &cases))
 }
 
@@ -36,17 +38,23 @@ fn kj(y: &[f64]) -> Vec<f64> {
     y.iter().map(|v| v * KJ).collect()
 }
 
-/// One panel per run: input, inherent damping, devices and stored energy (kJ) over time.
+/// One panel per run: input, inherent damping, devices and stored energy (kJ) over time, and
+/// the interface coupling's work where the run reports it over time.
 fn energy(dt_s: f64, runs: &[(&str, &Engineering)]) -> String {
-    let data: Vec<(Vec<f64>, [Vec<f64>; 4])> = runs
+    let labels = ["input", "inherent damping", "device link", "stored", "interface coupling"];
+    let data: Vec<(Vec<f64>, Vec<Vec<f64>>)> = runs
         .iter()
         .map(|(_, e)| {
             let h = &e.history;
             let t = (0..h.input_j.len()).map(|i| i as f64 * dt_s).collect();
-            (t, [kj(&h.input_j), kj(&h.inherent_damping_j), kj(&h.devices_j), kj(&h.stored_j)])
+            let mut terms =
+                vec![kj(&h.input_j), kj(&h.inherent_damping_j), kj(&h.devices_j), kj(&h.stored_j)];
+            if !h.coupling_j.is_empty() {
+                terms.push(kj(&h.coupling_j));
+            }
+            (t, terms)
         })
         .collect();
-    let labels = ["input", "inherent damping", "device link", "stored"];
     let charts: Vec<Chart<'_>> = runs
         .iter()
         .zip(&data)
@@ -65,23 +73,31 @@ fn energy(dt_s: f64, runs: &[(&str, &Engineering)]) -> String {
     render_grid(&charts, GRID_COLUMNS)
 }
 
-/// Per controller, three panels against the reference: peak drift ratio (‰), peak absolute
-/// floor acceleration (m/s²) and peak story shear (MN), each over the floor number from the
-/// base up (a value per story is drawn at its upper floor).
+/// Per controller, three panels against the reference: peak drift ratio (‰; the drift in mm
+/// where the fixture states no story heights), peak absolute floor acceleration (m/s²) and peak
+/// story shear (MN), each over the floor number from the base up (a value per story is drawn
+/// at its upper floor).
 fn envelopes(f: &FigureSet<'_>, reference: &Engineering, cases: &[(&str, &Engineering)]) -> String {
     let height: Vec<f64> = (0..f.prepared.structure.dof_count()).map(|i| i as f64).collect();
+    let heights_known = reference.envelopes.story_drift_ratio.iter().all(Option::is_some);
     let quantities = |e: &Engineering| -> [Vec<f64>; 3] {
         let v = &e.envelopes;
-        [
-            v.story_drift_ratio.iter().map(|r| r.map_or(f64::NAN, |r| r * 1e3)).collect(),
-            v.floor_accel_m_per_s2.clone(),
-            v.story_shear_n.iter().map(|s| s * 1e-6).collect(),
-        ]
+        let drift = if heights_known {
+            v.story_drift_ratio.iter().map(|r| r.map_or(f64::NAN, |r| r * 1e3)).collect()
+        } else {
+            v.story_drift_m.iter().map(|d| d * 1e3).collect()
+        };
+        [drift, v.floor_accel_m_per_s2.clone(), v.story_shear_n.iter().map(|s| s * 1e-6).collect()]
     };
     let reference = quantities(reference);
     let runs: Vec<[Vec<f64>; 3]> = cases.iter().map(|(_, e)| quantities(e)).collect();
+    let drift = if heights_known {
+        ("peak story drift ratio", "drift ratio (‰)")
+    } else {
+        ("peak story drift", "drift (mm; the fixture gives no story heights)")
+    };
     let what = [
-        ("peak story drift ratio", "drift ratio (‰)"),
+        drift,
         ("peak absolute floor acceleration", "acceleration (m/s²)"),
         ("peak story shear", "shear (MN)"),
     ];

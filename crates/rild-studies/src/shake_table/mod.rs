@@ -35,6 +35,7 @@ use rild_study_kit::Observer;
 use rild_study_kit::{RecordChoice, Scenario};
 
 mod build;
+mod engineering;
 mod table;
 
 use build::settings;
@@ -133,6 +134,10 @@ pub struct ShakeTableRthsConfig {
     pub limits: StructureLimits,
     /// Every how many loop samples a row goes into `timeseries.csv` and the figures.
     pub csv_decimation: usize,
+    /// Damping ratio of the floor response spectra in `summary.json` (fraction of critical;
+    /// default 0.05).
+    #[serde(default = "crate::engineering::five_percent")]
+    pub spectrum_damping_ratio: f64,
 }
 
 /// Longest loop step accepted (s).
@@ -272,6 +277,7 @@ impl Scenario for ShakeTableRthsConfig {
         if self.csv_decimation == 0 {
             return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));
         }
+        crate::engineering::check_spectrum_damping_ratio(self.spectrum_damping_ratio)?;
         let limits = |field: &str, value: f64| {
             StudyError::parameter(field.to_owned(), value, "must be positive (inf turns the limit off)")
         };
@@ -413,7 +419,21 @@ impl Experiment for ShakeTableRthsConfig {
             });
             viscous = Some(c);
         }
-        let (signals, stopped, latency) = self.run_once(p, controller, viscous, ground, paced, observer)?;
+        let mut sim = build_loop(self, p, controller, viscous, ground.len())?;
+        let (stopped, latency) = drive(&mut sim, ground, paced, observer);
+        let mut signals = signals_of(sim.recorder(), p);
+        let device = match controller {
+            ControllerSpec::ViscousMatched { .. } => engineering::DeviceForce::Continuous,
+            _ => engineering::DeviceForce::Held,
+        };
+        signals.engineering = Some(engineering::of_table_run(
+            sim.recorder(),
+            p,
+            device,
+            self.dt_s,
+            self.spectrum_damping_ratio,
+            self.csv_decimation,
+        )?);
         Ok(CaseOutcome { signals, stopped, latency, calibrated })
     }
 
@@ -452,6 +472,10 @@ impl Experiment for ShakeTableRthsConfig {
             "limits": self.limits,
             "reference": "noncausal frequency-domain solution with ideal RILD across the isolation story, same filtered record",
         })
+    }
+
+    fn spectrum_damping_ratio(&self) -> f64 {
+        self.spectrum_damping_ratio
     }
 
     fn header_details(&self, p: &Prepared) -> Result<String, StudyError> {

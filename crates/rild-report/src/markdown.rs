@@ -42,6 +42,7 @@ pub(super) const STUDIES: &[(&str, &str, &str)] = &[
         "Beyond the source: nonlinear isolators",
         "cargo xtask study nonlinear-isolation",
     ),
+    ("outrigger", "Beyond the source: a damped outrigger", "cargo xtask study outrigger"),
 ];
 
 const VERDICTS: [Verdict; 5] =

@@ -9,6 +9,7 @@ use rild_studies::background::nonlinear_isolation::NonlinearIsolation;
 use rild_studies::benchmark::controller::{ControllerKind, ControllerRole};
 use rild_studies::benchmark::{Benchmark, BenchmarkScenario};
 use rild_studies::estimator_sensitivity::{self, EstimatorSensitivity};
+use rild_studies::outrigger::Outrigger;
 use rild_studies::prototype_calibration::PrototypeCalibration;
 use rild_study_kit::StudyError;
 
@@ -40,7 +41,8 @@ pub(super) fn all(
     m.timed("damping-types", mode, &mut progress, |m| measure_sdof::damping_types(dir, m))?;
     m.timed("causal-models", mode, &mut progress, |m| measure_sdof::causal_models(dir, m))?;
     m.timed("inerter-rild", mode, &mut progress, |m| inerter(dir, m))?;
-    m.timed("nonlinear-isolation", mode, &mut progress, |m| nonlinear(dir, m))
+    m.timed("nonlinear-isolation", mode, &mut progress, |m| nonlinear(dir, m))?;
+    m.timed("outrigger", mode, &mut progress, |m| outrigger(dir, m))
 }
 
 fn benchmark(mode: Mode, dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
@@ -381,5 +383,59 @@ fn nonlinear(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
     {
         m.figure(study, dir.join(study).join("peak_acceleration.svg"), "nonlinear-isolation-peak-acceleration.svg", "Peak acceleration of CFB and the adaptive law against equal-drift viscous dashpots, per isolator and record");
     }
+    Ok(())
+}
+
+fn outrigger(dir: &Path, m: &mut Measured) -> Result<(), StudyError> {
+    let s = run_default::<Outrigger>(dir)?.summary;
+    let study = "outrigger";
+    let devices = [
+        ("viscous", "viscous", "N·s/m", s.optimum.viscous.c_n_s_per_m, s.optimum.viscous.zeta[0]),
+        ("rild", "ideal RILD", "N/m", s.optimum.rild.g_n_per_m, s.optimum.rild.zeta[0]),
+    ];
+    for (i, (device, what, unit, parameter, zeta1)) in devices.into_iter().enumerate() {
+        m.put(
+            &format!("{study}/{device}/zeta1_at_top_pct"),
+            &format!("{what}: peak ζ₁ at h_o = H"),
+            "%",
+            100.0 * zeta1,
+        );
+        m.put(
+            &format!("{study}/{device}/optimum_at_top"),
+            &format!("{what}: optimal parameter per arm at h_o = H"),
+            unit,
+            parameter,
+        );
+        let zeta_of = |r: &rild_studies::outrigger::config::HeightRow| {
+            if i == 0 { r.optimum.viscous.zeta[0] } else { r.optimum.rild.zeta[0] }
+        };
+        let best = s.by_height.iter().max_by(|a, b| zeta_of(a).total_cmp(&zeta_of(b))).ok_or_else(|| {
+            StudyError::parameter("heights_m", 0.0, "the outrigger scenario sweeps no height")
+        })?;
+        m.put(
+            &format!("{study}/{device}/best_height_fraction"),
+            &format!("{what}: h_o/H of the highest peak ζ₁"),
+            "-",
+            best.height_fraction,
+        );
+        m.put(
+            &format!("{study}/{device}/zeta1_at_best_height_pct"),
+            &format!("{what}: peak ζ₁ at that height"),
+            "%",
+            100.0 * zeta_of(best),
+        );
+    }
+    m.figure(
+        study,
+        dir.join(study).join("zeta_vs_parameter.svg"),
+        "outrigger-zeta-vs-parameter.svg",
+        "Damped outrigger at H: ζ of modes 1–3 against a viscous device's c and ideal RILD's g per arm",
+    );
+    m.figure(
+        study,
+        dir.join(study).join("zeta_vs_height.svg"),
+        "outrigger-zeta-vs-height.svg",
+        "Peak first-mode damping ratio and optimal parameter of both devices against the outrigger's height",
+    );
     Ok(())
 }

@@ -14,6 +14,7 @@ pub mod figures;
 pub mod inter_story;
 pub mod metrics;
 pub mod opensees_site;
+pub mod outrigger;
 pub mod prototype_calibration;
 pub mod reference;
 mod registry;

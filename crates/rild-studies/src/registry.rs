@@ -13,6 +13,7 @@ use crate::benchmark::Benchmark;
 use crate::cfb_decay::CfbDecay;
 use crate::estimator_sensitivity::EstimatorSensitivity;
 use crate::inter_story::InterStory;
+use crate::outrigger::Outrigger;
 use crate::prototype_calibration::PrototypeCalibration;
 use crate::shake_table_inter_story::ShakeTableInterStory;
 use crate::shake_table_specimen::ShakeTableSpecimen;
@@ -35,5 +36,6 @@ pub static REGISTRY: &[Entry] = &[
     Entry::of::<CausalModels>(),
     Entry::of::<InerterRild>(),
     Entry::of::<NonlinearIsolation>(),
+    Entry::of::<Outrigger>(),
     Entry::of::<CfbDecay>(),
 ];

@@ -67,4 +67,28 @@ pub(super) fn beyond(c: &mut Vec<Claim>) {
             note,
         ));
     }
+    let outrigger = "the source proposes RILD in a tall building's damped outrigger as future work (§11.6.4, l.3882–3891) and gives no building: ours, fixtures/outrigger/";
+    for (device, what, unit) in [("viscous", "viscous device", "c, N·s/m"), ("rild", "ideal RILD", "g, N/m")]
+    {
+        c.push(own(
+            format!("outrigger/{device}/zeta1_at_top_pct"),
+            format!("outrigger at H: {what}'s peak first-mode damping ratio, %"),
+            outrigger,
+        ));
+        c.push(own(
+            format!("outrigger/{device}/optimum_at_top"),
+            format!("outrigger at H: {what}'s optimal parameter per arm ({unit})"),
+            outrigger,
+        ));
+        c.push(own(
+            format!("outrigger/{device}/best_height_fraction"),
+            format!("{what}: the swept outrigger height h_o/H with the highest peak ζ₁"),
+            outrigger,
+        ));
+        c.push(own(
+            format!("outrigger/{device}/zeta1_at_best_height_pct"),
+            format!("{what}: peak first-mode damping ratio at that height, %"),
+            outrigger,
+        ));
+    }
 }

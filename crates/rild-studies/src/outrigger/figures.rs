@@ -1,8 +1,7 @@
-//! The eigen-study's figures: ζ of the first modes against each device's parameter (log axis:
-//! the abscissa is log₁₀ of the parameter, the charts draw linear axes), the first mode's
-//! optimum marked, and the peak ζ₁ against the outrigger's height.
+//! The eigen-study's figures: ζ of the first modes against each device's parameter (log axis),
+//! the first mode's optimum marked, and the peak ζ₁ against the outrigger's height.
 
-use rild_study_kit::plot::{Chart, Series, render};
+use rild_study_kit::plot::{Chart, Series, render, render_log_x};
 
 use super::config::OutriggerSummary;
 
@@ -21,7 +20,7 @@ pub fn zeta_vs_parameter(s: &OutriggerSummary) -> String {
     let charts = [
         panel(
             format!("Viscous device per arm: ζ₁ peaks at {zc1:.2} % (c = {oc:.3e} N·s/m)"),
-            "log₁₀ of c per arm (c in N·s/m)",
+            "viscous coefficient c per arm (N·s/m)",
             &xc,
             &zc,
             (&mark_c.0, &mark_c.1),
@@ -29,14 +28,14 @@ pub fn zeta_vs_parameter(s: &OutriggerSummary) -> String {
         ),
         panel(
             format!("Ideal RILD per arm: ζ₁ peaks at {zg1:.2} % (g = {og:.3e} N/m)"),
-            "log₁₀ of g per arm (g in N/m)",
+            "RILD coefficient g per arm (N/m)",
             &xg,
             &zg,
             (&mark_g.0, &mark_g.1),
             format!("mode-1 optimum, g = {og:.2e}"),
         ),
     ];
-    render(&charts)
+    render_log_x(&charts)
 }
 
 /// One device's panel: each mode's curve and the dashed mark of the first mode's optimum.

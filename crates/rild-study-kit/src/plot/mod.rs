@@ -1,4 +1,5 @@
-//! Publication-style SVG charts, written directly: line charts ([`render`] stacked,
+//! Publication-style SVG charts, written directly: line charts ([`render`] stacked, [`render_log_x`]
+//! the same on a log horizontal axis,
 //! [`render_grid`] in columns) and grouped bar charts on a log axis ([`bar_charts`], the
 //! benchmark's criteria, in `bar`).
 //!
@@ -211,7 +212,7 @@ fn legend_width(charts: &[Chart<'_>]) -> f64 {
 
 /// Draws one panel with its top-left corner at (`left`, `top`); `clip_id` names its clip path
 /// (unique in the document).
-fn draw_panel(svg: &mut String, chart: &Chart<'_>, left: f64, top: f64, clip_id: &str) {
+fn draw_panel(svg: &mut String, chart: &Chart<'_>, left: f64, top: f64, clip_id: &str, log_x: bool) {
     let plot_w = PLOT_W;
     let plot_h = PANEL_H - MARGIN_T - MARGIN_B;
     let (x0, y0) = (left + MARGIN_L, top + MARGIN_T);
@@ -236,7 +237,8 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, left: f64, top: f64, clip_id:
         svg,
         r##"<rect x="{x0:.1}" y="{y0:.1}" width="{plot_w:.1}" height="{plot_h:.1}" fill="none" stroke="#444"/>"##
     );
-    for t in ticks(xlo, xhi, 8) {
+    let x_ticks = if log_x { decades(xlo, xhi) } else { ticks(xlo, xhi, 8) };
+    for t in x_ticks {
         let x = sx(t);
         let _ = writeln!(
             svg,
@@ -247,7 +249,7 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, left: f64, top: f64, clip_id:
             svg,
             r#"<text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle">{}</text>"#,
             y0 + plot_h + 15.0,
-            format_tick(t)
+            if log_x { power_of_ten(t) } else { format_tick(t) }
         );
     }
     for t in ticks(ylo, yhi, 5) {
@@ -337,12 +339,53 @@ pub(crate) fn open_document(width: f64, height: f64) -> String {
 /// assert!(svg.starts_with("<svg") && svg.contains("polyline"));
 /// ```
 pub fn render(charts: &[Chart<'_>]) -> String {
+    stacked(charts, false)
+}
+
+/// [`render`] with a logarithmic horizontal axis: each series' abscissae are the base-10
+/// logarithms of the quantity, and the ticks are its decades, labelled `10ⁿ`.
+///
+/// ```
+/// use rild_study_kit::plot::{render_log_x, Chart, Series};
+/// let (x, y) = ([5.0, 6.5, 8.0], [0.0, 1.0, 0.0]);
+/// let chart = Chart { title: "t".into(), x_label: "c (N·s/m)".into(), y_label: "ζ (%)".into(),
+///     series: vec![Series { label: "a".into(), x: &x, y: &y, dashed: false }], x_range: None };
+/// let svg = render_log_x(&[chart]);
+/// assert!(svg.contains(">10⁵<") && svg.contains(">10⁸<") && !svg.contains(">6.5<"));
+/// ```
+pub fn render_log_x(charts: &[Chart<'_>]) -> String {
+    stacked(charts, true)
+}
+
+/// The integers in `[lo, hi]`: the decades of a log axis.
+fn decades(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite()) || hi < lo {
+        return Vec::new();
+    }
+    ((lo.ceil() as i64)..=(hi.floor() as i64)).map(|k| k as f64).collect()
+}
+
+/// `10ⁿ` for the integer `n` nearest `t`, in superscript digits.
+fn power_of_ten(t: f64) -> String {
+    const SUPERSCRIPT: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let n = t.round() as i64;
+    let mut label = String::from("10");
+    if n < 0 {
+        label.push('⁻');
+    }
+    for d in n.unsigned_abs().to_string().bytes() {
+        label.push(SUPERSCRIPT[usize::from(d - b'0')]);
+    }
+    label
+}
+
+fn stacked(charts: &[Chart<'_>], log_x: bool) -> String {
     let height = PANEL_H * charts.len().max(1) as f64;
     let width = (MARGIN_L + PLOT_W + legend_width(charts)).ceil();
     let mut svg = open_document(width, height);
     for (i, chart) in charts.iter().enumerate() {
         let top = PANEL_H * i as f64;
-        draw_panel(&mut svg, chart, 0.0, top, &format!("clip{top:.0}"));
+        draw_panel(&mut svg, chart, 0.0, top, &format!("clip{top:.0}"), log_x);
     }
     svg.push_str("</svg>\n");
     svg
@@ -374,6 +417,7 @@ pub fn render_grid(charts: &[Chart<'_>], columns: usize) -> String {
             cell_w * column as f64,
             PANEL_H * row as f64,
             &format!("clip-{row}-{column}"),
+            false,
         );
     }
     svg.push_str("</svg>\n");

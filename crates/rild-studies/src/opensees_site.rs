@@ -206,6 +206,7 @@ fn write_outputs(
     outputs::write_csv(&dir.join("timeseries.csv"), &names, &refs)?;
     outputs::write_text(&dir.join("scenario.ron"), &scenario_to_ron(config)?)?;
     let summary = serde_json::json!({
+        "energy": site_energy(config, recorder),
         "study": "opensees-site",
         "complete": report.completed,
         "record": record,
@@ -217,4 +218,35 @@ fn write_outputs(
         "settings": settings_json(config, p),
     });
     outputs::write_json(&dir.join("summary.json"), &summary)
+}
+
+/// The energy block of a served run: the site knows the specimen's side of the balance only.
+/// `devices_j` is what the dampers dissipated on the actuator's motion (`device_count ×
+/// ∫F v dt`, as an actuator study's `devices_j`); the structure's terms (input, inherent
+/// damping, stored energy) and so the coupling and the balance are the OpenSees model's, for
+/// its own recorders, and stay `null` here.
+fn site_energy(config: &ActuatorRthsConfig, recorder: &rild_rths::recorder::Recorder) -> serde_json::Value {
+    use rild_rths::channel::Channel;
+    let force: Vec<f64> = recorder
+        .column(Channel::SpecimenForce)
+        .unwrap_or_default()
+        .iter()
+        .map(|f| f * config.device_count as f64)
+        .collect();
+    let velocity = recorder.column(Channel::InterfaceVelocity).unwrap_or_default();
+    let n = force.len().min(velocity.len());
+    let devices_j = if n < 2 {
+        0.0
+    } else {
+        rild_dsp::dissipated_energy(&force[..n], &velocity[..n], config.dt_s).unwrap_or(f64::NAN)
+    };
+    serde_json::json!({
+        "input_j": null,
+        "inherent_damping_j": null,
+        "devices_j": [devices_j],
+        "stored_end_j": null,
+        "coupling_j": null,
+        "balance_error": null,
+        "note": "the site serves the specimen only: the structure's energy terms are the OpenSees model's (its recorders)",
+    })
 }

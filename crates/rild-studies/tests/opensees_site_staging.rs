@@ -162,6 +162,10 @@ fn a_failed_or_interrupted_coupled_run_keeps_the_earlier_complete_folder() {
     let first = run(&config, &out, End::Honest);
     assert!(first.completed && first.steps_done == first.steps && first.steps == 1001, "{first:?}");
     assert_eq!(summary(&out)["complete"], true);
+    // The site's side of the balance only: the dampers' energy, the structure's terms null.
+    let energy = &summary(&out)["energy"];
+    assert!(energy["devices_j"][0].as_f64().is_some_and(f64::is_finite), "{energy}");
+    assert!(energy["input_j"].is_null() && energy["coupling_j"].is_null(), "{energy}");
     let earlier = contents(&out);
     let names: Vec<&str> = earlier.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names, [MARKER, "scenario.ron", "summary.json", "timeseries.csv"]);

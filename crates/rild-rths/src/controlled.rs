@@ -1,7 +1,7 @@
 //! A controlled structure: a linear structure integrated by a rild-structures [`Integrator`]
 //! (any scheme) with [`LinkElement`]s across its links, and optionally an external interface
 //! force at one DOF (where a shake-table specimen's base shear acts on a numerical
-//! substructure). The numerical loop ([`crate::numerical`]) steps one; the shake-table loop
+//! substructure) or external loads at chosen DOFs (wind on the floors, set each step). The numerical loop ([`crate::numerical`]) steps one; the shake-table loop
 //! ([`crate::shake_table`]) steps the specimen and, for dynamic substructuring, a second one.
 //!
 //! **Coupling.** Within one step the elements read the motion of the current state `z_k` and
@@ -44,9 +44,12 @@ pub struct ControlledStructure<E> {
     placements: Vec<Placement>,
     motions: Vec<LinkMotion>,
     outputs: Vec<ElementOutput>,
-    /// One per stepped element, then the interface force if there is one.
+    /// One per stepped element, then the interface force if there is one, then the loads.
     forces: Vec<f64>,
     interface: Option<(usize, usize)>,
+    /// The DOFs of the external loads; their slots follow the interface's.
+    load_dofs: Vec<usize>,
+    first_load_slot: usize,
     /// Relative accelerations at the current state with the previous step's inputs held.
     held_acceleration: Vec<f64>,
     /// Absolute accelerations at the current state with the current step's inputs.
@@ -76,7 +79,7 @@ impl<E: LinkElement> ControlledStructure<E> {
         dt_s: f64,
         elements: Vec<(usize, E)>,
     ) -> Result<Self, RthsError> {
-        Self::build(structure, scheme, dt_s, elements, None)
+        Self::build(structure, scheme, dt_s, elements, None, &[])
     }
 
     /// Like [`Self::new`], with an external interface force at the DOF labelled `interface_dof`
@@ -99,7 +102,39 @@ impl<E: LinkElement> ControlledStructure<E> {
         interface_dof: &str,
     ) -> Result<Self, RthsError> {
         let dof = structure.dof_index(interface_dof).map_err(|e| component(&e))?;
-        Self::build(structure, scheme, dt_s, elements, Some(dof))
+        Self::build(structure, scheme, dt_s, elements, Some(dof), &[])
+    }
+
+    /// Like [`Self::new`], with an external load (N, positive in the DOF's positive direction)
+    /// at each of `load_dofs`, held over each step like the elements' forces and set before
+    /// each step by [`Self::set_loads`] (zero until then). A DOF may appear once.
+    ///
+    /// ```
+    /// use rild_rths::controlled::ControlledStructure;
+    /// use rild_rths::element::LinearElement;
+    /// use rild_structures::{Scheme, Structure};
+    /// let s = Structure::load("base-isolated-5story").unwrap();
+    /// let c = ControlledStructure::<LinearElement>::with_loads(&s, Scheme::Zoh, 0.001, vec![], &[3, 4, 5]).unwrap();
+    /// assert_eq!(c.load_dofs(), &[3, 4, 5]);
+    /// assert!(ControlledStructure::<LinearElement>::with_loads(&s, Scheme::Zoh, 0.001, vec![], &[6]).is_err());
+    /// ```
+    pub fn with_loads(
+        structure: &Structure,
+        scheme: Scheme,
+        dt_s: f64,
+        elements: Vec<(usize, E)>,
+        load_dofs: &[usize],
+    ) -> Result<Self, RthsError> {
+        let n = structure.dof_count();
+        for (i, &d) in load_dofs.iter().enumerate() {
+            if d >= n || load_dofs[..i].contains(&d) {
+                return Err(RthsError::Component {
+                    component: "controlled structure",
+                    message: format!("load_dofs[{i}] = {d}: must be a DOF index below {n}, each DOF once"),
+                });
+            }
+        }
+        Self::build(structure, scheme, dt_s, elements, None, load_dofs)
     }
 
     fn build(
@@ -108,6 +143,7 @@ impl<E: LinkElement> ControlledStructure<E> {
         dt_s: f64,
         elements: Vec<(usize, E)>,
         interface_dof: Option<usize>,
+        load_dofs: &[usize],
     ) -> Result<Self, RthsError> {
         let links = structure.links();
         let mut forces = Vec::new();
@@ -131,6 +167,8 @@ impl<E: LinkElement> ControlledStructure<E> {
             forces.push(ForceInput::Dof(dof));
             (dof, forces.len() - 1)
         });
+        let first_load_slot = forces.len();
+        forces.extend(load_dofs.iter().map(|&d| ForceInput::Dof(d)));
         let integrator = IntegratorConfig { scheme, dt_s, forces, elements: folded }
             .build(structure)
             .map_err(|e| component(&e))?;
@@ -139,7 +177,7 @@ impl<E: LinkElement> ControlledStructure<E> {
         let m = structure.mass();
         let base_mass = (0..n).map(|j| (0..n).map(|i| iota[i] * m[(i, j)]).sum()).collect();
         let count = elements.len();
-        let slots = placements.iter().filter(|p| p.slot.is_some()).count() + usize::from(interface.is_some());
+        let slots = first_load_slot + load_dofs.len();
         Ok(Self {
             integrator,
             elements: elements.into_iter().map(|(_, e)| e).collect(),
@@ -148,6 +186,8 @@ impl<E: LinkElement> ControlledStructure<E> {
             outputs: vec![ElementOutput::force(0.0); count],
             forces: vec![0.0; slots],
             interface,
+            load_dofs: load_dofs.to_vec(),
+            first_load_slot,
             held_acceleration: vec![0.0; n],
             absolute_acceleration: vec![0.0; n],
             base_mass,
@@ -249,6 +289,31 @@ impl<E: LinkElement> ControlledStructure<E> {
             written += 1;
         }
         written
+    }
+
+    /// The DOFs of the external loads ([`Self::with_loads`]), in the order of
+    /// [`Self::set_loads`]' values.
+    pub fn load_dofs(&self) -> &[usize] {
+        &self.load_dofs
+    }
+
+    /// Sets the external loads for the next step (N, in the order of [`Self::load_dofs`]); a
+    /// missing value is zero, extra values are ignored. They act from the next `drive` on
+    /// until set again.
+    #[inline]
+    pub fn set_loads(&mut self, loads_n: &[f64]) {
+        let slots = self.forces.get_mut(self.first_load_slot..).unwrap_or_default();
+        for (i, f) in slots.iter_mut().enumerate() {
+            *f = loads_n.get(i).copied().unwrap_or(0.0);
+        }
+    }
+
+    /// The largest external load's magnitude this step (N): NaN if any load is NaN, zero
+    /// without loads; what the loops' non-finite check reads.
+    #[inline]
+    pub(crate) fn largest_load_n(&self) -> f64 {
+        let loads = self.forces.get(self.first_load_slot..).unwrap_or_default();
+        loads.iter().fold(0.0, |m: f64, l| if l.is_nan() || m.is_nan() { f64::NAN } else { m.max(l.abs()) })
     }
 
     /// Sets the external interface force (N, positive in the DOF's positive direction).

@@ -76,6 +76,15 @@ impl<E: LinkElement> NumericalLoop<E> {
         &self.structure
     }
 
+    /// Sets the structure's external loads for the next step
+    /// ([`ControlledStructure::set_loads`]; a structure built by
+    /// [`ControlledStructure::with_loads`]). A non-finite load trips the next step's
+    /// non-finite check.
+    #[inline]
+    pub fn set_loads(&mut self, loads_n: &[f64]) {
+        self.structure.set_loads(loads_n);
+    }
+
     /// Consumes the loop, returning its recorder.
     pub fn into_recorder(self) -> Recorder {
         self.recorder
@@ -95,9 +104,14 @@ impl<E: LinkElement> NumericalLoop<E> {
             &self.row[..written],
         ]);
         self.step += 1;
-        let ground =
-            Checks { values: [(Limit::NonFinite, "ground acceleration", ag, f64::INFINITY)], flags: [] };
-        let trip = (ground, s.checks(&self.limits, "structure displacement", 0)).first_trip(t);
+        let inputs = Checks {
+            values: [
+                (Limit::NonFinite, "ground acceleration", ag, f64::INFINITY),
+                (Limit::NonFinite, "external load", s.largest_load_n(), f64::INFINITY),
+            ],
+            flags: [],
+        };
+        let trip = (inputs, s.checks(&self.limits, "structure displacement", 0)).first_trip(t);
         if trip.is_none() {
             s.advance(ag);
         }

@@ -97,4 +97,29 @@ fn a_full_run_of_the_numerical_loop_allocates_nothing_after_construction() {
     for e in 0..5 {
         assert!(peak(Channel::ElementForce(e)) > 1e3, "element {e}: {}", peak(Channel::ElementForce(e)));
     }
+
+    // External loads set before every step (wind on the upper floors) allocate nothing either.
+    let structure = ControlledStructure::<rild_rths::element::LinearElement>::with_loads(
+        &s,
+        Scheme::Zoh,
+        dt,
+        vec![],
+        &[3, 4, 5],
+    )
+    .unwrap();
+    let mut sim = NumericalLoop::new(structure, Limits::OFF, steps);
+    let mut loads = [0.0; 3];
+    let stopped = counting::assert_allocation_free("a run of the numerical loop with loads", || {
+        use rild_dsp::Process as _;
+        (0..steps).find_map(|k| {
+            let t = k as f64 * dt;
+            for (i, l) in loads.iter_mut().enumerate() {
+                *l = 1e5 * (i as f64 + 1.0) * (2.0 * std::f64::consts::PI * 0.4 * t).sin();
+            }
+            sim.set_loads(&loads);
+            sim.process(0.0)
+        })
+    });
+    assert!(stopped.is_none());
+    assert_eq!(sim.recorder().len(), steps);
 }

@@ -100,6 +100,22 @@ impl OutriggerBuilding {
     }
 }
 
+impl OutriggerTimeModel {
+    /// The DOF loads (N, N·m at rotations) equivalent to horizontal forces on the floors
+    /// (`floor_forces_n`, first floor to roof, N) into `out` (one per DOF of the structure):
+    /// `Σ_f F_f r_f` with `r_f` the floor's row of [`Self::floor_rows`], the loads that do the
+    /// same virtual work on every displacement (the consistent load vector of the Hermite
+    /// elements). Missing forces are zero; nothing is allocated, so a loop may call it each step.
+    pub fn dof_loads_into(&self, floor_forces_n: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for (row, f) in self.floor_rows.iter().zip(floor_forces_n) {
+            for (o, r) in out.iter_mut().zip(row) {
+                *o += f * r;
+            }
+        }
+    }
+}
+
 /// `M Φ diag(2ζω) Φᵀ M` over every mode of `(M, K)`.
 fn modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: f64) -> Result<Mat<f64>, StructureError> {
     let (w2, phi) = crate::generalized_eigen(m, k)?;
@@ -132,5 +148,35 @@ mod tests {
         assert!(f.iter().any(|x| (x / junction - 1.0).abs() < 1e-9), "{junction} not in {f:?}");
         assert_eq!(tm.floor_rows.len(), 50);
         assert!((tm.floor_rows[49][tm.roof_dof] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn floor_forces_become_the_consistent_dof_loads() {
+        use faer::linalg::solvers::Solve as _;
+        let b = OutriggerBuilding::load("tall-building-200m").unwrap();
+        let tm = b.time_model().unwrap();
+        let n = tm.structure.dof_count();
+        let heights = b.floor_heights_m();
+        // A wind-like profile: more force higher up.
+        let forces: Vec<f64> = heights.iter().map(|z| 1e4 * (z / 200.0).powf(0.3)).collect();
+        let mut q = vec![0.0; n];
+        tm.dof_loads_into(&forces, &mut q);
+        // Virtual work: qᵀx equals Σ F_f u_f(x) for any displacement x.
+        let x: Vec<f64> = (0..n).map(|i| ((i * 7 + 3) % 11) as f64 * 1e-3 - 5e-3).collect();
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| p * q).sum::<f64>();
+        let floors: f64 = tm.floor_rows.iter().zip(&forces).map(|(r, f)| f * dot(r, &x)).sum();
+        assert!((dot(&q, &x) - floors).abs() <= 1e-12 * floors.abs(), "{} vs {floors}", dot(&q, &x));
+        // Without a device the core is a bare cantilever, and Hermite elements with consistent
+        // loads give the exact nodal deflection: at the roof Σ F z²(3H − z)/(6EI).
+        let k = tm.structure.stiffness();
+        let rhs = faer::Mat::from_fn(n, 1, |i, _| q[i]);
+        let x = k.partial_piv_lu().solve(&rhs);
+        let (h, ei) = (b.file.height_m, b.file.bending_stiffness_n_m2);
+        let exact: f64 =
+            heights.iter().zip(&forces).map(|(z, f)| f * z * z * (3.0 * h - z) / (6.0 * ei)).sum();
+        let roof = x[(tm.roof_dof, 0)];
+        // Exact but for the rounding of a dense solve whose rotation and displacement DOFs
+        // differ in scale by orders of magnitude: 1e-9 relative leaves room for it.
+        assert!((roof / exact - 1.0).abs() < 1e-9, "roof {roof} m, closed form {exact} m");
     }
 }

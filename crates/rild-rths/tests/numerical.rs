@@ -15,22 +15,10 @@ use rild_rths::element::{
 use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
 use rild_rths::interlock::{Limit, Limits};
 use rild_rths::numerical::NumericalLoop;
-use rild_structures::{
-    Element, ElementKind, FrequencyDomainModel, ModelConfig, Output, Padding, Scheme, SdofConfig,
-    SdofDamping, SdofStiffness, Structure, StructureFile,
-};
+use rild_structures::{Element, ElementKind, FrequencyDomainModel, Output, Padding, Scheme, Structure};
 
 fn sdof(m: f64, w: f64, zeta: f64) -> Structure {
-    Structure::from_file(&StructureFile {
-        name: "sdof".into(),
-        description: String::new(),
-        model: ModelConfig::Sdof(SdofConfig {
-            mass_kg: m,
-            stiffness: SdofStiffness::NPerM(m * w * w),
-            damping: SdofDamping::RatioOfCritical(zeta),
-        }),
-    })
-    .unwrap()
+    Structure::sdof(m, w, zeta).unwrap()
 }
 
 /// A smooth, band-limited pulse (energy between about 1 and 8 rad/s), zero at both ends.

@@ -9,21 +9,10 @@ use rild_rths::element::LinearElement;
 use rild_rths::fixed_step::{FixedStepLoop as _, Outcome};
 use rild_rths::interlock::{Limit, Limits};
 use rild_rths::numerical::NumericalLoop;
-use rild_structures::{
-    ModelConfig, Scheme, SdofConfig, SdofDamping, SdofStiffness, Structure, StructureFile,
-};
+use rild_structures::{Scheme, Structure};
 
 fn sdof(m: f64, w: f64, zeta: f64) -> Structure {
-    Structure::from_file(&StructureFile {
-        name: "sdof".into(),
-        description: String::new(),
-        model: ModelConfig::Sdof(SdofConfig {
-            mass_kg: m,
-            stiffness: SdofStiffness::NPerM(m * w * w),
-            damping: SdofDamping::RatioOfCritical(zeta),
-        }),
-    })
-    .unwrap()
+    Structure::sdof(m, w, zeta).unwrap()
 }
 
 /// Steps `sim` with `loads[k]` set before step `k`, under no ground motion.

@@ -2,22 +2,10 @@ use rild_dsp::Process;
 use std::f64::consts::PI;
 
 use super::*;
-use crate::{
-    ForceInput, IntegratorConfig, ModelConfig, Scheme, SdofConfig, SdofDamping, SdofStiffness, StepInput,
-    Structure, StructureFile,
-};
+use crate::{ForceInput, IntegratorConfig, Scheme, StepInput, Structure};
 
 fn sdof(m: f64, w: f64, zeta: f64) -> Structure {
-    Structure::from_file(&StructureFile {
-        name: "sdof".into(),
-        description: String::new(),
-        model: ModelConfig::Sdof(SdofConfig {
-            mass_kg: m,
-            stiffness: SdofStiffness::NPerM(m * w * w),
-            damping: SdofDamping::RatioOfCritical(zeta),
-        }),
-    })
-    .unwrap()
+    Structure::sdof(m, w, zeta).unwrap()
 }
 
 /// Runs the exact ZOH integrator over `ag` with a device force `device(v_drift)` held over

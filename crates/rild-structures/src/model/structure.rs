@@ -84,6 +84,27 @@ impl Structure {
         file.build(Path::new(MEMORY))
     }
 
+    /// An SDOF of mass `mass_kg`, natural frequency `omega_rad_s` and damping ratio
+    /// `damping_ratio` (a structure named `sdof`, validated like any fixture).
+    ///
+    /// ```
+    /// use rild_structures::Structure;
+    /// let s = Structure::sdof(2.0, 3.0, 0.1).unwrap();
+    /// assert!((s.stiffness()[(0, 0)] - 18.0).abs() < 1e-12 && (s.damping()[(0, 0)] - 1.2).abs() < 1e-12);
+    /// assert!(Structure::sdof(-1.0, 3.0, 0.1).is_err());
+    /// ```
+    pub fn sdof(mass_kg: f64, omega_rad_s: f64, damping_ratio: f64) -> Result<Self, StructureError> {
+        Self::from_file(&StructureFile {
+            name: "sdof".into(),
+            description: String::new(),
+            model: super::ModelConfig::Sdof(super::SdofConfig {
+                mass_kg,
+                stiffness: super::SdofStiffness::NPerM(mass_kg * omega_rad_s * omega_rad_s),
+                damping: super::SdofDamping::RatioOfCritical(damping_ratio),
+            }),
+        })
+    }
+
     /// Fixture name.
     pub fn name(&self) -> &str {
         &self.name

@@ -1,23 +1,12 @@
 use std::f64::consts::PI;
 
 use super::*;
-use crate::{
-    FrequencyDomainModel, ModelConfig, Output, Padding, SdofConfig, SdofDamping, SdofStiffness, StructureFile,
-};
+use crate::{FrequencyDomainModel, Output, Padding};
 
 const SCHEMES: [Scheme; 4] = [Scheme::Zoh, Scheme::Cr, Scheme::Rk4, Scheme::Newmark];
 
 fn sdof(m: f64, w: f64, zeta: f64) -> Structure {
-    Structure::from_file(&StructureFile {
-        name: "sdof".into(),
-        description: String::new(),
-        model: ModelConfig::Sdof(SdofConfig {
-            mass_kg: m,
-            stiffness: SdofStiffness::NPerM(m * w * w),
-            damping: SdofDamping::RatioOfCritical(zeta),
-        }),
-    })
-    .unwrap()
+    Structure::sdof(m, w, zeta).unwrap()
 }
 
 fn run(s: &Structure, scheme: Scheme, dt: f64, ag: &[f64]) -> Vec<f64> {

@@ -62,22 +62,10 @@ pub fn run(args: &Args) -> crate::Result {
     if args.per_run {
         return per_run(args, repetitions);
     }
-    let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario())?;
-    let name = ControllerSpec::parse(&args.controller, &config.controllers)?;
-    let prepared = actuator::prepare(&config)?;
-    let ag = load_ground_motion(&args.record, args.scale, config.dt_s)?;
+    let Setting { config, spec: name, prepared, ag } = setting(args)?;
     let mut per_step_ns = Vec::with_capacity(repetitions);
     for _ in 0..repetitions {
-        // Built outside the timed region: construction allocates, the loop does not.
-        let mut sim = actuator::build_loop(&config, &prepared, &name, ag.len())?;
-        let start = std::time::Instant::now();
-        let outcome = full_run(&mut sim, &ag);
-        let elapsed = start.elapsed();
-        std::hint::black_box(Recorder::len(sim.recorder()));
-        if let rild_rths::hybrid::Outcome::Stopped(trip) = outcome {
-            return Err(format!("the benchmark run was stopped: {trip}").into());
-        }
-        per_step_ns.push(elapsed.as_secs_f64() * 1e9 / ag.len() as f64);
+        per_step_ns.push(time_loop(&config, &prepared, &name, &ag)? * 1e9 / ag.len() as f64);
     }
     per_step_ns.sort_by(f64::total_cmp);
     let median = per_step_ns[per_step_ns.len() / 2];
@@ -116,6 +104,42 @@ pub fn run(args: &Args) -> crate::Result {
     Ok(())
 }
 
+/// What every measurement here runs: the base-isolated scenario, the controller, the prepared
+/// structure and the record at the loop step.
+struct Setting {
+    config: ActuatorRthsConfig,
+    spec: ControllerSpec,
+    prepared: Prepared,
+    ag: Vec<f64>,
+}
+
+fn setting(args: &Args) -> crate::Result<Setting> {
+    let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario())?;
+    let spec = ControllerSpec::parse(&args.controller, &config.controllers)?;
+    let prepared = actuator::prepare(&config)?;
+    let ag = load_ground_motion(&args.record, args.scale, config.dt_s)?;
+    Ok(Setting { config, spec, prepared, ag })
+}
+
+/// Seconds of one run of the loop over the whole record, built outside the timed region
+/// (construction allocates, the loop does not); a run an interlock stops is an error.
+fn time_loop(
+    config: &ActuatorRthsConfig,
+    prepared: &Prepared,
+    spec: &ControllerSpec,
+    ag: &[f64],
+) -> crate::Result<f64> {
+    let mut sim = actuator::build_loop(config, prepared, spec, ag.len())?;
+    let start = std::time::Instant::now();
+    let outcome = full_run(&mut sim, ag);
+    let elapsed = start.elapsed();
+    std::hint::black_box(Recorder::len(sim.recorder()));
+    if let rild_rths::hybrid::Outcome::Stopped(trip) = outcome {
+        return Err(format!("the benchmark run was stopped: {trip}").into());
+    }
+    Ok(elapsed.as_secs_f64())
+}
+
 /// The median of `samples` (s), which is not empty.
 fn median(mut samples: Vec<f64>) -> f64 {
     samples.sort_by(f64::total_cmp);
@@ -149,10 +173,7 @@ fn per_run(args: &Args, repetitions: usize) -> crate::Result {
 
 /// The `--per-run` measurement as its JSON object.
 fn per_run_report(args: &Args, repetitions: usize) -> crate::Result<serde_json::Value> {
-    let config: ActuatorRthsConfig = read_scenario(&BaseIsolated::default_scenario())?;
-    let spec = ControllerSpec::parse(&args.controller, &config.controllers)?;
-    let prepared = actuator::prepare(&config)?;
-    let ag = load_ground_motion(&args.record, args.scale, config.dt_s)?;
+    let Setting { config, spec, prepared, ag } = setting(args)?;
     let entry = rild_study_kit::registry::find(rild_studies::REGISTRY, BaseIsolated::NAME)?;
     let invocation = rild_study_kit::Invocation {
         scenario: None,
@@ -165,14 +186,7 @@ fn per_run_report(args: &Args, repetitions: usize) -> crate::Result<serde_json::
     let options = rild_study_kit::RunOptions { figures: false, paced: None };
     let (mut loop_s, mut run_s) = (Vec::with_capacity(repetitions), Vec::with_capacity(repetitions));
     for _ in 0..repetitions {
-        let mut sim = actuator::build_loop(&config, &prepared, &spec, ag.len())?;
-        let start = std::time::Instant::now();
-        let outcome = full_run(&mut sim, &ag);
-        loop_s.push(start.elapsed().as_secs_f64());
-        if let rild_rths::hybrid::Outcome::Stopped(trip) = outcome {
-            return Err(format!("the benchmark run was stopped: {trip}").into());
-        }
-        drop(sim);
+        loop_s.push(time_loop(&config, &prepared, &spec, &ag)?);
         // A fresh `Output` each time: one refuses a folder it has already written.
         let output = rild_study_kit::Output::new(args.out.clone());
         let ctx =

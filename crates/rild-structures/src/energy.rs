@@ -40,7 +40,14 @@ impl EnergyTerms {
     /// `(E_I − E_D − Σ E_k − ΔE_s) / E_I`; zero when nothing moved, NaN when the input is zero
     /// but something else is not.
     pub fn balance_error(&self) -> f64 {
-        let residual = self.input_j
+        self.balance_error_with_coupling(0.0)
+    }
+
+    /// `(E_I + W_c − E_D − Σ E_k − ΔE_s) / E_I`: the balance of a structure on which error
+    /// forces outside its equations (a table's tracking error, a delayed interface force) did
+    /// `coupling_j` of work; [`Self::balance_error`] is the case `W_c = 0`.
+    pub fn balance_error_with_coupling(&self, coupling_j: f64) -> f64 {
+        let residual = self.input_j + coupling_j
             - self.inherent_damping_j
             - self.devices_j.iter().sum::<f64>()
             - (self.stored_end_j - self.stored_start_j);

@@ -298,11 +298,7 @@ impl<'s> Accumulator<'s> {
     /// `(input + coupling − inherent − Σ devices − Δstored) / input`.
     pub fn finish_with_coupling(self, coupling_j: f64) -> Engineering {
         let t = self.energy.terms();
-        let residual = t.input_j + coupling_j
-            - t.inherent_damping_j
-            - t.devices_j.iter().sum::<f64>()
-            - (t.stored_end_j - t.stored_start_j);
-        let balance_error = if residual == 0.0 { 0.0 } else { residual / t.input_j };
+        let balance_error = t.balance_error_with_coupling(coupling_j);
         let devices = t.devices_j.clone();
         self.assemble(&t, devices, Some(coupling_j), balance_error)
     }

@@ -39,6 +39,13 @@ fn common<'a>(a: &'a [f64], b: &'a [f64]) -> (&'a [f64], &'a [f64]) {
     (&a[..n], &b[..n])
 }
 
+/// Energy a device dissipated, `∫ F v dt` over the common length of `force` and `velocity`
+/// (J; zero with fewer than two samples, NaN for a step that is not positive).
+pub fn dissipated_energy_j(force: &[f64], velocity: &[f64], dt_s: f64) -> f64 {
+    let (f, v) = common(force, velocity);
+    if f.len() < 2 { 0.0 } else { rild_dsp::dissipated_energy(f, v, dt_s).unwrap_or(f64::NAN) }
+}
+
 /// NRMSE over the common length; NaN when there is nothing to compare.
 fn nrmse(y: &[f64], reference: &[f64]) -> f64 {
     let (y, r) = common(y, reference);
@@ -86,9 +93,7 @@ pub fn summarise(
     } else {
         (None, None)
     };
-    let (f, v) = common(force, velocity);
-    let damper_energy_j =
-        if f.len() < 2 { 0.0 } else { rild_dsp::dissipated_energy(f, v, spec.dt_s).unwrap_or(f64::NAN) };
+    let damper_energy_j = dissipated_energy_j(force, velocity, spec.dt_s);
     let (x, f) = common(s.get(drift), force);
     let loop_skew = rild_dsp::least_squares_slope(x, f).unwrap_or(0.0) / spec.eta_k_n_per_m;
     RunSummary {

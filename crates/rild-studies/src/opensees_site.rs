@@ -234,12 +234,7 @@ fn site_energy(config: &ActuatorRthsConfig, recorder: &rild_rths::recorder::Reco
         .map(|f| f * config.device_count as f64)
         .collect();
     let velocity = recorder.column(Channel::InterfaceVelocity).unwrap_or_default();
-    let n = force.len().min(velocity.len());
-    let devices_j = if n < 2 {
-        0.0
-    } else {
-        rild_dsp::dissipated_energy(&force[..n], &velocity[..n], config.dt_s).unwrap_or(f64::NAN)
-    };
+    let devices_j = crate::metrics::dissipated_energy_j(&force, &velocity, config.dt_s);
     serde_json::json!({
         "input_j": null,
         "inherent_damping_j": null,

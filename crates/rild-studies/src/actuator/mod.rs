@@ -469,13 +469,11 @@ impl Experiment for ActuatorRthsConfig {
         let recorder = sim.into_recorder();
         let devices = self.device_count as f64;
         let mut signals = signals_of(&recorder, p, devices);
-        let (f, v) = (signals.get(Signal::DeviceForce), signals.get(Signal::DriftVelocity(p.link)));
-        let n = f.len().min(v.len());
-        let specimen_j = if n < 2 {
-            0.0
-        } else {
-            rild_dsp::dissipated_energy(&f[..n], &v[..n], self.dt_s).unwrap_or(f64::NAN)
-        };
+        let specimen_j = crate::metrics::dissipated_energy_j(
+            signals.get(Signal::DeviceForce),
+            signals.get(Signal::DriftVelocity(p.link)),
+            self.dt_s,
+        );
         signals.engineering = Some(engineering::of_actuator_run(
             &recorder,
             p,

@@ -66,12 +66,6 @@ pub fn zetas(
     Ok(found.iter().map(|m| m.damping_ratio).collect())
 }
 
-/// `points` log-spaced values from `lo` to `hi`, both ends included.
-pub fn log_grid((lo, hi): (f64, f64), points: usize) -> Vec<f64> {
-    let (a, b) = (lo.ln(), hi.ln());
-    (0..points).map(|i| (a + (b - a) * i as f64 / (points - 1) as f64).exp()).collect()
-}
-
 /// `zeta[mode][point]` over `grid`, the points in parallel.
 pub fn curve(
     model: &SeriesDeviceModel,

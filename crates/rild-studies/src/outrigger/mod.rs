@@ -17,7 +17,7 @@ use rild_study_kit::{Context, FolderOutcome, Study, scenario_to_ron};
 
 use config::{HeightRow, RildCurve, ViscousCurve, load_building};
 pub use config::{OutriggerConfig, OutriggerSummary};
-use frequency::{Device, bare_and_locked_hz, by_height, curve, log_grid, optima, series_model};
+use frequency::{Device, bare_and_locked_hz, by_height, curve, optima, series_model};
 
 use crate::StudyError;
 
@@ -67,8 +67,9 @@ pub fn compute(config: &OutriggerConfig) -> Result<OutriggerSummary, StudyError>
     let building = load_building(&config.building)?;
     let model = series_model(&building)?;
     let (f_bare_hz, f_locked_hz) = bare_and_locked_hz(&model)?;
-    let c = log_grid(config.viscous_c_n_s_per_m, config.grid_points);
-    let g = log_grid(config.rild_g_n_per_m, config.grid_points);
+    // Log-spaced, both ends included (the floor spectra's grid, without extra points).
+    let grid = |(lo, hi): (f64, f64)| rild_dsp::offline::log_periods(config.grid_points, lo, hi, &[]);
+    let (c, g) = (grid(config.viscous_c_n_s_per_m), grid(config.rild_g_n_per_m));
     let viscous = ViscousCurve { zeta: curve(&model, Device::Viscous, &c, config.modes)?, c_n_s_per_m: c };
     let rild = RildCurve { zeta: curve(&model, Device::Rild, &g, config.modes)?, g_n_per_m: g };
     Ok(OutriggerSummary {

@@ -15,7 +15,7 @@ use rild_dsp::{Butterworth, Process as _};
 use rild_rths::channel::Channel;
 use rild_rths::components::{AnyDevice, AnyElement, AnyTrackingLaw};
 use rild_rths::controlled::ControlledStructure;
-use rild_rths::element::{ControlledDevice, LinearElement, PassiveDevice};
+use rild_rths::element::{ControlledDevice, LinearElement, LinkElement as _, PassiveDevice};
 use rild_rths::fixed_step::{FixedStepLoop, Pacing};
 use rild_rths::interlock::{Limits, Trip};
 use rild_rths::recorder::Recorder;
@@ -39,7 +39,7 @@ mod engineering;
 mod table;
 
 use build::settings;
-pub use build::{build_loop, signals_of};
+pub use build::{TableLoop, build_loop, signals_of};
 use table::table;
 pub use table::{AnyTable, table_tracking_figure};
 
@@ -158,9 +158,23 @@ impl ShakeTableRthsConfig {
         paced: Option<Pacing>,
         observer: &dyn Observer,
     ) -> Result<(Signals, Option<Trip>, Option<rild_rths::latency::LatencyReport>), StudyError> {
+        let (sim, stopped, latency) = self.run_loop(p, spec, viscous_n_s_per_m, ground, paced, observer)?;
+        Ok((signals_of(sim.recorder(), p), stopped, latency))
+    }
+
+    /// Builds and drives the loop of one controller over `ground`; the loop keeps its record.
+    fn run_loop(
+        &self,
+        p: &Prepared,
+        spec: &ControllerSpec,
+        viscous_n_s_per_m: Option<f64>,
+        ground: &[f64],
+        paced: Option<Pacing>,
+        observer: &dyn Observer,
+    ) -> Result<(TableLoop, Option<Trip>, Option<rild_rths::latency::LatencyReport>), StudyError> {
         let mut sim = build_loop(self, p, spec, viscous_n_s_per_m, ground.len())?;
         let (stopped, latency) = drive(&mut sim, ground, paced, observer);
-        Ok((signals_of(sim.recorder(), p), stopped, latency))
+        Ok((sim, stopped, latency))
     }
 
     /// The viscous coefficient whose peak drift is `target_m`, by bisection on `log c` over
@@ -419,13 +433,12 @@ impl Experiment for ShakeTableRthsConfig {
             });
             viscous = Some(c);
         }
-        let mut sim = build_loop(self, p, controller, viscous, ground.len())?;
-        let (stopped, latency) = drive(&mut sim, ground, paced, observer);
+        let (sim, stopped, latency) = self.run_loop(p, controller, viscous, ground, paced, observer)?;
         let mut signals = signals_of(sim.recorder(), p);
-        let device = match controller {
-            ControllerSpec::ViscousMatched { .. } => engineering::DeviceForce::Continuous,
-            _ => engineering::DeviceForce::Held,
-        };
+        // The loop folds a linear element into its integrator: its force follows the state.
+        let folded = sim.specimen().elements().first().is_some_and(|e| e.linear().is_some());
+        let device =
+            if folded { engineering::DeviceForce::Continuous } else { engineering::DeviceForce::Held };
         signals.engineering = Some(engineering::of_table_run(
             sim.recorder(),
             p,

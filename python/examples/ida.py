@@ -1,4 +1,8 @@
-"""Incremental dynamic analysis of the 5-story base-isolated building on Dask.
+"""The laboratory's incremental dynamic analysis of the 5-story base-isolated building on Dask.
+
+The actuator RTHS, not the building alone: the actuator's interlocks stop runs at the larger
+scales, and the curves past a stop show the laboratory. The building's own IDA (yielding
+stories, no laboratory, fragilities) is python/examples/ida_nonlinear.py.
 
 Runs fixtures/sweeps/ida-base-isolated.ron (the six shipped records × eight scales × fixed
 CFB and passive-on, the base-isolated scenario's 200 kN MR damper on its actuator) as one
@@ -76,7 +80,7 @@ def figure(frame, path: Path) -> None:
         ax.plot(stopped["scale"], stopped[column] * factor, "x", color="k", ms=7, zorder=5)
     handles, labels = axes[1].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside right center", fontsize=7.5, frameon=False)
-    fig.suptitle("IDA, 5-story base-isolated building: fixed CFB (solid) against passive-on (dashed)"
+    fig.suptitle("Laboratory IDA (actuator RTHS), 5-story base-isolated building: fixed CFB (solid) against passive-on (dashed)"
                  + (f"; × the actuator's interlock stopped the run ({len(stopped)} of {len(frame)}): peaks up to the stop"
                     if len(stopped) else ""), fontsize=9)
     fig.savefig(path)

@@ -47,6 +47,15 @@ pub enum ControllerSpec {
         /// The controller whose peak drift it matches (`cfb`).
         peak_drift_of: String,
     },
+    /// A linear viscous damper in place of the MR damper (the numerical transfer only), its
+    /// coefficient `c = ηk/(2πf)` the one that dissipates per cycle what ideal RILD of loss
+    /// factor `η` across the same story does at `frequency_hz`.
+    ViscousEquivalent {
+        /// Name in the tables and on the command line (`viscous`).
+        name: String,
+        /// Frequency at which its energy per cycle equals ideal RILD's (Hz).
+        frequency_hz: f64,
+    },
     /// The semi-active bound of controller `of`: its desired force applied without any lag,
     /// clipped to what the damper can produce at its velocity (between its zero- and
     /// rated-current forces, dissipative sign). The best any tracking law can do.
@@ -85,6 +94,7 @@ impl ControllerSpec {
             Self::Cfb => "cfb",
             Self::CfbAt { name, .. }
             | Self::ViscousMatched { name, .. }
+            | Self::ViscousEquivalent { name, .. }
             | Self::SemiActiveBound { name, .. }
             | Self::WithWarmUp { name, .. } => name,
             Self::AdaptiveVd => "adaptive-vd",
@@ -107,7 +117,13 @@ impl ControllerSpec {
     pub fn has_desired_force(&self) -> bool {
         match self {
             Self::SemiActiveBound { of, .. } | Self::WithWarmUp { of, .. } => of.has_desired_force(),
-            other => !matches!(other, Self::PassiveOn | Self::PassiveOff | Self::ViscousMatched { .. }),
+            other => !matches!(
+                other,
+                Self::PassiveOn
+                    | Self::PassiveOff
+                    | Self::ViscousMatched { .. }
+                    | Self::ViscousEquivalent { .. }
+            ),
         }
     }
 
@@ -338,6 +354,7 @@ impl ControllerSettings<'_> {
             ControllerSpec::PassiveOn
             | ControllerSpec::PassiveOff
             | ControllerSpec::ViscousMatched { .. }
+            | ControllerSpec::ViscousEquivalent { .. }
             | ControllerSpec::SemiActiveBound { .. }
             | ControllerSpec::WithWarmUp { .. } => Ok(AnyController::Passive),
         }

@@ -67,6 +67,15 @@ pub struct Envelopes {
     pub floor_accel_m_per_s2: Vec<f64>,
     /// Peak shear of each story: the inertia forces of every floor above it (N).
     pub story_shear_n: Vec<f64>,
+    /// Each story's drift at the record's last sample (m, signed): the permanent set of a
+    /// yielding story plus whatever motion is left (no free-vibration tail is added). Only for
+    /// a structure with nonlinear stories.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual_story_drift_m: Option<Vec<f64>>,
+    /// `residual_story_drift_m` over the story height (fraction, magnitude); `null` where the
+    /// fixture gives no height.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual_story_drift_ratio: Option<Vec<Option<f64>>>,
 }
 
 /// Peak base shear and its coefficient.
@@ -167,6 +176,8 @@ pub struct Accumulator<'s> {
     /// Each floor's acceleration at the spectra's rate, one block's worth.
     decimated: Vec<f64>,
     drift: Vec<f64>,
+    /// Each story's drift at the latest sample.
+    last_drift: Vec<f64>,
     accel: Vec<f64>,
     shear: Vec<f64>,
     scratch: Scratch,
@@ -216,6 +227,7 @@ impl<'s> Accumulator<'s> {
             damping_ratio,
             decimated: Vec::new(),
             drift: vec![0.0; links],
+            last_drift: vec![0.0; links],
             accel: vec![0.0; n],
             shear: vec![0.0; links],
             scratch: (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; device_links.len()], vec![0.0; n]),
@@ -269,6 +281,7 @@ impl<'s> Accumulator<'s> {
             for (l, &(upper, lower)) in self.links.iter().enumerate() {
                 let d = x[upper] - lower.map_or(0.0, |i| x[i]);
                 self.drift[l] = self.drift[l].max(d.abs());
+                self.last_drift[l] = d;
                 self.shear[l] = self.shear[l].max(above[upper].abs());
             }
             if self.samples.is_multiple_of(self.history_every) {
@@ -324,6 +337,13 @@ impl<'s> Accumulator<'s> {
         let story_drift_ratio =
             self.drift.iter().enumerate().map(|(l, d)| s.story_height_m(l).map(|h| d / h)).collect();
         let base = self.shear.first().copied().unwrap_or(0.0);
+        let residual_ratio: Vec<Option<f64>> = self
+            .last_drift
+            .iter()
+            .enumerate()
+            .map(|(l, d)| s.story_height_m(l).map(|h| d.abs() / h))
+            .collect();
+        let nonlinear = s.is_nonlinear();
         Engineering {
             energy: Energy {
                 input_j: t.input_j,
@@ -339,6 +359,8 @@ impl<'s> Accumulator<'s> {
                 story_drift_ratio,
                 floor_accel_m_per_s2: self.accel,
                 story_shear_n: self.shear,
+                residual_story_drift_m: nonlinear.then_some(self.last_drift),
+                residual_story_drift_ratio: nonlinear.then_some(residual_ratio),
             },
             base_shear: BaseShear { peak_n: base, coefficient: base / s.weight_n() },
             floor_spectra: FloorSpectra {

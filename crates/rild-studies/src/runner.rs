@@ -52,6 +52,8 @@ pub struct BuildingOutcome {
     pub loss_factor: f64,
     /// Label of the roof DOF, whose floor peaks a sweep row reports.
     pub roof_floor: String,
+    /// Index of the isolation story's link (the one a row's `…_excl_isolation` cells leave out).
+    pub isolation_link: usize,
 }
 
 impl Outcome for BuildingOutcome {
@@ -70,9 +72,9 @@ impl Outcome for BuildingOutcome {
         let reference = summary.runs.first()?;
         let case = summary.runs.get(1)?;
         let mut metrics = Vec::new();
-        metric_cells(&mut metrics, "", case, &self.roof_floor);
+        metric_cells(&mut metrics, "", case, &self.roof_floor, self.isolation_link);
         let mut reference_cells = Vec::new();
-        metric_cells(&mut reference_cells, "ref_", reference, &self.roof_floor);
+        metric_cells(&mut reference_cells, "ref_", reference, &self.roof_floor, self.isolation_link);
         let keep = [
             "ref_peak_drift_m",
             "ref_peak_abs_accel_m_per_s2",
@@ -93,7 +95,13 @@ impl Outcome for BuildingOutcome {
 
 /// The numeric fields of `case` (nested ones joined with `_`), its interlock message, and the
 /// roof's and the largest floor's peaks.
-fn metric_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary, roof: &str) {
+fn metric_cells(
+    row: &mut Vec<(String, Value)>,
+    prefix: &str,
+    case: &RunSummary,
+    roof: &str,
+    isolation: usize,
+) {
     let Ok(Value::Object(fields)) = serde_json::to_value(case) else { return };
     for (name, value) in &fields {
         match (name.as_str(), value) {
@@ -120,21 +128,39 @@ fn metric_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary,
     }
     let max_drift = case.floors.iter().map(|f| f.peak_drift_m).fold(f64::NAN, f64::max);
     row.push((format!("{prefix}max_story_drift_m"), json!(max_drift)));
-    engineering_cells(row, prefix, case, roof);
+    engineering_cells(row, prefix, case, roof, isolation);
 }
 
 /// The engineering outputs a sweep compares runs by (docs/studies.md): the largest story
 /// drift ratio, the base-shear coefficient, the devices' share of the input energy and the
 /// roof's spectral acceleration at the first-mode period. Nothing for runs without them.
-fn engineering_cells(row: &mut Vec<(String, Value)>, prefix: &str, case: &RunSummary, roof: &str) {
-    if let Some(e) = &case.envelopes {
-        let ratio = e
-            .story_drift_ratio
+fn engineering_cells(
+    row: &mut Vec<(String, Value)>,
+    prefix: &str,
+    case: &RunSummary,
+    roof: &str,
+    isolation: usize,
+) {
+    let largest = |ratios: &[Option<f64>], skip: Option<usize>| {
+        ratios
             .iter()
-            .flatten()
-            .copied()
-            .fold(None, |m: Option<f64>, r| Some(m.map_or(r, |m| m.max(r))));
-        row.push((format!("{prefix}max_story_drift_ratio"), json!(ratio)));
+            .enumerate()
+            .filter(|(l, _)| Some(*l) != skip)
+            .filter_map(|(_, r)| *r)
+            .fold(None, |m: Option<f64>, r| Some(m.map_or(r, |m| m.max(r))))
+    };
+    if let Some(e) = &case.envelopes {
+        row.push((format!("{prefix}max_story_drift_ratio"), json!(largest(&e.story_drift_ratio, None))));
+        // A building with yielding stories: what an IDA of it reads (the isolation story's
+        // travel is the row's `peak_drift_m`).
+        if let Some(residual) = &e.residual_story_drift_ratio {
+            let peak = largest(&e.story_drift_ratio, Some(isolation));
+            row.push((format!("{prefix}max_story_drift_ratio_excl_isolation"), json!(peak)));
+            let residual = largest(residual, Some(isolation));
+            row.push((format!("{prefix}max_residual_drift_ratio_excl_isolation"), json!(residual)));
+            let accel = e.floor_accel_m_per_s2.iter().copied().fold(0.0, f64::max);
+            row.push((format!("{prefix}max_floor_accel_m_per_s2"), json!(accel)));
+        }
     }
     if let Some(b) = &case.base_shear {
         row.push((format!("{prefix}base_shear_coefficient"), json!(b.coefficient)));
@@ -205,7 +231,12 @@ pub fn run<E: Experiment>(
         }
     }
     let roof_floor = p.structure.dof_labels().get(p.roof).cloned().unwrap_or_default();
-    Ok(BuildingOutcome { results, loss_factor: config.shared().loss_factor, roof_floor })
+    Ok(BuildingOutcome {
+        results,
+        loss_factor: config.shared().loss_factor,
+        roof_floor,
+        isolation_link: p.link,
+    })
 }
 
 /// A record loaded for a variant: the ground motion at the loop step, the scale it was found

@@ -39,6 +39,10 @@ fn main() {
         the_background_numerical_loop_allocates_nothing,
     );
     counting::run_test(
+        "the_nonlinear_building_without_a_transfer_system_allocates_nothing",
+        the_nonlinear_building_without_a_transfer_system_allocates_nothing,
+    );
+    counting::run_test(
         "the_opensees_site_loop_allocates_nothing_over_an_in_memory_stream",
         the_opensees_site_loop_allocates_nothing_over_an_in_memory_stream,
     );
@@ -104,6 +108,25 @@ fn the_background_numerical_loop_allocates_nothing() {
     for i in 0..4 {
         let force = sim.recorder().column(Channel::ElementForce(i)).unwrap();
         assert!(force.iter().any(|f| f.abs() > 1.0), "element {i} acts");
+    }
+}
+
+/// The base-isolated building with yielding stories and no transfer system (issue 37): every
+/// controller of its scenario, the Newmark–Newton step included, over full-scale Kobe's
+/// strong part, where the lead core and the lower stories yield (tests/numerical_transfer.rs).
+fn the_nonlinear_building_without_a_transfer_system_allocates_nothing() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/scenarios/base-isolated-numerical.ron");
+    let config: ActuatorRthsConfig = read_scenario(&path).unwrap();
+    let p = actuator::prepare(&config).unwrap();
+    let mut ag = load_ground_motion("kobe-jma-ns", 1.0, config.dt_s).unwrap();
+    ag.truncate((12.0 / config.dt_s) as usize);
+    for spec in &config.controllers {
+        let mut sim = actuator::build_numerical_loop(&config, &p, spec, ag.len()).unwrap();
+        let outcome = counting::assert_allocation_free(spec.name(), || sim.run(&ag, |_| {}));
+        assert_eq!(outcome, Outcome::Completed, "{}", spec.name());
+        let force = sim.recorder().column(Channel::ElementForce(0)).unwrap();
+        assert!(force.iter().any(|f| f.abs() > 1e3), "{}: the device acts", spec.name());
     }
 }
 

@@ -36,7 +36,9 @@ use crate::figures::FigureSet;
 use crate::signals::{Signal, Signals};
 
 mod engineering;
+mod numerical;
 mod validate;
+pub use numerical::{StoryDevice, Transfer, build_loop as build_numerical_loop, story_device};
 pub use validate::{validate, validate_records};
 
 /// The scenario file of an actuator-RTHS building study. Units are in the field names.
@@ -80,6 +82,10 @@ pub struct ActuatorRthsConfig {
     /// The force-tracking law (default: the over-driven / back-driven clipped law).
     #[serde(default)]
     pub tracking: TrackingSettings,
+    /// What links the building and the damper: the laboratory's actuator (default, an RTHS) or
+    /// none ([`Transfer::Numerical`]).
+    #[serde(default, skip_serializing_if = "Transfer::is_actuator")]
+    pub transfer: Transfer,
     /// The 200 kN MR damper.
     pub damper: LargeMrDamperConfig,
     /// The actuator driving it.
@@ -162,7 +168,7 @@ pub(super) fn overdriven_clipped(config: &ActuatorRthsConfig) -> OverdrivenClipp
 }
 
 /// The tracking law of `spec` for `damper` (a constant command for the passive cases).
-fn build_law(
+pub(super) fn build_law(
     config: &ActuatorRthsConfig,
     spec: &ControllerSpec,
     damper: &LargeMrDamper,
@@ -307,6 +313,30 @@ pub fn offline_estimate(
 
 /// The settings block of `summary.json`.
 pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::Value {
+    let mut settings = lab_settings_json(config, p);
+    if config.transfer == Transfer::Numerical
+        && let Some(map) = settings.as_object_mut()
+    {
+        for unused in ["actuator", "compensator", "sensors", "controller_motion"] {
+            map.remove(unused);
+        }
+        map.insert("transfer".into(), serde_json::json!(config.transfer));
+    }
+    if p.structure.is_nonlinear()
+        && let Some(map) = settings.as_object_mut()
+    {
+        map.insert(
+            "reference".into(),
+            serde_json::json!(
+                "noncausal frequency-domain solution with ideal RILD across the isolation story, on the \
+                 linear building (every story at its initial stiffness: the reference never yields)"
+            ),
+        );
+    }
+    settings
+}
+
+fn lab_settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::Value {
     serde_json::json!({
         "structure": p.structure.name(),
         "structure_description": p.structure.description(),
@@ -348,7 +378,6 @@ pub fn settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
 /// signals grow to the record's length, so a long run never holds its whole recorder twice.
 pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
     use rild_rths::channel::Channel;
-    let s = &p.structure;
     let kept = [
         Channel::InterfaceVelocity,
         Channel::AbsoluteAcceleration(p.floor),
@@ -359,6 +388,21 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
         Channel::InterfaceDisplacement,
         Channel::ControllerFrequency,
     ];
+    signals_with(r, p, kept, devices)
+}
+
+/// [`signals_of`] from the recorder channels `kept` holds, in its order: the interface's
+/// velocity, the accelerations of the floor above it and of the roof, the device force, the
+/// desired force, target and achieved interface displacement, the controller's frequency (a
+/// channel the recorder lacks gives an empty signal).
+pub(crate) fn signals_with(
+    r: &rild_rths::recorder::Recorder,
+    p: &Prepared,
+    kept: [rild_rths::channel::Channel; 8],
+    devices: f64,
+) -> Signals {
+    use rild_rths::channel::Channel;
+    let s = &p.structure;
     // Each link's upper displacement, upper acceleration and lower displacement, after the kept
     // ones (a link to the ground repeats its upper displacement there, unread).
     let mut wanted = kept.to_vec();
@@ -464,6 +508,9 @@ impl Experiment for ActuatorRthsConfig {
         paced: Option<Pacing>,
         observer: &dyn Observer,
     ) -> Result<CaseOutcome, StudyError> {
+        if self.transfer == Transfer::Numerical {
+            return numerical::run_case(self, p, controller, ground, paced, observer);
+        }
         let mut sim = build_loop(self, p, controller, ground.len())?;
         let (stopped, latency) = drive(&mut sim, ground, paced, observer);
         let recorder = sim.into_recorder();
@@ -517,6 +564,9 @@ impl Experiment for ActuatorRthsConfig {
         } else {
             String::new()
         };
+        if self.transfer == Transfer::Numerical {
+            return Ok(format!("{devices}, η = {}, no transfer system (numerical)", self.loss_factor));
+        }
         Ok(format!(
             "{devices}, η = {}, compensator {}",
             self.loss_factor,

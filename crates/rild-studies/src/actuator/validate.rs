@@ -3,7 +3,9 @@
 
 use rild_study_kit::RecordChoice;
 
-use super::{ActuatorRthsConfig, controller_settings, damper_model, overdriven_clipped};
+use rild_rths::fault::Fault;
+
+use super::{ActuatorRthsConfig, Transfer, controller_settings, damper_model, overdriven_clipped};
 use crate::config::ControllerSpec;
 use crate::{StudyError, positive};
 
@@ -50,6 +52,17 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
                 message: format!("`{}` asks for no force of its own to bound", of.name()),
             });
         }
+        if let ControllerSpec::ViscousEquivalent { name, frequency_hz } = c {
+            positive(&format!("controllers.viscous_equivalent({name}).frequency_hz"), *frequency_hz)?;
+            if config.transfer == Transfer::Actuator {
+                return Err(StudyError::Scenario {
+                    path: format!("controllers.viscous_equivalent({name})").into(),
+                    message: "the actuator's specimen is the MR damper; a viscous damper in its place needs \
+                              `transfer: numerical`"
+                        .to_owned(),
+                });
+            }
+        }
         if let ControllerSpec::ViscousMatched { name, .. } = c {
             return Err(StudyError::Scenario {
                 path: format!("controllers.viscous_matched({name})").into(),
@@ -60,8 +73,18 @@ pub fn validate(config: &ActuatorRthsConfig) -> Result<(), StudyError> {
         }
     }
     validate_every_part(config)?;
-    for fault in &config.faults {
+    for (i, fault) in config.faults.iter().enumerate() {
         fault.window(config.dt_s)?;
+        if config.transfer == Transfer::Numerical && !matches!(fault, Fault::CoilOpenCircuit { .. }) {
+            return Err(StudyError::Scenario {
+                path: format!("faults[{i}]").into(),
+                message: format!(
+                    "`{}` acts on the laboratory (sensors, actuator, frame clock); with `transfer: numerical` \
+                     only the damper's coil_open_circuit applies",
+                    fault.label()
+                ),
+            });
+        }
     }
     if config.csv_decimation == 0 {
         return Err(StudyError::parameter("csv_decimation", 0.0, "must be at least 1"));

@@ -273,6 +273,15 @@ impl Scenario for ShakeTableRthsConfig {
                             .to_owned(),
                     });
                 }
+                ControllerSpec::ViscousEquivalent { name, .. } => {
+                    return Err(StudyError::Scenario {
+                        path: format!("controllers.viscous_equivalent({name})").into(),
+                        message: "the shake-table experiments compare a matched viscous damper \
+                                  (viscous_matched); viscous_equivalent belongs to the building studies' \
+                                  numerical transfer"
+                            .to_owned(),
+                    });
+                }
                 ControllerSpec::ViscousMatched { name, peak_drift_of } => {
                     let earlier =
                         self.controllers.iter().take_while(|o| *o != c).any(|o| o.name() == peak_drift_of);

@@ -2,10 +2,14 @@
 
 A shear building in one dimension: node 0 is the ground (fixed), node 1 the base mat
 (floor "0"), nodes 2-6 floors 1-5; each story is a zeroLength element with an Elastic
-material carrying the story's stiffness and, as its `eta`, the story's viscous damping. The
-numbers are read from rild's own fixture (fixtures/structures/base-isolated-5story.ron) so the
-two models cannot drift apart. Relative coordinates under UniformExcitation, Newmark average
-acceleration, one step per rild loop step.
+material carrying the story's stiffness and, as its `eta`, the story's viscous damping, and for
+a fixture with yielding stories (--fixture, e.g. base-isolated-5story-nonlinear.ron) the
+Steel01 laws of nonlinear.py. The numbers are read from rild's own fixture (default
+fixtures/structures/base-isolated-5story.ron) so the two models cannot drift apart. Relative
+coordinates under UniformExcitation, Newmark average acceleration, one step per rild loop
+step; Newton iterations where a story yields (the adapter element exchanges with rild's site
+once per step, when time advances, and is a spring with that step's offset within the
+iterations).
 
 Isolation-story device (--device):
   adapter      OpenSees' `adapter` element on the base mat: rild's site (cargo xtask
@@ -26,21 +30,15 @@ from pathlib import Path
 
 import openseespy.opensees as ops
 
-from nonlinear import read_fixture
+from nonlinear import add_stories, drifts_summary, read_fixture
 
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE = REPO / "fixtures" / "structures" / "base-isolated-5story.ron"
-def build(mass, stiffness, damping, device, adapter_port, adapter_stiffness):
+def build(mass, stiffness, damping, laws, device, adapter_port, adapter_stiffness):
+    """The building and its isolation-story device; returns whether any story yields."""
     ops.wipe()
     ops.model("basic", "-ndm", 1, "-ndf", 1)
-    ops.node(0, 0.0)
-    ops.fix(0, 1)
-    for i, m in enumerate(mass, start=1):
-        ops.node(i, 0.0)
-        ops.mass(i, m)
-    for i, (k, c) in enumerate(zip(stiffness, damping), start=1):
-        ops.uniaxialMaterial("Elastic", i, k, c)
-        ops.element("zeroLength", i, i - 1, i, "-mat", i, "-dir", 1)
+    nonlinear = add_stories(ops, mass, stiffness, damping, laws)
     if device == "adapter":
         # One node, one DOF: the deformation is the base mat's displacement relative to the
         # ground; -stif must be the site's --adapter-stiffness.
@@ -50,6 +48,7 @@ def build(mass, stiffness, damping, device, adapter_port, adapter_stiffness):
         ops.element("zeroLength", 100, 0, 1, "-mat", 100, "-dir", 1)
     elif device != "none":
         sys.exit(f"--device {device}: choose adapter, viscous:C or none")
+    return nonlinear
 
 
 def main():
@@ -60,21 +59,21 @@ def main():
     p.add_argument("--port", type=int, default=8090, help="the adapter element's ipPort")
     p.add_argument("--adapter-stiffness", type=float, default=1000.0, help="the adapter's -stif (N/m)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.add_argument("--fixture", type=Path, default=FIXTURE, help="rild ShearBuilding fixture (RON)")
     a = p.parse_args()
 
     ground = [float(v) for v in a.ground.read_text().split()]
-    # The laws are ignored: this building is the linear one (nonlinear.py builds the others).
-    mass, stiffness, damping, _ = read_fixture(FIXTURE)
-    build(mass, stiffness, damping, a.device, a.port, a.adapter_stiffness)
+    mass, stiffness, damping, laws = read_fixture(a.fixture)
+    nonlinear = build(mass, stiffness, damping, laws, a.device, a.port, a.adapter_stiffness)
     ops.timeSeries("Path", 1, "-dt", a.dt, "-values", *ground)
     ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
     ops.constraints("Plain")
     ops.numberer("Plain")
     ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1.0e-12, 10)
-    # Every element is linear within a step (the adapter is a spring with a per-step offset),
-    # so one solve per step is exact.
-    ops.algorithm("Linear")
+    ops.test("NormDispIncr", 1.0e-12, 50)
+    # Linear stories: every element is linear within a step (the adapter is a spring with a
+    # per-step offset), so one solve per step is exact; yielding ones iterate.
+    ops.algorithm("Newton" if nonlinear else "Linear")
     ops.integrator("Newmark", 0.5, 0.25)
     ops.analysis("Transient")
 
@@ -113,10 +112,11 @@ def main():
         "dt_s": a.dt,
         "steps": len(rows),
         "peak_isolation_drift_m": drifts[0],
-        "peak_story_drift_m": drifts,
         "peak_base_acceleration_m_per_s2": peak(2 + floors),
         "peak_roof_acceleration_m_per_s2": peak(2 + 2 * floors - 1),
         "peak_device_force_n": peak(2 + 2 * floors),
+        "fixture": a.fixture.name,
+        **drifts_summary([r[2:2 + floors] for r in rows]),
         "wall_s": wall,
         "steps_per_second": len(rows) / wall,
     }

@@ -17,8 +17,9 @@ is given the step means P_held,k = (P_k + P_{k+1})/2 (`write-grounds` below) and
 recurrences are the same. What is left: each program's Newton tolerance and rounding.
 
 Subcommands:
-  write-grounds RECORD SCALE DT OUT   the record resampled at DT (linear interpolation) for
-                                      OpenSees, and its step means for rild (shared text format)
+  write-grounds RECORD SCALE DT OUT [SECONDS]   the record (its first SECONDS) resampled at DT
+                                      (linear interpolation) for OpenSees, and its step means for
+                                      rild (shared text format)
   opensees FIXTURE GROUND DT VISCOUS OUT/opensees.json   the OpenSees run
   summarise TIMESERIES_CSV STORIES OUT.json            rild's response as the same JSON
 """
@@ -86,9 +87,11 @@ def write_shared(path, name, dt, values):
     Path(path).write_text("\n".join(lines) + "\n")
 
 
-def write_grounds(record, scale, dt, out):
+def write_grounds(record, scale, dt, out, seconds=None):
     rdt, raw = read_record(record)
     n = int(math.floor((len(raw) - 1) * rdt / dt)) + 1
+    if seconds is not None:
+        n = min(n, int(round(seconds / dt)) + 1)
     at = []
     for i in range(n):
         s = i * dt / rdt
@@ -112,13 +115,9 @@ def drifts_summary(displacements):
     }
 
 
-def run_opensees(fixture, ground, dt, viscous, out_json):
-    import openseespy.opensees as ops
-
-    mass, stiffness, damping, laws = read_fixture(fixture)
-    _, values = read_record(ground)
-    ops.wipe()
-    ops.model("basic", "-ndm", 1, "-ndf", 1)
+def add_stories(ops, mass, stiffness, damping, laws):
+    """Nodes 0 (the ground, fixed) to n and one zeroLength element per story, tags 1..n, with the
+    materials of the module docs; returns whether any story is nonlinear."""
     ops.node(0, 0.0)
     ops.fix(0, 1)
     for i, m in enumerate(mass, start=1):
@@ -140,6 +139,17 @@ def run_opensees(fixture, ground, dt, viscous, out_json):
         if kind != "Linear":
             mats.append(10 * i + 1)
         ops.element("zeroLength", i, i - 1, i, "-mat", *mats, "-dir", *([1] * len(mats)))
+    return any(kind != "Linear" for kind, _ in laws)
+
+
+def run_opensees(fixture, ground, dt, viscous, out_json):
+    import openseespy.opensees as ops
+
+    mass, stiffness, damping, laws = read_fixture(fixture)
+    _, values = read_record(ground)
+    ops.wipe()
+    ops.model("basic", "-ndm", 1, "-ndf", 1)
+    add_stories(ops, mass, stiffness, damping, laws)
     ops.uniaxialMaterial("Elastic", 1000, 0.0, viscous)
     ops.element("zeroLength", 1000, 0, 1, "-mat", 1000, "-dir", 1)
     ops.timeSeries("Path", 1, "-dt", dt, "-values", *values)
@@ -179,7 +189,7 @@ def summarise_rild(timeseries, stories, out_json):
 if __name__ == "__main__":
     cmd, args = sys.argv[1], sys.argv[2:]
     if cmd == "write-grounds":
-        write_grounds(args[0], float(args[1]), float(args[2]), args[3])
+        write_grounds(args[0], float(args[1]), float(args[2]), args[3], float(args[4]) if len(args) > 4 else None)
     elif cmd == "opensees":
         run_opensees(args[0], args[1], float(args[2]), float(args[3]), args[4])
     elif cmd == "summarise":

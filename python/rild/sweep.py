@@ -17,6 +17,12 @@ On a cluster::
     frame = rild.sweep.dask_sweep(spec, Client(cluster), out_dir="/shared/scratch/ida")
 
 ``out_dir`` must be a folder every worker can write (a shared file system).
+
+An IDA sweep (an ``ida`` block: hunt and fill per record × controller curve, docs/studies.md)
+has no fixed list of runs: it runs wave by wave, each wave the next run of every unfinished
+curve, planned by Rust from the rows on disk (``_rild.sweep_next``), so ``dask_sweep``,
+``run_local``, ``pending`` and ``rows`` work for it too, and ``fragility`` fits its lognormal
+fragilities from the rows with the same Rust code ``cargo xtask sweep`` uses.
 """
 
 from __future__ import annotations
@@ -28,7 +34,8 @@ from typing import Any, Mapping
 
 from . import _rild
 
-__all__ = ["to_ron", "spec_text", "expand", "run_task", "pending", "rows", "frame", "run_local", "dask_sweep"]
+__all__ = ["to_ron", "spec_text", "expand", "is_ida", "next_wave", "run_task", "pending", "rows", "frame",
+           "run_local", "dask_sweep", "fragility"]
 
 
 def to_ron(value: Any) -> str:
@@ -58,8 +65,28 @@ def spec_text(spec: str | os.PathLike | Mapping[str, Any]) -> str:
 
 
 def expand(spec: str | os.PathLike | Mapping[str, Any]) -> list[dict[str, Any]]:
-    """Every run: ``{"index", "id", "run"}`` with ``run`` the run's fields, in sweep order."""
+    """Every run: ``{"index", "id", "run"}`` with ``run`` the run's fields, in sweep order. An
+    IDA has none here (its runs are planned wave by wave: ``next_wave``)."""
     return [{"index": i, "id": rid, "run": json.loads(run)} for i, rid, run in _rild.sweep_expand(spec_text(spec))]
+
+
+def is_ida(spec: str | os.PathLike | Mapping[str, Any]) -> bool:
+    """Whether the sweep is an IDA (an ``ida`` block)."""
+    return _rild.sweep_kind(spec_text(spec)) == "ida"
+
+
+def _disk_rows(out_dir: str) -> list[dict[str, Any]]:
+    """Every ``runs/<id>/row.json`` in ``out_dir`` (the planner keeps those of its own runs)."""
+    runs = os.path.join(out_dir, "runs")
+    names = sorted(os.listdir(runs)) if os.path.isdir(runs) else []
+    return [row for row in (_read_row(_row_path(out_dir, n)) for n in names) if row is not None]
+
+
+def next_wave(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> list[dict[str, Any]]:
+    """An IDA's next wave given the rows in ``out_dir``: ``{"index", "id", "run"}`` for the next
+    run of every unfinished curve; empty when every curve is done."""
+    planned = _rild.sweep_next(spec_text(spec), json.dumps(_disk_rows(out_dir)))
+    return [{"index": i, "id": rid, "run": json.loads(run)} for i, rid, run in planned]
 
 
 def _row_path(out_dir: str, run_id: str) -> str:
@@ -89,14 +116,23 @@ def run_task(text: str, planned: dict[str, Any], out_dir: str) -> dict[str, Any]
 
 
 def pending(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> list[dict[str, Any]]:
-    """The runs of ``spec`` without a row in ``out_dir`` yet."""
+    """The runs of ``spec`` without a row in ``out_dir`` yet (an IDA: its next wave)."""
+    if is_ida(spec):
+        return next_wave(spec, out_dir)
     return [p for p in expand(spec) if _read_row(_row_path(out_dir, p["id"])) is None]
 
 
 def rows(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> list[dict[str, Any]]:
-    """The rows ``out_dir`` holds for ``spec``, in sweep order."""
+    """The rows ``out_dir`` holds for ``spec``, in sweep order (an IDA: its curves' runs)."""
     out = []
-    for p in expand(spec):
+    text = spec_text(spec)
+    if is_ida(text):
+        for index, rid in _rild.sweep_ida_runs(text, json.dumps(_disk_rows(out_dir))):
+            row = _read_row(_row_path(out_dir, rid))
+            if row is not None:
+                out.append({"index": index, **row})
+        return out
+    for p in expand(text):
         row = _read_row(_row_path(out_dir, p["id"]))
         if row is not None:
             out.append({"index": p["index"], **row})
@@ -111,29 +147,55 @@ def frame(rows_: list[dict[str, Any]]) -> Any:
 
 
 def run_local(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> Any:
-    """The sweep in this process, one run after another (resuming); a DataFrame."""
+    """The sweep in this process, one run after another (resuming; an IDA wave by wave); a
+    DataFrame."""
     text = spec_text(spec)
-    for p in pending(text, out_dir):
-        run_task(text, p, out_dir)
-    return frame(rows(text, out_dir))
+    while True:
+        todo = pending(text, out_dir)
+        for p in todo:
+            run_task(text, p, out_dir)
+        if not todo or not is_ida(text):
+            return frame(rows(text, out_dir))
 
 
 def dask_sweep(spec: str | os.PathLike | Mapping[str, Any], client: Any, out_dir: str, *,
                retries: int = 1) -> Any:
     """The sweep on a Dask cluster: one task per run still without a row, gathered into one
     DataFrame with the rows already there. A failed run raises after the others finish (its
-    error is the Rust message); ``retries`` re-runs a task whose worker died."""
+    error is the Rust message); ``retries`` re-runs a task whose worker died. An IDA runs wave
+    by wave: each wave's tasks in parallel, the next wave planned from the rows they wrote; a
+    failed run raises after its wave."""
     from dask.distributed import wait
 
     text = spec_text(spec)
     os.makedirs(out_dir, exist_ok=True)
-    todo = pending(text, out_dir)
-    futures = [client.submit(run_task, text, p, out_dir, key=f"rild-run-{p['id']}", retries=retries,
-                             pure=False) for p in todo]
-    wait(futures)
-    errors = [(p, f.exception()) for p, f in zip(todo, futures) if f.status == "error"]
-    if errors:
-        p, e = errors[0]
-        raise _rild.RildError(f"{len(errors)} of {len(todo)} runs failed; first, run {p['index']} "
-                              f"({p['run']['record']} × {p['run']['scale']} · {p['run']['controller']}): {e}")
+    ida = is_ida(text)
+    while True:
+        todo = pending(text, out_dir)
+        if not todo:
+            break
+        futures = [client.submit(run_task, text, p, out_dir, key=f"rild-run-{p['id']}", retries=retries,
+                                 pure=False) for p in todo]
+        wait(futures)
+        errors = [(p, f.exception()) for p, f in zip(todo, futures) if f.status == "error"]
+        if errors:
+            p, e = errors[0]
+            raise _rild.RildError(f"{len(errors)} of {len(todo)} runs failed; first, run {p['index']} "
+                                  f"({p['run']['record']} × {p['run']['scale']} · {p['run']['controller']}): {e}")
+        if not ida:
+            break
     return frame(rows(text, out_dir))
+
+
+def fragility(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> Any:
+    """An IDA's lognormal fragilities from the rows in ``out_dir``, fitted by the same Rust code as
+    ``cargo xtask sweep``'s ``fragility.csv``: a DataFrame, one row per limit state × controller
+    (``median_pga_g``, ``beta``, ``n``, ``n_censored``; ``note`` says why a fit is missing). Its
+    ``attrs`` hold ``intensity_measure`` and ``capacities`` (per limit state, controller and record)."""
+    import pandas as pd
+
+    result = json.loads(_rild.sweep_fragility(spec_text(spec), json.dumps(_disk_rows(out_dir))))
+    table = pd.DataFrame(result["fits"])
+    table.attrs["intensity_measure"] = result["intensity_measure"]
+    table.attrs["capacities"] = result["capacities"]
+    return table

@@ -109,3 +109,42 @@ def test_a_failing_run_is_reported_with_its_rust_message(tmp_path):
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as client:
         with pytest.raises(rild.RildError, match="no-such-record"):
             rild.sweep.dask_sweep(spec, client, str(tmp_path))
+
+
+#: A small IDA (two curves of four runs at 1 kHz): hunt, bracket and fill, wave by wave.
+IDA = {"study": "base-isolated", "set": ["dt_s=0.001"],
+       "ida": {"records": ["northridge-sylmar-ns", "hachinohe-ns"], "controllers": ["cfb"],
+               "first_scale": 0.1, "step": 0.2, "max_scale": 1.0, "resolution": 0.05, "runs_per_curve": 4,
+               "limit": {"column": "peak_drift_m", "value": 0.06},
+               "limit_states": [{"name": "drift 6 cm", "column": "peak_drift_m", "value": 0.06},
+                                {"name": "drift 3 cm", "column": "peak_drift_m", "value": 0.03}]}}
+
+
+def test_an_ida_on_dask_equals_the_cli_wave_by_wave_and_fits_the_same_fragilities(cli, tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    spec_file = tmp_path / "ida-test.ron"
+    spec_file.write_text(rild.sweep.to_ron(IDA))
+    cli_out = tmp_path / "cli"
+    cli("sweep", str(spec_file), "--out", str(cli_out), "--no-timeseries", "--jobs", "2")
+    cli_rows = read_csv(cli_out / "results.csv")
+    assert rild.sweep.is_ida(IDA) and rild.sweep.expand(IDA) == []
+    first = rild.sweep.pending(IDA, str(tmp_path / "dask"))
+    assert [p["run"]["scale"] for p in first] == [0.1, 0.1], "one run per curve in a wave"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        frame = rild.sweep.dask_sweep(IDA, client, str(tmp_path / "dask"))
+    same_rows(frame, cli_rows)
+    assert len(frame) == 8 and rild.sweep.pending(IDA, str(tmp_path / "dask")) == []
+    assert rild.sweep.pending(IDA, str(cli_out)) == []
+    table = rild.sweep.fragility(IDA, str(cli_out))
+    with open(cli_out / "fragility.csv", newline="") as f:
+        want = list(csv.DictReader(f))
+    assert len(table) == len(want) == 2
+    for (_, got), row in zip(table.iterrows(), want):
+        assert (got["limit_state"], got["controller"], int(got["n"])) == (row["limit_state"], row["controller"], int(row["n"]))
+        for name in ("median_pga_g", "beta"):
+            if row[name] == "":
+                assert got[name] is None or np.isnan(got[name]), name
+            else:
+                assert float(got[name]) == pytest.approx(float(row[name]), rel=REL), name
+    assert "PGA" in table.attrs["intensity_measure"]

@@ -1,7 +1,9 @@
 //! `cargo xtask sweep SPEC.ron [--out DIR] [--jobs N] [--no-timeseries]`: the runs of a sweep
 //! file in parallel (rild_studies::sweep), resuming from what `--out` holds, with a progress
 //! bar; one row per run in `results.csv`, and its numeric columns in `results.npy`
-//! (named in `results.json`).
+//! (named in `results.json`). An `ida` sweep file runs wave by wave (hunt and fill) and writes
+//! its curves, capacities and lognormal fragilities beside the tables (`ida.json`,
+//! `fragility.json`, `fragility.csv`, `ida-curves.svg`, `fragility.svg`).
 
 use std::path::PathBuf;
 
@@ -11,8 +13,8 @@ use rild_study_kit::Observer;
 /// Arguments of `sweep`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Sweep file (RON): `study`, shared `set` overrides, a `grid` and/or a list of `runs`
-    /// (fixtures/sweeps/ has examples).
+    /// Sweep file (RON): `study`, shared `set` overrides, a `grid` and/or a list of `runs`, or
+    /// an `ida` block (fixtures/sweeps/ has examples; docs/python.md describes them).
     pub spec: PathBuf,
     /// Output folder; default `target/rild/sweep/<file stem>`.
     #[arg(long)]
@@ -86,6 +88,10 @@ pub fn run(args: &Args) -> crate::Result {
         report.tables[1].display(),
         report.tables[2].display(),
     ))?;
+    if !report.ida_files.is_empty() {
+        let files: Vec<String> = report.ida_files.iter().map(|p| p.display().to_string()).collect();
+        crate::print_out(&format!("IDA: wrote {}\n", files.join(", ")))?;
+    }
     if report.failed.is_empty() {
         Ok(())
     } else {

@@ -153,6 +153,53 @@ fn sweep_run(py: Python<'_>, spec: &str, run: &str, out_dir: PathBuf) -> PyResul
     serde_json::to_string(&row).map_err(err)
 }
 
+/// The next wave of an IDA sweep given the rows done so far (JSON: an array of rows, each an
+/// object or `[name, value]` pairs; rows of other runs are ignored): `(index, id, run as JSON)`
+/// each, at most one per unfinished curve; empty when every curve is done.
+#[pyfunction]
+fn sweep_next(spec: &str, rows_json: &str) -> PyResult<Vec<(usize, String, String)>> {
+    let spec = parse_spec(spec)?;
+    let rows = sweep::ida::rows_from_json(rows_json).map_err(|e| study_err(&e))?;
+    sweep::ida::next_wave(&spec, &rows)
+        .map_err(|e| study_err(&e))?
+        .into_iter()
+        .map(|p| Ok((p.index, p.id, serde_json::to_string(&p.run).map_err(err)?)))
+        .collect()
+}
+
+/// An IDA's curves replayed from `rows_json` (as [`sweep_next`]): the done runs' `(index, id)`
+/// in curve order.
+#[pyfunction]
+fn sweep_ida_runs(spec: &str, rows_json: &str) -> PyResult<Vec<(usize, String)>> {
+    let spec = parse_spec(spec)?;
+    let rows = sweep::ida::rows_from_json(rows_json).map_err(|e| study_err(&e))?;
+    let by_id = sweep::ida::rows_by_id(&rows);
+    let curves =
+        sweep::ida::trace(&spec, &mut |id| by_id.get(id).map(|r| (*r).clone())).map_err(|e| study_err(&e))?;
+    Ok(curves.iter().flat_map(|c| &c.done).map(|(p, _)| (p.index, p.id.clone())).collect())
+}
+
+/// An IDA's capacities and lognormal fits from `rows_json` (as [`sweep_next`]): the JSON of
+/// `fragility.json` with the capacities of `ida.json` added, the same fit `cargo xtask sweep` writes.
+#[pyfunction]
+fn sweep_fragility(py: Python<'_>, spec: &str, rows_json: &str) -> PyResult<String> {
+    let spec = parse_spec(spec)?;
+    let rows = sweep::ida::rows_from_json(rows_json).map_err(|e| study_err(&e))?;
+    let by_id = sweep::ida::rows_by_id(&rows);
+    let curves =
+        sweep::ida::trace(&spec, &mut |id| by_id.get(id).map(|r| (*r).clone())).map_err(|e| study_err(&e))?;
+    let analysis = py.detach(|| sweep::ida_out::analysis(&spec, &curves)).map_err(|e| study_err(&e))?;
+    let mut out = sweep::ida_out::fragility_json(&analysis);
+    out["capacities"] = analysis.ida_json["capacities"].clone();
+    serde_json::to_string(&out).map_err(err)
+}
+
+/// Whether a sweep (RON text) is an IDA (`"ida"`) or a grid and list of runs (`"runs"`).
+#[pyfunction]
+fn sweep_kind(spec: &str) -> PyResult<&'static str> {
+    Ok(if parse_spec(spec)?.ida.is_some() { "ida" } else { "runs" })
+}
+
 /// Every study `run_study` knows, with its one-line description, in the registry's order.
 #[pyfunction]
 fn study_list() -> Vec<(&'static str, &'static str)> {
@@ -169,6 +216,10 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_study, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_expand, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_next, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_ida_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_fragility, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_kind, m)?)?;
     m.add_function(wrap_pyfunction!(study_names, m)?)?;
     m.add_function(wrap_pyfunction!(study_list, m)?)?;
     Ok(())

@@ -4,9 +4,17 @@
 //! skips every run whose `runs/<id>/row.json` exists (so a stopped sweep resumes), and writes
 //! one row per run to `results.csv` and `results.npy` ([`table`]).
 //!
+//! An `ida` sweep ([`ida`]) is planned wave by wave instead: each wave is the next run of every
+//! unfinished curve, run in parallel, until every curve is done; rows on disk count as done, so
+//! it resumes the same way. Beside the tables it writes `ida.json`, `fragility.json`,
+//! `fragility.csv`, `ida-curves.svg` and `fragility.svg` ([`ida_out`]).
+//!
 //! A row holds the run's parameters, its wall time, the controller's `summary.json` metrics,
 //! the roof's peak absolute acceleration and the noncausal reference's peaks (`ref_*`).
 
+pub mod fragility;
+pub mod ida;
+pub mod ida_out;
 pub mod spec;
 pub mod table;
 
@@ -46,6 +54,8 @@ pub struct SweepReport {
     pub failed: Vec<(PlannedRun, String)>,
     /// The table files written: `results.csv`, `results.npy`, `results.json`.
     pub tables: [PathBuf; 3],
+    /// An IDA's own files ([`ida_out::write_outputs`]); empty for other sweeps.
+    pub ida_files: Vec<PathBuf>,
 }
 
 /// Runs `spec`, resuming from what `options.out_dir` holds, the pending runs in parallel on
@@ -65,6 +75,9 @@ pub fn run_sweep(
     let spec_text = ron::ser::to_string_pretty(spec, ron::ser::PrettyConfig::new())
         .map_err(|e| StudyError::Scenario { path: "sweep".into(), message: e.to_string() })?;
     write_text(&options.out_dir.join("sweep.ron"), &(spec_text + "\n"))?;
+    if spec.ida.is_some() {
+        return run_ida(spec, options, &runs_dir, observer);
+    }
     let pending: Vec<&PlannedRun> =
         planned.iter().filter(|p| read_row(&row_path(&runs_dir, p)).is_none()).collect();
     let skipped = planned.len() - pending.len();
@@ -92,14 +105,82 @@ pub fn run_sweep(
             rows.push(row);
         }
     }
-    let tables = [
-        options.out_dir.join("results.csv"),
-        options.out_dir.join("results.npy"),
-        options.out_dir.join("results.json"),
-    ];
-    table::write_csv(&tables[0], &rows)?;
-    table::write_npy(&tables[1], &tables[2], &rows)?;
-    Ok(SweepReport { rows, skipped, failed, tables })
+    let tables = write_tables(&options.out_dir, &rows)?;
+    Ok(SweepReport { rows, skipped, failed, tables, ida_files: Vec::new() })
+}
+
+fn write_tables(out_dir: &Path, rows: &[Row]) -> Result<[PathBuf; 3], StudyError> {
+    let tables = [out_dir.join("results.csv"), out_dir.join("results.npy"), out_dir.join("results.json")];
+    table::write_csv(&tables[0], rows)?;
+    table::write_npy(&tables[1], &tables[2], rows)?;
+    Ok(tables)
+}
+
+/// [`run_sweep`] of an IDA: waves until every curve is done or its next run failed (a failed
+/// run is not retried in this call: its curve stops there).
+fn run_ida(
+    spec: &SweepSpec,
+    options: &SweepOptions,
+    runs_dir: &Path,
+    observer: &dyn Observer,
+) -> Result<SweepReport, StudyError> {
+    let mut known: std::collections::HashMap<String, Row> = std::collections::HashMap::new();
+    let lookup = |known: &mut std::collections::HashMap<String, Row>, id: &str| {
+        if let Some(row) = known.get(id) {
+            return Some(row.clone());
+        }
+        let row = read_row(&runs_dir.join(id).join("row.json"))?;
+        known.insert(id.to_owned(), row.clone());
+        Some(row)
+    };
+    let mut failed: Vec<(PlannedRun, String)> = Vec::new();
+    let mut first = true;
+    let mut skipped = 0;
+    let curves = loop {
+        let curves = ida::trace(spec, &mut |id| lookup(&mut known, id))?;
+        if first {
+            skipped = curves.iter().map(|c| c.done.len()).sum();
+            if skipped > 0 {
+                observer.report(&format!("resuming: {skipped} runs of the IDA already have their row"));
+            }
+            first = false;
+        }
+        let wave: Vec<PlannedRun> = curves
+            .iter()
+            .filter_map(|c| c.next.clone())
+            .filter(|p| !failed.iter().any(|(f, _)| f.id == p.id))
+            .collect();
+        if wave.is_empty() {
+            break curves;
+        }
+        let outcomes = map_with_progress(&wave, 1, "runs", observer, |p, _| {
+            run_planned(spec, p, runs_dir, options.keep_timeseries)
+        });
+        for (p, outcome) in wave.into_iter().zip(outcomes) {
+            // A row is read back from its row.json in the next trace (not taken from memory), so
+            // a resumed sweep sees the same numbers: JSON floats read back may differ in the last ulp.
+            match outcome {
+                Ok(_) => {}
+                Err(e) => {
+                    let r = &p.run;
+                    observer.report(&format!(
+                        "run {} ({} × {} · {}) failed: {e}; its curve stops there",
+                        p.index, r.record, r.scale, r.controller
+                    ));
+                    failed.push((p, e.to_string()));
+                }
+            }
+        }
+    };
+    let mut rows = Vec::new();
+    for (p, row) in curves.iter().flat_map(|c| &c.done) {
+        let mut row = row.clone();
+        row.insert(0, ("index".into(), json!(p.index)));
+        rows.push(row);
+    }
+    let tables = write_tables(&options.out_dir, &rows)?;
+    let ida_files = ida_out::write_outputs(spec, &curves, &options.out_dir)?;
+    Ok(SweepReport { rows, skipped, failed, tables, ida_files })
 }
 
 fn row_path(runs_dir: &Path, p: &PlannedRun) -> PathBuf {

@@ -36,6 +36,10 @@ pub struct SweepSpec {
     /// Runs listed one by one (after the grid's).
     #[serde(default)]
     pub runs: Vec<RunSpec>,
+    /// An incremental dynamic analysis planned wave by wave ([`super::ida`]), instead of a grid
+    /// and runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ida: Option<super::ida::Ida>,
 }
 
 /// A grid of runs; an empty `loss_factors` keeps the scenario's `η`.
@@ -113,12 +117,21 @@ impl SweepSpec {
             return Err(bad(format!("study `{}` is not one of {}", spec.study, sweepable.join(", "))));
         }
         spec.check_size().map_err(|e| bad(e.to_string()))?;
-        let runs = spec.expand();
-        if runs.is_empty() {
-            return Err(bad("the sweep has no runs: give a grid with no empty axis, or runs".into()));
-        }
         for s in &spec.set {
             Override::parse(s).map_err(|e| bad(format!("set: {e}")))?;
+        }
+        if let Some(ida) = &spec.ida {
+            if spec.grid.is_some() || !spec.runs.is_empty() {
+                return Err(bad(
+                    "an `ida` block plans its own runs: give it without `grid` and `runs`".into()
+                ));
+            }
+            ida.check().map_err(bad)?;
+            return Ok(spec);
+        }
+        let runs = spec.expand();
+        if runs.is_empty() {
+            return Err(bad("the sweep has no runs: give a grid with no empty axis, runs, or an ida".into()));
         }
         for p in &runs {
             let r = &p.run;
@@ -154,8 +167,14 @@ impl SweepSpec {
         Ok(spec)
     }
 
-    /// The number of runs the sweep expands to (saturating), counted without expanding.
+    /// The number of runs the sweep expands to (saturating), counted without expanding; for an
+    /// IDA, its budget (curves × `runs_per_curve`).
     pub fn run_count(&self) -> u128 {
+        if let Some(ida) = &self.ida {
+            return (ida.records.len() as u128)
+                .saturating_mul(ida.controllers.len() as u128)
+                .saturating_mul(ida.runs_per_curve as u128);
+        }
         let grid = self.grid.as_ref().map_or(0, |g| {
             [
                 g.records.len(),
@@ -181,7 +200,8 @@ impl SweepSpec {
     }
 
     /// Every run, grid first (records outermost, then scales, loss factors, controllers and
-    /// override sets), then the list, each with its id.
+    /// override sets), then the list, each with its id. An IDA has none here: its runs are
+    /// planned wave by wave ([`super::ida::next_wave`]).
     pub fn expand(&self) -> Vec<PlannedRun> {
         let mut runs = Vec::new();
         if let Some(g) = &self.grid {

@@ -11,8 +11,10 @@ use std::fmt::Write as _;
 
 mod bar;
 mod heatmap;
+mod marks;
 pub use bar::{BarPanel, bar_charts};
 pub use heatmap::{Heatmap, heatmap};
+pub use marks::{Marks, render_grid_marked};
 
 /// One line on a chart.
 #[derive(Clone, Debug)]
@@ -213,14 +215,29 @@ fn legend_width(charts: &[Chart<'_>]) -> f64 {
 /// Draws one panel with its top-left corner at (`left`, `top`); `clip_id` names its clip path
 /// (unique in the document).
 fn draw_panel(svg: &mut String, chart: &Chart<'_>, left: f64, top: f64, clip_id: &str, log_x: bool) {
+    draw_marked_panel(svg, chart, &[], (left, top), clip_id, log_x);
+}
+
+/// [`draw_panel`] with `marks` drawn over the lines; they count in the axes' bounds.
+fn draw_marked_panel(
+    svg: &mut String,
+    chart: &Chart<'_>,
+    marks: &[Marks<'_>],
+    (left, top): (f64, f64),
+    clip_id: &str,
+    log_x: bool,
+) {
     let plot_w = PLOT_W;
     let plot_h = PANEL_H - MARGIN_T - MARGIN_B;
     let (x0, y0) = (left + MARGIN_L, top + MARGIN_T);
-    let reduced: Vec<Vec<(f64, f64)>> = chart.series.iter().map(|s| reduce_in(s, chart.x_range)).collect();
+    let mut reduced: Vec<Vec<(f64, f64)>> =
+        chart.series.iter().map(|s| reduce_in(s, chart.x_range)).collect();
+    reduced.push(marks::points(marks));
     let (xlo, xhi) =
         chart.x_range.or_else(|| bounds(reduced.iter().flatten().map(|p| p.0))).unwrap_or((0.0, 1.0));
     let in_range = |p: &&(f64, f64)| p.0 >= xlo && p.0 <= xhi;
     let (ylo, yhi) = bounds(reduced.iter().flatten().filter(in_range).map(|p| p.1)).unwrap_or((-1.0, 1.0));
+    reduced.pop();
     let pad = 0.05 * (yhi - ylo);
     let (ylo, yhi) = (ylo - pad, yhi + pad);
     let sx = |x: f64| x0 + (x - xlo) / (xhi - xlo) * plot_w;
@@ -299,6 +316,8 @@ fn draw_panel(svg: &mut String, chart: &Chart<'_>, left: f64, top: f64, clip_id:
             escape(&series.label)
         );
     }
+    let legend = (x0 + plot_w + 10.0, y0 + 12.0 + 16.0 * chart.series.len() as f64);
+    marks::draw(svg, marks, (&sx, &sy), clip_id, legend);
 }
 
 /// A horizontal grid line across the plot at `y` with its label left of the axis.

@@ -96,7 +96,7 @@ pub fn fit_normal_censored(y: &[f64], censored: &[f64]) -> Result<(f64, f64), St
     let n = (y.len() + censored.len()) as f64;
     let mean = y.iter().sum::<f64>() / y.len() as f64;
     let var = y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / y.len() as f64;
-    if !(var > 0.0) {
+    if !(var.is_finite() && var > 0.0) {
         return Err(format!("the {} uncensored capacities are equal: no dispersion to fit", y.len()));
     }
     let (mut mu, mut sigma) = (mean, var.sqrt());
@@ -171,9 +171,9 @@ pub fn analyse(
                 let Some((scale, is_censored)) = at else { continue };
                 let pga_g = scale * pga_g_at_unit_scale(&curve.record)?;
                 if is_censored {
-                    censored.push(pga_g.ln())
+                    censored.push(pga_g.ln());
                 } else {
-                    y.push(pga_g.ln())
+                    y.push(pga_g.ln());
                 }
                 capacities.push(Capacity {
                     limit_state: state.name.clone(),

@@ -1,7 +1,8 @@
 //! The sweep file (RON): a study, edits shared by every run, and the runs as a grid (every
 //! combination of records × scales × loss factors × controllers × override sets) and/or a
-//! list. Each run gets an id derived from everything that defines it, so a resumed sweep
-//! recognises the runs it has done even after the file gained or reordered runs.
+//! list, or an IDA ([`super::ida`]: curves planned wave by wave). Each run gets an id derived
+//! from everything that defines it, so a resumed sweep recognises the runs it has done even
+//! after the file gained or reordered runs.
 
 use std::path::{Path, PathBuf};
 

@@ -132,6 +132,7 @@ fn bad_ida_blocks_are_refused_naming_the_field() {
         ("max_scale: 2.0", "max_scale: 0.05", "ida.max_scale = 0.05 is below ida.first_scale = 0.1"),
         ("resolution: 0.01", "resolution: 0.00001", "ida.resolution = 0.00001"),
         ("runs_per_curve: 12", "runs_per_curve: 0", "ida.runs_per_curve = 0"),
+        ("max_scale: 2.0,", "max_scale: 2.0, step: 0.00001,", "ida.step = 0.00001 must be ≥ 0.0001"),
         (r#"controllers: ["cfb"]"#, "controllers: []", "ida.controllers is empty"),
         (r#"controllers: ["cfb"]"#, r#"controllers: ["cfb", "cfb"]"#, "ida.controllers[1]"),
         ("value: 0.002", "value: inf", "ida.limit.value = inf"),

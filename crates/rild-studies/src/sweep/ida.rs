@@ -27,7 +27,7 @@ pub struct Ida {
     /// Scale of each curve's first run.
     #[serde(default = "default_first_scale")]
     pub first_scale: f64,
-    /// First hunting step (scale units).
+    /// First hunting step (scale units, at least 1e-4).
     #[serde(default = "default_step")]
     pub step: f64,
     /// What each hunting step adds to the one before (scale units).
@@ -120,6 +120,12 @@ impl Ida {
         positive("max_scale", self.max_scale)?;
         if !(self.step_increase.is_finite() && self.step_increase >= 0.0) {
             return Err(format!("ida.step_increase = {} must be finite and ≥ 0", self.step_increase));
+        }
+        if self.step < MIN_RESOLUTION {
+            return Err(format!(
+                "ida.step = {} must be ≥ {MIN_RESOLUTION}: hunting scales are rounded to 4 decimals",
+                self.step
+            ));
         }
         if round4(self.first_scale) <= 0.0 {
             return Err(format!("ida.first_scale = {} rounds to 0 at 4 decimals", self.first_scale));

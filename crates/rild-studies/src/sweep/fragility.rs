@@ -55,11 +55,13 @@ pub struct Fit {
     pub note: String,
 }
 
-/// Where `points` (`(scale, row)` sorted by scale) first pass `column > value` (or stop):
+/// Where `points` (`(scale, row)` sorted by scale) first pass `column > value`:
 /// `(scale, censored)`. The capacity is interpolated linearly in the column between the run
-/// before and the run passing (from zero response at zero scale below the first run); a
-/// stopped run whose column does not exceed the value gives its own scale (the bracket's top).
-/// Never passed: the largest scale, censored.
+/// before and the run passing (from zero response at zero scale below the first run). A run
+/// that stopped with its column not above the value ended for another reason (a device's end
+/// stops, a divergence limit) before this limit state was reached, so the capacity is only
+/// known to exceed the last scale that ran through: right-censored there (at the stopped run's
+/// own scale if it is the first). Never passed: the largest scale, censored.
 pub fn capacity_scale(
     points: &[(f64, &Row)],
     column: &str,
@@ -70,7 +72,7 @@ pub fn capacity_scale(
         if passes(row, column, value)? {
             let c = cell(row, column).unwrap_or(f64::NAN);
             if stopped(row) && !(c > value && c.is_finite()) {
-                return Ok(Some((scale, false)));
+                return Ok(Some((if below.0 > 0.0 { below.0 } else { scale }, true)));
             }
             let (s0, c0) = below;
             let t = if c > c0 { ((value - c0) / (c - c0)).clamp(0.0, 1.0) } else { 1.0 };
@@ -268,8 +270,10 @@ mod tests {
         );
         // Below the first run: from zero at zero scale.
         assert_eq!(capacity_scale(&[(0.2, &a)], "d", 0.005).unwrap(), Some((0.1, false)));
-        // A stopped run passes; its column below the value: its own scale.
-        assert_eq!(capacity_scale(&[(0.2, &a), (0.5, &c)], "d", 0.025).unwrap(), Some((0.5, false)));
+        // A run stopped below the value ended first: censored at the last scale that ran through.
+        assert_eq!(capacity_scale(&[(0.2, &a), (0.5, &c)], "d", 0.025).unwrap(), Some((0.2, true)));
+        // Stopped above it, the stop is the crossing, interpolated as any other.
+        assert_eq!(capacity_scale(&[(0.2, &a), (0.5, &c)], "d", 0.015).unwrap(), Some((0.35, false)));
         // Never passed: censored at the largest run.
         assert_eq!(capacity_scale(&[(0.2, &a), (0.4, &b)], "d", 0.05).unwrap(), Some((0.4, true)));
         assert!(capacity_scale(&[(0.2, &a)], "nope", 0.05).unwrap_err().contains("`nope`"));

@@ -206,7 +206,7 @@ fn curves_svg(ida: &Ida, curves: &[Curve], a: &Analysis) -> String {
                 .filter(|s| s.2 == controller)
                 .enumerate()
                 .map(|(i, s)| Marks {
-                    label: if i == 0 { "run stopped (counts as passed)".into() } else { String::new() },
+                    label: if i == 0 { "run stopped (ends the curve)".into() } else { String::new() },
                     x: &s.0,
                     y: &s.1,
                     color: 0,

@@ -157,7 +157,7 @@ fn per_run(args: &Args, repetitions: usize) -> crate::Result {
     } else {
         let f = |k: &str| report[k].as_f64().unwrap_or(f64::NAN);
         println!(
-            "base-isolated, {} under {} × {} ({} steps): loop alone {:.1} ms, whole run {:.1} ms (median of {repetitions}), {:.2}× the loop; load average {}",
+            "base-isolated, {} under {} × {} ({} steps): loop alone {:.1} ms, whole run {:.1} ms (median of {repetitions}), {:.2}× the loop; the first run (solving the references) {:.1} ms, {:.2}×; load average {}",
             report["controller"].as_str().unwrap_or_default(),
             args.record,
             args.scale,
@@ -165,6 +165,8 @@ fn per_run(args: &Args, repetitions: usize) -> crate::Result {
             f("loop_s") * 1e3,
             f("run_s") * 1e3,
             f("run_over_loop"),
+            f("run_first_s") * 1e3,
+            f("run_first_over_loop"),
             report["load_average_1min"].as_f64().map_or("unknown".to_owned(), |l| format!("{l:.2}"))
         );
     }
@@ -195,6 +197,9 @@ fn per_run_report(args: &Args, repetitions: usize) -> crate::Result<serde_json::
         std::hint::black_box(entry.run(&invocation, &ctx)?);
         run_s.push(start.elapsed().as_secs_f64());
     }
+    // The first run also solves the record's references (the later ones find them in the
+    // process's cache, as the runs of a sweep sharing the record do) and plans its FFTs.
+    let run_first_s = run_s.first().copied().unwrap_or(f64::NAN);
     let (loop_s, run_s) = (median(loop_s), median(run_s));
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     let load_1min: Option<f64> = load.split_whitespace().next().and_then(|l| l.parse().ok());
@@ -208,6 +213,8 @@ fn per_run_report(args: &Args, repetitions: usize) -> crate::Result<serde_json::
         "loop_s": loop_s,
         "run_s": run_s,
         "run_over_loop": run_s / loop_s,
+        "run_first_s": run_first_s,
+        "run_first_over_loop": run_first_s / loop_s,
         "load_average_1min": load_1min,
     }))
 }

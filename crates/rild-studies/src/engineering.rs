@@ -129,6 +129,52 @@ pub struct Engineering {
     pub history: EnergyHistory,
 }
 
+impl Engineering {
+    /// What a linear response to the ground motion times `scale` (> 0) holds, from this one's:
+    /// peaks, envelopes, shears and spectra scale by `scale`, energies by `scale²`, the balance
+    /// error not at all (the reference cache, `crate::reference`).
+    #[must_use]
+    pub fn scaled(&self, scale: f64) -> Self {
+        let (s, s2) = (scale, scale * scale);
+        let times = |v: &[f64], k: f64| v.iter().map(|x| x * k).collect::<Vec<f64>>();
+        let e = &self.energy;
+        let env = &self.envelopes;
+        let h = &self.history;
+        Self {
+            energy: Energy {
+                input_j: e.input_j * s2,
+                inherent_damping_j: e.inherent_damping_j * s2,
+                devices_j: times(&e.devices_j, s2),
+                stored_end_j: e.stored_end_j * s2,
+                coupling_j: e.coupling_j.map(|c| c * s2),
+                nonlinear_stories_j: e.nonlinear_stories_j.map(|w| w * s2),
+                balance_error: e.balance_error,
+            },
+            envelopes: Envelopes {
+                story_drift_m: times(&env.story_drift_m, s),
+                story_drift_ratio: env.story_drift_ratio.iter().map(|r| r.map(|r| r * s)).collect(),
+                floor_accel_m_per_s2: times(&env.floor_accel_m_per_s2, s),
+                story_shear_n: times(&env.story_shear_n, s),
+            },
+            base_shear: BaseShear {
+                peak_n: self.base_shear.peak_n * s,
+                coefficient: self.base_shear.coefficient * s,
+            },
+            floor_spectra: FloorSpectra {
+                psa_m_per_s2: self.floor_spectra.psa_m_per_s2.iter().map(|p| times(p, s)).collect(),
+                ..self.floor_spectra.clone()
+            },
+            history: EnergyHistory {
+                input_j: times(&h.input_j, s2),
+                inherent_damping_j: times(&h.inherent_damping_j, s2),
+                devices_j: times(&h.devices_j, s2),
+                stored_j: times(&h.stored_j, s2),
+                coupling_j: times(&h.coupling_j, s2),
+            },
+        }
+    }
+}
+
 /// One block of a run's histories, sample-aligned: the ground acceleration, every DOF's
 /// displacement, velocity and absolute acceleration, and each device link's force as the
 /// structure felt it.

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use rild_rths::interlock::Limit;
 use rild_study_kit::outputs::{write_json, write_text};
-use rild_study_kit::records::{load_ground_motion, record_folder, suspicious};
+use rild_study_kit::records::{record_folder, suspicious};
 use rild_study_kit::study::pretty_json;
 use rild_study_kit::{Context, Edits, Observer, Outcome, RecordChoice, SweepRow, scenario_to_ron};
 use serde_json::{Value, json};
@@ -242,7 +242,7 @@ fn run_record<E: Experiment>(
         loss_factor: shared.loss_factor,
         keep_floors: &keep,
     };
-    let (ground, scale, warnings) = load_scaled(config, record, &reference_spec)?;
+    let (ground, unit, scale, warnings) = load_scaled(config, record, &reference_spec)?;
     for w in &warnings {
         ctx.observer.warn(w);
     }
@@ -252,9 +252,10 @@ fn run_record<E: Experiment>(
         damping_ratio: config.spectrum_damping_ratio(),
         history_every: shared.csv_decimation,
     };
-    let reference = noncausal(&reference_spec, &ground, shared.dt_s, Some(engineering))?;
+    let reference = noncausal(&reference_spec, &unit, scale, shared.dt_s, Some(engineering))?;
     let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
-    let cfb = causal_filter(&reference_spec, shared.cfb_frequency_hz, &ground, shared.dt_s)?;
+    let cfb = causal_filter(&reference_spec, shared.cfb_frequency_hz, &unit, scale, shared.dt_s)?;
+    drop(unit);
     let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &metric_spec(config, p), None);
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let fault_windows = config.fault_windows()?;
@@ -505,13 +506,18 @@ fn check_budget<E: Experiment>(
 /// The record resampled to the loop step and scaled: by its `scale`, or by the scale that
 /// makes the reference's peak interface drift `scale_to_reference_drift_m` or its peak
 /// interface force `scale_to_reference_force_n` (the reference is linear: target / peak at
-/// scale 1, exact).
+/// scale 1, exact); with it the record at unit scale, which the references are solved for.
 fn load_scaled<E: Experiment>(
     config: &E,
     record: &RecordChoice,
     reference: &ReferenceSpec<'_>,
-) -> Result<(Vec<f64>, f64, Vec<String>), StudyError> {
+) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<String>), StudyError> {
     let dt_s = config.shared().dt_s;
+    let err = |source| StudyError::Record { record: record.name.clone(), source };
+    // Read once, for the unit-scale record, the scaled one and the warnings.
+    let raw = rild_structures::GroundMotion::load(&record.name).map_err(err)?;
+    let at = |scale| rild_study_kit::records::ground_motion_of(raw.clone(), &record.name, scale, dt_s);
+    let unit = config.ground_motion(at(1.0)?)?;
     let target = match (record.scale_to_reference_drift_m, record.scale_to_reference_force_n) {
         (Some(d), _) => Some(("records.scale_to_reference_drift_m", d, Signal::Drift(reference.link))),
         (None, Some(f)) => Some(("records.scale_to_reference_force_n", f, Signal::DeviceForce)),
@@ -520,8 +526,7 @@ fn load_scaled<E: Experiment>(
     let scale = match target {
         None => record.scale,
         Some((field, target, signal)) => {
-            let unit = config.ground_motion(load_ground_motion(&record.name, 1.0, dt_s)?)?;
-            let response = noncausal(reference, &unit, dt_s, None)?;
+            let response = noncausal(reference, &unit, 1.0, dt_s, None)?;
             let peak = rild_dsp::peak(response.get(signal)).unwrap_or(0.0);
             if !(peak > 0.0) {
                 return Err(StudyError::parameter(field, target, "the record produces no response to scale"));
@@ -529,10 +534,8 @@ fn load_scaled<E: Experiment>(
             target / peak
         }
     };
-    let err = |source| StudyError::Record { record: record.name.clone(), source };
-    let raw = rild_structures::GroundMotion::load(&record.name).map_err(err)?;
     let warnings = suspicious(&raw, scale, dt_s);
-    Ok((config.ground_motion(load_ground_motion(&record.name, scale, dt_s)?)?, scale, warnings))
+    Ok((config.ground_motion(at(scale)?)?, unit, scale, warnings))
 }
 
 fn header<E: Experiment>(

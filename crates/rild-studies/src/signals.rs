@@ -102,6 +102,38 @@ impl Signals {
         Self { series, floors: self.floors.clone(), engineering: self.engineering.clone() }
     }
 
+    /// What a linear response to the ground motion times `scale` (> 0) holds, from this one's:
+    /// every series and peak times `scale`, the engineering outputs by
+    /// [`crate::engineering::Engineering::scaled`].
+    #[must_use]
+    pub fn scaled(&self, scale: f64) -> Self {
+        let series = self.series.iter().map(|(k, v)| (*k, v.iter().map(|x| x * scale).collect())).collect();
+        let floors = self
+            .floors
+            .iter()
+            .map(|f| FloorPeaks {
+                floor: f.floor.clone(),
+                peak_displacement_m: f.peak_displacement_m * scale,
+                peak_drift_m: f.peak_drift_m * scale,
+                peak_abs_accel_m_per_s2: f.peak_abs_accel_m_per_s2 * scale,
+            })
+            .collect();
+        Self { series, floors, engineering: self.engineering.as_ref().map(|e| e.scaled(scale)) }
+    }
+
+    /// Bytes the series hold (what the reference cache counts against its bound).
+    pub fn series_bytes(&self) -> usize {
+        self.series.values().map(|v| v.len() * 8).sum::<usize>()
+            + self.engineering.as_ref().map_or(0, |e| {
+                let h = &e.history;
+                8 * (h.input_j.len()
+                    + h.inherent_damping_j.len()
+                    + h.devices_j.len()
+                    + h.stored_j.len()
+                    + h.coupling_j.len())
+            })
+    }
+
     /// Whether the controller asked for any force (passive runs and the reference do not).
     pub fn has_desired_force(&self) -> bool {
         self.get(Signal::DesiredForce).iter().any(|f| *f != 0.0)

@@ -101,7 +101,19 @@ pub fn suspicious(record: &GroundMotion, scale: f64, dt_s: f64) -> Vec<String> {
 pub fn load_ground_motion(name: &str, scale: f64, dt_s: f64) -> Result<Vec<f64>, StudyError> {
     crate::positive("scale", scale)?;
     let err = |source| StudyError::Record { record: name.to_owned(), source };
-    let record = GroundMotion::load(name).map_err(err)?;
+    ground_motion_of(GroundMotion::load(name).map_err(err)?, name, scale, dt_s)
+}
+
+/// [`load_ground_motion`] of a record already read (`name` for the errors), so that a caller
+/// needing it at several scales reads and parses the file once.
+pub fn ground_motion_of(
+    record: GroundMotion,
+    name: &str,
+    scale: f64,
+    dt_s: f64,
+) -> Result<Vec<f64>, StudyError> {
+    crate::positive("scale", scale)?;
+    let err = |source| StudyError::Record { record: name.to_owned(), source };
     let accel = record.scaled(scale).resampled(dt_s).map_err(err)?.acceleration_m_per_s2;
     check_peak(name, scale, &accel)?;
     Ok(accel)

@@ -3,6 +3,16 @@
 //! (`rild_structures::FrequencyDomainModel`). Every output comes from one call of the solver:
 //! the per-bin solve of the whole structure is its cost, and each output's history is the same
 //! whichever others are asked with it, so one call gives what several gave, bit for bit.
+//!
+//! The reference is linear in the ground motion, so it is solved once at unit scale and scaled
+//! ([`crate::signals::Signals::scaled`]); the unit solve is kept in a process-wide cache
+//! ([`cache`]) that the runs sharing a structure, a record and a step reuse, whatever their
+//! scale and controller. Every run goes through the scaling, cached or not, so a result does
+//! not depend on what ran before it in the process.
+
+mod cache;
+#[cfg(test)]
+mod tests;
 
 use rild_structures::{Element, ElementKind, FrequencyDomainModel, Output, Padding, Structure};
 
@@ -32,23 +42,24 @@ pub struct EngineeringSpec {
     pub history_every: usize,
 }
 
-/// The reference response to `ground_m_per_s2` sampled at `dt_s`: the interface drift, its
+/// The reference response to `scale` times `unit_ground_m_per_s2` sampled at `dt_s`: the interface drift, its
 /// velocity, the RILD force, the kept floors' absolute accelerations, and every floor's peaks;
 /// with `engineering`, also the energy balance, envelopes, base shear and floor spectra
 /// (every DOF's displacement, velocity and absolute acceleration and the ideal RILD force at the
 /// sample instants, the work summed by the trapezoidal rule).
 pub fn noncausal(
     spec: &ReferenceSpec<'_>,
-    ground_m_per_s2: &[f64],
+    unit_ground_m_per_s2: &[f64],
+    scale: f64,
     dt_s: f64,
     engineering: Option<EngineeringSpec>,
 ) -> Result<Signals, StudyError> {
     let rild = ElementKind::Rild { loss_factor: spec.loss_factor };
-    linear(
+    scaled(
         spec,
         rild,
         ("noncausal reference", "ideal RILD across the isolation story"),
-        (ground_m_per_s2, dt_s),
+        (unit_ground_m_per_s2, scale, dt_s),
         engineering,
     )
 }
@@ -60,20 +71,42 @@ pub fn noncausal(
 pub fn causal_filter(
     spec: &ReferenceSpec<'_>,
     filter_frequency_hz: f64,
-    ground_m_per_s2: &[f64],
+    unit_ground_m_per_s2: &[f64],
+    scale: f64,
     dt_s: f64,
 ) -> Result<Signals, StudyError> {
     let cfb = ElementKind::Cfb {
         loss_factor: spec.loss_factor,
         filter_frequency_rad_s: std::f64::consts::TAU * filter_frequency_hz,
     };
-    linear(
+    scaled(
         spec,
         cfb,
         ("CFB with ideal force", "CFB across the isolation story"),
-        (ground_m_per_s2, dt_s),
+        (unit_ground_m_per_s2, scale, dt_s),
         None,
     )
+}
+
+/// [`linear`] at unit scale, from the cache or solved and kept there, times `scale` (> 0).
+fn scaled(
+    spec: &ReferenceSpec<'_>,
+    kind: ElementKind,
+    contexts: (&'static str, &'static str),
+    (unit, scale, dt_s): (&[f64], f64, f64),
+    engineering: Option<EngineeringSpec>,
+) -> Result<Signals, StudyError> {
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(StudyError::parameter("scale", scale, "must be finite and positive"));
+    }
+    let key = cache::Key {
+        structure: format!("{:?}", spec.structure),
+        what: format!("{kind:?} on link {} keeping {:?} with {engineering:?}", spec.link, spec.keep_floors),
+        dt_bits: dt_s.to_bits(),
+        ground: unit.to_vec(),
+    };
+    let solved = cache::get_or_solve(key, || linear(spec, kind, contexts, (unit, dt_s), engineering))?;
+    Ok(solved.scaled(scale))
 }
 
 /// The frequency-domain response with one linear `kind` across the interface link, in one call

@@ -503,6 +503,10 @@ fn check_budget<E: Experiment>(
     Ok(())
 }
 
+/// What [`load_scaled`] gives: the record at the loop step and scale, at unit scale, the
+/// scale, and the warnings.
+type ScaledRecord = (Vec<f64>, Vec<f64>, f64, Vec<String>);
+
 /// The record resampled to the loop step and scaled: by its `scale`, or by the scale that
 /// makes the reference's peak interface drift `scale_to_reference_drift_m` or its peak
 /// interface force `scale_to_reference_force_n` (the reference is linear: target / peak at
@@ -511,7 +515,7 @@ fn load_scaled<E: Experiment>(
     config: &E,
     record: &RecordChoice,
     reference: &ReferenceSpec<'_>,
-) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<String>), StudyError> {
+) -> Result<ScaledRecord, StudyError> {
     let dt_s = config.shared().dt_s;
     let err = |source| StudyError::Record { record: record.name.clone(), source };
     // Read once, for the unit-scale record, the scaled one and the warnings.

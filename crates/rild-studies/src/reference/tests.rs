@@ -8,9 +8,9 @@ use crate::signals::{Signal, Signals};
 /// A 20 s ground motion at 100 Hz: three decaying sines (m/s²), not a record, so the test reads
 /// no file.
 fn ground(seed: f64) -> Vec<f64> {
-    (0..2000)
+    (0..2000_u32)
         .map(|k| {
-            let t = k as f64 * 0.01;
+            let t = f64::from(k) * 0.01;
             (-0.15 * t).exp()
                 * (1.3 * (2.1 * t + seed).sin() + 0.7 * (7.9 * t).sin() + 0.4 * (0.45 * t + 2.0 * seed).sin())
         })

@@ -164,6 +164,11 @@ impl Engineering {
                 story_drift_ratio: env.story_drift_ratio.iter().map(|r| r.map(|r| r * s)).collect(),
                 floor_accel_m_per_s2: times(&env.floor_accel_m_per_s2, s),
                 story_shear_n: times(&env.story_shear_n, s),
+                residual_story_drift_m: env.residual_story_drift_m.as_ref().map(|r| times(r, s)),
+                residual_story_drift_ratio: env
+                    .residual_story_drift_ratio
+                    .as_ref()
+                    .map(|r| r.iter().map(|r| r.map(|r| r * s)).collect()),
             },
             base_shear: BaseShear {
                 peak_n: self.base_shear.peak_n * s,

@@ -67,6 +67,19 @@ fn same_response(cached: &Signals, fresh: &Signals, signals: &[Signal]) {
             close(*x, *y, TOL, "drift ratio");
         }
     }
+    // A structure with yielding stories reports its residual drifts (the reference's own).
+    let (ra, rb) = (&a.envelopes.residual_story_drift_m, &b.envelopes.residual_story_drift_m);
+    assert_eq!(ra.is_some(), rb.is_some(), "residual drifts reported alike");
+    if let (Some(x), Some(y)) = (ra, rb) {
+        close_series(x, y, TOL, "residual drift");
+    }
+    let (ra, rb) = (&a.envelopes.residual_story_drift_ratio, &b.envelopes.residual_story_drift_ratio);
+    assert_eq!(ra.is_some(), rb.is_some(), "residual drift ratios reported alike");
+    for (x, y) in ra.iter().flatten().zip(rb.iter().flatten()) {
+        if let (Some(x), Some(y)) = (x, y) {
+            close(*x, *y, TOL, "residual drift ratio");
+        }
+    }
     close(a.base_shear.peak_n, b.base_shear.peak_n, TOL, "base shear");
     close(a.base_shear.coefficient, b.base_shear.coefficient, TOL, "base shear coefficient");
     assert_eq!(a.floor_spectra.periods_s, b.floor_spectra.periods_s);
@@ -95,8 +108,16 @@ const SIGNALS: [Signal; 5] = [
 
 #[test]
 fn the_scaled_cached_reference_is_a_fresh_solve_of_the_scaled_record() {
-    let (s, keep) = setting();
-    let spec = ReferenceSpec { structure: &s, link: 0, loss_factor: 0.35, keep_floors: &keep };
+    let (linear_building, keep) = setting();
+    // The building with yielding stories too: its reference is linear, its envelopes carry residuals.
+    let yielding = Structure::load("base-isolated-5story-nonlinear").unwrap();
+    for s in [&linear_building, &yielding] {
+        scaled_reference_is_fresh(s, &keep);
+    }
+}
+
+fn scaled_reference_is_fresh(s: &Structure, keep: &[usize]) {
+    let spec = ReferenceSpec { structure: s, link: 0, loss_factor: 0.35, keep_floors: keep };
     let engineering = Some(EngineeringSpec { damping_ratio: 0.05, history_every: 4 });
     let unit = ground(0.3);
     let rild = ElementKind::Rild { loss_factor: 0.35 };

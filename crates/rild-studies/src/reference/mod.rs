@@ -6,7 +6,7 @@
 //!
 //! The reference is linear in the ground motion, so it is solved once at unit scale and scaled
 //! ([`crate::signals::Signals::scaled`]); the unit solve is kept in a process-wide cache
-//! ([`cache`]) that the runs sharing a structure, a record and a step reuse, whatever their
+//! (`cache`) that the runs sharing a structure, a record and a step reuse, whatever their
 //! scale and controller. Every run goes through the scaling, cached or not, so a result does
 //! not depend on what ran before it in the process.
 

@@ -59,8 +59,9 @@ def spec_text(spec: str | os.PathLike | Mapping[str, Any]) -> str:
         return to_ron(spec)
     text = os.fspath(spec)
     if "\n" not in text and text.strip().endswith(".ron") and os.path.exists(text):
-        with open(text, encoding="utf-8") as f:
-            return f.read()
+        # Read by rild, as `cargo xtask sweep` reads it: a relative `scenario` is resolved
+        # against the file's folder (not the working directory), so the run ids agree too.
+        return _rild.sweep_read(text)
     return text
 
 

@@ -38,6 +38,16 @@ def same_rows(frame, cli_rows):
                 assert float(value) == pytest.approx(float(text), rel=REL, abs=0.0), name
 
 
+def test_a_relative_scenario_is_the_sweep_files_neighbour_not_the_working_directorys(tmp_path):
+    scenario = Path(__file__).resolve().parents[2] / "fixtures" / "scenarios" / "base-isolated.ron"
+    (tmp_path / "scen.ron").write_text(scenario.read_text())
+    (tmp_path / "sweep.ron").write_text(
+        '(study: "base-isolated", scenario: "scen.ron", runs: [(record: "hachinohe-ns", scale: 0.1, controller: "cfb")])')
+    text = rild.sweep.spec_text(str(tmp_path / "sweep.ron"))
+    assert str(tmp_path / "scen.ron") in text
+    assert len(rild.sweep.expand(str(tmp_path / "sweep.ron"))) == 1
+
+
 @pytest.fixture(scope="module")
 def cli_sweep(cli, tmp_path_factory):
     out = tmp_path_factory.mktemp("cli")

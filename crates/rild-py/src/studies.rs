@@ -130,6 +130,13 @@ fn parse_spec(text: &str) -> PyResult<SweepSpec> {
     SweepSpec::parse(text, Path::new("<sweep>")).map_err(|e| study_err(&e))
 }
 
+/// A sweep file read as `cargo xtask sweep` reads it (a relative `scenario` resolved against
+/// the file's folder), as RON text for the other sweep functions.
+#[pyfunction]
+fn sweep_read(path: PathBuf) -> PyResult<String> {
+    SweepSpec::read(&path).and_then(|s| s.to_text()).map_err(|e| study_err(&e))
+}
+
 /// The runs of a sweep (RON text): `(index, id, run as JSON)` each.
 #[pyfunction]
 fn sweep_expand(spec: &str) -> PyResult<Vec<(usize, String, String)>> {
@@ -220,6 +227,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_ida_runs, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_fragility, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_kind, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_read, m)?)?;
     m.add_function(wrap_pyfunction!(study_names, m)?)?;
     m.add_function(wrap_pyfunction!(study_list, m)?)?;
     Ok(())

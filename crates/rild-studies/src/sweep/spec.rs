@@ -92,6 +92,13 @@ pub struct PlannedRun {
 }
 
 impl SweepSpec {
+    /// The sweep as RON text (what `sweep.ron` holds): [`Self::parse`] reads it back, a
+    /// `scenario` as it was resolved.
+    pub fn to_text(&self) -> Result<String, StudyError> {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::new())
+            .map_err(|e| StudyError::Scenario { path: "sweep".into(), message: e.to_string() })
+    }
+
     /// Reads a sweep file; a relative `scenario` is resolved against the file's folder.
     pub fn read(path: &Path) -> Result<Self, StudyError> {
         let text = rild_structures::input::read_text(path)

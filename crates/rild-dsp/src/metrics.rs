@@ -10,6 +10,20 @@ fn same_length<T>(name: &'static str, y: &[T], len: usize) -> Result<(), ConfigE
     ConfigError::count(name, y.len(), len, len).map(|_| ())
 }
 
+/// `max(peak, x)` for a running peak that starts at zero, as a plain comparison: it compiles to
+/// one (vector) `max` instruction, where `f64::max` adds a NaN fix-up the compiler cannot drop.
+/// It gives `f64::max`'s value whenever `peak` is not NaN, which a peak started at zero never
+/// is: a NaN `x` leaves `peak` as it was.
+///
+/// ```
+/// use rild_dsp::metrics::running_peak;
+/// assert_eq!(running_peak(running_peak(0.0, 2.0), f64::NAN), 2.0);
+/// ```
+#[inline]
+pub fn running_peak<T: PartialOrd>(peak: T, x: T) -> T {
+    if x > peak { x } else { peak }
+}
+
 /// Peak `max|y|`.
 ///
 /// ```
@@ -20,7 +34,7 @@ pub fn peak<T: Real>(y: &[T]) -> Result<T, ConfigError> {
     // Eight running maxima, so the compiler can keep them in vector registers; a NaN sample is
     // passed over, as `max` would. The maximum does not depend on the order, so the result is
     // the same as one running `max`.
-    let larger = |m: T, v: T| if v > m { v } else { m };
+    let larger = running_peak::<T>;
     let mut lanes = [T::zero(); 8];
     let mut blocks = y.chunks_exact(lanes.len());
     for block in blocks.by_ref() {

@@ -8,6 +8,7 @@
 //! piecewise-linear input, whatever `Δt/T` (no stability or accuracy limit on the period).
 
 use crate::ConfigError;
+use crate::metrics::running_peak;
 
 /// Time histories of an SDOF oscillator under ground acceleration, starting at rest.
 #[derive(Clone, Debug, PartialEq)]
@@ -139,8 +140,8 @@ impl Group {
                 let v1 = phi[2][i] * u[i] + phi[3][i] * v[i] + g0[1][i] * previous + g1[1][i] * a;
                 u[i] = u1;
                 v[i] = v1;
-                pu[i] = pu[i].max(u1.abs());
-                pa[i] = pa[i].max((accel[0][i] * u1 + accel[1][i] * v1).abs());
+                pu[i] = running_peak(pu[i], u1.abs());
+                pa[i] = running_peak(pa[i], (accel[0][i] * u1 + accel[1][i] * v1).abs());
             }
             previous = a;
         }

@@ -4,6 +4,7 @@
 //! copy of them is held. The numerics are rild-structures' ([`EnergyAccumulator`], story
 //! shears) and rild-dsp's ([`SpectrumAccumulator`]); this module decides what feeds them.
 
+use rild_dsp::metrics::running_peak;
 use rild_dsp::offline::{SpectrumAccumulator, log_periods};
 use rild_structures::{EnergyAccumulator, Structure, WorkRule};
 use serde::Serialize;
@@ -212,20 +213,48 @@ pub struct Block<'a> {
 /// of each DOF and every DOF above it.
 type Scratch = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
+/// The floor spectra of an [`Accumulator`]: each floor's oscillators, fed every `every`-th
+/// sample of the absolute accelerations.
+#[derive(Clone, Debug, Default)]
+pub struct SpectraFeed {
+    spectra: Vec<SpectrumAccumulator>,
+    every: usize,
+    /// Samples pushed so far, at the loop's rate.
+    samples: usize,
+    /// One floor's acceleration at the spectra's rate, one block's worth.
+    decimated: Vec<f64>,
+}
+
+impl SpectraFeed {
+    /// The next `len` samples of each floor's absolute acceleration (m/s², base first; a floor
+    /// left out is not fed).
+    pub fn push(&mut self, acceleration: &[&[f64]], len: usize) {
+        let every = self.every.max(1);
+        // The first sample of the block on the spectra's time base.
+        let phase = (every - self.samples % every) % every;
+        for (spectrum, a) in self.spectra.iter_mut().zip(acceleration) {
+            self.decimated.clear();
+            self.decimated.extend(a.iter().skip(phase).step_by(every));
+            spectrum.push(&self.decimated);
+        }
+        self.samples += len;
+    }
+}
+
 /// Streams blocks into an [`Engineering`].
 pub struct Accumulator<'s> {
     structure: &'s Structure,
     /// `M` row-major, for the story shears.
     mass: Vec<f64>,
+    /// `M`'s diagonal where every off-diagonal term is zero (a lumped mass).
+    lumped_mass: Option<Vec<f64>>,
     /// Each link's `(upper, lower)` DOF.
     links: Vec<(usize, Option<usize>)>,
     energy: EnergyAccumulator,
-    spectra: Vec<SpectrumAccumulator>,
+    spectra: SpectraFeed,
     periods: Vec<f64>,
     first_mode_period_s: f64,
     damping_ratio: f64,
-    /// Each floor's acceleration at the spectra's rate, one block's worth.
-    decimated: Vec<f64>,
     drift: Vec<f64>,
     /// Each story's drift at the latest sample.
     last_drift: Vec<f64>,
@@ -262,9 +291,12 @@ impl<'s> Accumulator<'s> {
             crate::StudyError::parameter("spectrum_damping_ratio", damping_ratio, e.to_string())
         })?;
         let links = structure.links().len();
+        let mass: Vec<f64> = (0..n * n).map(|k| structure.mass()[(k / n, k % n)]).collect();
+        let lumped = (0..n * n).all(|k| k / n == k % n || mass[k] == 0.0);
         Ok(Self {
             structure,
-            mass: (0..n * n).map(|k| structure.mass()[(k / n, k % n)]).collect(),
+            lumped_mass: lumped.then(|| (0..n).map(|i| mass[i * n + i]).collect()),
+            mass,
             links: structure.links().iter().map(|l| (l.upper, l.lower)).collect(),
             // A loop's response stepped the stories' laws; the frequency-domain one is linear.
             energy: if rule == WorkRule::Held {
@@ -272,11 +304,14 @@ impl<'s> Accumulator<'s> {
             } else {
                 EnergyAccumulator::new(structure, device_links, rule, dt_s)
             },
-            spectra: vec![spectrum; n],
+            spectra: SpectraFeed {
+                spectra: vec![spectrum; n],
+                every: history_every,
+                ..SpectraFeed::default()
+            },
             periods,
             first_mode_period_s,
             damping_ratio,
-            decimated: Vec::new(),
             drift: vec![0.0; links],
             last_drift: vec![0.0; links],
             accel: vec![0.0; n],
@@ -300,40 +335,68 @@ impl<'s> Accumulator<'s> {
 
     /// The next block.
     pub fn push(&mut self, b: &Block<'_>) {
-        // The first sample of the block on the spectra's time base.
-        let phase = (self.history_every - self.samples % self.history_every) % self.history_every;
-        for (spectrum, a) in self.spectra.iter_mut().zip(b.acceleration) {
-            self.decimated.clear();
-            self.decimated.extend(a.iter().skip(phase).step_by(self.history_every));
-            spectrum.push(&self.decimated);
-        }
+        self.spectra.push(b.acceleration, b.ground.len());
+        self.push_without_spectra(b);
+    }
+
+    /// Takes the floor spectra out, to be fed on another thread ([`SpectraFeed::push`]) while
+    /// [`Self::push_without_spectra`] feeds the rest; [`Self::rejoin_spectra`] puts them back
+    /// before [`Self::finish`]: 64 oscillators per floor at the CSV rate, a large share of the work.
+    pub fn split_spectra(&mut self) -> SpectraFeed {
+        std::mem::take(&mut self.spectra)
+    }
+
+    /// Puts back what [`Self::split_spectra`] took.
+    pub fn rejoin_spectra(&mut self, spectra: SpectraFeed) {
+        self.spectra = spectra;
+    }
+
+    /// [`Self::push`] but for the floor spectra.
+    pub fn push_without_spectra(&mut self, b: &Block<'_>) {
         let at = |series: &[&[f64]], dof: usize, k: usize| {
             series.get(dof).and_then(|s| s.get(k)).copied().unwrap_or(0.0)
         };
         let n = self.accel.len();
         let (x, v, a, f, above) = &mut self.scratch;
+        let (accel, drift, last_drift, shear) =
+            (&mut self.accel[..], &mut self.drift[..], &mut self.last_drift[..], &mut self.shear[..]);
         for k in 0..b.ground.len() {
             for i in 0..n {
                 x[i] = at(b.displacement, i, k);
                 v[i] = at(b.velocity, i, k);
                 a[i] = at(b.acceleration, i, k);
-                self.accel[i] = self.accel[i].max(a[i].abs());
+                accel[i] = running_peak(accel[i], a[i].abs());
             }
             for (j, fj) in f.iter_mut().enumerate() {
                 *fj = at(b.forces, j, k);
             }
             self.energy.push(b.ground[k], x, v, f);
-            // `Structure::story_shears`' sums in its order, on the dense mass kept here.
+            // `Structure::story_shears`' sums in its order; with a lumped mass each row's sum is
+            // its one diagonal product (the zero products add nothing to a finite sum).
             let mut sum = 0.0;
-            for j in (0..n).rev() {
-                sum += self.mass[j * n..(j + 1) * n].iter().zip(a.iter()).map(|(m, a)| m * a).sum::<f64>();
-                above[j] = sum;
+            match &self.lumped_mass {
+                Some(m) => {
+                    for j in (0..n).rev() {
+                        sum += m[j] * a[j];
+                        above[j] = sum;
+                    }
+                }
+                None => {
+                    for j in (0..n).rev() {
+                        sum += self.mass[j * n..(j + 1) * n]
+                            .iter()
+                            .zip(a.iter())
+                            .map(|(m, a)| m * a)
+                            .sum::<f64>();
+                        above[j] = sum;
+                    }
+                }
             }
             for (l, &(upper, lower)) in self.links.iter().enumerate() {
                 let d = x[upper] - lower.map_or(0.0, |i| x[i]);
-                self.drift[l] = self.drift[l].max(d.abs());
-                self.last_drift[l] = d;
-                self.shear[l] = self.shear[l].max(above[upper].abs());
+                drift[l] = running_peak(drift[l], d.abs());
+                last_drift[l] = d;
+                shear[l] = running_peak(shear[l], above[upper].abs());
             }
             if self.samples.is_multiple_of(self.history_every) {
                 let t = self.energy.terms();
@@ -421,6 +484,7 @@ impl<'s> Accumulator<'s> {
                 sample_interval_s: self.spectrum_dt_s,
                 floors: s.dof_labels().to_vec(),
                 psa_m_per_s2: self
+                    .spectra
                     .spectra
                     .iter()
                     .map(|a| a.spectrum().pseudo_acceleration_m_per_s2)

@@ -5,34 +5,35 @@ use rild_structures::WorkRule;
 
 use crate::StudyError;
 use crate::case::Prepared;
-use crate::engineering::{Accumulator, Block, Engineering};
+use crate::engineering::{Accumulator, Block};
 
-/// The engineering outputs of an actuator-RTHS run from its recorder: the numerical
-/// substructure's histories (every DOF's displacement, velocity and absolute acceleration), the
-/// ground acceleration and the fed-back force (`devices` times the measured specimen force,
-/// held over each step), with `specimen_j` the energy the specimens dissipated on the
-/// actuator's motion.
-pub(super) fn of_actuator_run(
+/// The engineering outputs of an actuator-RTHS run from its recorder, to be finished with the
+/// energy the specimens dissipated on the actuator's motion (`Accumulator::finish`): the
+/// numerical substructure's histories (every DOF's displacement, velocity and absolute
+/// acceleration), the ground acceleration and the fed-back force (`devices` times the measured
+/// specimen force, held over each step).
+pub(super) fn of_actuator_run<'s>(
     r: &rild_rths::recorder::Recorder,
-    p: &Prepared,
+    p: &'s Prepared,
     devices: f64,
-    specimen_j: f64,
     dt_s: f64,
     damping_ratio: f64,
     history_every: usize,
-) -> Result<Engineering, StudyError> {
+) -> Result<Accumulator<'s>, StudyError> {
     let acc = Accumulator::new(&p.structure, &[p.link], WorkRule::Held, dt_s, damping_ratio, history_every)?;
     let force = rild_rths::channel::Channel::MeasuredForce;
-    Ok(accumulate(r, p, acc, force, devices, Inputs::Lagging).finish(Some(vec![specimen_j])))
+    Ok(accumulate(r, p, acc, force, devices, Inputs::Lagging))
 }
 
 /// Streams the recorder's histories into `acc`: every DOF's displacement, velocity and
 /// absolute acceleration, the ground acceleration and `scale` times channel `force_channel` as
-/// the device link's force. With `inputs_lead`, row `k` holds the ground acceleration and force
-/// applied over the step from `t_k` to `t_{k+1}` (the numerical loop's rows), while the
-/// accumulator's held work pairs the inputs of the step that ends at a sample with that sample:
-/// they are fed one sample late. A `continuous` force (a dashpot the integrator folds in, `c·v`
-/// at the row's own state) is never shifted.
+/// the device link's force. The floor spectra are fed on a second thread (rayon), from their
+/// own pass over the accelerations. With [`Inputs::Lead`], row `k` holds the ground
+/// acceleration and force applied over the step from `t_k` to `t_{k+1}` (the numerical loop's
+/// rows), while the accumulator's held work pairs the inputs of the step that ends at a sample
+/// with that sample: they are fed one sample late. A continuous force
+/// ([`Inputs::LeadContinuousForce`], a dashpot the integrator folds in, `c·v` at the row's own
+/// state) is never shifted.
 pub(super) fn accumulate<'s>(
     r: &rild_rths::recorder::Recorder,
     p: &'s Prepared,
@@ -48,39 +49,49 @@ pub(super) fn accumulate<'s>(
     wanted.extend((0..n).map(Channel::Displacement));
     wanted.extend((0..n).map(Channel::Velocity));
     wanted.extend((0..n).map(Channel::AbsoluteAcceleration));
+    let floors: Vec<Channel> = (0..n).map(Channel::AbsoluteAcceleration).collect();
+    let mut spectra = acc.split_spectra();
     let (mut force, mut ground) = (Vec::new(), Vec::new());
     // The previous block's last ground acceleration and force (at rest before the first).
     let (mut last_ground, mut last_force) = (0.0, 0.0);
-    r.for_each_block(&wanted, |block| {
-        let (head, dofs) = block.split_at(2);
-        force.clear();
-        ground.clear();
-        if inputs == Inputs::Lead || inputs == Inputs::LeadContinuousForce {
-            ground.push(last_ground);
-            ground.extend_from_slice(&head[0][..head[0].len().saturating_sub(1)]);
-            last_ground = head[0].last().copied().unwrap_or(last_ground);
-        } else {
-            ground.extend_from_slice(head[0]);
-        }
-        if inputs == Inputs::Lead {
-            force.push(last_force);
-            force.extend(head[1][..head[1].len().saturating_sub(1)].iter().map(|f| scale * f));
-            last_force = head[1].last().map_or(last_force, |f| scale * f);
-        } else {
-            force.extend(head[1].iter().map(|f| scale * f));
-        }
-        let (x, rest) = dofs.split_at(n);
-        let (v, a) = rest.split_at(n);
-        acc.push(&Block {
-            ground: &ground,
-            displacement: x,
-            velocity: v,
-            acceleration: a,
-            forces: &[&force],
-            coupling: &[],
-        });
-    });
+    let shift_ground = inputs == Inputs::Lead || inputs == Inputs::LeadContinuousForce;
+    let shift_force = inputs == Inputs::Lead;
+    rayon::join(
+        || r.for_each_block(&floors, |a| spectra.push(a, a.first().map_or(0, |a| a.len()))),
+        || {
+            r.for_each_block(&wanted, |block| {
+                let (head, dofs) = block.split_at(2);
+                fill(&mut ground, head[0], 1.0, shift_ground.then_some(&mut last_ground));
+                fill(&mut force, head[1], scale, shift_force.then_some(&mut last_force));
+                let (x, rest) = dofs.split_at(n);
+                let (v, a) = rest.split_at(n);
+                acc.push_without_spectra(&Block {
+                    ground: &ground,
+                    displacement: x,
+                    velocity: v,
+                    acceleration: a,
+                    forces: &[&force],
+                    coupling: &[],
+                });
+            });
+        },
+    );
+    acc.rejoin_spectra(spectra);
     acc
+}
+
+/// `out` = `scale` times `block`; with `last` (the sample before the block), one sample late:
+/// `last` first, and `last` becomes the block's final sample.
+fn fill(out: &mut Vec<f64>, block: &[f64], scale: f64, last: Option<&mut f64>) {
+    out.clear();
+    match last {
+        Some(last) => {
+            out.push(*last);
+            out.extend(block[..block.len().saturating_sub(1)].iter().map(|x| scale * x));
+            *last = block.last().map_or(*last, |x| scale * x);
+        }
+        None => out.extend(block.iter().map(|x| scale * x)),
+    }
 }
 
 /// Which sample of a recorder row the inputs belong to (see [`accumulate`]).

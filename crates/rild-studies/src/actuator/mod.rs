@@ -515,21 +515,26 @@ impl Experiment for ActuatorRthsConfig {
         let (stopped, latency) = drive(&mut sim, ground, paced, observer);
         let recorder = sim.into_recorder();
         let devices = self.device_count as f64;
-        let mut signals = signals_of(&recorder, p, devices);
+        // The signals and the engineering outputs read the recorder apart, so on two threads.
+        let (mut signals, engineering) = rayon::join(
+            || signals_of(&recorder, p, devices),
+            || {
+                engineering::of_actuator_run(
+                    &recorder,
+                    p,
+                    devices,
+                    self.dt_s,
+                    self.spectrum_damping_ratio,
+                    self.csv_decimation,
+                )
+            },
+        );
         let specimen_j = crate::metrics::dissipated_energy_j(
             signals.get(Signal::DeviceForce),
             signals.get(Signal::DriftVelocity(p.link)),
             self.dt_s,
         );
-        signals.engineering = Some(engineering::of_actuator_run(
-            &recorder,
-            p,
-            devices,
-            specimen_j,
-            self.dt_s,
-            self.spectrum_damping_ratio,
-            self.csv_decimation,
-        )?);
+        signals.engineering = Some(engineering?.finish(Some(vec![specimen_j])));
         Ok(CaseOutcome { signals, stopped, latency, calibrated: None })
     }
 

@@ -3,6 +3,10 @@
 //! and a reference element solve it once, not once per scale and controller. An entry is keyed
 //! by everything the solve reads, the unit-scale ground motion bit for bit; a thread asking for
 //! an entry another is solving waits for it rather than solving it twice.
+//!
+//! A solve must not use rayon: the callers are rayon workers (the runs of a sweep, a record's
+//! two references side by side), and one waiting inside a rayon join for its other half could
+//! take up a run that waits for the entry it is itself solving.
 
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 

@@ -200,9 +200,18 @@ fn run_record<E: Experiment>(
         damping_ratio: config.spectrum_damping_ratio(),
         history_every: shared.csv_decimation,
     };
-    let reference = noncausal(&reference_spec, &unit, scale, shared.dt_s, Some(engineering))?;
-    let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
-    let cfb = causal_filter(&reference_spec, shared.cfb_frequency_hz, &unit, scale, shared.dt_s)?;
+    // The two references are independent solves (the first run of a record solves both), and
+    // the CWT needs only the first: on two threads.
+    let (reference_and_ridge, cfb) = rayon::join(
+        || {
+            let reference = noncausal(&reference_spec, &unit, scale, shared.dt_s, Some(engineering))?;
+            let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
+            Ok::<_, StudyError>((reference, ridge))
+        },
+        || causal_filter(&reference_spec, shared.cfb_frequency_hz, &unit, scale, shared.dt_s),
+    );
+    let (reference, ridge) = reference_and_ridge?;
+    let cfb = cfb?;
     drop(unit);
     let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &metric_spec(config, p), None);
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };

@@ -13,6 +13,8 @@ use rild_studies::config::ControllerSpec;
 use rild_study_kit::records::load_ground_motion;
 use rild_study_kit::{Study as _, read_scenario};
 
+mod main_job;
+
 /// Options of `cargo xtask bench`.
 #[derive(ClapArgs)]
 pub struct Args {
@@ -36,6 +38,10 @@ pub struct Args {
     /// `--out`) against its loop alone, and print the medians and their ratio.
     #[arg(long)]
     per_run: bool,
+    /// Time instead the main job (`rths base-isolated`, every record and controller, with
+    /// figures) in a fresh process per repetition, against the sum of its loops' own times.
+    #[arg(long, conflicts_with = "per_run")]
+    main_job: bool,
     /// Output folder of the `--per-run` study runs (replaced by each repetition).
     #[arg(long, default_value = "target/rild/bench-per-run")]
     out: std::path::PathBuf,
@@ -62,10 +68,28 @@ pub fn run(args: &Args) -> crate::Result {
     if args.per_run {
         return per_run(args, repetitions);
     }
+    if args.main_job {
+        let report = main_job::report(repetitions)?;
+        if args.json {
+            println!("{report}");
+        } else {
+            let f = |k: &str| report[k].as_f64().unwrap_or(f64::NAN);
+            println!(
+                "rths base-isolated ({} cases): the job {:.2} s wall (median of {repetitions}, fresh processes), its loops alone {:.2} s summed, {:.2}× ({} threads, load average {})",
+                report["cases"],
+                f("job_s"),
+                f("loops_s"),
+                f("job_over_loops"),
+                report["threads"],
+                report["load_average_1min"].as_f64().map_or("unknown".to_owned(), |l| format!("{l:.2}"))
+            );
+        }
+        return Ok(());
+    }
     let Setting { config, spec: name, prepared, ag } = setting(args)?;
     let mut per_step_ns = Vec::with_capacity(repetitions);
     for _ in 0..repetitions {
-        per_step_ns.push(time_loop(&config, &prepared, &name, &ag)? * 1e9 / ag.len() as f64);
+        per_step_ns.push(timed_full_run(&config, &prepared, &name, &ag)? * 1e9 / ag.len() as f64);
     }
     per_step_ns.sort_by(f64::total_cmp);
     let median = per_step_ns[per_step_ns.len() / 2];
@@ -122,22 +146,36 @@ fn setting(args: &Args) -> crate::Result<Setting> {
 }
 
 /// Seconds of one run of the loop over the whole record, built outside the timed region
-/// (construction allocates, the loop does not); a run an interlock stops is an error.
+/// (construction allocates, the loop does not), and the interlock's trip if one stopped it.
 fn time_loop(
     config: &ActuatorRthsConfig,
     prepared: &Prepared,
     spec: &ControllerSpec,
     ag: &[f64],
-) -> crate::Result<f64> {
+) -> crate::Result<(f64, Option<String>)> {
     let mut sim = actuator::build_loop(config, prepared, spec, ag.len())?;
     let start = std::time::Instant::now();
     let outcome = full_run(&mut sim, ag);
     let elapsed = start.elapsed();
     std::hint::black_box(Recorder::len(sim.recorder()));
-    if let rild_rths::hybrid::Outcome::Stopped(trip) = outcome {
-        return Err(format!("the benchmark run was stopped: {trip}").into());
+    let trip = match outcome {
+        rild_rths::hybrid::Outcome::Stopped(trip) => Some(trip.to_string()),
+        rild_rths::hybrid::Outcome::Completed => None,
+    };
+    Ok((elapsed.as_secs_f64(), trip))
+}
+
+/// [`time_loop`] where a stopped run is an error (it would time part of the record).
+fn timed_full_run(
+    config: &ActuatorRthsConfig,
+    prepared: &Prepared,
+    spec: &ControllerSpec,
+    ag: &[f64],
+) -> crate::Result<f64> {
+    match time_loop(config, prepared, spec, ag)? {
+        (seconds, None) => Ok(seconds),
+        (_, Some(trip)) => Err(format!("the benchmark run was stopped: {trip}").into()),
     }
-    Ok(elapsed.as_secs_f64())
 }
 
 /// The median of `samples` (s), which is not empty.
@@ -188,7 +226,7 @@ fn per_run_report(args: &Args, repetitions: usize) -> crate::Result<serde_json::
     let options = rild_study_kit::RunOptions { figures: false, paced: None };
     let (mut loop_s, mut run_s) = (Vec::with_capacity(repetitions), Vec::with_capacity(repetitions));
     for _ in 0..repetitions {
-        loop_s.push(time_loop(&config, &prepared, &spec, &ag)?);
+        loop_s.push(timed_full_run(&config, &prepared, &spec, &ag)?);
         // A fresh `Output` each time: one refuses a folder it has already written.
         let output = rild_study_kit::Output::new(args.out.clone());
         let ctx =
@@ -275,6 +313,7 @@ mod tests {
             repetitions: 1,
             json: true,
             per_run: true,
+            main_job: false,
             out: dir.clone(),
         };
         let r = super::per_run_report(&args, 1).unwrap();

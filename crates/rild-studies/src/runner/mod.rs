@@ -167,11 +167,36 @@ struct LoadedRecord<'a> {
     ridge: crate::metrics::Ridge,
 }
 
-/// What every case of a record produced: one summary row each (the reference's first) and the
-/// kept signals.
+/// What the cases of a record read: the record, its ground motion at the loop step and the
+/// noncausal reference.
+struct CaseInputs<'a> {
+    record: &'a RecordChoice,
+    ground: &'a [f64],
+    reference: &'a Signals,
+}
+
+/// An adaptive case's frequency estimate (rad/s, loop rate) and the offline estimate on the
+/// reference drift, kept until the CWT ridge they are graded against is ready.
+type PendingTracking = (Vec<f64>, Vec<f64>);
+
+/// What every case of a record produced: one summary row each (the reference's first), the
+/// kept signals, and per case (after the reference's row) its pending frequency tracking.
 struct RecordRuns {
     rows: Vec<RunSummary>,
     cases: Vec<CaseSignals>,
+    tracking: Vec<Option<PendingTracking>>,
+}
+
+impl RecordRuns {
+    /// Grades each adaptive case's estimates against `ridge` into its row.
+    fn track(&mut self, ridge: &crate::metrics::Ridge, nominal_frequency_hz: f64) {
+        for (row, pending) in self.rows.iter_mut().skip(1).zip(self.tracking.drain(..)) {
+            if let Some((estimate, offline)) = pending {
+                row.frequency_tracking =
+                    Some(frequency_tracking(&estimate, &offline, ridge, nominal_frequency_hz));
+            }
+        }
+    }
 }
 
 /// One record of one variant: reference, every case, metrics, then the outputs.
@@ -200,23 +225,36 @@ fn run_record<E: Experiment>(
         damping_ratio: config.spectrum_damping_ratio(),
         history_every: shared.csv_decimation,
     };
-    // The two references are independent solves (the first run of a record solves both), and
-    // the CWT needs only the first: on two threads.
-    let (reference_and_ridge, cfb) = rayon::join(
-        || {
-            let reference = noncausal(&reference_spec, &unit, scale, shared.dt_s, Some(engineering))?;
-            let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground))?;
-            Ok::<_, StudyError>((reference, ridge))
-        },
+    // The two references are independent solves (the first run of a record solves both): on
+    // two threads.
+    let (reference, cfb) = rayon::join(
+        || noncausal(&reference_spec, &unit, scale, shared.dt_s, Some(engineering)),
         || causal_filter(&reference_spec, shared.cfb_frequency_hz, &unit, scale, shared.dt_s),
     );
-    let (reference, ridge) = reference_and_ridge?;
-    let cfb = cfb?;
+    let (reference, cfb) = (reference?, cfb?);
     drop(unit);
     let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &metric_spec(config, p), None);
-    let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let fault_windows = config.fault_windows()?;
-    let runs = run_cases(config, p, &loaded, &fault_windows, ctx)?;
+    // The CWT of the reference drift runs beside the cases (only the adaptive cases' tracking
+    // reads it, graded once both are done), but not beside paced cases, whose latencies it
+    // would disturb.
+    let inputs = CaseInputs { record, ground: &ground, reference: &reference };
+    let ridge_of = || cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground));
+    let (ridge, runs) = if ctx.options.paced.is_some() {
+        let ridge = ridge_of()?;
+        (Ok(ridge), run_cases(config, p, &inputs, &fault_windows, ctx))
+    } else {
+        let mut ridge = None;
+        let runs = rayon::in_place_scope(|scope| {
+            scope.spawn(|_| ridge = Some(ridge_of()));
+            run_cases(config, p, &inputs, &fault_windows, ctx)
+        });
+        // The scope has waited for the spawned CWT, so `ridge` is there.
+        (ridge.unwrap_or_else(ridge_of), runs)
+    };
+    let (ridge, mut runs) = (ridge?, runs?);
+    runs.track(&ridge, shared.nominal_frequency_hz);
+    let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let summary = Summary {
         cfb_with_ideal_force: Some(cfb_ideal),
         ..summary_of(name, config, p, &loaded, &fault_windows, runs.rows)
@@ -248,7 +286,7 @@ fn metric_spec<E: Experiment>(config: &E, p: &Prepared) -> MetricSpec {
 fn run_cases<E: Experiment>(
     config: &E,
     p: &Prepared,
-    loaded: &LoadedRecord<'_>,
+    loaded: &CaseInputs<'_>,
     fault_windows: &[(String, rild_rths::fault::StepWindow)],
     ctx: &Context<'_>,
 ) -> Result<RecordRuns, StudyError> {
@@ -272,33 +310,36 @@ fn run_cases<E: Experiment>(
         let label = format!("{name} · {} cases", controllers.len());
         rild_study_kit::map_with_progress(controllers, samples, &label, ctx.observer, case)
     };
-    let mut rows = vec![summarise("noncausal", &loaded.reference, None, &spec, None)];
+    let mut rows = vec![summarise("noncausal", loaded.reference, None, &spec, None)];
     let mut cases = Vec::with_capacity(controllers.len());
+    let mut tracking = Vec::with_capacity(controllers.len());
     for outcome in outcomes {
-        let (row, kept) = outcome?;
+        let (row, kept, pending) = outcome?;
         rows.push(row);
         cases.push(kept);
+        tracking.push(pending);
     }
-    Ok(RecordRuns { rows, cases })
+    Ok(RecordRuns { rows, cases, tracking })
 }
 
-/// One case: run, metrics at the full rate, offline estimate, then decimation.
+/// One case: run, metrics at the full rate, offline estimate, then decimation; an adaptive
+/// case's frequency tracking is left pending (the CWT ridge is computed beside the cases).
 #[allow(clippy::too_many_arguments, reason = "one case's inputs, each from a different owner")]
 fn run_case<E: Experiment>(
     config: &E,
     p: &Prepared,
-    loaded: &LoadedRecord<'_>,
+    loaded: &CaseInputs<'_>,
     spec: &MetricSpec,
     fault_windows: &[(String, rild_rths::fault::StepWindow)],
     controller: &ControllerSpec,
     paced: Option<rild_rths::fixed_step::Pacing>,
     observer: &dyn Observer,
-) -> Result<(RunSummary, CaseSignals), StudyError> {
+) -> Result<(RunSummary, CaseSignals, Option<PendingTracking>), StudyError> {
     let shared = config.shared();
     let decimation = shared.csv_decimation;
-    let reference = &loaded.reference;
+    let reference = loaded.reference;
     let CaseOutcome { signals, stopped, latency, calibrated } =
-        config.run_case(p, controller, &loaded.ground, paced, observer)?;
+        config.run_case(p, controller, loaded.ground, paced, observer)?;
     let mut row =
         summarise(controller.name(), &signals, Some(reference), spec, stopped.map(|t| t.to_string()));
     row.calibrated = calibrated;
@@ -325,7 +366,7 @@ fn run_case<E: Experiment>(
         ));
     }
     row.latency = latency;
-    let mut offline = None;
+    let (mut offline, mut pending) = (None, None);
     if controller.is_adaptive() {
         let estimate = config.offline_estimate(
             p,
@@ -333,20 +374,15 @@ fn run_case<E: Experiment>(
             reference.get(Signal::Drift(p.link)),
             reference.get(Signal::DriftVelocity(p.link)),
         )?;
-        row.frequency_tracking = Some(frequency_tracking(
-            signals.get(Signal::FrequencyEstimate),
-            &estimate,
-            &loaded.ridge,
-            shared.nominal_frequency_hz,
-        ));
-        offline = Some(estimate.into_iter().step_by(decimation).collect());
+        offline = Some(estimate.iter().step_by(decimation).copied().collect());
+        pending = Some((signals.get(Signal::FrequencyEstimate).to_vec(), estimate));
     }
     let kept = CaseSignals {
         controller: controller.clone(),
         signals: signals.decimated(decimation),
         offline_rad_s: offline,
     };
-    Ok((row, kept))
+    Ok((row, kept, pending))
 }
 
 /// The record's `summary.json`.

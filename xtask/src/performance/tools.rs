@@ -306,6 +306,8 @@ pub fn python(setting: &Setting) -> crate::Result<Measured<Output>> {
     }
     let mut c = Command::new(python);
     c.arg("python/examples/throughput.py").current_dir(&setting.root);
+    // This binary times the same sweep through the command line, for Dask's ratio to it.
+    c.arg("--xtask").arg(std::env::current_exe()?);
     let command = child::describe(&c);
     let done = child::run(c, 60 * MINUTE)?;
     Ok(Measured::Done(Output { command, text: done.stdout }))

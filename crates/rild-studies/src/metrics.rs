@@ -256,8 +256,9 @@ pub fn cwt_ridge(drift_m: &[f64], dt_s: f64, ground_m_per_s2: Option<&[f64]>) ->
         rild_structures::fft_friendly_length(2 * coarse.len()),
     )
     .map_err(err)?;
-    let hz = cwt.ridge_hz(&coarse).map_err(err)?;
+    // One transform for both: the scalogram's ridge is the streamed one, bit for bit.
     let scalogram = cwt.scalogram(&coarse).map_err(err)?;
+    let hz = scalogram.ridge_hz();
     let weighted_hz = weighted_frequency_hz(&scalogram, MORLET_OMEGA0);
     let last = hz.len().saturating_sub(1);
     let strong_motion = ground_m_per_s2.map_or((0, last), |g| {

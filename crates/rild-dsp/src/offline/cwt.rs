@@ -33,14 +33,22 @@ impl Scalogram {
         if n < self.samples { self.magnitude.get(k * self.samples + n).copied() } else { None }
     }
 
-    /// Ridge: per sample, the frequency (Hz) of the largest `|W|`, refined by a parabola
-    /// through the neighbouring rows (in log frequency).
+    /// Ridge: per sample, the frequency (Hz) of the largest `|W|` (the lowest such row on a
+    /// tie, as [`MorletCwt::ridge_hz`] picks it, so the two agree bit for bit), refined by a
+    /// parabola through the neighbouring rows (in log frequency).
     pub fn ridge_hz(&self) -> Vec<f64> {
         let rows = self.frequency_hz.len();
         (0..self.samples)
             .map(|n| {
                 let column = |k: usize| self.at(k, n).unwrap_or(0.0);
-                let best = (0..rows).max_by(|&a, &b| column(a).total_cmp(&column(b))).unwrap_or(0);
+                let mut best = (0, f64::NEG_INFINITY);
+                for k in 0..rows {
+                    let m = column(k);
+                    if m > best.1 {
+                        best = (k, m);
+                    }
+                }
+                let best = best.0;
                 let below = best.checked_sub(1).map(column);
                 let above = if best + 1 < rows { Some(column(best + 1)) } else { None };
                 refine(&self.frequency_hz, best, below, column(best), above)
@@ -233,6 +241,11 @@ mod tests {
         let ridge = cwt.ridge_hz(&x).unwrap();
         let full = cwt.scalogram(&x).unwrap();
         assert_eq!(full.ridge_hz(), ridge);
+        // A silent record ties every row at every sample: both take the lowest.
+        let silent = vec![0.0; n];
+        let lowest = cwt.ridge_hz(&silent).unwrap();
+        assert_eq!(cwt.scalogram(&silent).unwrap().ridge_hz(), lowest);
+        assert!(lowest.iter().all(|&r| r == 0.5), "{:?}", &lowest[..3]);
         let edge = (3.0 * 6.0 / (2.0 * PI * 1.3) / dt) as usize;
         for &r in &ridge[edge..n - edge] {
             assert!((r - 1.3).abs() < 1.3e-3, "ridge {r}");

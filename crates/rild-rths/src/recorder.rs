@@ -143,6 +143,19 @@ impl Recorder {
         &self.channels
     }
 
+    /// The recorded rows, row-major (one step's channels side by side, in
+    /// [`Self::channels`]' order), and the values per row: for a reader that wants whole rows,
+    /// which need no gathering.
+    pub fn rows(&self) -> (&[f64], usize) {
+        let width = self.names.len();
+        (&self.rows[..self.len * width], width)
+    }
+
+    /// Where `channel` sits in a row, if it is recorded.
+    pub fn position(&self, channel: Channel) -> Option<usize> {
+        self.channels.iter().position(|c| *c == channel)
+    }
+
     /// Column names (with units) in channel order.
     pub fn names(&self) -> &[String] {
         &self.names

@@ -239,6 +239,23 @@ impl SpectraFeed {
         }
         self.samples += len;
     }
+
+    /// The next `rows.len() / width` samples from row-major rows (one recorder row per sample,
+    /// `width` values each), floor `i`'s acceleration at `first + i`: only the samples on the
+    /// spectra's time base are read.
+    pub fn push_rows(&mut self, rows: &[f64], width: usize, first: usize) {
+        let every = self.every.max(1);
+        let len = rows.len().checked_div(width).unwrap_or(0);
+        let phase = (every - self.samples % every) % every;
+        for (i, spectrum) in self.spectra.iter_mut().enumerate() {
+            self.decimated.clear();
+            self.decimated.extend(
+                (phase..len).step_by(every).map(|k| rows.get(k * width + first + i).copied().unwrap_or(0.0)),
+            );
+            spectrum.push(&self.decimated);
+        }
+        self.samples += len;
+    }
 }
 
 /// Streams blocks into an [`Engineering`].
@@ -357,59 +374,81 @@ impl<'s> Accumulator<'s> {
             series.get(dof).and_then(|s| s.get(k)).copied().unwrap_or(0.0)
         };
         let n = self.accel.len();
-        let (x, v, a, f, above) = &mut self.scratch;
-        let (accel, drift, last_drift, shear) =
-            (&mut self.accel[..], &mut self.drift[..], &mut self.last_drift[..], &mut self.shear[..]);
         for k in 0..b.ground.len() {
+            let (x, v, a, f, _) = &mut self.scratch;
             for i in 0..n {
                 x[i] = at(b.displacement, i, k);
                 v[i] = at(b.velocity, i, k);
                 a[i] = at(b.acceleration, i, k);
-                accel[i] = running_peak(accel[i], a[i].abs());
             }
             for (j, fj) in f.iter_mut().enumerate() {
                 *fj = at(b.forces, j, k);
             }
-            self.energy.push(b.ground[k], x, v, f);
-            // `Structure::story_shears`' sums in its order; with a lumped mass each row's sum is
-            // its one diagonal product (the zero products add nothing to a finite sum).
-            let mut sum = 0.0;
-            match &self.lumped_mass {
-                Some(m) => {
-                    for j in (0..n).rev() {
-                        sum += m[j] * a[j];
-                        above[j] = sum;
-                    }
-                }
-                None => {
-                    for j in (0..n).rev() {
-                        sum += self.mass[j * n..(j + 1) * n]
-                            .iter()
-                            .zip(a.iter())
-                            .map(|(m, a)| m * a)
-                            .sum::<f64>();
-                        above[j] = sum;
-                    }
-                }
-            }
-            for (l, &(upper, lower)) in self.links.iter().enumerate() {
-                let d = x[upper] - lower.map_or(0.0, |i| x[i]);
-                drift[l] = running_peak(drift[l], d.abs());
-                last_drift[l] = d;
-                shear[l] = running_peak(shear[l], above[upper].abs());
-            }
-            if self.samples.is_multiple_of(self.history_every) {
-                let t = self.energy.terms();
-                self.history.input_j.push(t.input_j);
-                self.history.inherent_damping_j.push(t.inherent_damping_j);
-                self.history.devices_j.push(t.devices_j.iter().sum());
-                self.history.stored_j.push(t.stored_end_j - t.stored_start_j);
-                if let Some(&c) = b.coupling.get(k) {
-                    self.history.coupling_j.push(c);
-                }
-            }
-            self.samples += 1;
+            self.step(b.ground[k], b.coupling.get(k).copied());
         }
+    }
+
+    /// One sample, given whole (one recorder row), but for the floor spectra: the ground
+    /// acceleration, every DOF's displacement, velocity and absolute acceleration (a DOF left
+    /// out reads zero, as in a [`Block`]) and each device link's force.
+    pub fn push_sample(&mut self, ground: f64, x: &[f64], v: &[f64], a: &[f64], forces: &[f64]) {
+        let fill = |into: &mut [f64], from: &[f64]| {
+            let m = from.len().min(into.len());
+            into[..m].copy_from_slice(&from[..m]);
+            into[m..].fill(0.0);
+        };
+        let (sx, sv, sa, sf, _) = &mut self.scratch;
+        fill(sx, x);
+        fill(sv, v);
+        fill(sa, a);
+        fill(sf, forces);
+        self.step(ground, None);
+    }
+
+    /// The sample in the scratch vectors, with the coupling's work up to it where the run
+    /// reports it over time.
+    fn step(&mut self, ground: f64, coupling: Option<f64>) {
+        let n = self.accel.len();
+        let (x, v, a, f, above) = &mut self.scratch;
+        for (peak, a) in self.accel.iter_mut().zip(a.iter()) {
+            *peak = running_peak(*peak, a.abs());
+        }
+        self.energy.push(ground, x, v, f);
+        // `Structure::story_shears`' sums in its order; with a lumped mass each row's sum is its
+        // one diagonal product (the zero products add nothing to a finite sum).
+        let mut sum = 0.0;
+        match &self.lumped_mass {
+            Some(m) => {
+                for j in (0..n).rev() {
+                    sum += m[j] * a[j];
+                    above[j] = sum;
+                }
+            }
+            None => {
+                for j in (0..n).rev() {
+                    sum +=
+                        self.mass[j * n..(j + 1) * n].iter().zip(a.iter()).map(|(m, a)| m * a).sum::<f64>();
+                    above[j] = sum;
+                }
+            }
+        }
+        for (l, &(upper, lower)) in self.links.iter().enumerate() {
+            let d = x[upper] - lower.map_or(0.0, |i| x[i]);
+            self.drift[l] = running_peak(self.drift[l], d.abs());
+            self.last_drift[l] = d;
+            self.shear[l] = running_peak(self.shear[l], above[upper].abs());
+        }
+        if self.samples.is_multiple_of(self.history_every) {
+            let t = self.energy.terms();
+            self.history.input_j.push(t.input_j);
+            self.history.inherent_damping_j.push(t.inherent_damping_j);
+            self.history.devices_j.push(t.devices_j.iter().sum());
+            self.history.stored_j.push(t.stored_end_j - t.stored_start_j);
+            if let Some(c) = coupling {
+                self.history.coupling_j.push(c);
+            }
+        }
+        self.samples += 1;
     }
 
     /// The result: `devices_j` the energy each device dissipated on its own motion, where it

@@ -28,7 +28,8 @@ pub(super) fn of_actuator_run<'s>(
 /// Streams the recorder's histories into `acc`: every DOF's displacement, velocity and
 /// absolute acceleration, the ground acceleration and `scale` times channel `force_channel` as
 /// the device link's force. The floor spectra are fed on a second thread (rayon), from their
-/// own pass over the accelerations. With [`Inputs::Lead`], row `k` holds the ground
+/// own pass over the accelerations. Where each DOF group's channels sit side by side in a row
+/// (the loops' recorders), the rows are read in place; else column blocks are gathered. With [`Inputs::Lead`], row `k` holds the ground
 /// acceleration and force applied over the step from `t_k` to `t_{k+1}` (the numerical loop's
 /// rows), while the accumulator's held work pairs the inputs of the step that ends at a sample
 /// with that sample: they are fed one sample late. A continuous force
@@ -49,13 +50,45 @@ pub(super) fn accumulate<'s>(
     wanted.extend((0..n).map(Channel::Displacement));
     wanted.extend((0..n).map(Channel::Velocity));
     wanted.extend((0..n).map(Channel::AbsoluteAcceleration));
-    let floors: Vec<Channel> = (0..n).map(Channel::AbsoluteAcceleration).collect();
     let mut spectra = acc.split_spectra();
+    let shift_ground = inputs == Inputs::Lead || inputs == Inputs::LeadContinuousForce;
+    let shift_force = inputs == Inputs::Lead;
+    // Where each DOF channel group starts in a row, if its n channels sit side by side there
+    // (the loops record them so): then the rows are read as they are, not gathered.
+    let run_of = |channel: fn(usize) -> Channel| {
+        let first = r.position(channel(0))?;
+        (0..n).all(|i| r.position(channel(i)) == Some(first + i)).then_some(first)
+    };
+    let positions = (
+        r.position(Channel::GroundAcceleration),
+        r.position(force_channel),
+        run_of(Channel::Displacement),
+        run_of(Channel::Velocity),
+        run_of(Channel::AbsoluteAcceleration),
+    );
+    if let (Some(g), Some(f), Some(dx), Some(dv), Some(da)) = positions {
+        let (rows, width) = r.rows();
+        rayon::join(
+            || spectra.push_rows(rows, width, da),
+            || {
+                // The previous row's ground acceleration and force (at rest before the first).
+                let (mut last_ground, mut last_force) = (0.0, 0.0);
+                for row in rows.chunks_exact(width) {
+                    let (ground, force) = (row[g], scale * row[f]);
+                    let ground =
+                        if shift_ground { std::mem::replace(&mut last_ground, ground) } else { ground };
+                    let force = if shift_force { std::mem::replace(&mut last_force, force) } else { force };
+                    acc.push_sample(ground, &row[dx..dx + n], &row[dv..dv + n], &row[da..da + n], &[force]);
+                }
+            },
+        );
+        acc.rejoin_spectra(spectra);
+        return acc;
+    }
+    let floors: Vec<Channel> = (0..n).map(Channel::AbsoluteAcceleration).collect();
     let (mut force, mut ground) = (Vec::new(), Vec::new());
     // The previous block's last ground acceleration and force (at rest before the first).
     let (mut last_ground, mut last_force) = (0.0, 0.0);
-    let shift_ground = inputs == Inputs::Lead || inputs == Inputs::LeadContinuousForce;
-    let shift_force = inputs == Inputs::Lead;
     rayon::join(
         || r.for_each_block(&floors, |a| spectra.push(a, a.first().map_or(0, |a| a.len()))),
         || {

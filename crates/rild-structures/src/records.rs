@@ -456,7 +456,8 @@ impl GroundMotion {
                 let raw = i as f64 * dt_s / self.dt_s;
                 // Snap positions within rounding of an original sample onto it exactly.
                 let pos = if (raw - raw.round()).abs() < 1e-9 * raw.max(1.0) { raw.round() } else { raw };
-                let j = (pos.floor() as usize).min(a.len() - 2);
+                // `pos ≥ 0`, so the cast's truncation is its floor (without a libm call).
+                let j = (pos as usize).min(a.len() - 2);
                 let frac = pos - j as f64;
                 a[j] + (a[j + 1] - a[j]) * frac
             })

@@ -3,59 +3,20 @@
 //! recording a step neither allocates nor takes a page fault (a first touch of a fresh page
 //! costs about a microsecond: at 24 channels that was a fifth of the step).
 
-use std::sync::{Mutex, PoisonError};
+use rild_dsp::offline::pool::BufferPool;
 
 use crate::channel::Channel;
 
 /// Buffers of dropped recorders, kept for the next ones: a fresh buffer's first touch is a
-/// page fault per 4 kB page, and for the main job's twelve 57 MB recorders that was a tenth of
-/// its time. A reused buffer is resident already. At most [`POOL_BYTES`] are kept, so what a
-/// process holds after its runs stays bounded.
-static POOL: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
+/// page fault per page, and for the main job's 24 recorders of 72 MB that was a tenth of its
+/// time. A reused buffer is resident already. At most 256 MB are kept, so what a process holds
+/// after its runs stays bounded.
+static POOL: BufferPool<f64> = BufferPool::new(256 << 20);
 
-/// The most the pool keeps (bytes).
-const POOL_BYTES: usize = 256 << 20;
-
-/// A buffer of exactly `len` samples, resident: the smallest pooled one that holds `len`, else
-/// a fresh one. A pooled buffer too small is left for a shorter run: growing it would copy what
-/// it held (never read again) into fresh pages, which cost the same first touch as a new one.
-/// What a pooled buffer held before is left in place: only rows recorded since are ever read.
+/// A buffer of exactly `len` samples, resident (`BufferPool::take_any`). What a pooled buffer
+/// held before is left in place: only rows recorded since are ever read.
 fn resident_buffer(len: usize) -> Vec<f64> {
-    let mut buffer = take_fitting(&mut POOL.lock().unwrap_or_else(PoisonError::into_inner), len);
-    // `resize` truncates, or writes every new element (unlike `vec![0.0; n]`, which maps zero
-    // pages lazily), so the pages are resident before the run.
-    buffer.resize(len, 0.0);
-    buffer
-}
-
-/// Returns `buffer` to the pool, then drops the smallest pooled buffers while the pool holds more
-/// than [`POOL_BYTES`]: a large buffer serves a short run as well as a long one.
-fn recycle(buffer: Vec<f64>) {
-    put_bounded(&mut POOL.lock().unwrap_or_else(PoisonError::into_inner), buffer, POOL_BYTES);
-}
-
-/// The smallest buffer of `pool` with room for `len` samples, taken out of it; an empty one if
-/// none has.
-fn take_fitting(pool: &mut Vec<Vec<f64>>, len: usize) -> Vec<f64> {
-    let fits = pool.iter().enumerate().filter(|(_, b)| b.capacity() >= len);
-    let smallest = fits.min_by_key(|(_, b)| b.capacity()).map(|(i, _)| i);
-    smallest.map(|i| pool.swap_remove(i)).unwrap_or_default()
-}
-
-/// Adds `buffer` to `pool`, then drops the smallest buffers while `pool` holds more than
-/// `bound` bytes; a buffer larger than `bound` on its own is dropped instead.
-fn put_bounded(pool: &mut Vec<Vec<f64>>, buffer: Vec<f64>, bound: usize) {
-    let bytes = |b: &Vec<f64>| b.capacity() * size_of::<f64>();
-    if bytes(&buffer) > bound {
-        return;
-    }
-    pool.push(buffer);
-    while pool.iter().map(bytes).sum::<usize>() > bound {
-        let Some(smallest) = pool.iter().enumerate().min_by_key(|(_, b)| b.capacity()).map(|(i, _)| i) else {
-            break;
-        };
-        drop(pool.swap_remove(smallest));
-    }
+    POOL.take_any(len, 0.0)
 }
 
 /// Recorder of typed [`Channel`]s for up to `capacity` steps. Samples are stored row by row
@@ -223,34 +184,12 @@ impl Recorder {
 
 impl Drop for Recorder {
     fn drop(&mut self) {
-        recycle(std::mem::take(&mut self.rows));
+        POOL.give(std::mem::take(&mut self.rows));
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{put_bounded, take_fitting};
-
-    /// A run takes the smallest pooled buffer that holds it, never one it would have to grow,
-    /// and a pool over its bound keeps its largest buffers.
-    #[test]
-    fn the_pool_hands_out_the_smallest_fit_and_keeps_the_largest() {
-        let mut pool: Vec<Vec<f64>> = [10, 40, 20].iter().map(|&n| Vec::with_capacity(n)).collect();
-        assert_eq!(take_fitting(&mut pool, 15).capacity(), 20);
-        assert_eq!(take_fitting(&mut pool, 50).capacity(), 0, "none fits: a fresh one");
-        assert_eq!(pool.len(), 2);
-        // 10 + 40 + 30 samples over a bound of 75 samples: the smallest (10) goes.
-        put_bounded(&mut pool, Vec::with_capacity(30), 75 * size_of::<f64>());
-        let mut kept: Vec<usize> = pool.iter().map(Vec::capacity).collect();
-        kept.sort_unstable();
-        assert_eq!(kept, [30, 40]);
-        // One buffer larger than the whole bound is not kept, and evicts nothing.
-        put_bounded(&mut pool, Vec::with_capacity(100), 75 * size_of::<f64>());
-        let mut kept: Vec<usize> = pool.iter().map(Vec::capacity).collect();
-        kept.sort_unstable();
-        assert_eq!(kept, [30, 40]);
-    }
-
     use super::*;
 
     #[test]

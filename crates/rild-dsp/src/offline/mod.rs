@@ -9,6 +9,7 @@ pub mod delay;
 pub mod filtfilt;
 pub mod hilbert;
 pub mod mean_period;
+pub mod pool;
 pub mod spectrum;
 pub mod welch;
 

@@ -35,8 +35,8 @@ fn plans(nfft: usize) -> Plans {
 /// The FFT buffers and DOF spectra of finished solves, kept for the next: a long record's are
 /// tens of MB, whose first touch costs more than the solve's arithmetic on them. Two solves run
 /// side by side (a record's two references), so room for two sets.
-static REAL_BUFFERS: BufferPool<f64> = BufferPool::new(64 << 20);
-static COMPLEX_BUFFERS: BufferPool<C64> = BufferPool::new(256 << 20);
+static REAL_BUFFERS: BufferPool<f64> = BufferPool::new(32 << 20);
+static COMPLEX_BUFFERS: BufferPool<C64> = BufferPool::new(128 << 20);
 
 impl FrequencyDomainModel {
     /// Time histories of `outputs` under the ground acceleration `ground_m_per_s2` sampled

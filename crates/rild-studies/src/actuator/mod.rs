@@ -20,7 +20,7 @@ use rild_rths::hybrid::{Components, HybridSimulation, MotionSource, NumericalSub
 use rild_rths::interlock::Limits;
 use rild_rths::sensor::ConditionedSensor;
 use rild_rths::substructure::LinearSubstructure;
-use rild_structures::{FloorPeaks, Scheme};
+use rild_structures::Scheme;
 use serde::{Deserialize, Serialize};
 
 use rild_study_kit::{Observer, RecordChoice, Scenario};
@@ -37,8 +37,11 @@ use crate::signals::{Signal, Signals};
 
 mod engineering;
 mod numerical;
+mod signals;
 mod validate;
+
 pub use numerical::{StoryDevice, Transfer, build_loop as build_numerical_loop, story_device};
+use signals::signals_with;
 pub use validate::{validate, validate_records};
 
 /// The scenario file of an actuator-RTHS building study. Units are in the field names.
@@ -373,9 +376,10 @@ fn lab_settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
 /// displacement relative to the floor below, from the substructure), the specimen's velocity,
 /// the accelerations of the floor above the interface and of the roof, the total device and
 /// desired forces (one specimen times `devices`), target and achieved interface displacement,
-/// the controller's frequency, and every floor's peaks. One pass over the record, block by
-/// block: the peaks are maxima, so each block's peaks combine exactly, and only the kept
-/// signals grow to the record's length, so a long run never holds its whole recorder twice.
+/// the controller's frequency, and every floor's peaks. One pass over the record (its rows in
+/// place, or column blocks where a link's DOFs are not all recorded): the peaks are maxima, so
+/// they combine exactly in any order, and only the kept signals grow to the record's length, so
+/// a long run never holds its whole recorder twice.
 pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
     use rild_rths::channel::Channel;
     let kept = [
@@ -389,75 +393,6 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
         Channel::ControllerFrequency,
     ];
     signals_with(r, p, kept, devices)
-}
-
-/// [`signals_of`] from the recorder channels `kept` holds, in its order: the interface's
-/// velocity, the accelerations of the floor above it and of the roof, the device force, the
-/// desired force, target and achieved interface displacement, the controller's frequency (a
-/// channel the recorder lacks gives an empty signal).
-pub(crate) fn signals_with(
-    r: &rild_rths::recorder::Recorder,
-    p: &Prepared,
-    kept: [rild_rths::channel::Channel; 8],
-    devices: f64,
-) -> Signals {
-    use rild_rths::channel::Channel;
-    let s = &p.structure;
-    // Each link's upper displacement, upper acceleration and lower displacement, after the kept
-    // ones (a link to the ground repeats its upper displacement there, unread).
-    let mut wanted = kept.to_vec();
-    for link in s.links() {
-        wanted.push(Channel::Displacement(link.upper));
-        wanted.push(Channel::AbsoluteAcceleration(link.upper));
-        wanted.push(Channel::Displacement(link.lower.unwrap_or(link.upper)));
-    }
-    let mut columns: Vec<Vec<f64>> = kept.iter().map(|_| Vec::with_capacity(r.len())).collect();
-    // Every floor named, with zero peaks (an empty record keeps these); each block's peaks, all
-    // absolute values, raise them.
-    let no_series: Vec<&[f64]> = vec![&[]; s.dof_count()];
-    let mut floors: Vec<FloorPeaks> =
-        (0..s.links().len()).map(|i| s.link_peaks(i, &no_series, &[])).collect();
-    let mut drift = Vec::with_capacity(r.len());
-    r.for_each_block(&wanted, |block| {
-        let (kept_block, links_block) = block.split_at(kept.len());
-        for (column, samples) in columns.iter_mut().zip(kept_block) {
-            column.extend_from_slice(samples);
-        }
-        for (i, (link, series)) in s.links().iter().zip(links_block.chunks_exact(3)).enumerate() {
-            // Only this link's DOFs are filled in; the other slots stay empty.
-            let mut dofs = no_series.clone();
-            dofs[link.upper] = series[0];
-            if let Some(d) = link.lower {
-                dofs[d] = series[2];
-            }
-            let mut accels = no_series.clone();
-            accels[link.upper] = series[1];
-            let peaks = s.link_peaks(i, &dofs, &accels);
-            let floor = &mut floors[i];
-            floor.peak_displacement_m = floor.peak_displacement_m.max(peaks.peak_displacement_m);
-            floor.peak_drift_m = floor.peak_drift_m.max(peaks.peak_drift_m);
-            floor.peak_abs_accel_m_per_s2 = floor.peak_abs_accel_m_per_s2.max(peaks.peak_abs_accel_m_per_s2);
-            if i == p.link {
-                drift.extend(s.across_link(i, &dofs));
-            }
-        }
-    });
-    let [velocity, floor, roof, mut force, mut desired, target, achieved, frequency]: [Vec<f64>; 8] =
-        columns.try_into().unwrap_or_default();
-    for f in force.iter_mut().chain(&mut desired) {
-        *f *= devices;
-    }
-    let mut out = Signals::with_floors(floors);
-    out.insert(Signal::Drift(p.link), drift);
-    out.insert(Signal::DriftVelocity(p.link), velocity);
-    out.insert(Signal::AbsoluteAcceleration(p.floor), floor);
-    out.insert(Signal::AbsoluteAcceleration(p.roof), roof);
-    out.insert(Signal::DeviceForce, force);
-    out.insert(Signal::DesiredForce, desired);
-    out.insert(Signal::TargetDisplacement, target);
-    out.insert(Signal::AchievedDisplacement, achieved);
-    out.insert(Signal::FrequencyEstimate, frequency);
-    out
 }
 
 impl Scenario for ActuatorRthsConfig {

@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 use num_complex::Complex;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use realfft::RealFftPlanner;
+use rild_dsp::RealFftPlans;
 use serde::{Deserialize, Serialize};
 
 use crate::RecordError;
@@ -56,8 +56,8 @@ fn harmonic_sum(
     derivative: bool,
 ) -> (Vec<f64>, Vec<f64>) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut planner = RealFftPlanner::<f64>::new();
-    let inverse = planner.plan_fft_inverse(n);
+    let mut planner = RealFftPlans::new();
+    let inverse = planner.inverse(n);
     let mut spectrum = inverse.make_input_vec();
     for k in 1..=k_hi {
         let phase = 2.0 * PI * rng.random::<f64>();

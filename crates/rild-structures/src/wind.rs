@@ -25,7 +25,7 @@ use std::f64::consts::TAU;
 use num_complex::Complex;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use realfft::RealFftPlanner;
+use rild_dsp::RealFftPlans;
 use serde::{Deserialize, Serialize};
 
 use crate::RecordError;
@@ -176,8 +176,8 @@ pub fn turbulence(config: &WindConfig, heights_m: &[f64]) -> Result<Vec<Vec<f64>
             spectra[j][l + 1] = sum * scale;
         }
     }
-    let mut planner = RealFftPlanner::<f64>::new();
-    let inverse = planner.plan_fft_inverse(samples);
+    let mut planner = RealFftPlans::new();
+    let inverse = planner.inverse(samples);
     let mut scratch = inverse.make_scratch_vec();
     let mut out = Vec::with_capacity(p);
     for spectrum in &mut spectra {

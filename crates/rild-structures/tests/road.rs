@@ -12,7 +12,7 @@
 
 use std::f64::consts::PI;
 
-use realfft::RealFftPlanner;
+use rild_dsp::RealFftPlans;
 use rild_structures::{
     ClassBoundary, NoiseLevel, RoadClass, RoadProfile, RoadProfileConfig, Roughness, WhiteNoiseConfig,
 };
@@ -104,7 +104,7 @@ fn profile_spectrum_holds_the_iso_amplitudes_exactly() {
         let n = h.len() - 1; // 250 m is a whole number of spacings: the last sample closes the period.
         assert_eq!(h[n], h[0]);
         let mut buf = h[..n].to_vec();
-        let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+        let fft = RealFftPlans::new().forward(n);
         let mut spec = fft.make_output_vec();
         fft.process(&mut buf, &mut spec).unwrap();
         let dn = 1.0 / cfg.length_m;

@@ -6,6 +6,7 @@
 pub mod convolve;
 pub mod cwt;
 pub mod delay;
+pub mod fft;
 pub mod filtfilt;
 pub mod hilbert;
 pub mod mean_period;
@@ -18,6 +19,7 @@ pub use delay::{
     DelayEstimate, FrequencyEvaluation, cross_correlation_delay, cross_correlation_delay_between,
     frequency_evaluation_index,
 };
+pub use fft::{ComplexToReal, Fft, FftPlans, RealFftPlans, RealToComplex};
 pub use filtfilt::{filter_sections, filtfilt, filtfilt_with_padding};
 pub use hilbert::{HilbertPlan, analytic_signal, hilbert, preceded_displacement};
 pub use mean_period::mean_period_s;

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use faer::Mat;
-use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use rild_dsp::{ComplexToReal, RealFftPlans, RealToComplex};
 
 use super::{C64, FrequencyDomainModel, Output, Padding};
 use crate::AnalysisError;
@@ -23,8 +23,8 @@ fn plans(nfft: usize) -> Plans {
     match &*last {
         Some((n, plans)) if *n == nfft => plans.clone(),
         _ => {
-            let mut planner = RealFftPlanner::<f64>::new();
-            let plans = (planner.plan_fft_forward(nfft), planner.plan_fft_inverse(nfft));
+            let mut planner = RealFftPlans::new();
+            let plans = (planner.forward(nfft), planner.inverse(nfft));
             *last = Some((nfft, plans.clone()));
             plans
         }

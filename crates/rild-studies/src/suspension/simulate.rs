@@ -92,18 +92,17 @@ impl RoadRecord {
 /// Derivative of a periodic record by FFT (`iω` per bin; the Nyquist bin of an even length
 /// is dropped, as its derivative is not real).
 fn spectral_derivative(x: &[f64], dt_s: f64) -> Vec<f64> {
-    use rustfft::FftPlanner;
-    use rustfft::num_complex::Complex;
+    use rild_dsp::{Complex, FftPlans};
     let n = x.len();
     let mut buffer: Vec<Complex<f64>> = x.iter().map(|v| Complex::new(*v, 0.0)).collect();
-    let mut planner = FftPlanner::new();
-    planner.plan_fft_forward(n).process(&mut buffer);
+    let mut planner = FftPlans::new();
+    planner.forward(n).process(&mut buffer);
     for (k, b) in buffer.iter_mut().enumerate() {
         let signed = if k <= n / 2 { k as f64 } else { k as f64 - n as f64 };
         let w = std::f64::consts::TAU * signed / (n as f64 * dt_s);
         *b = if 2 * k == n { Complex::new(0.0, 0.0) } else { *b * Complex::new(0.0, w) };
     }
-    planner.plan_fft_inverse(n).process(&mut buffer);
+    planner.inverse(n).process(&mut buffer);
     buffer.iter().map(|c| c.re / n as f64).collect()
 }
 

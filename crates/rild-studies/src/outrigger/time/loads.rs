@@ -9,7 +9,7 @@ use std::sync::Arc;
 use num_complex::Complex;
 use rild_structures::outrigger::{OutriggerBuilding, OutriggerTimeModel};
 use rild_structures::wind::{drag_n, turbulence};
-use rustfft::{Fft, FftPlanner};
+use rild_dsp::{Fft, FftPlans};
 
 use super::config::{WindRecord, WindSettings};
 use crate::StudyError;
@@ -113,8 +113,8 @@ pub fn loads_from_forces(
     let steps = m * ratio;
     let core = building.core.dof_count();
     let fixed = fixed_end_weights(building);
-    let mut planner = FftPlanner::<f64>::new();
-    let forward = planner.plan_fft_forward(m);
+    let mut planner = FftPlans::new();
+    let forward = planner.forward(m);
     let bins = m / 2 + 1;
     // Each row's spectrum is the same combination of the floors' spectra.
     let mut spectra = vec![vec![C64::new(0.0, 0.0); bins]; core + 1];

@@ -10,7 +10,7 @@
 use num_complex::Complex;
 use rild_structures::outrigger::OutriggerTimeModel;
 use rild_structures::{Element, ElementKind, FrequencyDomainModel, Output, Padding};
-use rustfft::FftPlanner;
+use rild_dsp::FftPlans;
 
 use super::loads::{WindLoads, synthesize};
 use super::run::{Outputs, Response, Stats};
@@ -94,8 +94,8 @@ pub fn wind_response(
     let x = wind_spectra(model, loads, dt_s, device)?;
     let n = model.structure.dof_count();
     let period_s = loads.steps as f64 * dt_s;
-    let mut planner = FftPlanner::<f64>::new();
-    let inverse = planner.plan_fft_inverse(loads.steps);
+    let mut planner = FftPlans::new();
+    let inverse = planner.inverse(loads.steps);
     let m = loads.field_samples;
     let w = |l: usize| std::f64::consts::TAU * l as f64 / period_s;
     let series = |f: &dyn Fn(usize, &[C64]) -> C64| -> Vec<f64> {

@@ -138,7 +138,7 @@ pub fn loads_from_forces(
     }
     let width = core + 1;
     let mut loads = vec![0.0; steps * width];
-    let inverse = planner.plan_fft_inverse(steps);
+    let inverse = planner.inverse(steps);
     for (d, spectrum) in spectra.iter().enumerate() {
         let series = synthesize(spectrum, m, steps, &inverse);
         for (k, v) in series.into_iter().enumerate() {

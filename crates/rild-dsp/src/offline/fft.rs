@@ -9,8 +9,8 @@
 
 use std::sync::Arc;
 
-pub use realfft::{ComplexToReal, RealToComplex};
 use realfft::RealFftPlanner;
+pub use realfft::{ComplexToReal, RealToComplex};
 pub use rustfft::Fft;
 use rustfft::FftPlanner;
 

@@ -7,9 +7,9 @@
 use std::sync::Arc;
 
 use num_complex::Complex;
+use rild_dsp::{Fft, FftPlans};
 use rild_structures::outrigger::{OutriggerBuilding, OutriggerTimeModel};
 use rild_structures::wind::{drag_n, turbulence};
-use rild_dsp::{Fft, FftPlans};
 
 use super::config::{WindRecord, WindSettings};
 use crate::StudyError;

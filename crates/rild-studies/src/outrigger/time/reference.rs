@@ -8,9 +8,9 @@
 //! - Earthquakes: the toolkit's solver ([`FrequencyDomainModel`], modal method, zero padding).
 
 use num_complex::Complex;
+use rild_dsp::FftPlans;
 use rild_structures::outrigger::OutriggerTimeModel;
 use rild_structures::{Element, ElementKind, FrequencyDomainModel, Output, Padding};
-use rild_dsp::FftPlans;
 
 use super::loads::{WindLoads, synthesize};
 use super::run::{Outputs, Response, Stats};

@@ -1,6 +1,8 @@
 //! A process-wide pool of large buffers, bounded in bytes: a fresh buffer's first touch is a
 //! page fault per page (on a virtual machine, several times the cost of writing it), so the
-//! recorders and the frequency-domain solves hand theirs back for the next run to reuse.
+//! recorders hand theirs back for the next run to reuse. (Pooling the frequency-domain solves'
+//! buffers as well was measured and dropped: the main job held 130 MB more and ran no faster,
+//! the allocator reusing that memory for the cases anyway.)
 
 use std::sync::{Mutex, PoisonError};
 

@@ -109,7 +109,7 @@ impl FrequencyDomainModel {
         dofs: &[usize],
         ag: &[C64],
         dw: f64,
-        mut spectra: faer::MatMut<'_, C64>,
+        spectra: &mut Mat<C64>,
     ) {
         const BLOCK: usize = 2048;
         let modes = form.lambda.len();

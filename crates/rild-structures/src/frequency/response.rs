@@ -4,8 +4,7 @@
 use std::f64::consts::PI;
 use std::sync::{Arc, Mutex, PoisonError};
 
-use faer::MatMut;
-use rild_dsp::offline::pool::BufferPool;
+use faer::Mat;
 use rild_dsp::{ComplexToReal, RealFftPlans, RealToComplex};
 
 use super::{C64, FrequencyDomainModel, Output, Padding};
@@ -32,15 +31,13 @@ fn plans(nfft: usize) -> Plans {
     }
 }
 
-/// The FFT buffers and DOF spectra of finished solves, kept for the next: a long record's are
-/// tens of MB, whose first touch costs more than the solve's arithmetic on them. Two solves run
-/// side by side (a record's two references), so room for two sets.
-static REAL_BUFFERS: BufferPool<f64> = BufferPool::new(32 << 20);
-static COMPLEX_BUFFERS: BufferPool<C64> = BufferPool::new(128 << 20);
-
 impl FrequencyDomainModel {
     /// Time histories of `outputs` under the ground acceleration `ground_m_per_s2` sampled
     /// at `dt_s`, each as long as the record. See the module documentation for padding.
+    ///
+    /// # Panics
+    ///
+    /// Never: the only `expect` concerns the contiguity of freshly allocated faer columns.
     ///
     /// ```
     /// use rild_structures::{FrequencyDomainModel, Output, Padding, Structure};
@@ -82,11 +79,10 @@ impl FrequencyDomainModel {
         let dw = 2.0 * PI / (nfft as f64 * dt_s);
 
         let (forward, inverse) = plans(nfft);
-        let zero = C64::new(0.0, 0.0);
-        let mut time = REAL_BUFFERS.take(nfft, 0.0);
+        let mut time = vec![0.0; nfft];
         time[..len].copy_from_slice(ground_m_per_s2);
-        let mut ag = COMPLEX_BUFFERS.take_any(bins, zero);
-        let mut scratch = COMPLEX_BUFFERS.take_any(forward.get_scratch_len(), zero);
+        let mut ag = forward.make_output_vec();
+        let mut scratch = forward.make_scratch_vec();
         forward
             .process_with_scratch(&mut time, &mut ag, &mut scratch)
             .map_err(|e| AnalysisError::Signal(format!("forward FFT: {e}")))?;
@@ -124,8 +120,7 @@ impl FrequencyDomainModel {
             slot[i] = s;
         }
         // Column s holds the displacement spectrum of DOF dofs[s].
-        let mut spectra_store = COMPLEX_BUFFERS.take(bins * dofs.len(), zero);
-        let mut spectra = MatMut::from_column_major_slice_mut(&mut spectra_store, bins, dofs.len());
+        let mut spectra = Mat::<C64>::zeros(bins, dofs.len());
 
         // DC bin: direct solve with sgn 0 = 0.
         let x0 = self.direct_transfer(0.0)?;
@@ -133,7 +128,7 @@ impl FrequencyDomainModel {
             spectra[(0, s)] = x0[i] * ag[0];
         }
         if let Some(form) = &self.modal {
-            Self::modal_spectra(form, &dofs, &ag, dw, spectra.as_mut());
+            Self::modal_spectra(form, &dofs, &ag, dw, &mut spectra);
         } else {
             let mut a = vec![C64::new(0.0, 0.0); self.n * self.n];
             let mut x = vec![C64::new(0.0, 0.0); self.n];
@@ -146,11 +141,11 @@ impl FrequencyDomainModel {
         }
 
         let scale = 1.0 / nfft as f64;
-        let column = |i: usize| &spectra_store[slot[i] * bins..(slot[i] + 1) * bins];
+        let column = |i: usize| {
+            spectra.col(slot[i]).try_as_col_major().expect("owned columns are contiguous").as_slice()
+        };
         // The forward transform's time buffer is reused for every inverse one.
-        COMPLEX_BUFFERS.give(scratch);
-        let mut y = COMPLEX_BUFFERS.take_any(bins, zero);
-        let mut scratch = COMPLEX_BUFFERS.take_any(inverse.get_scratch_len(), zero);
+        let (mut y, mut scratch) = (inverse.make_input_vec(), inverse.make_scratch_vec());
         let mut result = Vec::with_capacity(outputs.len());
         for &o in outputs {
             let (weights, _, feed) = self.output_form(o, 0.0);
@@ -174,10 +169,6 @@ impl FrequencyDomainModel {
                 .map_err(|e| AnalysisError::Signal(format!("inverse FFT: {e}")))?;
             result.push(time[..len].iter().map(|v| v * scale).collect());
         }
-        for buffer in [ag, scratch, y, spectra_store] {
-            COMPLEX_BUFFERS.give(buffer);
-        }
-        REAL_BUFFERS.give(time);
         Ok(result)
     }
 

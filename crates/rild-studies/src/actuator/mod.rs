@@ -381,8 +381,13 @@ fn lab_settings_json(config: &ActuatorRthsConfig, p: &Prepared) -> serde_json::V
 /// they combine exactly in any order, and only the kept signals grow to the record's length, so
 /// a long run never holds its whole recorder twice.
 pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64) -> Signals {
+    signals_with(r, p, kept_channels(p), devices)
+}
+
+/// The recorder channels [`signals_of`] keeps, in [`signals_with`]' order.
+fn kept_channels(p: &Prepared) -> [rild_rths::channel::Channel; 8] {
     use rild_rths::channel::Channel;
-    let kept = [
+    [
         Channel::InterfaceVelocity,
         Channel::AbsoluteAcceleration(p.floor),
         Channel::AbsoluteAcceleration(p.roof),
@@ -391,8 +396,7 @@ pub fn signals_of(r: &rild_rths::recorder::Recorder, p: &Prepared, devices: f64)
         Channel::TargetDisplacement,
         Channel::InterfaceDisplacement,
         Channel::ControllerFrequency,
-    ];
-    signals_with(r, p, kept, devices)
+    ]
 }
 
 impl Scenario for ActuatorRthsConfig {

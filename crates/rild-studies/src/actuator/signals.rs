@@ -133,7 +133,6 @@ fn read_blocks(r: &Recorder, p: &Prepared, kept: &[Channel; 8]) -> Read {
 
 #[cfg(test)]
 mod tests {
-    use rild_rths::channel::Channel;
     use rild_rths::fixed_step::FixedStepLoop as _;
     use rild_study_kit::{Study as _, read_scenario};
 
@@ -154,16 +153,7 @@ mod tests {
         let mut sim = actuator::build_loop(&config, &p, &spec, ground.len()).unwrap();
         let _ = sim.run(&ground, |_| {});
         let r = sim.into_recorder();
-        let kept = [
-            Channel::InterfaceVelocity,
-            Channel::AbsoluteAcceleration(p.floor),
-            Channel::AbsoluteAcceleration(p.roof),
-            Channel::SpecimenForce,
-            Channel::DesiredForce,
-            Channel::TargetDisplacement,
-            Channel::InterfaceDisplacement,
-            Channel::ControllerFrequency,
-        ];
+        let kept = actuator::kept_channels(&p);
         let rows = read_rows(&r, &p, &kept).expect("the loop records every link's DOFs");
         assert_eq!(rows.2.len(), 10_000);
         assert!(rows.1.iter().all(|f| f.peak_drift_m > 0.0));

@@ -71,13 +71,9 @@ pub(super) fn accumulate<'s>(
         rayon::join(
             || spectra.push_rows(rows, width, da),
             || {
-                // The previous row's ground acceleration and force (at rest before the first).
-                let (mut last_ground, mut last_force) = (0.0, 0.0);
+                let (mut ground, mut force) = (OneLate::new(shift_ground), OneLate::new(shift_force));
                 for row in rows.chunks_exact(width) {
-                    let (ground, force) = (row[g], scale * row[f]);
-                    let ground =
-                        if shift_ground { std::mem::replace(&mut last_ground, ground) } else { ground };
-                    let force = if shift_force { std::mem::replace(&mut last_force, force) } else { force };
+                    let (ground, force) = (ground.next(row[g]), force.next(scale * row[f]));
                     acc.push_sample(ground, &row[dx..dx + n], &row[dv..dv + n], &row[da..da + n], &[force]);
                 }
             },
@@ -87,15 +83,16 @@ pub(super) fn accumulate<'s>(
     }
     let floors: Vec<Channel> = (0..n).map(Channel::AbsoluteAcceleration).collect();
     let (mut force, mut ground) = (Vec::new(), Vec::new());
-    // The previous block's last ground acceleration and force (at rest before the first).
-    let (mut last_ground, mut last_force) = (0.0, 0.0);
+    let (mut ground_late, mut force_late) = (OneLate::new(shift_ground), OneLate::new(shift_force));
     rayon::join(
         || r.for_each_block(&floors, |a| spectra.push(a, a.first().map_or(0, |a| a.len()))),
         || {
             r.for_each_block(&wanted, |block| {
                 let (head, dofs) = block.split_at(2);
-                fill(&mut ground, head[0], 1.0, shift_ground.then_some(&mut last_ground));
-                fill(&mut force, head[1], scale, shift_force.then_some(&mut last_force));
+                ground.clear();
+                ground.extend(head[0].iter().map(|&a| ground_late.next(a)));
+                force.clear();
+                force.extend(head[1].iter().map(|&f| force_late.next(scale * f)));
                 let (x, rest) = dofs.split_at(n);
                 let (v, a) = rest.split_at(n);
                 acc.push_without_spectra(&Block {
@@ -113,17 +110,20 @@ pub(super) fn accumulate<'s>(
     acc
 }
 
-/// `out` = `scale` times `block`; with `last` (the sample before the block), one sample late:
-/// `last` first, and `last` becomes the block's final sample.
-fn fill(out: &mut Vec<f64>, block: &[f64], scale: f64, last: Option<&mut f64>) {
-    out.clear();
-    match last {
-        Some(last) => {
-            out.push(*last);
-            out.extend(block[..block.len().saturating_sub(1)].iter().map(|x| scale * x));
-            *last = block.last().map_or(*last, |x| scale * x);
-        }
-        None => out.extend(block.iter().map(|x| scale * x)),
+/// A series fed one sample late where `late` (the sample before the first at rest, zero), as
+/// it comes otherwise.
+struct OneLate {
+    late: bool,
+    previous: f64,
+}
+
+impl OneLate {
+    fn new(late: bool) -> Self {
+        Self { late, previous: 0.0 }
+    }
+
+    fn next(&mut self, value: f64) -> f64 {
+        if self.late { std::mem::replace(&mut self.previous, value) } else { value }
     }
 }
 

@@ -35,7 +35,7 @@ from typing import Any, Mapping
 from . import _rild
 
 __all__ = ["to_ron", "spec_text", "expand", "is_ida", "next_wave", "run_task", "pending", "rows", "frame",
-           "run_local", "dask_sweep", "fragility"]
+           "run_local", "placement", "dask_sweep", "fragility"]
 
 
 def to_ron(value: Any) -> str:
@@ -159,10 +159,43 @@ def run_local(spec: str | os.PathLike | Mapping[str, Any], out_dir: str) -> Any:
             return frame(rows(text, out_dir))
 
 
+def placement(todo: list[dict[str, Any]], workers: list[str]) -> dict[str, str]:
+    """A preferred worker per run id, so that the runs of one record share a worker: a process
+    solves a record's noncausal reference once and reuses it for every scale and controller
+    (issue 38 measured the 96-run IDA on two workers at 12.5–13.3 s with this against
+    14.8–15.0 s without, when both workers solved every record). With at least as many records
+    as workers, records are dealt to workers in turn; with fewer, workers are dealt to records
+    and a record's runs to its workers in turn, so every worker has runs. Empty without
+    workers (a cluster still starting): the scheduler places the runs."""
+    if not workers:
+        return {}
+    records = list(dict.fromkeys(p["run"]["record"] for p in todo))
+    owners = {r: [] for r in records}
+    if len(records) >= len(workers):
+        for i, r in enumerate(records):
+            owners[r].append(workers[i % len(workers)])
+    else:
+        for i, w in enumerate(workers):
+            owners[records[i % len(records)]].append(w)
+    dealt = {r: 0 for r in records}
+    out = {}
+    for p in todo:
+        r = p["run"]["record"]
+        out[p["id"]] = owners[r][dealt[r] % len(owners[r])]
+        dealt[r] += 1
+    return out
+
+
+def _prefer(worker: str | None) -> dict[str, Any]:
+    # A preference, not a restriction: a run goes elsewhere when its worker is gone or busy
+    # while others idle (work stealing), so a dying worker or a slow record stalls nothing.
+    return {} if worker is None else {"workers": [worker], "allow_other_workers": True}
+
+
 def dask_sweep(spec: str | os.PathLike | Mapping[str, Any], client: Any, out_dir: str, *,
                retries: int = 1) -> Any:
-    """The sweep on a Dask cluster: one task per run still without a row, gathered into one
-    DataFrame with the rows already there. A failed run raises after the others finish (its
+    """The sweep on a Dask cluster: one task per run still without a row (each preferring the
+    worker ``placement`` gives it), gathered into one DataFrame with the rows already there. A failed run raises after the others finish (its
     error is the Rust message); ``retries`` re-runs a task whose worker died. An IDA runs wave
     by wave: each wave's tasks in parallel, the next wave planned from the rows they wrote; a
     failed run raises after its wave."""
@@ -175,8 +208,9 @@ def dask_sweep(spec: str | os.PathLike | Mapping[str, Any], client: Any, out_dir
         todo = pending(text, out_dir)
         if not todo:
             break
+        preferred = placement(todo, list(client.scheduler_info().get("workers", {})))
         futures = [client.submit(run_task, text, p, out_dir, key=f"rild-run-{p['id']}", retries=retries,
-                                 pure=False) for p in todo]
+                                 pure=False, **_prefer(preferred.get(p["id"]))) for p in todo]
         wait(futures)
         errors = [(p, f.exception()) for p, f in zip(todo, futures) if f.status == "error"]
         if errors:

@@ -112,6 +112,22 @@ def test_dask_sweep_on_two_worker_processes_equals_the_cli(cli_sweep, tmp_path):
     print(f"dask sweep of 4 runs on 2 workers: {wall:.2f} s wall, {frame['seconds'].sum():.2f} s of runs")
 
 
+def test_placement_keeps_a_record_on_one_worker_and_every_worker_busy():
+    runs = [{"id": f"{r}-{k}", "run": {"record": r}} for r in "abc" for k in range(4)]
+    two = rild.sweep.placement(runs, ["w0", "w1"])
+    # Three records on two workers: each record's runs on one worker, records dealt in turn.
+    for r in "abc":
+        assert len({two[f"{r}-{k}"] for k in range(4)}) == 1
+    assert [two[f"{r}-0"] for r in "abc"] == ["w0", "w1", "w0"]
+    # Three records on five workers: every worker gets runs, a record's runs stay on its own
+    # workers (a, with two workers, alternates between them).
+    five = rild.sweep.placement(runs, [f"w{i}" for i in range(5)])
+    assert set(five.values()) == {f"w{i}" for i in range(5)}
+    assert [five[f"a-{k}"] for k in range(4)] == ["w0", "w3", "w0", "w3"]
+    assert {five[f"c-{k}"] for k in range(4)} == {"w2"}
+    assert rild.sweep.placement(runs, []) == {}
+
+
 def test_a_failing_run_is_reported_with_its_rust_message(tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     spec = {"study": "base-isolated", "set": ["dt_s=0.001"],

@@ -179,8 +179,8 @@ struct CaseInputs<'a> {
 /// reference drift, kept until the CWT ridge they are graded against is ready.
 type PendingTracking = (Vec<f64>, Vec<f64>);
 
-/// What every case of a record produced: one summary row each (the reference's first), the
-/// kept signals, and per case (after the reference's row) its pending frequency tracking.
+/// What every case of a record produced: one summary row each (the reference's first, put there
+/// by [`run_record`]), the kept signals, and per case its pending frequency tracking.
 struct RecordRuns {
     rows: Vec<RunSummary>,
     cases: Vec<CaseSignals>,
@@ -233,26 +233,33 @@ fn run_record<E: Experiment>(
     );
     let (reference, cfb) = (reference?, cfb?);
     drop(unit);
-    let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &metric_spec(config, p), None);
     let fault_windows = config.fault_windows()?;
-    // The CWT of the reference drift runs beside the cases (only the adaptive cases' tracking
-    // reads it, graded once both are done), but not beside paced cases, whose latencies it
-    // would disturb.
+    // What reads the references alone (the CWT of the reference drift, which only the adaptive
+    // cases' tracking reads, graded once both are done; the references' own rows) runs beside
+    // the cases, but not beside paced cases, whose latencies it would disturb.
     let inputs = CaseInputs { record, ground: &ground, reference: &reference };
-    let ridge_of = || cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground));
-    let (ridge, runs) = if ctx.options.paced.is_some() {
-        let ridge = ridge_of()?;
-        (Ok(ridge), run_cases(config, p, &inputs, &fault_windows, ctx))
+    let spec = metric_spec(config, p);
+    let references_read = || {
+        let ridge = cwt_ridge(reference.get(Signal::Drift(p.link)), shared.dt_s, Some(&ground));
+        let noncausal_row = summarise("noncausal", &reference, None, &spec, None);
+        let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &spec, None);
+        (ridge, noncausal_row, cfb_ideal)
+    };
+    let (read, runs) = if ctx.options.paced.is_some() {
+        let read = references_read();
+        (read, run_cases(config, p, &inputs, &fault_windows, ctx))
     } else {
-        let mut ridge = None;
+        let mut read = None;
         let runs = rayon::in_place_scope(|scope| {
-            scope.spawn(|_| ridge = Some(ridge_of()));
+            scope.spawn(|_| read = Some(references_read()));
             run_cases(config, p, &inputs, &fault_windows, ctx)
         });
-        // The scope has waited for the spawned CWT, so `ridge` is there.
-        (ridge.unwrap_or_else(ridge_of), runs)
+        // The scope has waited for the spawned task, so `read` is there.
+        (read.unwrap_or_else(references_read), runs)
     };
-    let (ridge, mut runs) = (ridge?, runs?);
+    let ((ridge, noncausal_row, cfb_ideal), mut runs) = (read, runs?);
+    let ridge = ridge?;
+    runs.rows.insert(0, noncausal_row);
     runs.track(&ridge, shared.nominal_frequency_hz);
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };
     let summary = Summary {
@@ -310,7 +317,8 @@ fn run_cases<E: Experiment>(
         let label = format!("{name} · {} cases", controllers.len());
         rild_study_kit::map_with_progress(controllers, samples, &label, ctx.observer, case)
     };
-    let mut rows = vec![summarise("noncausal", loaded.reference, None, &spec, None)];
+    // The reference's row goes first, by the caller.
+    let mut rows = Vec::with_capacity(controllers.len() + 1);
     let mut cases = Vec::with_capacity(controllers.len());
     let mut tracking = Vec::with_capacity(controllers.len());
     for outcome in outcomes {

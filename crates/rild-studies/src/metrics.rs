@@ -60,6 +60,38 @@ pub fn summarise(
     spec: &MetricSpec,
     stopped: Option<String>,
 ) -> RunSummary {
+    // The cross-correlation delays are about a third of the work and read nothing else: beside
+    // the rest.
+    let ((delay, table), rest) =
+        rayon::join(|| delays(s, spec), || summarise_rest(name, s, reference, spec, stopped));
+    RunSummary { actuator_delay_ms: delay, table_delay_ms: table, ..rest }
+}
+
+/// The residual actuator delay (target against achieved displacement) and the table's
+/// (target against achieved acceleration), ms, where the run has them.
+fn delays(s: &Signals, spec: &MetricSpec) -> (Option<f64>, Option<f64>) {
+    let delay_ms = |target: &[f64], achieved: &[f64]| {
+        (target.len() > 200).then(|| {
+            rild_dsp::cross_correlation_delay(target, achieved, spec.dt_s, 200.min(target.len() - 3))
+                .map_or(f64::NAN, |d| d.delay_s * 1e3)
+        })
+    };
+    let actuator = delay_ms(s.get(Signal::TargetDisplacement), s.get(Signal::AchievedDisplacement));
+    let table = s.has(Signal::TableAcceleration).then(|| {
+        let (achieved, target) = common(s.get(Signal::TableAcceleration), s.get(Signal::TableTarget));
+        delay_ms(target, achieved)
+    });
+    (actuator, table.flatten())
+}
+
+/// [`summarise`] but the delays.
+fn summarise_rest(
+    name: &str,
+    s: &Signals,
+    reference: Option<&Signals>,
+    spec: &MetricSpec,
+    stopped: Option<String>,
+) -> RunSummary {
     let drift = Signal::Drift(spec.link);
     let accel = Signal::AbsoluteAcceleration(spec.floor);
     let (peak_drift_m, rms_drift_m) = stats(s.get(drift));
@@ -77,22 +109,10 @@ pub fn summarise(
     let has_desired = s.has_desired_force();
     let desired = s.get(Signal::DesiredForce);
     let tracking = rild_dsp::dissipative_tracking(desired, force, velocity).ok().filter(|_| has_desired);
-    let target = s.get(Signal::TargetDisplacement);
-    let delay = (target.len() > 200).then(|| {
-        let max_lag = 200.min(target.len() - 3);
-        rild_dsp::cross_correlation_delay(target, s.get(Signal::AchievedDisplacement), spec.dt_s, max_lag)
-            .map_or(f64::NAN, |d| d.delay_s * 1e3)
-    });
-    let (table_tracking_nrmse, table_delay_ms) = if s.has(Signal::TableAcceleration) {
+    let table_tracking_nrmse = s.has(Signal::TableAcceleration).then(|| {
         let (achieved, target) = common(s.get(Signal::TableAcceleration), s.get(Signal::TableTarget));
-        let delay = (target.len() > 200).then(|| {
-            rild_dsp::cross_correlation_delay(target, achieved, spec.dt_s, 200.min(target.len() - 3))
-                .map_or(f64::NAN, |d| d.delay_s * 1e3)
-        });
-        (Some(nrmse(achieved, target)), delay)
-    } else {
-        (None, None)
-    };
+        nrmse(achieved, target)
+    });
     let damper_energy_j = dissipated_energy_j(force, velocity, spec.dt_s);
     let (x, f) = common(s.get(drift), force);
     let loop_skew = rild_dsp::least_squares_slope(x, f).unwrap_or(0.0) / spec.eta_k_n_per_m;
@@ -107,7 +127,7 @@ pub fn summarise(
         nrmse_abs_accel,
         nrmse_force,
         force_tracking_nrmse: has_desired.then(|| nrmse(force, desired)),
-        actuator_delay_ms: delay,
+        actuator_delay_ms: None,
         stopped,
         floors: s.floors.clone(),
         damper_energy_j,
@@ -117,7 +137,7 @@ pub fn summarise(
         desired_force_non_dissipative_share: tracking.and_then(|t| t.non_dissipative_share),
         frequency_tracking: None,
         table_tracking_nrmse,
-        table_delay_ms,
+        table_delay_ms: None,
         calibrated: None,
         stopped_at_s: None,
         faults: Vec::new(),

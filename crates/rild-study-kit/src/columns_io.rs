@@ -9,8 +9,8 @@
 
 use std::io::Write;
 
-/// Bytes formatted before a write to the sink.
-const BLOCK_BYTES: usize = 1 << 20;
+/// Bytes (about) of one block of CSV rows formatted before a write to the sink.
+const BLOCK_BYTES: usize = 1 << 18;
 
 /// Writes `names` as the header row, then one row per sample of the longest column.
 /// Every value is printed as the shortest decimal that parses back to the same `f64`
@@ -22,12 +22,35 @@ const BLOCK_BYTES: usize = 1 << 20;
 /// assert_eq!(String::from_utf8(out).unwrap(), "t,x\n0.0,1e-7\n0.5,\n");
 /// ```
 pub fn write_csv(out: &mut dyn Write, names: &[String], columns: &[&[f64]]) -> std::io::Result<()> {
-    let mut block = Vec::with_capacity(BLOCK_BYTES + 4096);
-    block.extend_from_slice(names.join(",").as_bytes());
-    block.push(b'\n');
+    use rayon::prelude::*;
+    let mut header = names.join(",").into_bytes();
+    header.push(b'\n');
+    out.write_all(&header)?;
     let rows = columns.iter().map(|c| c.len()).max().unwrap_or(0);
+    // Formatting is most of the cost, so row chunks are formatted on the pool, a batch at a time
+    // (memory stays a few blocks, not the file), and written in order: the same bytes as one
+    // thread's.
+    let chunk_rows = (BLOCK_BYTES / (24 * columns.len().max(1))).max(1);
+    let batch = rayon::current_num_threads().max(1) * 2;
+    let mut first = 0;
+    while first < rows {
+        let starts: Vec<usize> =
+            (0..batch).map(|i| first + i * chunk_rows).take_while(|&r| r < rows).collect();
+        let blocks: Vec<Vec<u8>> =
+            starts.par_iter().map(|&r| csv_rows(columns, r..(r + chunk_rows).min(rows))).collect();
+        for block in &blocks {
+            out.write_all(block)?;
+        }
+        first += starts.len() * chunk_rows;
+    }
+    Ok(())
+}
+
+/// The CSV text of `rows` of `columns` (an empty cell past a column's end).
+fn csv_rows(columns: &[&[f64]], rows: std::ops::Range<usize>) -> Vec<u8> {
+    let mut block = Vec::with_capacity(rows.len() * 24 * columns.len() + 64);
     let mut number = zmij::Buffer::new();
-    for r in 0..rows {
+    for r in rows {
         for (i, c) in columns.iter().enumerate() {
             if i > 0 {
                 block.push(b',');
@@ -37,12 +60,8 @@ pub fn write_csv(out: &mut dyn Write, names: &[String], columns: &[&[f64]]) -> s
             }
         }
         block.push(b'\n');
-        if block.len() >= BLOCK_BYTES {
-            out.write_all(&block)?;
-            block.clear();
-        }
     }
-    out.write_all(&block)
+    block
 }
 
 /// The `.npy` header of a `<f8` C-order array of `shape`, padded so the data starts on a
@@ -96,17 +115,24 @@ mod tests {
 
     /// Columns of four lengths (the longest, ending part way, ending on a power of two, empty):
     /// each row has a cell per column, empty in the CSV and NaN in the `.npy` past a column's
-    /// end, and every value as formatted by Rust's shortest round trip.
+    /// end, and every value as formatted by Rust's shortest round trip. 700 rows fit one block;
+    /// 50 000 rows are many blocks over several parallel batches, which must come out in order.
     #[test]
     fn ragged_columns_leave_empty_cells_and_nans() {
-        let long: Vec<f64> = (0..700).map(|i| f64::from(i) * 0.5).collect();
-        let columns: [&[f64]; 4] = [&long, &long[..300], &long[..256], &[]];
+        for (rows, part) in [(700, 300), (50_000, 21_111)] {
+            ragged(rows, part);
+        }
+    }
+
+    fn ragged(rows: u32, part: usize) {
+        let long: Vec<f64> = (0..rows).map(|i| f64::from(i) * 0.5 + f64::from(i % 7) * 1e-3).collect();
+        let columns: [&[f64]; 4] = [&long, &long[..part], &long[..256], &[]];
         let names: Vec<String> = ["a", "b", "c", "d"].map(String::from).to_vec();
         let mut csv = Vec::new();
         write_csv(&mut csv, &names, &columns).unwrap();
         let mut expected = String::from("a,b,c,d\n");
         let mut npy_cells = Vec::new();
-        for r in 0..700 {
+        for r in 0..rows as usize {
             let cells: Vec<String> =
                 columns.iter().map(|c| c.get(r).map(|v| format!("{v:?}")).unwrap_or_default()).collect();
             expected += &(cells.join(",") + "\n");

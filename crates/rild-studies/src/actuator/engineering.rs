@@ -68,8 +68,9 @@ pub(super) fn accumulate<'s>(
     );
     if let (Some(g), Some(f), Some(dx), Some(dv), Some(da)) = positions {
         let (rows, width) = r.rows();
+        // The longer part first: this thread runs it while the spectra wait to be stolen, so a
+        // thread done with the run's signals takes the spectra, not the other way round.
         rayon::join(
-            || spectra.push_rows(rows, width, da),
             || {
                 let (mut ground, mut force) = (OneLate::new(shift_ground), OneLate::new(shift_force));
                 for row in rows.chunks_exact(width) {
@@ -77,6 +78,7 @@ pub(super) fn accumulate<'s>(
                     acc.push_sample(ground, &row[dx..dx + n], &row[dv..dv + n], &row[da..da + n], &[force]);
                 }
             },
+            || spectra.push_rows(rows, width, da),
         );
         acc.rejoin_spectra(spectra);
         return acc;

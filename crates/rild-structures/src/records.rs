@@ -455,7 +455,8 @@ impl GroundMotion {
             .map(|i| {
                 let raw = i as f64 * dt_s / self.dt_s;
                 // Snap positions within rounding of an original sample onto it exactly.
-                let pos = if (raw - raw.round()).abs() < 1e-9 * raw.max(1.0) { raw.round() } else { raw };
+                let nearest = round_non_negative(raw);
+                let pos = if (raw - nearest).abs() < 1e-9 * raw.max(1.0) { nearest } else { raw };
                 // `pos ≥ 0`, so the cast's truncation is its floor (without a libm call).
                 let j = (pos as usize).min(a.len() - 2);
                 let frac = pos - j as f64;
@@ -550,6 +551,14 @@ fn parse_at2_npts_dt(line: &str) -> Option<(String, String)> {
         let mut t = line.split_whitespace();
         Some((t.next()?.to_string(), t.next()?.to_string()))
     }
+}
+
+/// `x.round()` for `0 ≤ x < 2⁵²` (a resampling position), without `f64::round`'s libm call:
+/// truncation is exact there, so is the remainder, and a remainder of ½ rounds up as `round`
+/// does.
+fn round_non_negative(x: f64) -> f64 {
+    let whole = x as u64 as f64;
+    if x - whole >= 0.5 { whole + 1.0 } else { whole }
 }
 
 /// Path of the shipped ground-motion fixtures (with `SOURCES.md`).

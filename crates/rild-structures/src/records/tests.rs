@@ -267,3 +267,24 @@ fn samples_beyond_100_g_are_refused_where_they_are_read_or_scaled() {
         assert!(m.starts_with("records[1].scale = ") && m.contains("sample 0"), "{m}");
     }
 }
+
+/// The resampler's rounding is `f64::round` bit for bit: exact halves, the floats next to
+/// them, integers and their neighbours, and a spread of positions up to 2⁴⁰.
+#[test]
+fn resampling_rounds_as_f64_round() {
+    let mut xs = vec![0.0, 0.5, 1.5, 2.5, 0.49999999999999994, 2.0f64.powi(40) + 0.5];
+    for k in 0..2000_u32 {
+        let half = f64::from(k) + 0.5;
+        xs.extend([
+            half,
+            half.next_up(),
+            half.next_down(),
+            f64::from(k).next_up(),
+            f64::from(k + 1).next_down(),
+        ]);
+        xs.push(f64::from(k).mul_add(1.000_123_7, 0.37) * 1e6 % 2.0f64.powi(40));
+    }
+    for x in xs {
+        assert_eq!(super::round_non_negative(x).to_bits(), x.round().to_bits(), "{x:e}");
+    }
+}

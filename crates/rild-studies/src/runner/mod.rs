@@ -257,8 +257,8 @@ fn run_record<E: Experiment>(
         // The scope has waited for the spawned task, so `read` is there.
         (read.unwrap_or_else(references_read), runs)
     };
-    let ((ridge, noncausal_row, cfb_ideal), mut runs) = (read, runs?);
-    let ridge = ridge?;
+    let ((ridge, noncausal_row, cfb_ideal), runs) = (read, runs);
+    let (ridge, mut runs) = (ridge?, runs?);
     runs.rows.insert(0, noncausal_row);
     runs.track(&ridge, shared.nominal_frequency_hz);
     let loaded = LoadedRecord { record, ground, scale, warnings, reference, ridge };

@@ -10,23 +10,23 @@
 use std::path::PathBuf;
 
 use rild_rths::interlock::Limit;
-use rild_study_kit::outputs::{write_json, write_text};
 use rild_study_kit::records::{record_folder, suspicious};
 use rild_study_kit::study::pretty_json;
-use rild_study_kit::{Context, Edits, Observer, Outcome, RecordChoice, SweepRow, scenario_to_ron};
+use rild_study_kit::{Context, Edits, Observer, Outcome, RecordChoice, SweepRow};
 use serde_json::json;
 
+use crate::StudyError;
 use crate::case::{CaseOutcome, CaseSignals, Prepared};
 use crate::config::{CompensatorChoice, ControllerSpec};
 use crate::experiment::Experiment;
-use crate::figures::{self, FigureSet};
 use crate::metrics::{MetricSpec, cwt_ridge, frequency_tracking, summarise};
 use crate::reference::{ReferenceSpec, causal_filter, noncausal};
 use crate::signals::{Signal, Signals};
-use crate::summary::{FaultSteps, RunSummary, Summary, table};
-use crate::{StudyError, timeseries};
+use crate::summary::{FaultSteps, RunSummary, Summary};
 
+mod outputs;
 mod row;
+use outputs::{header, write_record};
 use row::metric_cells;
 
 /// Lines a study prints once before its records (e.g. modal frequencies its settings refer to).
@@ -330,8 +330,9 @@ fn run_cases<E: Experiment>(
     Ok(RecordRuns { rows, cases, tracking })
 }
 
-/// One case: run, metrics at the full rate, offline estimate, then decimation; an adaptive
-/// case's frequency tracking is left pending (the CWT ridge is computed beside the cases).
+/// One case: run (an adaptive law's offline estimate beside it), metrics at the full rate, then
+/// decimation; an adaptive case's frequency tracking is left pending (the CWT ridge is computed
+/// beside the cases).
 #[allow(clippy::too_many_arguments, reason = "one case's inputs, each from a different owner")]
 fn run_case<E: Experiment>(
     config: &E,
@@ -346,8 +347,37 @@ fn run_case<E: Experiment>(
     let shared = config.shared();
     let decimation = shared.csv_decimation;
     let reference = loaded.reference;
-    let CaseOutcome { signals, stopped, latency, calibrated } =
-        config.run_case(p, controller, loaded.ground, paced, observer)?;
+    // An adaptive law's offline estimate reads only the reference, so it runs beside the case
+    // (not beside a paced one, whose latencies it would disturb).
+    let offline_estimate = || {
+        controller
+            .is_adaptive()
+            .then(|| {
+                config.offline_estimate(
+                    p,
+                    controller,
+                    reference.get(Signal::Drift(p.link)),
+                    reference.get(Signal::DriftVelocity(p.link)),
+                )
+            })
+            .transpose()
+    };
+    let run = || config.run_case(p, controller, loaded.ground, paced, observer);
+    let (outcome, estimate) = if paced.is_some() {
+        let outcome = run();
+        (outcome, offline_estimate())
+    } else {
+        // The case stays on this thread (its observer is not `Sync`); the estimate is stealable.
+        let mut estimate = None;
+        let outcome = rayon::in_place_scope(|scope| {
+            scope.spawn(|_| estimate = Some(offline_estimate()));
+            run()
+        });
+        // The scope has waited for the spawned estimate, so it is there.
+        (outcome, estimate.unwrap_or_else(offline_estimate))
+    };
+    let CaseOutcome { signals, stopped, latency, calibrated } = outcome?;
+    let estimate = estimate?;
     let mut row =
         summarise(controller.name(), &signals, Some(reference), spec, stopped.map(|t| t.to_string()));
     row.calibrated = calibrated;
@@ -375,13 +405,7 @@ fn run_case<E: Experiment>(
     }
     row.latency = latency;
     let (mut offline, mut pending) = (None, None);
-    if controller.is_adaptive() {
-        let estimate = config.offline_estimate(
-            p,
-            controller,
-            reference.get(Signal::Drift(p.link)),
-            reference.get(Signal::DriftVelocity(p.link)),
-        )?;
+    if let Some(estimate) = estimate {
         offline = Some(estimate.iter().step_by(decimation).copied().collect());
         pending = Some((signals.get(Signal::FrequencyEstimate).to_vec(), estimate));
     }
@@ -422,60 +446,6 @@ fn summary_of<E: Experiment>(
         warnings: loaded.warnings.clone(),
         cfb_with_ideal_force: None,
     }
-}
-
-/// Writes the record's files into `out_dir`: `summary.json`, `scenario.ron`, `timeseries.csv`
-/// and, when asked for and not interrupted, the figures.
-fn write_record<E: Experiment>(
-    config: &E,
-    p: &Prepared,
-    loaded: &LoadedRecord<'_>,
-    summary: &Summary,
-    cases: &[CaseSignals],
-    out_dir: &std::path::Path,
-    figures: bool,
-) -> Result<(), StudyError> {
-    let shared = config.shared();
-    let (dt_s, decimation) = (shared.dt_s, shared.csv_decimation);
-    write_json(&out_dir.join("summary.json"), summary)?;
-    // The effective scenario (file plus overrides), so `--scenario <dir>/scenario.ron`
-    // reruns exactly this.
-    write_text(&out_dir.join("scenario.ron"), &(scenario_to_ron(config)? + "\n"))?;
-    let reference = loaded.reference.decimated(decimation);
-    let ground: Vec<f64> = loaded.ground.iter().step_by(decimation).copied().collect();
-    let timeseries = || {
-        timeseries::write(
-            &out_dir.join("timeseries.csv"),
-            p,
-            dt_s * decimation as f64,
-            &ground,
-            &reference,
-            cases,
-        )
-    };
-    let set = FigureSet {
-        out_dir,
-        cfb_frequency_hz: shared.cfb_frequency_hz,
-        prepared: p,
-        record: loaded.record,
-        dt_s: dt_s * decimation as f64,
-        reference: &reference,
-        cases,
-        ridge: &loaded.ridge,
-        decimation,
-    };
-    // The figures when asked for, and not when the operator asked to stop: what was
-    // computed is kept, figures skipped. The table and the figures are independent files,
-    // written side by side on the pool.
-    let figures = figures && summary.stopped_at_s.is_none();
-    let (written, drawn) = rayon::join(timeseries, || {
-        if !figures {
-            return Ok(());
-        }
-        let (shared, own) = rayon::join(|| figures::shared(&set), || config.figures(&set));
-        shared.and(own)
-    });
-    written.and(drawn)
 }
 
 /// Refuses a record whose runs would exceed the memory budget, before the reference and the
@@ -541,36 +511,4 @@ fn load_scaled<E: Experiment>(
     };
     let warnings = suspicious(&raw, scale, dt_s);
     Ok((config.ground_motion(at(scale)?)?, unit, scale, warnings))
-}
-
-fn header<E: Experiment>(
-    config: &E,
-    p: &Prepared,
-    record: &RecordChoice,
-    scale: f64,
-    samples: usize,
-    summary: &Summary,
-) -> Result<String, StudyError> {
-    let scaled_by = match (record.scale_to_reference_drift_m, record.scale_to_reference_force_n) {
-        (Some(d), _) => format!(" (scale found: noncausal peak isolation drift {d} m)"),
-        (None, Some(f)) => format!(" (scale found: noncausal peak interface force {} MN)", f / 1e6),
-        (None, None) => String::new(),
-    };
-    let note = record.note.as_ref().map_or(String::new(), |n| format!("\nnote: {n}"));
-    Ok(format!(
-        "record {} × {}{scaled_by} ({} s at Δt = {} s), structure {}{}{note}\n{}",
-        record.name,
-        format_scale(scale),
-        samples as f64 * config.shared().dt_s,
-        config.shared().dt_s,
-        p.structure.name(),
-        config.header_details(p)?,
-        table(summary)
-    ))
-}
-
-/// A scale as given (0.5), or to four significant digits when it was found.
-fn format_scale(scale: f64) -> String {
-    let short = format!("{scale}");
-    if short.len() <= 6 { short } else { format!("{scale:.4}") }
 }

@@ -46,6 +46,23 @@ pub struct RecordResult {
     pub out_dir: PathBuf,
 }
 
+/// `spawned` on the pool beside `here` on this thread (which may hold what is not `Sync`, a
+/// case's observer), both done on return; one after the other where `sequential`: nothing may
+/// run beside a paced case, whose latencies it would disturb.
+fn beside<A: Send, B>(sequential: bool, spawned: impl Fn() -> A + Sync, here: impl FnOnce() -> B) -> (A, B) {
+    if sequential {
+        return (spawned(), here());
+    }
+    let mut a = None;
+    let b = rayon::in_place_scope(|scope| {
+        scope.spawn(|_| a = Some(spawned()));
+        here()
+    });
+    // The scope has waited for the spawned task, so `a` is there (calling `spawned` again is
+    // the fallback only the types require).
+    (a.unwrap_or_else(spawned), b)
+}
+
 /// What a building study's run produced.
 #[derive(Debug)]
 pub struct BuildingOutcome {
@@ -245,19 +262,10 @@ fn run_record<E: Experiment>(
         let cfb_ideal = summarise("cfb-ideal-force", &cfb, Some(&reference), &spec, None);
         (ridge, noncausal_row, cfb_ideal)
     };
-    let (read, runs) = if ctx.options.paced.is_some() {
-        let read = references_read();
-        (read, run_cases(config, p, &inputs, &fault_windows, ctx))
-    } else {
-        let mut read = None;
-        let runs = rayon::in_place_scope(|scope| {
-            scope.spawn(|_| read = Some(references_read()));
+    let ((ridge, noncausal_row, cfb_ideal), runs) =
+        beside(ctx.options.paced.is_some(), references_read, || {
             run_cases(config, p, &inputs, &fault_windows, ctx)
         });
-        // The scope has waited for the spawned task, so `read` is there.
-        (read.unwrap_or_else(references_read), runs)
-    };
-    let ((ridge, noncausal_row, cfb_ideal), runs) = (read, runs);
     let (ridge, mut runs) = (ridge?, runs?);
     runs.rows.insert(0, noncausal_row);
     runs.track(&ridge, shared.nominal_frequency_hz);
@@ -347,8 +355,7 @@ fn run_case<E: Experiment>(
     let shared = config.shared();
     let decimation = shared.csv_decimation;
     let reference = loaded.reference;
-    // An adaptive law's offline estimate reads only the reference, so it runs beside the case
-    // (not beside a paced one, whose latencies it would disturb).
+    // An adaptive law's offline estimate reads only the reference, so it runs beside the case.
     let offline_estimate = || {
         controller
             .is_adaptive()
@@ -363,19 +370,7 @@ fn run_case<E: Experiment>(
             .transpose()
     };
     let run = || config.run_case(p, controller, loaded.ground, paced, observer);
-    let (outcome, estimate) = if paced.is_some() {
-        let outcome = run();
-        (outcome, offline_estimate())
-    } else {
-        // The case stays on this thread (its observer is not `Sync`); the estimate is stealable.
-        let mut estimate = None;
-        let outcome = rayon::in_place_scope(|scope| {
-            scope.spawn(|_| estimate = Some(offline_estimate()));
-            run()
-        });
-        // The scope has waited for the spawned estimate, so it is there.
-        (outcome, estimate.unwrap_or_else(offline_estimate))
-    };
+    let (estimate, outcome) = beside(paced.is_some(), offline_estimate, run);
     let CaseOutcome { signals, stopped, latency, calibrated } = outcome?;
     let estimate = estimate?;
     let mut row =

@@ -229,9 +229,7 @@ impl SpectraFeed {
     /// The next `len` samples of each floor's absolute acceleration (m/s², base first; a floor
     /// left out is not fed).
     pub fn push(&mut self, acceleration: &[&[f64]], len: usize) {
-        let every = self.every.max(1);
-        // The first sample of the block on the spectra's time base.
-        let phase = (every - self.samples % every) % every;
+        let (every, phase) = (self.every.max(1), self.phase());
         for (spectrum, a) in self.spectra.iter_mut().zip(acceleration) {
             self.decimated.clear();
             self.decimated.extend(a.iter().skip(phase).step_by(every));
@@ -241,21 +239,40 @@ impl SpectraFeed {
     }
 
     /// The next `rows.len() / width` samples from row-major rows (one recorder row per sample,
-    /// `width` values each), floor `i`'s acceleration at `first + i`: only the samples on the
-    /// spectra's time base are read.
-    pub fn push_rows(&mut self, rows: &[f64], width: usize, first: usize) {
-        let every = self.every.max(1);
+    /// `width` values each), floor `i`'s acceleration at `floors[i]` (`None`: not fed, as in
+    /// [`Self::push`]): only the samples on the spectra's time base are read.
+    pub fn push_rows(&mut self, rows: &[f64], width: usize, floors: &[Option<usize>]) {
         let len = rows.len().checked_div(width).unwrap_or(0);
-        let phase = (every - self.samples % every) % every;
-        for (i, spectrum) in self.spectra.iter_mut().enumerate() {
+        let (every, phase) = (self.every.max(1), self.phase());
+        for (spectrum, &at) in self.spectra.iter_mut().zip(floors) {
             self.decimated.clear();
-            self.decimated.extend(
-                (phase..len).step_by(every).map(|k| rows.get(k * width + first + i).copied().unwrap_or(0.0)),
-            );
+            if let Some(at) = at {
+                self.decimated.extend(
+                    (phase..len).step_by(every).map(|k| rows.get(k * width + at).copied().unwrap_or(0.0)),
+                );
+            }
             spectrum.push(&self.decimated);
         }
         self.samples += len;
     }
+
+    /// The offset of the next block's first sample on the spectra's time base.
+    fn phase(&self) -> usize {
+        let every = self.every.max(1);
+        (every - self.samples % every) % every
+    }
+}
+
+/// Where a recorder row holds each DOF's displacement, velocity and absolute acceleration
+/// (`None`: not recorded, read as zero), for [`Accumulator::push_row`].
+#[derive(Clone, Debug, Default)]
+pub struct DofPositions {
+    /// Displacement of DOF `i`.
+    pub displacement: Vec<Option<usize>>,
+    /// Velocity of DOF `i`.
+    pub velocity: Vec<Option<usize>>,
+    /// Absolute acceleration of DOF `i`.
+    pub acceleration: Vec<Option<usize>>,
 }
 
 /// Streams blocks into an [`Engineering`].
@@ -356,9 +373,10 @@ impl<'s> Accumulator<'s> {
         self.push_without_spectra(b);
     }
 
-    /// Takes the floor spectra out, to be fed on another thread ([`SpectraFeed::push`]) while
-    /// [`Self::push_without_spectra`] feeds the rest; [`Self::rejoin_spectra`] puts them back
-    /// before [`Self::finish`]: 64 oscillators per floor at the CSV rate, a large share of the work.
+    /// Takes the floor spectra out, to be fed on another thread ([`SpectraFeed::push`],
+    /// [`SpectraFeed::push_rows`]) while [`Self::push_without_spectra`] or [`Self::push_row`]
+    /// feeds the rest; [`Self::rejoin_spectra`] puts them back before
+    /// [`Self::finish`]: 64 oscillators per floor at the CSV rate, a large share of the work.
     pub fn split_spectra(&mut self) -> SpectraFeed {
         std::mem::take(&mut self.spectra)
     }
@@ -388,20 +406,22 @@ impl<'s> Accumulator<'s> {
         }
     }
 
-    /// One sample, given whole (one recorder row), but for the floor spectra: the ground
-    /// acceleration, every DOF's displacement, velocity and absolute acceleration (a DOF left
-    /// out reads zero, as in a [`Block`]) and each device link's force.
-    pub fn push_sample(&mut self, ground: f64, x: &[f64], v: &[f64], a: &[f64], forces: &[f64]) {
-        let fill = |into: &mut [f64], from: &[f64]| {
-            let m = from.len().min(into.len());
-            into[..m].copy_from_slice(&from[..m]);
-            into[m..].fill(0.0);
+    /// One sample from one recorder row, but for the floor spectra: the ground acceleration,
+    /// every DOF's displacement, velocity and absolute acceleration where `dofs` places them in
+    /// `row` (one not recorded reads zero, as in a [`Block`]) and each device link's force.
+    pub fn push_row(&mut self, ground: f64, row: &[f64], dofs: &DofPositions, forces: &[f64]) {
+        let read = |into: &mut [f64], at: &[Option<usize>]| {
+            for (value, at) in into.iter_mut().zip(at) {
+                *value = at.and_then(|i| row.get(i)).copied().unwrap_or(0.0);
+            }
         };
-        let (sx, sv, sa, sf, _) = &mut self.scratch;
-        fill(sx, x);
-        fill(sv, v);
-        fill(sa, a);
-        fill(sf, forces);
+        let (x, v, a, f, _) = &mut self.scratch;
+        read(x, &dofs.displacement);
+        read(v, &dofs.velocity);
+        read(a, &dofs.acceleration);
+        let m = forces.len().min(f.len());
+        f[..m].copy_from_slice(&forces[..m]);
+        f[m..].fill(0.0);
         self.step(ground, None);
     }
 

@@ -5,7 +5,7 @@ use rild_structures::WorkRule;
 
 use crate::StudyError;
 use crate::case::Prepared;
-use crate::engineering::{Accumulator, Block};
+use crate::engineering::{Accumulator, DofPositions};
 
 /// The engineering outputs of an actuator-RTHS run from its recorder, to be finished with the
 /// energy the specimens dissipated on the actuator's motion (`Accumulator::finish`): the
@@ -25,16 +25,15 @@ pub(super) fn of_actuator_run<'s>(
     Ok(accumulate(r, p, acc, force, devices, Inputs::Lagging))
 }
 
-/// Streams the recorder's histories into `acc`: every DOF's displacement, velocity and
-/// absolute acceleration, the ground acceleration and `scale` times channel `force_channel` as
-/// the device link's force. The floor spectra are fed on a second thread (rayon), from their
-/// own pass over the accelerations. Where each DOF group's channels sit side by side in a row
-/// (the loops' recorders), the rows are read in place; else column blocks are gathered. With [`Inputs::Lead`], row `k` holds the ground
-/// acceleration and force applied over the step from `t_k` to `t_{k+1}` (the numerical loop's
-/// rows), while the accumulator's held work pairs the inputs of the step that ends at a sample
-/// with that sample: they are fed one sample late. A continuous force
-/// ([`Inputs::LeadContinuousForce`], a dashpot the integrator folds in, `c·v` at the row's own
-/// state) is never shifted.
+/// Streams the recorder's histories into `acc`, reading its rows in place: every DOF's
+/// displacement, velocity and absolute acceleration, the ground acceleration and `scale` times
+/// channel `force_channel` as the device link's force (a channel the recorder lacks reads
+/// zero). The floor spectra are fed on a second thread (rayon), from their own pass over the
+/// rows. With [`Inputs::Lead`], row `k` holds the ground acceleration and force applied over the
+/// step from `t_k` to `t_{k+1}` (the numerical loop's rows), while the accumulator's held work
+/// pairs the inputs of the step that ends at a sample with that sample: they are fed one sample
+/// late. A continuous force ([`Inputs::LeadContinuousForce`], a dashpot the integrator folds
+/// in, `c·v` at the row's own state) is never shifted.
 pub(super) fn accumulate<'s>(
     r: &rild_rths::recorder::Recorder,
     p: &'s Prepared,
@@ -44,69 +43,30 @@ pub(super) fn accumulate<'s>(
     inputs: Inputs,
 ) -> Accumulator<'s> {
     use rild_rths::channel::Channel;
-    let s = &p.structure;
-    let n = s.dof_count();
-    let mut wanted = vec![Channel::GroundAcceleration, force_channel];
-    wanted.extend((0..n).map(Channel::Displacement));
-    wanted.extend((0..n).map(Channel::Velocity));
-    wanted.extend((0..n).map(Channel::AbsoluteAcceleration));
-    let mut spectra = acc.split_spectra();
-    let shift_ground = inputs == Inputs::Lead || inputs == Inputs::LeadContinuousForce;
-    let shift_force = inputs == Inputs::Lead;
-    // Where each DOF channel group starts in a row, if its n channels sit side by side there
-    // (the loops record them so): then the rows are read as they are, not gathered.
-    let run_of = |channel: fn(usize) -> Channel| {
-        let first = r.position(channel(0))?;
-        (0..n).all(|i| r.position(channel(i)) == Some(first + i)).then_some(first)
+    let n = p.structure.dof_count();
+    let of = |channel: fn(usize) -> Channel| (0..n).map(|i| r.position(channel(i))).collect();
+    let dofs = DofPositions {
+        displacement: of(Channel::Displacement),
+        velocity: of(Channel::Velocity),
+        acceleration: of(Channel::AbsoluteAcceleration),
     };
-    let positions = (
-        r.position(Channel::GroundAcceleration),
-        r.position(force_channel),
-        run_of(Channel::Displacement),
-        run_of(Channel::Velocity),
-        run_of(Channel::AbsoluteAcceleration),
-    );
-    if let (Some(g), Some(f), Some(dx), Some(dv), Some(da)) = positions {
-        let (rows, width) = r.rows();
-        // The longer part first: this thread runs it while the spectra wait to be stolen, so a
-        // thread done with the run's signals takes the spectra, not the other way round.
-        rayon::join(
-            || {
-                let (mut ground, mut force) = (OneLate::new(shift_ground), OneLate::new(shift_force));
-                for row in rows.chunks_exact(width) {
-                    let (ground, force) = (ground.next(row[g]), force.next(scale * row[f]));
-                    acc.push_sample(ground, &row[dx..dx + n], &row[dv..dv + n], &row[da..da + n], &[force]);
-                }
-            },
-            || spectra.push_rows(rows, width, da),
-        );
-        acc.rejoin_spectra(spectra);
-        return acc;
-    }
-    let floors: Vec<Channel> = (0..n).map(Channel::AbsoluteAcceleration).collect();
-    let (mut force, mut ground) = (Vec::new(), Vec::new());
-    let (mut ground_late, mut force_late) = (OneLate::new(shift_ground), OneLate::new(shift_force));
+    let (g, f) = (r.position(Channel::GroundAcceleration), r.position(force_channel));
+    let mut ground = OneLate::new(inputs == Inputs::Lead || inputs == Inputs::LeadContinuousForce);
+    let mut force = OneLate::new(inputs == Inputs::Lead);
+    let (rows, width) = r.rows();
+    let mut spectra = acc.split_spectra();
+    // The longer part first: this thread runs it while the spectra wait to be stolen, so a
+    // thread done with the run's signals takes the spectra, not the other way round.
     rayon::join(
-        || r.for_each_block(&floors, |a| spectra.push(a, a.first().map_or(0, |a| a.len()))),
         || {
-            r.for_each_block(&wanted, |block| {
-                let (head, dofs) = block.split_at(2);
-                ground.clear();
-                ground.extend(head[0].iter().map(|&a| ground_late.next(a)));
-                force.clear();
-                force.extend(head[1].iter().map(|&f| force_late.next(scale * f)));
-                let (x, rest) = dofs.split_at(n);
-                let (v, a) = rest.split_at(n);
-                acc.push_without_spectra(&Block {
-                    ground: &ground,
-                    displacement: x,
-                    velocity: v,
-                    acceleration: a,
-                    forces: &[&force],
-                    coupling: &[],
-                });
-            });
+            // `max(1)`: a recorder of no channels has no rows either.
+            for row in rows.chunks_exact(width.max(1)) {
+                let ground = ground.next(g.map_or(0.0, |i| row[i]));
+                let force = force.next(f.map_or(0.0, |i| scale * row[i]));
+                acc.push_row(ground, row, &dofs, &[force]);
+            }
         },
+        || spectra.push_rows(rows, width, &dofs.acceleration),
     );
     acc.rejoin_spectra(spectra);
     acc

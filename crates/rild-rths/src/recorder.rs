@@ -124,8 +124,7 @@ impl Recorder {
 
     /// The recorded samples of `channel`, if it is recorded.
     pub fn column(&self, channel: Channel) -> Option<Vec<f64>> {
-        let i = self.channels.iter().position(|c| *c == channel)?;
-        Some(self.gather(i))
+        Some(self.gather(self.position(channel)?))
     }
 
     /// The recorded samples of every channel, in channel order.
@@ -161,8 +160,7 @@ impl Recorder {
         if channels == 0 || self.len == 0 {
             return;
         }
-        let index: Vec<Option<usize>> =
-            wanted.iter().map(|w| self.channels.iter().position(|c| c == w)).collect();
+        let index: Vec<Option<usize>> = wanted.iter().map(|&w| self.position(w)).collect();
         let mut buffers: Vec<Vec<f64>> = index.iter().map(|_| Vec::with_capacity(BLOCK_ROWS)).collect();
         for block in self.rows[..self.len * channels].chunks(BLOCK_ROWS * channels) {
             for (buffer, i) in buffers.iter_mut().zip(&index) {

@@ -18,16 +18,6 @@ impl<T: Copy> BufferPool<T> {
         Self { buffers: Mutex::new(Vec::new()), bound_bytes }
     }
 
-    /// A buffer of exactly `len` values, each `fill`: the smallest pooled one that holds
-    /// `len` (resident already), else a fresh one. A pooled buffer too small is left for a
-    /// shorter request: growing it would copy what it held into fresh pages.
-    pub fn take(&self, len: usize, fill: T) -> Vec<T> {
-        let mut buffer = take_fitting(&mut self.buffers.lock().unwrap_or_else(PoisonError::into_inner), len);
-        buffer.clear();
-        buffer.resize(len, fill);
-        buffer
-    }
-
     /// A buffer of exactly `len` values whose content is unspecified (what a pooled buffer
     /// held, zeros if fresh): for one the caller overwrites whole. Every page is written, so
     /// resident, before it is returned.
@@ -97,12 +87,10 @@ mod tests {
         assert_eq!(kept, [30, 40]);
     }
 
-    /// `take` fills what it hands out; `take_any` hands back a pooled buffer's content.
+    /// `take_any` hands back a pooled buffer's content, or a fresh zeroed one.
     #[test]
-    fn take_fills_and_take_any_keeps() {
+    fn take_any_keeps_what_a_pooled_buffer_held() {
         let pool = BufferPool::<f64>::new(1 << 20);
-        pool.give(vec![7.0; 8]);
-        assert_eq!(pool.take(5, 0.0), [0.0; 5]);
         pool.give(vec![7.0; 8]);
         assert_eq!(pool.take_any(5, 0.0), [7.0; 5]);
         assert_eq!(pool.take_any(3, 0.0), [0.0; 3], "an empty pool: a fresh, zeroed buffer");
